@@ -1,0 +1,204 @@
+//! The dispersion method (thesis ch. 4): the critical speed of a track on a layered ground is
+//! the phase velocity where the track's dispersion curve (eq. 4.1 / 4.2) meets the soil's
+//! Rayleigh-mode curve; the lowest such speed on the fundamental mode is *the* critical speed
+//! (thesis §4.2, fig. 4.1b), and 70 % of it the permissible line speed (§4.5).
+//!
+//! Both curves are computed on a frequency grid; every grid interval where their difference
+//! changes sign holds a crossing, which is then located exactly by Brent's method in frequency
+//! on the continuous curves (the soil mode is recomputed at each trial frequency, followed from
+//! the grid value). Two crossings inside one grid interval cancel and are not seen: refine the
+//! grid if the curves run nearly tangent.
+
+use crate::numerics::roots::brent;
+use crate::physics::soil::dispersion::{
+    Compound, FastDelta, Formulation, ModeError, ModeSearch, SecularFunction,
+};
+use crate::physics::soil::Profile;
+use crate::physics::track::{Track, TrackRoots};
+
+/// Fraction of the critical speed allowed as line speed in practice (thesis §4.5).
+pub const PERMISSIBLE_FRACTION: f64 = 0.7;
+
+/// Options of the dispersion method.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct DispersionOptions {
+    /// Mode search settings (number of soil modes, scan step, tolerance).
+    pub search: ModeSearch,
+    /// Secular function of the soil.
+    pub formulation: Formulation,
+}
+
+/// A crossing of a track branch with a soil mode.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Crossing {
+    /// Phase velocity at the crossing = train speed that excites it (m/s).
+    pub speed: f64,
+    /// Frequency (Hz).
+    pub frequency: f64,
+    /// Soil mode index (0 = fundamental).
+    pub soil_mode: usize,
+    /// Track branch index (0 = bending wave; see [`TrackRoots`]).
+    pub track_branch: usize,
+}
+
+/// Both dispersion curves on the frequency grid and every crossing.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DispersionResult {
+    /// The grid (Hz), ascending.
+    pub frequencies: Vec<f64>,
+    /// Track phase velocities (m/s) per grid frequency, per branch.
+    pub track: Vec<TrackRoots>,
+    /// Soil modes: `soil[m][i]` is mode m at `frequencies[i]` (m/s), `None` below cut-off.
+    pub soil: Vec<Vec<Option<f64>>>,
+    /// Every crossing found, sorted by speed.
+    pub crossings: Vec<Crossing>,
+}
+
+impl DispersionResult {
+    /// The critical crossing: the lowest-speed crossing on the fundamental soil mode.
+    pub fn critical(&self) -> Option<Crossing> {
+        self.crossings
+            .iter()
+            .filter(|c| c.soil_mode == 0)
+            .min_by(|a, b| a.speed.total_cmp(&b.speed))
+            .copied()
+    }
+}
+
+/// Errors of the dispersion method.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum DispersionError {
+    /// The frequency grid is empty, not finite, not positive or not strictly increasing.
+    #[error("frequency grid: {0}")]
+    Grid(String),
+    /// The soil mode search failed.
+    #[error(transparent)]
+    Mode(#[from] ModeError),
+}
+
+/// Runs the dispersion method for `track` on `profile` over `frequencies` (Hz, ascending).
+pub fn critical_speed(
+    profile: &Profile,
+    track: &Track,
+    frequencies: &[f64],
+    options: &DispersionOptions,
+) -> Result<DispersionResult, DispersionError> {
+    check_grid(frequencies)?;
+    match options.formulation {
+        Formulation::FastDelta => run(
+            &FastDelta::new(profile),
+            track,
+            frequencies,
+            &options.search,
+        ),
+        Formulation::Compound => run(&Compound::new(profile), track, frequencies, &options.search),
+    }
+}
+
+fn check_grid(frequencies: &[f64]) -> Result<(), DispersionError> {
+    if frequencies.is_empty() {
+        return Err(DispersionError::Grid("no frequencies".into()));
+    }
+    if let Some(f) = frequencies.iter().find(|f| !(f.is_finite() && **f > 0.0)) {
+        return Err(DispersionError::Grid(format!(
+            "frequency {f} Hz is not a finite number > 0"
+        )));
+    }
+    if let Some(w) = frequencies.windows(2).find(|w| w[1] <= w[0]) {
+        return Err(DispersionError::Grid(format!(
+            "frequencies must be strictly increasing ({} Hz then {} Hz)",
+            w[0], w[1]
+        )));
+    }
+    Ok(())
+}
+
+fn run<F: SecularFunction>(
+    func: &F,
+    track: &Track,
+    frequencies: &[f64],
+    search: &ModeSearch,
+) -> Result<DispersionResult, DispersionError> {
+    let track_curve: Vec<TrackRoots> = frequencies
+        .iter()
+        .map(|&f| track.phase_velocities(f))
+        .collect();
+    let mut soil = vec![vec![None; frequencies.len()]; search.modes];
+    let mut grid_roots: Vec<Vec<f64>> = Vec::with_capacity(frequencies.len());
+    let mut previous: Vec<f64> = Vec::new();
+    for (i, &f) in frequencies.iter().enumerate() {
+        let roots = search.follow(func, f, &previous)?;
+        for (m, &c) in roots.iter().enumerate() {
+            soil[m][i] = Some(c);
+        }
+        previous.clone_from(&roots);
+        grid_roots.push(roots);
+    }
+
+    let mut crossings = Vec::new();
+    for branch in 0..track.branch_count() {
+        for (m, mode) in soil.iter().enumerate() {
+            for i in 0..frequencies.len() {
+                let (Some(ct), Some(cs)) = (track_curve[i][branch], mode[i]) else {
+                    continue;
+                };
+                let gi = ct - cs;
+                if gi == 0.0 {
+                    crossings.push(Crossing {
+                        speed: ct,
+                        frequency: frequencies[i],
+                        soil_mode: m,
+                        track_branch: branch,
+                    });
+                    continue;
+                }
+                let Some(j) = (i + 1 < frequencies.len()).then_some(i + 1) else {
+                    continue;
+                };
+                let (Some(ct1), Some(cs1)) = (track_curve[j][branch], mode[j]) else {
+                    continue;
+                };
+                let gj = ct1 - cs1;
+                if gj == 0.0 || (gi > 0.0) == (gj > 0.0) {
+                    continue;
+                }
+                let seed = &grid_roots[i];
+                let g = |f: f64| -> f64 {
+                    let t = track.phase_velocities(f)[branch];
+                    let s = search
+                        .follow(func, f, seed)
+                        .ok()
+                        .and_then(|r| r.get(m).copied());
+                    match (t, s) {
+                        (Some(t), Some(s)) => t - s,
+                        _ => f64::NAN,
+                    }
+                };
+                let (fa, fb) = (frequencies[i], frequencies[j]);
+                if let Ok(fc) = brent(g, fa, fb, gi, gj, 1e-12 * fb) {
+                    let speed = track.phase_velocities(fc)[branch].unwrap_or(f64::NAN);
+                    crossings.push(Crossing {
+                        speed,
+                        frequency: fc,
+                        soil_mode: m,
+                        track_branch: branch,
+                    });
+                }
+            }
+        }
+    }
+    crossings.retain(|c| c.speed.is_finite());
+    crossings.sort_by(|a, b| a.speed.total_cmp(&b.speed));
+    Ok(DispersionResult {
+        frequencies: frequencies.to_vec(),
+        track: track_curve,
+        soil,
+        crossings,
+    })
+}
+
+/// Evenly spaced frequency grid from `min` to `max` (Hz) with `count` >= 2 points.
+pub fn linear_grid(min: f64, max: f64, count: usize) -> Vec<f64> {
+    let step = (max - min) / (count.max(2) - 1) as f64;
+    (0..count).map(|i| min + step * i as f64).collect()
+}

@@ -1,0 +1,3 @@
+//! Numerical building blocks used by the physics and the methods.
+
+pub mod roots;

@@ -1,0 +1,4 @@
+//! Physical models: the layered soil and the railway track.
+
+pub mod soil;
+pub mod track;
