@@ -1,0 +1,297 @@
+//! Case files: the TOML input of every subcommand (SI units), parsed strictly (unknown keys are
+//! errors) and turned into validated physical objects of `critvel-core`. Every error names the
+//! key and the value. The keys are documented in `docs/case-files.md`.
+
+use std::path::Path;
+
+use anyhow::{anyhow, bail, Context, Result};
+use critvel_core::methods::dispersion::linear_grid;
+use critvel_core::physics::soil::dispersion::Formulation;
+use critvel_core::physics::soil::{Layer, Material, Profile};
+use critvel_core::physics::track::{BallastedTrack, SlabTrack, Track};
+use serde::{Deserialize, Serialize};
+
+/// The raw case file, as written by the user.
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct CaseFile {
+    /// Free text shown in reports and plots.
+    pub title: Option<String>,
+    /// Line (train) speed, m/s.
+    pub line_speed: Option<f64>,
+    /// Line (train) speed, km/h (instead of `line_speed`).
+    pub line_speed_kmh: Option<f64>,
+    pub soil: SoilSection,
+    pub track: TrackSection,
+    pub frequencies: Option<FrequencySection>,
+    pub train: Option<TrainSection>,
+}
+
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct SoilSection {
+    /// Layers top to bottom; the last one, without `thickness`, is the half-space.
+    pub layers: Vec<LayerEntry>,
+    /// Number of Rayleigh modes to compute (fundamental + higher), default 3.
+    pub modes: Option<usize>,
+    /// Secular function: "fast-delta" (default) or "compound".
+    pub formulation: Option<String>,
+}
+
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct LayerEntry {
+    pub name: Option<String>,
+    pub thickness: Option<f64>,
+    pub youngs_modulus: Option<f64>,
+    pub shear_wave_speed: Option<f64>,
+    pub poisson_ratio: f64,
+    pub density: f64,
+    pub damping: Option<f64>,
+}
+
+#[derive(Debug, Clone, Default, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct TrackSection {
+    pub kind: String,
+    pub rail_bending_stiffness: Option<f64>,
+    pub rail_mass: Option<f64>,
+    pub railpad_stiffness: Option<f64>,
+    pub railpad_damping: Option<f64>,
+    pub half_width: Option<f64>,
+    pub foundation_stiffness: Option<f64>,
+    // ballasted
+    pub sleeper_mass: Option<f64>,
+    pub ballast_height: Option<f64>,
+    pub ballast_youngs_modulus: Option<f64>,
+    pub ballast_density: Option<f64>,
+    pub ballast_alpha: Option<f64>,
+    // slab
+    pub slab_height: Option<f64>,
+    pub slab_youngs_modulus: Option<f64>,
+    pub slab_density: Option<f64>,
+    pub slab_bending_stiffness: Option<f64>,
+    pub slab_mass: Option<f64>,
+}
+
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct FrequencySection {
+    pub min: Option<f64>,
+    pub max: Option<f64>,
+    pub count: Option<usize>,
+    pub values: Option<Vec<f64>>,
+}
+
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct TrainSection {
+    /// Centre-to-centre distance of the double bogie (m), the loading wavelength of eq. 2.18.
+    pub bogie_spacing: Option<f64>,
+}
+
+/// Default frequency grid (Hz): min, max, count.
+pub const DEFAULT_GRID: (f64, f64, usize) = (0.5, 60.0, 200);
+/// Default ballast load-spread factor alpha (SPEC §3: 0.5 as in the open peers).
+pub const DEFAULT_BALLAST_ALPHA: f64 = 0.5;
+
+/// A validated case: physical objects ready for the methods.
+#[derive(Debug, Clone)]
+pub struct Case {
+    pub raw: CaseFile,
+    pub profile: Profile,
+    pub track: Track,
+    pub frequencies: Vec<f64>,
+    pub modes: usize,
+    pub formulation: Formulation,
+    /// Line speed, m/s.
+    pub line_speed: Option<f64>,
+    pub bogie_spacing: Option<f64>,
+}
+
+impl Case {
+    /// Reads and validates the case file at `path`.
+    pub fn load(path: &Path) -> Result<Self> {
+        let text = std::fs::read_to_string(path)
+            .with_context(|| format!("cannot read case file {}", path.display()))?;
+        Self::parse(&text).with_context(|| format!("in case file {}", path.display()))
+    }
+
+    /// Parses and validates case-file text.
+    pub fn parse(text: &str) -> Result<Self> {
+        let raw: CaseFile = toml::from_str(text).map_err(|e| anyhow!("{}", e.to_string().trim_end()))?;
+        let profile = profile(&raw.soil.layers)?;
+        let track = track(&raw.track)?;
+        let frequencies = frequencies(raw.frequencies.as_ref())?;
+        let modes = raw.soil.modes.unwrap_or(3);
+        if !(1..=20).contains(&modes) {
+            bail!("soil.modes = {modes}: must be between 1 and 20");
+        }
+        let formulation = match raw.soil.formulation.as_deref() {
+            None | Some("fast-delta") => Formulation::FastDelta,
+            Some("compound") => Formulation::Compound,
+            Some(other) => bail!("soil.formulation = \"{other}\": must be \"fast-delta\" or \"compound\""),
+        };
+        let line_speed = match (raw.line_speed, raw.line_speed_kmh) {
+            (Some(_), Some(_)) => bail!("give either line_speed (m/s) or line_speed_kmh, not both"),
+            (Some(v), None) => Some(positive("line_speed", v)?),
+            (None, Some(v)) => Some(positive("line_speed_kmh", v)? / 3.6),
+            (None, None) => None,
+        };
+        let bogie_spacing = match raw.train.as_ref().and_then(|t| t.bogie_spacing) {
+            Some(v) => Some(positive("train.bogie_spacing", v)?),
+            None => None,
+        };
+        Ok(Self { raw, profile, track, frequencies, modes, formulation, line_speed, bogie_spacing })
+    }
+}
+
+fn positive(key: &str, v: f64) -> Result<f64> {
+    if v.is_finite() && v > 0.0 {
+        Ok(v)
+    } else {
+        bail!("{key} = {v}: must be a finite number > 0")
+    }
+}
+
+fn profile(entries: &[LayerEntry]) -> Result<Profile> {
+    if entries.is_empty() {
+        bail!("soil.layers is empty: give at least the half-space (a [[soil.layers]] entry without thickness)");
+    }
+    let n = entries.len();
+    let mut layers = Vec::with_capacity(n);
+    let mut half_space = None;
+    for (i, e) in entries.iter().enumerate() {
+        let loc = format!("soil.layers[{}]", i + 1);
+        let material = match (e.youngs_modulus, e.shear_wave_speed) {
+            (Some(_), Some(_)) => bail!("{loc}: give either youngs_modulus or shear_wave_speed, not both"),
+            (None, None) => bail!("{loc}: youngs_modulus (Pa) or shear_wave_speed (m/s) is required"),
+            (Some(em), None) => Material::new(em, e.poisson_ratio, e.density, e.damping.unwrap_or(0.0)),
+            (None, Some(vs)) => Material::from_shear_wave_speed(vs, e.poisson_ratio, e.density, e.damping.unwrap_or(0.0)),
+        }
+        .map_err(|err| err.within(&loc))?;
+        match (e.thickness, i + 1 == n) {
+            (Some(h), false) => layers.push(Layer::new(h, material).map_err(|err| err.within(&loc))?),
+            (None, true) => half_space = Some(material),
+            (None, false) => bail!(
+                "{loc} has no thickness: only the last [[soil.layers]] entry (the half-space) may omit it"
+            ),
+            (Some(h), true) => bail!(
+                "{loc}: thickness = {h} on the last layer: the last [[soil.layers]] entry is the half-space and \
+                 must not give a thickness (add a half-space entry below it)"
+            ),
+        }
+    }
+    Ok(Profile::new(layers, half_space.expect("the last entry is the half-space")))
+}
+
+fn track(t: &TrackSection) -> Result<Track> {
+    let req = |key: &str, v: Option<f64>| {
+        v.ok_or_else(|| anyhow!("track.{key} is missing (required for kind = \"{}\")", t.kind))
+    };
+    let forbid = |keys: &[(&str, Option<f64>)]| -> Result<()> {
+        for (key, v) in keys {
+            if v.is_some() {
+                bail!("track.{key} is not a key of a {} track", t.kind);
+            }
+        }
+        Ok(())
+    };
+    let prefixed = |e: critvel_core::ParameterError| e.within("track");
+    match t.kind.as_str() {
+        "ballasted" => {
+            forbid(&[
+                ("slab_height", t.slab_height),
+                ("slab_youngs_modulus", t.slab_youngs_modulus),
+                ("slab_density", t.slab_density),
+                ("slab_bending_stiffness", t.slab_bending_stiffness),
+                ("slab_mass", t.slab_mass),
+            ])?;
+            let b = BallastedTrack {
+                rail_bending_stiffness: req("rail_bending_stiffness", t.rail_bending_stiffness)?,
+                rail_mass: req("rail_mass", t.rail_mass)?,
+                railpad_stiffness: req("railpad_stiffness", t.railpad_stiffness)?,
+                railpad_damping: t.railpad_damping.unwrap_or(0.0),
+                sleeper_mass: req("sleeper_mass", t.sleeper_mass)?,
+                ballast_height: req("ballast_height", t.ballast_height)?,
+                ballast_youngs_modulus: req("ballast_youngs_modulus", t.ballast_youngs_modulus)?,
+                ballast_density: req("ballast_density", t.ballast_density)?,
+                half_width: req("half_width", t.half_width)?,
+                ballast_alpha: t.ballast_alpha.unwrap_or(DEFAULT_BALLAST_ALPHA),
+                foundation_stiffness: t.foundation_stiffness.unwrap_or(0.0),
+            };
+            b.validate().map_err(prefixed)?;
+            Ok(Track::Ballasted(b))
+        }
+        "slab" => {
+            forbid(&[
+                ("sleeper_mass", t.sleeper_mass),
+                ("ballast_height", t.ballast_height),
+                ("ballast_youngs_modulus", t.ballast_youngs_modulus),
+                ("ballast_density", t.ballast_density),
+                ("ballast_alpha", t.ballast_alpha),
+            ])?;
+            let need_rect = t.slab_bending_stiffness.is_none() || t.slab_mass.is_none();
+            let (ei_rect, m_rect) = if need_rect {
+                let e = positive("track.slab_youngs_modulus", req("slab_youngs_modulus", t.slab_youngs_modulus)?)?;
+                let rho = positive("track.slab_density", req("slab_density", t.slab_density)?)?;
+                let h = positive("track.slab_height", req("slab_height", t.slab_height)?)?;
+                let b = positive("track.half_width", req("half_width", t.half_width)?)?;
+                SlabTrack::rectangular_slab(e, rho, h, b)
+            } else {
+                (f64::NAN, f64::NAN)
+            };
+            let s = SlabTrack {
+                rail_bending_stiffness: req("rail_bending_stiffness", t.rail_bending_stiffness)?,
+                rail_mass: req("rail_mass", t.rail_mass)?,
+                railpad_stiffness: req("railpad_stiffness", t.railpad_stiffness)?,
+                railpad_damping: t.railpad_damping.unwrap_or(0.0),
+                slab_bending_stiffness: t.slab_bending_stiffness.unwrap_or(ei_rect),
+                slab_mass: t.slab_mass.unwrap_or(m_rect),
+                foundation_stiffness: t.foundation_stiffness.unwrap_or(0.0),
+            };
+            s.validate().map_err(prefixed)?;
+            if let Some(b) = t.half_width {
+                positive("track.half_width", b)?;
+            }
+            Ok(Track::Slab(s))
+        }
+        other => bail!("track.kind = \"{other}\": must be \"ballasted\" or \"slab\""),
+    }
+}
+
+fn frequencies(section: Option<&FrequencySection>) -> Result<Vec<f64>> {
+    let Some(s) = section else {
+        let (min, max, count) = DEFAULT_GRID;
+        return Ok(linear_grid(min, max, count));
+    };
+    if let Some(values) = &s.values {
+        if s.min.is_some() || s.max.is_some() || s.count.is_some() {
+            bail!("frequencies: give either values or min/max/count, not both");
+        }
+        if values.is_empty() {
+            bail!("frequencies.values is empty: give at least one frequency (Hz)");
+        }
+        for (i, &v) in values.iter().enumerate() {
+            positive(&format!("frequencies.values[{}]", i + 1), v)?;
+        }
+        if let Some(w) = values.windows(2).find(|w| w[1] <= w[0]) {
+            bail!("frequencies.values must be strictly increasing: {} Hz is followed by {} Hz", w[0], w[1]);
+        }
+        return Ok(values.clone());
+    }
+    let (dmin, dmax, dcount) = DEFAULT_GRID;
+    let min = positive("frequencies.min", s.min.unwrap_or(dmin))?;
+    let max = positive("frequencies.max", s.max.unwrap_or(dmax))?;
+    let count = s.count.unwrap_or(dcount);
+    if max <= min {
+        bail!("frequencies.max = {max} must be greater than frequencies.min = {min} (the range is empty or inverted)");
+    }
+    if count < 2 {
+        bail!("frequencies.count = {count}: must be at least 2");
+    }
+    if count > 100_000 {
+        bail!("frequencies.count = {count}: must be at most 100000");
+    }
+    Ok(linear_grid(min, max, count))
+}

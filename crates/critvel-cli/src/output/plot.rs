@@ -1,0 +1,174 @@
+//! Report-quality plots (PNG and SVG) with plotters and a bundled font (DejaVu Sans), so no
+//! system font is needed.
+
+use std::path::Path;
+use std::sync::Once;
+
+use anyhow::{anyhow, Result};
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+const FONT: &str = "sans-serif";
+static REGISTER: Once = Once::new();
+
+fn register_font() {
+    REGISTER.call_once(|| {
+        // The bytes are a valid TrueType font shipped with the crate.
+        let _ = plotters::style::register_font(
+            FONT,
+            FontStyle::Normal,
+            include_bytes!("../../assets/DejaVuSans.ttf"),
+        );
+    });
+}
+
+/// One curve: points (x, y) with `None` gaps (drawn as breaks), a legend label and a style.
+pub struct Curve {
+    pub label: String,
+    pub points: Vec<(f64, Option<f64>)>,
+    pub color: RGBColor,
+    pub dashed: bool,
+    pub width: u32,
+}
+
+/// A horizontal reference line (e.g. permissible speed).
+pub struct Level {
+    pub label: String,
+    pub y: f64,
+    pub color: RGBColor,
+}
+
+/// A marked point with a text label.
+pub struct Marker {
+    pub label: String,
+    pub x: f64,
+    pub y: f64,
+}
+
+/// A line chart: axes, curves, levels and markers.
+pub struct LineChart {
+    pub title: String,
+    pub x_label: String,
+    pub y_label: String,
+    pub x_range: (f64, f64),
+    pub y_range: (f64, f64),
+    pub curves: Vec<Curve>,
+    pub levels: Vec<Level>,
+    pub markers: Vec<Marker>,
+}
+
+impl LineChart {
+    /// Writes the chart as PNG (1400x900 px) and SVG to the two paths.
+    pub fn write(&self, png: &Path, svg: &Path) -> Result<()> {
+        register_font();
+        let size = (1400, 900);
+        self.draw(BitMapBackend::new(png, size).into_drawing_area())
+            .map_err(|e| anyhow!("cannot draw {}: {e}", png.display()))?;
+        self.draw(SVGBackend::new(svg, size).into_drawing_area())
+            .map_err(|e| anyhow!("cannot draw {}: {e}", svg.display()))?;
+        Ok(())
+    }
+
+    fn draw<DB: DrawingBackend>(&self, root: DrawingArea<DB, Shift>) -> Result<(), String>
+    where
+        DB::ErrorType: 'static,
+    {
+        let err = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
+        root.fill(&WHITE).map_err(err)?;
+        let mut chart = ChartBuilder::on(&root)
+            .caption(&self.title, (FONT, 30))
+            .margin(25)
+            .x_label_area_size(70)
+            .y_label_area_size(90)
+            .build_cartesian_2d(self.x_range.0..self.x_range.1, self.y_range.0..self.y_range.1)
+            .map_err(err)?;
+        chart
+            .configure_mesh()
+            .x_desc(&self.x_label)
+            .y_desc(&self.y_label)
+            .label_style((FONT, 20))
+            .axis_desc_style((FONT, 24))
+            .light_line_style(RGBColor(235, 235, 235))
+            .bold_line_style(RGBColor(200, 200, 200))
+            .draw()
+            .map_err(err)?;
+        let (ymin, ymax) = self.y_range;
+        for curve in &self.curves {
+            let style = ShapeStyle { color: curve.color.to_rgba(), filled: false, stroke_width: curve.width };
+            let mut labelled = false;
+            for run in runs(&curve.points, ymin, ymax) {
+                let anno = if curve.dashed {
+                    chart.draw_series(DashedLineSeries::new(run, 12, 8, style)).map_err(err)?
+                } else {
+                    chart.draw_series(LineSeries::new(run, style)).map_err(err)?
+                };
+                if !labelled {
+                    labelled = true;
+                    let dashed = curve.dashed;
+                    anno.label(curve.label.clone()).legend(move |(x, y)| {
+                        let pts = if dashed { vec![(x, y), (x + 12, y)] } else { vec![(x, y), (x + 30, y)] };
+                        PathElement::new(pts, style)
+                    });
+                }
+            }
+        }
+        for level in &self.levels {
+            let style = ShapeStyle { color: level.color.to_rgba(), filled: false, stroke_width: 2 };
+            chart
+                .draw_series(DashedLineSeries::new(
+                    vec![(self.x_range.0, level.y), (self.x_range.1, level.y)],
+                    16,
+                    10,
+                    style,
+                ))
+                .map_err(err)?
+                .label(level.label.clone())
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 30, y)], style));
+        }
+        for m in &self.markers {
+            chart
+                .draw_series(std::iter::once(Circle::new((m.x, m.y), 9, RED.filled())))
+                .map_err(err)?;
+            let dx = (self.x_range.1 - self.x_range.0) * 0.015;
+            let dy = (self.y_range.1 - self.y_range.0) * 0.03;
+            chart
+                .draw_series(std::iter::once(Text::new(m.label.clone(), (m.x + dx, m.y - dy), (FONT, 22))))
+                .map_err(err)?;
+        }
+        chart
+            .configure_series_labels()
+            .label_font((FONT, 20))
+            .background_style(WHITE.mix(0.9))
+            .border_style(BLACK)
+            .position(SeriesLabelPosition::LowerRight)
+            .draw()
+            .map_err(err)?;
+        root.present().map_err(err)?;
+        Ok(())
+    }
+}
+
+/// Contiguous runs of defined points, clipped to the y range (a point outside ends a run, so no
+/// line is drawn across a stop band or off the chart).
+fn runs(points: &[(f64, Option<f64>)], ymin: f64, ymax: f64) -> Vec<Vec<(f64, f64)>> {
+    let mut out = Vec::new();
+    let mut cur = Vec::new();
+    for &(x, y) in points {
+        // Points far outside the chart are dropped; plotters clips the rest at the frame.
+        let span = ymax - ymin;
+        match y.filter(|y| (ymin - span..=ymax + span).contains(y)) {
+            Some(y) => cur.push((x, y)),
+            None => {
+                if cur.len() > 1 {
+                    out.push(std::mem::take(&mut cur));
+                } else {
+                    cur.clear();
+                }
+            }
+        }
+    }
+    if cur.len() > 1 {
+        out.push(cur);
+    }
+    out
+}
