@@ -119,7 +119,8 @@ impl Case {
 
     /// Parses and validates case-file text.
     pub fn parse(text: &str) -> Result<Self> {
-        let raw: CaseFile = toml::from_str(text).map_err(|e| anyhow!("{}", e.to_string().trim_end()))?;
+        let raw: CaseFile =
+            toml::from_str(text).map_err(|e| anyhow!("{}", e.to_string().trim_end()))?;
         let profile = profile(&raw.soil.layers)?;
         let track = track(&raw.track)?;
         let frequencies = frequencies(raw.frequencies.as_ref())?;
@@ -130,7 +131,9 @@ impl Case {
         let formulation = match raw.soil.formulation.as_deref() {
             None | Some("fast-delta") => Formulation::FastDelta,
             Some("compound") => Formulation::Compound,
-            Some(other) => bail!("soil.formulation = \"{other}\": must be \"fast-delta\" or \"compound\""),
+            Some(other) => {
+                bail!("soil.formulation = \"{other}\": must be \"fast-delta\" or \"compound\"")
+            }
         };
         let line_speed = match (raw.line_speed, raw.line_speed_kmh) {
             (Some(_), Some(_)) => bail!("give either line_speed (m/s) or line_speed_kmh, not both"),
@@ -142,7 +145,16 @@ impl Case {
             Some(v) => Some(positive("train.bogie_spacing", v)?),
             None => None,
         };
-        Ok(Self { raw, profile, track, frequencies, modes, formulation, line_speed, bogie_spacing })
+        Ok(Self {
+            raw,
+            profile,
+            track,
+            frequencies,
+            modes,
+            formulation,
+            line_speed,
+            bogie_spacing,
+        })
     }
 }
 
@@ -164,10 +176,21 @@ fn profile(entries: &[LayerEntry]) -> Result<Profile> {
     for (i, e) in entries.iter().enumerate() {
         let loc = format!("soil.layers[{}]", i + 1);
         let material = match (e.youngs_modulus, e.shear_wave_speed) {
-            (Some(_), Some(_)) => bail!("{loc}: give either youngs_modulus or shear_wave_speed, not both"),
-            (None, None) => bail!("{loc}: youngs_modulus (Pa) or shear_wave_speed (m/s) is required"),
-            (Some(em), None) => Material::new(em, e.poisson_ratio, e.density, e.damping.unwrap_or(0.0)),
-            (None, Some(vs)) => Material::from_shear_wave_speed(vs, e.poisson_ratio, e.density, e.damping.unwrap_or(0.0)),
+            (Some(_), Some(_)) => {
+                bail!("{loc}: give either youngs_modulus or shear_wave_speed, not both")
+            }
+            (None, None) => {
+                bail!("{loc}: youngs_modulus (Pa) or shear_wave_speed (m/s) is required")
+            }
+            (Some(em), None) => {
+                Material::new(em, e.poisson_ratio, e.density, e.damping.unwrap_or(0.0))
+            }
+            (None, Some(vs)) => Material::from_shear_wave_speed(
+                vs,
+                e.poisson_ratio,
+                e.density,
+                e.damping.unwrap_or(0.0),
+            ),
         }
         .map_err(|err| err.within(&loc))?;
         match (e.thickness, i + 1 == n) {
@@ -182,12 +205,20 @@ fn profile(entries: &[LayerEntry]) -> Result<Profile> {
             ),
         }
     }
-    Ok(Profile::new(layers, half_space.expect("the last entry is the half-space")))
+    Ok(Profile::new(
+        layers,
+        half_space.expect("the last entry is the half-space"),
+    ))
 }
 
 fn track(t: &TrackSection) -> Result<Track> {
     let req = |key: &str, v: Option<f64>| {
-        v.ok_or_else(|| anyhow!("track.{key} is missing (required for kind = \"{}\")", t.kind))
+        v.ok_or_else(|| {
+            anyhow!(
+                "track.{key} is missing (required for kind = \"{}\")",
+                t.kind
+            )
+        })
     };
     let forbid = |keys: &[(&str, Option<f64>)]| -> Result<()> {
         for (key, v) in keys {
@@ -233,7 +264,10 @@ fn track(t: &TrackSection) -> Result<Track> {
             ])?;
             let need_rect = t.slab_bending_stiffness.is_none() || t.slab_mass.is_none();
             let (ei_rect, m_rect) = if need_rect {
-                let e = positive("track.slab_youngs_modulus", req("slab_youngs_modulus", t.slab_youngs_modulus)?)?;
+                let e = positive(
+                    "track.slab_youngs_modulus",
+                    req("slab_youngs_modulus", t.slab_youngs_modulus)?,
+                )?;
                 let rho = positive("track.slab_density", req("slab_density", t.slab_density)?)?;
                 let h = positive("track.slab_height", req("slab_height", t.slab_height)?)?;
                 let b = positive("track.half_width", req("half_width", t.half_width)?)?;
@@ -276,7 +310,11 @@ fn frequencies(section: Option<&FrequencySection>) -> Result<Vec<f64>> {
             positive(&format!("frequencies.values[{}]", i + 1), v)?;
         }
         if let Some(w) = values.windows(2).find(|w| w[1] <= w[0]) {
-            bail!("frequencies.values must be strictly increasing: {} Hz is followed by {} Hz", w[0], w[1]);
+            bail!(
+                "frequencies.values must be strictly increasing: {} Hz is followed by {} Hz",
+                w[0],
+                w[1]
+            );
         }
         return Ok(values.clone());
     }

@@ -52,7 +52,10 @@ struct CommonArgs {
 
 fn out_dir(args: &CommonArgs) -> PathBuf {
     args.out.clone().unwrap_or_else(|| {
-        let stem = args.case.file_stem().map_or("case".into(), |s| s.to_string_lossy().into_owned());
+        let stem = args
+            .case
+            .file_stem()
+            .map_or("case".into(), |s| s.to_string_lossy().into_owned());
         Path::new("out").join(stem)
     })
 }

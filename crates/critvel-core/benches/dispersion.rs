@@ -95,7 +95,11 @@ fn benches(c: &mut Criterion) {
     };
     let fd7 = FastDelta::new(&seven);
     c.bench_function("soil_fundamental/7_layers/100_freqs", |b| {
-        b.iter(|| fundamental.curves(black_box(&fd7), black_box(&grid100)).unwrap())
+        b.iter(|| {
+            fundamental
+                .curves(black_box(&fd7), black_box(&grid100))
+                .unwrap()
+        })
     });
 
     // One evaluation near the fundamental mode at 20 Hz (a typical point of the search).

@@ -139,3 +139,29 @@ fn following_along_frequency_equals_full_scans() {
         }
     }
 }
+
+#[test]
+fn a_stiff_crust_over_a_soft_half_space_leaks_at_high_frequency() {
+    // Crust V_s ~ 200 m/s over a half-space V_s ~ 78 m/s: at low frequency the fundamental mode
+    // is trapped (c -> c_R of the half-space < V_s of the half-space); at high frequency it
+    // tends to the crust's c_R > V_s of the half-space and leaks: no trapped mode, reported as
+    // absent rather than as a wrong root.
+    let p = layered(&[(2.0, 200e6, 0.3, 1900.0)], (30e6, 0.3, 1900.0));
+    let f = FastDelta::new(&p);
+    let hs = p.half_space_material();
+    let low = modes(&f, 0.05, 3);
+    assert_eq!(low.len(), 1);
+    assert!(
+        (low[0] / hs.rayleigh_wave_speed() - 1.0).abs() < 0.015,
+        "{low:?}"
+    );
+    assert!(modes(&f, 200.0, 3).is_empty());
+    let grid: Vec<f64> = (1..100).map(|i| 0.2 * i as f64).collect();
+    let curves = ModeSearch::default().curves(&f, &grid).unwrap();
+    let last = curves[0].iter().rposition(Option::is_some).unwrap();
+    assert!(
+        last > 0 && last < grid.len() - 1,
+        "the fundamental mode leaks inside the grid"
+    );
+    assert!(curves[0][..=last].iter().all(Option::is_some));
+}

@@ -4,9 +4,12 @@ use std::path::Path;
 use std::time::Instant;
 
 use anyhow::Result;
-use critvel_core::methods::dispersion::{critical_speed, Crossing, DispersionOptions, DispersionResult, PERMISSIBLE_FRACTION};
+use critvel_core::methods::dispersion::{
+    critical_speed, Crossing, DispersionOptions, DispersionResult, PERMISSIBLE_FRACTION,
+};
 use critvel_core::methods::indicators::{
-    ground_mach_ratio, layer_resonance, mach_half_angle, resonant_train_track_velocity, TrackCondition,
+    ground_mach_ratio, layer_resonance, mach_half_angle, resonant_train_track_velocity,
+    TrackCondition,
 };
 use critvel_core::physics::soil::dispersion::ModeSearch;
 use critvel_core::physics::soil::Material;
@@ -31,28 +34,50 @@ pub enum Outcome {
 pub fn run(case_path: &Path, case: &Case, out: &Path, json: bool) -> Result<Outcome> {
     let start = Instant::now();
     let options = DispersionOptions {
-        search: ModeSearch { modes: case.modes, ..Default::default() },
+        search: ModeSearch {
+            modes: case.modes,
+            ..Default::default()
+        },
         formulation: case.formulation,
     };
     let result = critical_speed(&case.profile, &case.track, &case.frequencies, &options)?;
     let wall = start.elapsed().as_secs_f64();
 
-    std::fs::create_dir_all(out).map_err(|e| anyhow::anyhow!("cannot create output folder {}: {e}", out.display()))?;
-    write_file(&out.join("dispersion.csv"), &dispersion_csv(&result, &case.track))?;
-    plot(case, &result, &out.join("dispersion.png"), &out.join("dispersion.svg"))?;
+    std::fs::create_dir_all(out)
+        .map_err(|e| anyhow::anyhow!("cannot create output folder {}: {e}", out.display()))?;
+    write_file(
+        &out.join("dispersion.csv"),
+        &dispersion_csv(&result, &case.track),
+    )?;
+    plot(
+        case,
+        &result,
+        &out.join("dispersion.png"),
+        &out.join("dispersion.svg"),
+    )?;
     let summary = summary(case_path, case, &result, wall);
-    write_file(&out.join("summary.json"), &serde_json::to_string_pretty(&summary)?)?;
+    write_file(
+        &out.join("summary.json"),
+        &serde_json::to_string_pretty(&summary)?,
+    )?;
 
     if json {
         println!("{}", serde_json::to_string_pretty(&summary)?);
     } else {
         print!("{}", report(case, &result, &summary, out));
     }
-    Ok(if result.critical().is_some() { Outcome::Found } else { Outcome::NoCrossing })
+    Ok(if result.critical().is_some() {
+        Outcome::Found
+    } else {
+        Outcome::NoCrossing
+    })
 }
 
 fn dispersion_csv(r: &DispersionResult, track: &Track) -> String {
-    let mut header = vec!["frequency_hz".to_string(), "track_phase_velocity".to_string()];
+    let mut header = vec![
+        "frequency_hz".to_string(),
+        "track_phase_velocity".to_string(),
+    ];
     header.extend((0..r.soil.len()).map(|m| format!("soil_mode_{m}")));
     let second_branch = track.branch_count() > 1;
     if second_branch {
@@ -137,8 +162,14 @@ fn layers_json(case: &Case) -> Vec<Value> {
 }
 
 fn line_speed_json(case: &Case, critical: Option<&Crossing>) -> Value {
-    let Some(v) = case.line_speed else { return Value::Null };
-    let top = case.profile.materials().next().expect("a profile has a material");
+    let Some(v) = case.line_speed else {
+        return Value::Null;
+    };
+    let top = case
+        .profile
+        .materials()
+        .next()
+        .expect("a profile has a material");
     let vr = top.rayleigh_wave_speed();
     let gm = ground_mach_ratio(v, vr);
     json!({
@@ -155,7 +186,15 @@ fn line_speed_json(case: &Case, critical: Option<&Crossing>) -> Value {
 
 fn curve_ranges(r: &DispersionResult) -> Value {
     let track = range(r.track.iter().filter_map(|t| t[0]));
-    let freq_of = |sel: &dyn Fn(usize) -> bool| range(r.frequencies.iter().enumerate().filter(|(i, _)| sel(*i)).map(|(_, f)| *f));
+    let freq_of = |sel: &dyn Fn(usize) -> bool| {
+        range(
+            r.frequencies
+                .iter()
+                .enumerate()
+                .filter(|(i, _)| sel(*i))
+                .map(|(_, f)| *f),
+        )
+    };
     let mut modes = Vec::new();
     for (m, mode) in r.soil.iter().enumerate() {
         let v = range(mode.iter().flatten().copied());
@@ -191,6 +230,7 @@ fn summary(case_path: &Path, case: &Case, r: &DispersionResult, wall: f64) -> Va
         "permissible_fraction": PERMISSIBLE_FRACTION,
         "intersections": r.crossings.iter().map(crossing_json).collect::<Vec<_>>(),
         "message": message,
+        "warnings": warnings(r),
         "line_speed": line_speed_json(case, crit.as_ref()),
         "layers": layers_json(case),
         "curves": curve_ranges(r),
@@ -205,6 +245,28 @@ fn summary(case_path: &Path, case: &Case, r: &DispersionResult, wall: f64) -> Va
         },
         "wall_time_s": wall,
     })
+}
+
+/// Numerical conditions the user must know about (not errors: the outputs are still valid).
+fn warnings(r: &DispersionResult) -> Vec<String> {
+    let mut w = Vec::new();
+    let untrapped = r.untrapped_frequencies();
+    if let (Some(a), Some(b)) = (untrapped.first(), untrapped.last()) {
+        w.push(format!(
+            "the fundamental soil mode is not trapped (faster than the half-space shear wave, it leaks) at {} of {} \
+             grid frequencies, between {a} and {b} Hz: no soil curve and no crossing there",
+            untrapped.len(),
+            r.frequencies.len()
+        ));
+    }
+    for u in &r.unlocated {
+        w.push(format!(
+            "a crossing of track branch {} with soil mode {} lies between {} and {} Hz but could not be \
+             located (a curve ends inside the interval): refine [frequencies]",
+            u.track_branch, u.soil_mode, u.frequency_range.0, u.frequency_range.1
+        ));
+    }
+    w
 }
 
 fn track_json(t: &Track) -> Value {
@@ -249,34 +311,78 @@ fn report(case: &Case, r: &DispersionResult, summary: &Value, out: &Path) -> Str
     use std::fmt::Write as _;
     let mut s = String::new();
     let title = case.raw.title.as_deref().unwrap_or("");
-    let _ = writeln!(s, "critvel speed: dispersion method (thesis ch. 4)  {title}");
+    let _ = writeln!(
+        s,
+        "critvel speed: dispersion method (thesis ch. 4)  {title}"
+    );
     match r.critical() {
         Some(c) => {
             let p = PERMISSIBLE_FRACTION * c.speed;
-            let _ = writeln!(s, "  critical speed     {:8.2} m/s  ({:6.1} km/h) at {:.2} Hz", c.speed, kmh(c.speed), c.frequency);
-            let _ = writeln!(s, "  permissible (70 %) {:8.2} m/s  ({:6.1} km/h)", p, kmh(p));
+            let _ = writeln!(
+                s,
+                "  critical speed     {:8.2} m/s  ({:6.1} km/h) at {:.2} Hz",
+                c.speed,
+                kmh(c.speed),
+                c.frequency
+            );
+            let _ = writeln!(
+                s,
+                "  permissible (70 %) {:8.2} m/s  ({:6.1} km/h)",
+                p,
+                kmh(p)
+            );
         }
         None => {
             let _ = writeln!(s, "  NO CRITICAL SPEED: {}", no_crossing_message(r));
         }
     }
+    for w in warnings(r) {
+        let _ = writeln!(s, "  WARNING: {w}");
+    }
     let _ = writeln!(s, "\n  crossings (track branch x soil mode):");
-    let _ = writeln!(s, "    {:>10} {:>9} {:>10} {:>6} {:>7}", "speed m/s", "km/h", "freq Hz", "mode", "branch");
+    let _ = writeln!(
+        s,
+        "    {:>10} {:>9} {:>10} {:>6} {:>7}",
+        "speed m/s", "km/h", "freq Hz", "mode", "branch"
+    );
     for c in &r.crossings {
-        let _ = writeln!(s, "    {:>10.2} {:>9.1} {:>10.3} {:>6} {:>7}", c.speed, kmh(c.speed), c.frequency, c.soil_mode, c.track_branch);
+        let _ = writeln!(
+            s,
+            "    {:>10.2} {:>9.1} {:>10.3} {:>6} {:>7}",
+            c.speed,
+            kmh(c.speed),
+            c.frequency,
+            c.soil_mode,
+            c.track_branch
+        );
     }
     if r.crossings.is_empty() {
         let _ = writeln!(s, "    none");
     }
-    let _ = writeln!(s, "\n  soil layers (V_R exact; f1 = V (2n-1)/(4H), n = 1, eq. 2.17):");
+    let _ = writeln!(
+        s,
+        "\n  soil layers (V_R exact; f1 = V (2n-1)/(4H), n = 1, eq. 2.17):"
+    );
     let _ = writeln!(
         s,
         "    {:>5} {:>7} {:>8} {:>9} {:>6} {:>7} {:>8} {:>8} {:>8} {:>8} {:>8}",
-        "layer", "h m", "top m", "E MPa", "nu", "rho", "Vp m/s", "Vs m/s", "VR m/s", "f1(S) Hz", "f1(P) Hz"
+        "layer",
+        "h m",
+        "top m",
+        "E MPa",
+        "nu",
+        "rho",
+        "Vp m/s",
+        "Vs m/s",
+        "VR m/s",
+        "f1(S) Hz",
+        "f1(P) Hz"
     );
     for l in summary["layers"].as_array().into_iter().flatten() {
         let num = |k: &str| l[k].as_f64();
-        let cell = |k: &str, w: usize, p: usize| num(k).map_or(format!("{:>w$}", "-"), |v| format!("{v:>w$.p$}"));
+        let cell = |k: &str, w: usize, p: usize| {
+            num(k).map_or(format!("{:>w$}", "-"), |v| format!("{v:>w$.p$}"))
+        };
         let _ = writeln!(
             s,
             "    {:>5} {} {} {:>9.1} {:>6.3} {:>7.0} {:>8.1} {:>8.1} {:>8.1} {} {}",
@@ -307,29 +413,55 @@ fn report(case: &Case, r: &DispersionResult, summary: &Value, out: &Path) -> Str
         if let Some(a) = ls["mach_half_angle_deg"].as_f64() {
             let _ = writeln!(s, "    Mach cone half-angle {a:.1} deg (eq. 2.16)");
         }
-        if let (Some(ratio), Some(ok)) = (ls["ratio_to_critical_speed"].as_f64(), ls["within_permissible_speed"].as_bool()) {
+        if let (Some(ratio), Some(ok)) = (
+            ls["ratio_to_critical_speed"].as_f64(),
+            ls["within_permissible_speed"].as_bool(),
+        ) {
             let verdict = if ok { "within" } else { "ABOVE" };
-            let _ = writeln!(s, "    {:.0} % of the critical speed: {verdict} the permissible 70 %", 100.0 * ratio);
+            let _ = writeln!(
+                s,
+                "    {:.0} % of the critical speed: {verdict} the permissible 70 %",
+                100.0 * ratio
+            );
         }
     }
-    let _ = writeln!(s, "\n  wrote {}/{{summary.json, dispersion.csv, dispersion.png, dispersion.svg}}", out.display());
+    let _ = writeln!(
+        s,
+        "\n  wrote {}/{{summary.json, dispersion.csv, dispersion.png, dispersion.svg}}",
+        out.display()
+    );
     s
 }
 
 const TRACK_COLOR: RGBColor = RGBColor(0, 70, 160);
-const MODE_COLORS: [RGBColor; 4] = [RGBColor(200, 90, 0), RGBColor(0, 140, 70), RGBColor(130, 60, 160), RGBColor(120, 120, 120)];
+const MODE_COLORS: [RGBColor; 4] = [
+    RGBColor(200, 90, 0),
+    RGBColor(0, 140, 70),
+    RGBColor(130, 60, 160),
+    RGBColor(120, 120, 120),
+];
 
 fn plot(case: &Case, r: &DispersionResult, png: &Path, svg: &Path) -> Result<()> {
     let fmax = r.frequencies[r.frequencies.len() - 1];
     let fmin = r.frequencies[0];
-    let soil_max = r.soil.iter().flatten().flatten().fold(0.0_f64, |a, &b| a.max(b));
+    let soil_max = r
+        .soil
+        .iter()
+        .flatten()
+        .flatten()
+        .fold(0.0_f64, |a, &b| a.max(b));
     let ymax = (soil_max * 1.5).max(r.critical().map_or(0.0, |c| c.speed * 1.5));
     let mut curves = vec![Curve {
         label: match case.track {
             Track::Ballasted(_) => "ballasted track (eq. 4.1)".into(),
             Track::Slab(_) => "slab track (eq. 4.2)".into(),
         },
-        points: r.frequencies.iter().zip(&r.track).map(|(&f, t)| (f, t[0])).collect(),
+        points: r
+            .frequencies
+            .iter()
+            .zip(&r.track)
+            .map(|(&f, t)| (f, t[0]))
+            .collect(),
         color: TRACK_COLOR,
         dashed: false,
         width: 3,
@@ -337,7 +469,12 @@ fn plot(case: &Case, r: &DispersionResult, png: &Path, svg: &Path) -> Result<()>
     if r.track.iter().any(|t| t[1].is_some()) {
         curves.push(Curve {
             label: "track, rail-on-pad branch".into(),
-            points: r.frequencies.iter().zip(&r.track).map(|(&f, t)| (f, t[1])).collect(),
+            points: r
+                .frequencies
+                .iter()
+                .zip(&r.track)
+                .map(|(&f, t)| (f, t[1]))
+                .collect(),
             color: TRACK_COLOR,
             dashed: true,
             width: 2,
@@ -348,8 +485,17 @@ fn plot(case: &Case, r: &DispersionResult, png: &Path, svg: &Path) -> Result<()>
             continue;
         }
         curves.push(Curve {
-            label: if m == 0 { "soil, fundamental Rayleigh mode".into() } else { format!("soil, Rayleigh mode {m}") },
-            points: r.frequencies.iter().zip(mode).map(|(&f, c)| (f, *c)).collect(),
+            label: if m == 0 {
+                "soil, fundamental Rayleigh mode".into()
+            } else {
+                format!("soil, Rayleigh mode {m}")
+            },
+            points: r
+                .frequencies
+                .iter()
+                .zip(mode)
+                .map(|(&f, c)| (f, *c))
+                .collect(),
             color: MODE_COLORS[m.min(MODE_COLORS.len() - 1)],
             dashed: m > 0,
             width: if m == 0 { 3 } else { 2 },
@@ -359,18 +505,30 @@ fn plot(case: &Case, r: &DispersionResult, png: &Path, svg: &Path) -> Result<()>
     let mut markers = Vec::new();
     if let Some(c) = r.critical() {
         markers.push(Marker {
-            label: format!("critical {:.1} m/s ({:.0} km/h), {:.1} Hz", c.speed, kmh(c.speed), c.frequency),
+            label: format!(
+                "critical {:.1} m/s ({:.0} km/h), {:.1} Hz",
+                c.speed,
+                kmh(c.speed),
+                c.frequency
+            ),
             x: c.frequency,
             y: c.speed,
         });
         levels.push(Level {
-            label: format!("permissible 70 %: {:.1} m/s", PERMISSIBLE_FRACTION * c.speed),
+            label: format!(
+                "permissible 70 %: {:.1} m/s",
+                PERMISSIBLE_FRACTION * c.speed
+            ),
             y: PERMISSIBLE_FRACTION * c.speed,
             color: RGBColor(200, 0, 0),
         });
     }
     if let Some(v) = case.line_speed {
-        levels.push(Level { label: format!("line speed {:.1} m/s ({:.0} km/h)", v, kmh(v)), y: v, color: RGBColor(60, 60, 60) });
+        levels.push(Level {
+            label: format!("line speed {:.1} m/s ({:.0} km/h)", v, kmh(v)),
+            y: v,
+            color: RGBColor(60, 60, 60),
+        });
     }
     let title = match case.raw.title.as_deref() {
         Some(t) => format!("Dispersion curves: {t}"),

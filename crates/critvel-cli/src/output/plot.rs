@@ -80,7 +80,10 @@ impl LineChart {
             .margin(25)
             .x_label_area_size(70)
             .y_label_area_size(90)
-            .build_cartesian_2d(self.x_range.0..self.x_range.1, self.y_range.0..self.y_range.1)
+            .build_cartesian_2d(
+                self.x_range.0..self.x_range.1,
+                self.y_range.0..self.y_range.1,
+            )
             .map_err(err)?;
         chart
             .configure_mesh()
@@ -94,26 +97,42 @@ impl LineChart {
             .map_err(err)?;
         let (ymin, ymax) = self.y_range;
         for curve in &self.curves {
-            let style = ShapeStyle { color: curve.color.to_rgba(), filled: false, stroke_width: curve.width };
+            let style = ShapeStyle {
+                color: curve.color.to_rgba(),
+                filled: false,
+                stroke_width: curve.width,
+            };
             let mut labelled = false;
             for run in runs(&curve.points, ymin, ymax) {
                 let anno = if curve.dashed {
-                    chart.draw_series(DashedLineSeries::new(run, 12, 8, style)).map_err(err)?
+                    chart
+                        .draw_series(DashedLineSeries::new(run, 12, 8, style))
+                        .map_err(err)?
                 } else {
-                    chart.draw_series(LineSeries::new(run, style)).map_err(err)?
+                    chart
+                        .draw_series(LineSeries::new(run, style))
+                        .map_err(err)?
                 };
                 if !labelled {
                     labelled = true;
                     let dashed = curve.dashed;
                     anno.label(curve.label.clone()).legend(move |(x, y)| {
-                        let pts = if dashed { vec![(x, y), (x + 12, y)] } else { vec![(x, y), (x + 30, y)] };
+                        let pts = if dashed {
+                            vec![(x, y), (x + 12, y)]
+                        } else {
+                            vec![(x, y), (x + 30, y)]
+                        };
                         PathElement::new(pts, style)
                     });
                 }
             }
         }
         for level in &self.levels {
-            let style = ShapeStyle { color: level.color.to_rgba(), filled: false, stroke_width: 2 };
+            let style = ShapeStyle {
+                color: level.color.to_rgba(),
+                filled: false,
+                stroke_width: 2,
+            };
             chart
                 .draw_series(DashedLineSeries::new(
                     vec![(self.x_range.0, level.y), (self.x_range.1, level.y)],
@@ -132,7 +151,11 @@ impl LineChart {
             let dx = (self.x_range.1 - self.x_range.0) * 0.015;
             let dy = (self.y_range.1 - self.y_range.0) * 0.03;
             chart
-                .draw_series(std::iter::once(Text::new(m.label.clone(), (m.x + dx, m.y - dy), (FONT, 22))))
+                .draw_series(std::iter::once(Text::new(
+                    m.label.clone(),
+                    (m.x + dx, m.y - dy),
+                    (FONT, 22),
+                )))
                 .map_err(err)?;
         }
         chart

@@ -52,6 +52,20 @@ pub struct DispersionResult {
     pub soil: Vec<Vec<Option<f64>>>,
     /// Every crossing found, sorted by speed.
     pub crossings: Vec<Crossing>,
+    /// Grid intervals whose end points bracket a crossing that the root search could not
+    /// locate (a curve ends inside the interval, e.g. at a stop band or a mode cut-off).
+    pub unlocated: Vec<Unlocated>,
+}
+
+/// A crossing bracketed by the grid but not located exactly.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Unlocated {
+    /// The grid interval (Hz).
+    pub frequency_range: (f64, f64),
+    /// Soil mode index.
+    pub soil_mode: usize,
+    /// Track branch index.
+    pub track_branch: usize,
 }
 
 impl DispersionResult {
@@ -62,6 +76,17 @@ impl DispersionResult {
             .filter(|c| c.soil_mode == 0)
             .min_by(|a, b| a.speed.total_cmp(&b.speed))
             .copied()
+    }
+
+    /// Grid frequencies (Hz) where the fundamental soil mode is not trapped (no root below the
+    /// half-space shear-wave speed): the soil curve is absent there and no crossing can be found.
+    pub fn untrapped_frequencies(&self) -> Vec<f64> {
+        self.frequencies
+            .iter()
+            .zip(&self.soil[0])
+            .filter(|(_, c)| c.is_none())
+            .map(|(f, _)| *f)
+            .collect()
     }
 }
 
@@ -136,30 +161,31 @@ fn run<F: SecularFunction>(
     }
 
     let mut crossings = Vec::new();
+    let mut unlocated = Vec::new();
     for branch in 0..track.branch_count() {
         for (m, mode) in soil.iter().enumerate() {
-            for i in 0..frequencies.len() {
-                let (Some(ct), Some(cs)) = (track_curve[i][branch], mode[i]) else {
-                    continue;
-                };
-                let gi = ct - cs;
-                if gi == 0.0 {
-                    crossings.push(Crossing {
-                        speed: ct,
-                        frequency: frequencies[i],
-                        soil_mode: m,
-                        track_branch: branch,
-                    });
-                    continue;
+            // Difference of the curves at the grid points, None where either is absent.
+            let diff: Vec<Option<f64>> = track_curve
+                .iter()
+                .zip(mode)
+                .map(|(t, s)| Some(t[branch]? - (*s)?))
+                .collect();
+            let at = |frequency: f64, speed: f64| Crossing {
+                speed,
+                frequency,
+                soil_mode: m,
+                track_branch: branch,
+            };
+            for (i, d) in diff.iter().enumerate() {
+                if *d == Some(0.0) {
+                    crossings.push(at(frequencies[i], mode[i].unwrap_or(f64::NAN)));
                 }
-                let Some(j) = (i + 1 < frequencies.len()).then_some(i + 1) else {
+            }
+            for (i, w) in diff.windows(2).enumerate() {
+                let (Some(gi), Some(gj)) = (w[0], w[1]) else {
                     continue;
                 };
-                let (Some(ct1), Some(cs1)) = (track_curve[j][branch], mode[j]) else {
-                    continue;
-                };
-                let gj = ct1 - cs1;
-                if gj == 0.0 || (gi > 0.0) == (gj > 0.0) {
+                if gi == 0.0 || gj == 0.0 || (gi > 0.0) == (gj > 0.0) {
                     continue;
                 }
                 let seed = &grid_roots[i];
@@ -174,26 +200,28 @@ fn run<F: SecularFunction>(
                         _ => f64::NAN,
                     }
                 };
-                let (fa, fb) = (frequencies[i], frequencies[j]);
-                if let Ok(fc) = brent(g, fa, fb, gi, gj, 1e-12 * fb) {
-                    let speed = track.phase_velocities(fc)[branch].unwrap_or(f64::NAN);
-                    crossings.push(Crossing {
-                        speed,
-                        frequency: fc,
+                let (fa, fb) = (frequencies[i], frequencies[i + 1]);
+                let located = brent(g, fa, fb, gi, gj, 1e-12 * fb)
+                    .ok()
+                    .and_then(|fc| Some(at(fc, track.phase_velocities(fc)[branch]?)));
+                match located {
+                    Some(c) => crossings.push(c),
+                    None => unlocated.push(Unlocated {
+                        frequency_range: (fa, fb),
                         soil_mode: m,
                         track_branch: branch,
-                    });
+                    }),
                 }
             }
         }
     }
-    crossings.retain(|c| c.speed.is_finite());
     crossings.sort_by(|a, b| a.speed.total_cmp(&b.speed));
     Ok(DispersionResult {
         frequencies: frequencies.to_vec(),
         track: track_curve,
         soil,
         crossings,
+        unlocated,
     })
 }
 

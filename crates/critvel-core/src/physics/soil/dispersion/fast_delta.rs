@@ -9,8 +9,17 @@
 //! Every output component of a layer step is bilinear in one P term (cosh, sinh) and one S term,
 //! except the constant path of X1. Each layer's terms are therefore multiplied by
 //! exp(-k (r + s) h) (cosh and sinh by their own exp(-k r h), exp(-k s h); the constant path by
-//! the product), a positive factor, and X is renormalised by its largest component after every
-//! layer: the sign of F is kept and nothing can overflow, whatever the depth and frequency.
+//! the product), a positive factor, and X is rescaled after every layer by the power of two that
+//! brings its largest component into [1, 2): the sign of F is kept and nothing can overflow,
+//! whatever the depth and frequency.
+//!
+//! The powers of two are exact and are multiplied back at the end, so F is the (smooth) scaled
+//! secular function itself, not a renormalised one. This matters for the root search: at a
+//! mode the delta vector below some layer is nearly the zero vector (the coefficient of the
+//! growing wave vanishes), and renormalising it by its own length would turn the simple zero of
+//! F into a jump of F between two values of opposite sign, on which Brent's method can only
+//! bisect. Only where the accumulated factor leaves [2^-900, 2^900] (far beyond any realistic
+//! profile) is it clamped, continuously, to that range.
 
 use super::{Profile, SecularFunction};
 
@@ -20,9 +29,8 @@ struct LayerTerms {
     thickness: f64,
     inv_alpha2: f64,
     inv_beta2: f64,
-    beta2: f64,
-    /// beta^2 of the material below.
-    beta2_below: f64,
+    /// 2 (beta^2 - (rho_below / rho) beta_below^2): eta = this / c^2.
+    eta_c2: f64,
     /// rho_below / rho.
     density_ratio: f64,
 }
@@ -47,13 +55,15 @@ impl FastDelta {
             .enumerate()
             .map(|(i, l)| {
                 let (m, below) = (&l.material, &mats[i + 1]);
+                let density_ratio = below.density / m.density;
                 LayerTerms {
                     thickness: l.thickness,
                     inv_alpha2: m.p_wave_speed().powi(-2),
                     inv_beta2: m.shear_wave_speed().powi(-2),
-                    beta2: m.shear_wave_speed().powi(2),
-                    beta2_below: below.shear_wave_speed().powi(2),
-                    density_ratio: below.density / m.density,
+                    eta_c2: 2.0
+                        * (m.shear_wave_speed().powi(2)
+                            - density_ratio * below.shear_wave_speed().powi(2)),
+                    density_ratio,
                 }
             })
             .collect();
@@ -68,48 +78,62 @@ impl FastDelta {
     }
 }
 
-/// Scaled terms of one wave type in one layer: (C, r S, S / r, exponent) where for
-/// q = 1 - c^2/v^2 > 0, r = sqrt(q), x = k r h: C = cosh x e^-x, S = sinh x e^-x, exponent = x;
+/// Scaled terms of one wave type in one layer: (C, r S, S / r, e^-x) where for
+/// q = 1 - c^2/v^2 > 0, r = sqrt(q), x = k r h: C = cosh x e^-x, S = sinh x e^-x;
 /// for q < 0, r = i sqrt(-q): C = cos x, r S = -sqrt(-q) sin x, S / r = sin x / sqrt(-q),
-/// exponent 0. S / r stays finite (-> k h) as q -> 0.
+/// and the scale factor is 1 (x = 0). S / r stays finite (-> k h) as q -> 0.
 #[inline]
 fn wave_terms(q: f64, k: f64, h: f64) -> (f64, f64, f64, f64) {
     if q > 0.0 {
         let r = q.sqrt();
         let x = k * r * h;
-        let em1 = (-2.0 * x).exp_m1(); // e^-2x - 1, accurate for small x
+        let m = (-x).exp_m1(); // e^-x - 1, accurate for small x
+        let em1 = m * (2.0 + m); // e^-2x - 1
         let c = 1.0 + 0.5 * em1;
         let s = -0.5 * em1;
         let s_over_r = if x > 1e-12 { k * h * s / x } else { k * h };
-        (c, r * s, s_over_r, x)
+        (c, r * s, s_over_r, 1.0 + m)
     } else {
         let r = (-q).sqrt();
         let x = k * r * h;
         let (sin, cos) = x.sin_cos();
         let s_over_r = if x > 1e-12 { k * h * sin / x } else { k * h };
-        (cos, -r * sin, s_over_r, 0.0)
+        (cos, -r * sin, s_over_r, 1.0)
     }
+}
+
+/// 2^e for -1022 <= e <= 1023 (exact).
+#[inline]
+fn pow2(e: i64) -> f64 {
+    f64::from_bits(((1023 + e) as u64) << 52)
+}
+
+/// Largest |component| of the delta vector.
+#[inline]
+fn max_abs(x: &[f64; 5]) -> f64 {
+    x.iter().fold(0.0_f64, |m, v| m.max(v.abs()))
 }
 
 impl SecularFunction for FastDelta {
     fn value(&self, c: f64, omega: f64) -> f64 {
         let k = omega / c;
         let c2 = c * c;
+        let inv_c2 = 1.0 / c2;
         let t = 2.0 - c2 / self.top_beta2;
         // Free-surface start (mu^2 dropped: a positive factor).
         let mut x = [2.0 * t, -t * t, 0.0, 0.0, -4.0];
+        // X is kept as x 2^exponent.
+        let mut exponent: i64 = 0;
         for l in &self.layers {
-            let gamma1 = l.beta2 / c2;
-            let gamma2 = l.beta2_below / c2;
             let eps = l.density_ratio;
-            let eta = 2.0 * (gamma1 - eps * gamma2);
+            let eta = l.eta_c2 * inv_c2;
             let a = eps + eta;
             let ak = a - 1.0;
             let b = 1.0 - eta;
             let bk = b - 1.0;
-            let (ca, r_sa, sa_r, ea) = wave_terms(1.0 - c2 * l.inv_alpha2, k, l.thickness);
-            let (cb, s_sb, sb_s, eb) = wave_terms(1.0 - c2 * l.inv_beta2, k, l.thickness);
-            let x1 = x[0] * (-(ea + eb)).exp();
+            let (ca, r_sa, sa_r, fa) = wave_terms(1.0 - c2 * l.inv_alpha2, k, l.thickness);
+            let (cb, s_sb, sb_s, fb) = wave_terms(1.0 - c2 * l.inv_beta2, k, l.thickness);
+            let x1 = x[0] * (fa * fb);
             let p1 = cb * x[1] + s_sb * x[2];
             let p2 = cb * x[3] + s_sb * x[4];
             let p3 = sb_s * x[1] + cb * x[2];
@@ -129,15 +153,28 @@ impl SecularFunction for FastDelta {
                 eps * q4,
                 bk * z1 + b * z2,
             ];
-            let norm = x.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
-            if norm > 0.0 {
-                let inv = 1.0 / norm;
-                x.iter_mut().for_each(|v| *v *= inv);
+            // Rescale by the power of two that brings the largest component into [1, 2) (exact;
+            // skipped for a zero, subnormal or non-finite maximum).
+            let e = ((max_abs(&x).to_bits() >> 52) & 0x7ff) as i64 - 1023;
+            if (-1022..=1023).contains(&e) {
+                let scale = pow2(-e);
+                x.iter_mut().for_each(|v| *v *= scale);
+                exponent += e;
             }
         }
         let r = (1.0 - c2 * self.hs_inv_alpha2).max(0.0).sqrt();
         let s = (1.0 - c2 * self.hs_inv_beta2).max(0.0).sqrt();
-        x[1] + s * x[2] - r * (x[3] + s * x[4])
+        let f = x[1] + s * x[2] - r * (x[3] + s * x[4]);
+        if (-899..=899).contains(&exponent) {
+            return f * pow2(exponent);
+        }
+        // Clamp the accumulated factor |X| = max|x| 2^exponent continuously to [2^-900, 2^900].
+        let norm = max_abs(&x);
+        if norm == 0.0 {
+            return f;
+        }
+        let magnitude = (norm * pow2(exponent.clamp(-1000, 1000))).clamp(pow2(-900), pow2(900));
+        f / norm * magnitude
     }
 
     fn profile(&self) -> &Profile {

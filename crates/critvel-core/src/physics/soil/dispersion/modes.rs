@@ -11,11 +11,6 @@
 
 use super::SecularFunction;
 use crate::numerics::roots::{brent, RootError};
-#[doc(hidden)]
-pub static CNT: [std::sync::atomic::AtomicU64; 8] = [const { std::sync::atomic::AtomicU64::new(0) }; 8];
-#[doc(hidden)]
-pub fn bump(i: usize) { CNT[i].fetch_add(1, std::sync::atomic::Ordering::Relaxed); }
-// 0 total evals, 1 modes_at, 2 scan evals, 3 fallback, 4 brent evals, 5 bracket evals, 6 try_follow calls, 7 partial scans
 
 /// A failure of the mode search.
 #[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
@@ -76,7 +71,6 @@ impl ModeSearch {
         frequency: f64,
     ) -> Result<Vec<f64>, ModeError> {
         let (c_min, c_max) = func.search_range();
-        bump(1);
         self.scan(func, frequency, c_min, c_max, Vec::new())
     }
 
@@ -90,7 +84,7 @@ impl ModeSearch {
         mut roots: Vec<f64>,
     ) -> Result<Vec<f64>, ModeError> {
         let omega = 2.0 * std::f64::consts::PI * frequency;
-        let f = |c: f64| { bump(0); bump(2); func.value(c, omega) };
+        let f = |c: f64| func.value(c, omega);
         let mut a = c_lo;
         let mut fa = f(a);
         while roots.len() < self.modes && a < c_max {
@@ -122,7 +116,7 @@ impl ModeSearch {
         fb: f64,
         frequency: f64,
     ) -> Result<f64, ModeError> {
-        brent(|c| { bump(4); f(c) }, a, b, fa, fb, self.tolerance * b)
+        brent(f, a, b, fa, fb, self.tolerance * b)
             .map_err(|reason| ModeError::Refinement { frequency, reason })
     }
 
@@ -139,7 +133,7 @@ impl ModeSearch {
         }
         match self.try_follow(func, frequency, previous)? {
             Some(roots) => Ok(roots),
-            None => { bump(3); self.modes_at(func, frequency) }
+            None => self.modes_at(func, frequency),
         }
     }
 
@@ -150,8 +144,7 @@ impl ModeSearch {
         previous: &[f64],
     ) -> Result<Option<Vec<f64>>, ModeError> {
         let omega = 2.0 * std::f64::consts::PI * frequency;
-        bump(6);
-        let f = |c: f64| { bump(0); func.value(c, omega) };
+        let f = |c: f64| func.value(c, omega);
         let (c_min, c_max) = func.search_range();
         let s0 = sign(f(c_min));
         let mut roots = Vec::with_capacity(self.modes);
@@ -163,7 +156,7 @@ impl ModeSearch {
             let found = loop {
                 let a = (guess - w).max(lower);
                 let b = (guess + w).min(c_max);
-                let (fa, fb) = (f(a), f(b)); bump(5); bump(5);
+                let (fa, fb) = (f(a), f(b));
                 if sign(fa) != sign(fb) || fa == 0.0 {
                     break Some((a, b, fa, fb));
                 }
@@ -193,7 +186,6 @@ impl ModeSearch {
         if roots.len() < self.modes {
             let at_max = s0 ^ (roots.len() % 2 == 1);
             if sign(f(c_max)) != at_max {
-                bump(7);
                 return self.scan(func, frequency, lower, c_max, roots).map(Some);
             }
         }

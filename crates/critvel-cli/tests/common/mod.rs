@@ -1,0 +1,38 @@
+//! Running the `critvel` binary from tests.
+#![allow(dead_code)]
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+pub fn repo_root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+/// A fresh scratch folder for one test.
+pub fn scratch(name: &str) -> PathBuf {
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join(name);
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+pub fn critvel(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_critvel"))
+        .args(args)
+        .current_dir(repo_root())
+        .output()
+        .expect("the critvel binary runs")
+}
+
+pub fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+pub fn stdout(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+/// The thesis Profile 3 ballasted example, as text.
+pub fn profile3_case() -> String {
+    std::fs::read_to_string(repo_root().join("examples/profile3-ballasted.toml")).unwrap()
+}
