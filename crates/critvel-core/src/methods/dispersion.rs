@@ -6,10 +6,13 @@
 //! Both curves are computed on a frequency grid; every grid interval where their difference
 //! changes sign holds a crossing, which is then located exactly by Brent's method in frequency
 //! on the continuous curves (the soil mode is recomputed at each trial frequency, followed from
-//! the grid value). Two crossings inside one grid interval cancel and are not seen: refine the
+//! its straight-line interpolation between the grid values on either side; only the modes up
+//! to the crossing one are followed, since the checks of the search need only those below it).
+//! Two crossings inside one grid interval cancel and are not seen: refine the
 //! grid if the curves run nearly tangent.
 
 use crate::numerics::roots::brent;
+use crate::physics::soil::dispersion::modes::Seed;
 use crate::physics::soil::dispersion::{
     Compound, FastDelta, Formulation, ModeError, ModeSearch, SecularFunction,
 };
@@ -148,17 +151,11 @@ fn run<F: SecularFunction>(
         .iter()
         .map(|&f| track.phase_velocities(f))
         .collect();
-    let mut soil = vec![vec![None; frequencies.len()]; search.modes];
-    let mut grid_roots: Vec<Vec<f64>> = Vec::with_capacity(frequencies.len());
-    let mut previous: Vec<f64> = Vec::new();
-    for (i, &f) in frequencies.iter().enumerate() {
-        let roots = search.follow(func, f, &previous)?;
-        for (m, &c) in roots.iter().enumerate() {
-            soil[m][i] = Some(c);
-        }
-        previous.clone_from(&roots);
-        grid_roots.push(roots);
-    }
+    let soil = search.curves(func, frequencies)?;
+    // The modes found at each grid point (ascending: mode m exists only where all below do).
+    let grid_roots: Vec<Vec<f64>> = (0..frequencies.len())
+        .map(|i| soil.iter().map_while(|mode| mode[i]).collect())
+        .collect();
 
     let mut crossings = Vec::new();
     let mut unlocated = Vec::new();
@@ -188,11 +185,18 @@ fn run<F: SecularFunction>(
                 if gi == 0.0 || gj == 0.0 || (gi > 0.0) == (gj > 0.0) {
                     continue;
                 }
-                let seed = &grid_roots[i];
+                let (fa, fb) = (frequencies[i], frequencies[i + 1]);
+                // Modes 0..=m exist at both ends (mode m does).
+                let (lo, hi) = (&grid_roots[i][..=m], grid_roots[i + 1].as_slice());
+                let up_to_m = ModeSearch {
+                    modes: m + 1,
+                    ..*search
+                };
                 let g = |f: f64| -> f64 {
                     let t = track.phase_velocities(f)[branch];
-                    let s = search
-                        .follow(func, f, seed)
+                    let seeds = Seed::all(f, (fa, lo), Some((fb, hi)));
+                    let s = up_to_m
+                        .follow_seeded(func, f, &seeds)
                         .ok()
                         .and_then(|r| r.get(m).copied());
                     match (t, s) {
@@ -200,7 +204,6 @@ fn run<F: SecularFunction>(
                         _ => f64::NAN,
                     }
                 };
-                let (fa, fb) = (frequencies[i], frequencies[i + 1]);
                 let located = brent(g, fa, fb, gi, gj, 1e-12 * fb)
                     .ok()
                     .and_then(|fc| Some(at(fc, track.phase_velocities(fc)[branch]?)));
