@@ -1,0 +1,105 @@
+//! `critvel speed`: critical speed by the dispersion method (thesis ch. 4).
+//!
+//! [`run`] computes; [`summary`] builds `summary.json`, [`report`] the text report and
+//! [`figure`] the dispersion plot.
+
+mod figure;
+mod report;
+mod summary;
+
+use std::path::Path;
+use std::time::Instant;
+
+use anyhow::Result;
+use critvel_core::methods::dispersion::{critical_speed, DispersionOptions, DispersionResult};
+use critvel_core::physics::soil::dispersion::ModeSearch;
+use critvel_core::physics::track::Track;
+
+use crate::case::Case;
+use crate::output::{csv_table, write_file};
+
+/// Outcome of the command for the exit code.
+pub enum Outcome {
+    /// A critical speed was found.
+    Found,
+    /// No crossing in the frequency range (outputs written, exit code non-zero).
+    NoCrossing,
+}
+
+/// Runs the dispersion method on `case`, writes the outputs into `out`, prints the report
+/// (or the JSON summary when `json` is set) on stdout.
+pub fn run(case_path: &Path, case: &Case, out: &Path, json: bool) -> Result<Outcome> {
+    let start = Instant::now();
+    let options = DispersionOptions {
+        search: ModeSearch {
+            modes: case.modes,
+            ..Default::default()
+        },
+        formulation: case.formulation,
+    };
+    let result = critical_speed(&case.profile, &case.track, &case.frequencies, &options)?;
+    let wall = start.elapsed().as_secs_f64();
+
+    std::fs::create_dir_all(out)
+        .map_err(|e| anyhow::anyhow!("cannot create output folder {}: {e}", out.display()))?;
+    write_file(
+        &out.join("dispersion.csv"),
+        &dispersion_csv(&result, &case.track),
+    )?;
+    figure::plot(
+        case,
+        &result,
+        &out.join("dispersion.png"),
+        &out.join("dispersion.svg"),
+    )?;
+    let summary = summary::summary(case_path, case, &result, wall);
+    write_file(
+        &out.join("summary.json"),
+        &serde_json::to_string_pretty(&summary)?,
+    )?;
+
+    if json {
+        println!("{}", serde_json::to_string_pretty(&summary)?);
+    } else {
+        print!("{}", report::report(case, &result, &summary, out));
+    }
+    Ok(if result.critical().is_some() {
+        Outcome::Found
+    } else {
+        Outcome::NoCrossing
+    })
+}
+
+fn dispersion_csv(r: &DispersionResult, track: &Track) -> String {
+    let mut header = vec![
+        "frequency_hz".to_string(),
+        "track_phase_velocity".to_string(),
+    ];
+    header.extend((0..r.soil.len()).map(|m| format!("soil_mode_{m}")));
+    let second_branch = track.branch_count() > 1;
+    if second_branch {
+        header.push("track_phase_velocity_branch_1".to_string());
+    }
+    let rows = r.frequencies.iter().enumerate().map(|(i, &f)| {
+        let mut row = vec![Some(f), r.track[i][0]];
+        row.extend(r.soil.iter().map(|mode| mode[i]));
+        if second_branch {
+            row.push(r.track[i][1]);
+        }
+        row
+    });
+    csv_table(&header, rows)
+}
+
+/// Speed in km/h from m/s.
+fn kmh(v: f64) -> f64 {
+    v * 3.6
+}
+
+/// (min, max) of the values, `None` when there are none.
+fn range(values: impl Iterator<Item = f64>) -> Option<(f64, f64)> {
+    values.fold(None, |acc, v| match acc {
+        None => Some((v, v)),
+        Some((a, b)) => Some((a.min(v), b.max(v))),
+    })
+}

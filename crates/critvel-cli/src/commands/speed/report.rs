@@ -1,0 +1,136 @@
+//! Text report of `critvel speed` (stdout).
+
+use std::path::Path;
+
+use critvel_core::methods::dispersion::{DispersionResult, PERMISSIBLE_FRACTION};
+use serde_json::Value;
+
+use super::kmh;
+use super::summary::{no_crossing_message, warnings};
+use crate::case::Case;
+
+pub(super) fn report(case: &Case, r: &DispersionResult, summary: &Value, out: &Path) -> String {
+    use std::fmt::Write as _;
+    let mut s = String::new();
+    let title = case.raw.title.as_deref().unwrap_or("");
+    let _ = writeln!(
+        s,
+        "critvel speed: dispersion method (thesis ch. 4)  {title}"
+    );
+    match r.critical() {
+        Some(c) => {
+            let p = PERMISSIBLE_FRACTION * c.speed;
+            let _ = writeln!(
+                s,
+                "  critical speed     {:8.2} m/s  ({:6.1} km/h) at {:.2} Hz",
+                c.speed,
+                kmh(c.speed),
+                c.frequency
+            );
+            let _ = writeln!(
+                s,
+                "  permissible (70 %) {:8.2} m/s  ({:6.1} km/h)",
+                p,
+                kmh(p)
+            );
+        }
+        None => {
+            let _ = writeln!(s, "  NO CRITICAL SPEED: {}", no_crossing_message(r));
+        }
+    }
+    for w in warnings(r) {
+        let _ = writeln!(s, "  WARNING: {w}");
+    }
+    let _ = writeln!(s, "\n  crossings (track branch x soil mode):");
+    let _ = writeln!(
+        s,
+        "    {:>10} {:>9} {:>10} {:>6} {:>7}",
+        "speed m/s", "km/h", "freq Hz", "mode", "branch"
+    );
+    for c in &r.crossings {
+        let _ = writeln!(
+            s,
+            "    {:>10.2} {:>9.1} {:>10.3} {:>6} {:>7}",
+            c.speed,
+            kmh(c.speed),
+            c.frequency,
+            c.soil_mode,
+            c.track_branch
+        );
+    }
+    if r.crossings.is_empty() {
+        let _ = writeln!(s, "    none");
+    }
+    let _ = writeln!(
+        s,
+        "\n  soil layers (V_R exact; f1 = V (2n-1)/(4H), n = 1, eq. 2.17):"
+    );
+    let _ = writeln!(
+        s,
+        "    {:>5} {:>7} {:>8} {:>9} {:>6} {:>7} {:>8} {:>8} {:>8} {:>8} {:>8}",
+        "layer",
+        "h m",
+        "top m",
+        "E MPa",
+        "nu",
+        "rho",
+        "Vp m/s",
+        "Vs m/s",
+        "VR m/s",
+        "f1(S) Hz",
+        "f1(P) Hz"
+    );
+    for l in summary["layers"].as_array().into_iter().flatten() {
+        let num = |k: &str| l[k].as_f64();
+        let cell = |k: &str, w: usize, p: usize| {
+            num(k).map_or(format!("{:>w$}", "-"), |v| format!("{v:>w$.p$}"))
+        };
+        let _ = writeln!(
+            s,
+            "    {:>5} {} {} {:>9.1} {:>6.3} {:>7.0} {:>8.1} {:>8.1} {:>8.1} {} {}",
+            l["layer"].as_u64().unwrap_or(0),
+            cell("thickness", 7, 2),
+            cell("depth_top", 8, 2),
+            num("youngs_modulus").unwrap_or(0.0) / 1e6,
+            num("poisson_ratio").unwrap_or(0.0),
+            num("density").unwrap_or(0.0),
+            num("p_wave_speed").unwrap_or(0.0),
+            num("shear_wave_speed").unwrap_or(0.0),
+            num("rayleigh_wave_speed").unwrap_or(0.0),
+            cell("resonance_s_hz", 8, 2),
+            cell("resonance_p_hz", 8, 2),
+        );
+    }
+    let ls = &summary["line_speed"];
+    if !ls.is_null() {
+        let _ = writeln!(
+            s,
+            "\n  line speed {:.2} m/s ({:.1} km/h): ground Mach ratio {:.3} (top-layer V_R {:.1} m/s, eq. 2.15) -> {} (Table 2.3)",
+            ls["speed"].as_f64().unwrap_or(0.0),
+            ls["speed_kmh"].as_f64().unwrap_or(0.0),
+            ls["ground_mach_ratio"].as_f64().unwrap_or(0.0),
+            ls["top_layer_rayleigh_speed"].as_f64().unwrap_or(0.0),
+            ls["track_condition"].as_str().unwrap_or(""),
+        );
+        if let Some(a) = ls["mach_half_angle_deg"].as_f64() {
+            let _ = writeln!(s, "    Mach cone half-angle {a:.1} deg (eq. 2.16)");
+        }
+        if let (Some(ratio), Some(ok)) = (
+            ls["ratio_to_critical_speed"].as_f64(),
+            ls["within_permissible_speed"].as_bool(),
+        ) {
+            let verdict = if ok { "within" } else { "ABOVE" };
+            let _ = writeln!(
+                s,
+                "    {:.0} % of the critical speed: {verdict} the permissible 70 %",
+                100.0 * ratio
+            );
+        }
+    }
+    let _ = writeln!(
+        s,
+        "\n  wrote {}/{{summary.json, dispersion.csv, dispersion.png, dispersion.svg}}",
+        out.display()
+    );
+    s
+}
