@@ -126,8 +126,8 @@ fn text_report_names_the_numbers() {
 
 #[test]
 fn no_crossing_writes_curves_and_exits_non_zero() {
-    // Between 25 and 40 Hz the Profile 3 track curve runs above every soil mode... but mode 1
-    // and 2 cross it; restrict to one mode so no crossing exists.
+    // Between 25 and 40 Hz the Profile 3 track curve runs above the fundamental soil mode (the
+    // higher modes cross it there, so only the fundamental is computed).
     let dir = scratch("no-crossing");
     let case = profile3_case()
         .replace("min = 0.5", "min = 25.0")

@@ -165,3 +165,71 @@ fn a_stiff_crust_over_a_soft_half_space_leaks_at_high_frequency() {
     );
     assert!(curves[0][..=last].iter().all(Option::is_some));
 }
+
+/// A buried layer slower than the one above it (from a random-profile study): near 41 Hz its
+/// channel wave and the next mode osculate, two roots 0.003 % apart, below the surface mode.
+/// A sign-change scan with 0.1 % steps steps over the pair; the pair detection must not.
+fn osculating_profile() -> Profile {
+    layered(
+        &[
+            (
+                5.982447273732798,
+                57755839.790809065,
+                0.31080861741891863,
+                1615.252611510705,
+            ),
+            (
+                5.568990921213702,
+                60598534.79839494,
+                0.36222557329439947,
+                1631.7031504275656,
+            ),
+            (
+                6.263816768759923,
+                70564082.4493118,
+                0.344345626752966,
+                2283.6707203562396,
+            ),
+        ],
+        (77984369.2088318, 0.3803973045342842, 2000.0),
+    )
+}
+
+#[test]
+fn close_root_pairs_are_not_stepped_over() {
+    let p = osculating_profile();
+    let (fd, cm) = (FastDelta::new(&p), Compound::new(&p));
+    let fine = ModeSearch {
+        modes: 3,
+        scan_step: 2e-6,
+        ..Default::default()
+    };
+    for fr in [41.16, 42.0, 43.5] {
+        let reference = fine.modes_at(&cm, fr).unwrap();
+        assert!(
+            reference[1] / reference[0] - 1.0 < 1e-3,
+            "{fr} Hz: a close pair {reference:?}"
+        );
+        let found = modes(&fd, fr, 3);
+        assert_eq!(found.len(), 3, "{fr} Hz: {found:?} vs {reference:?}");
+        for (x, y) in found.iter().zip(&reference) {
+            assert!(
+                (x / y - 1.0).abs() < 1e-8,
+                "{fr} Hz: {found:?} vs {reference:?}"
+            );
+        }
+    }
+    // Following along a 0.3 Hz grid keeps the labels through the osculation.
+    let grid: Vec<f64> = (0..40).map(|i| 35.0 + 0.3 * i as f64).collect();
+    let curves = ModeSearch::default().curves(&fd, &grid).unwrap();
+    for (i, &fr) in grid.iter().enumerate() {
+        let reference = fine.modes_at(&fd, fr).unwrap();
+        for (m, c) in reference.iter().enumerate() {
+            let followed = curves[m][i].unwrap();
+            assert!(
+                (followed / c - 1.0).abs() < 1e-8,
+                "{fr} Hz mode {m}: {followed} vs {c}"
+            );
+        }
+    }
+}

@@ -5,11 +5,10 @@
 //!
 //! Both curves are computed on a frequency grid; every grid interval where their difference
 //! changes sign holds a crossing, which is then located exactly by Brent's method in frequency
-//! on the continuous curves (the soil mode is recomputed at each trial frequency, followed from
-//! its straight-line interpolation between the grid values on either side; only the modes up
-//! to the crossing one are followed, since the checks of the search need only those below it).
-//! Two crossings inside one grid interval cancel and are not seen: refine the
-//! grid if the curves run nearly tangent.
+//! on the continuous curves (the soil modes are recomputed at each trial frequency, followed
+//! from their straight-line interpolation between the grid values on either side; modes
+//! entering above them inside the interval are not looked for). Two crossings inside one grid
+//! interval cancel and are not seen: refine the grid if the curves run nearly tangent.
 
 use crate::numerics::roots::brent;
 use crate::physics::soil::dispersion::modes::Seed;
@@ -58,6 +57,9 @@ pub struct DispersionResult {
     /// Grid intervals whose end points bracket a crossing that the root search could not
     /// locate (a curve ends inside the interval, e.g. at a stop band or a mode cut-off).
     pub unlocated: Vec<Unlocated>,
+    /// The followed soil curves failed the check at the critical crossing (a lower root exists
+    /// below it) and were recomputed by a full scan at every frequency.
+    pub rescanned: bool,
 }
 
 /// A crossing bracketed by the grid but not located exactly.
@@ -152,11 +154,58 @@ fn run<F: SecularFunction>(
         .map(|&f| track.phase_velocities(f))
         .collect();
     let soil = search.curves(func, frequencies)?;
+    let (crossings, unlocated) =
+        locate_crossings(func, track, frequencies, search, &track_curve, &soil);
+    let mut result = DispersionResult {
+        frequencies: frequencies.to_vec(),
+        track: track_curve,
+        soil,
+        crossings,
+        unlocated,
+        rescanned: false,
+    };
+    // Verify the fundamental mode where it matters: no root below the critical crossing. A
+    // followed curve that jumped modes fails this; then every frequency is scanned in full.
+    if let Some(c) = result.critical() {
+        if search
+            .lowest_below(func, c.frequency, c.speed * (1.0 - 1e-7))?
+            .is_some()
+        {
+            let soil = frequencies
+                .iter()
+                .map(|&f| search.modes_at(func, f))
+                .collect::<Result<Vec<_>, _>>()?;
+            let mut by_mode = vec![vec![None; frequencies.len()]; search.modes];
+            for (i, roots) in soil.iter().enumerate() {
+                for (m, &c) in roots.iter().enumerate() {
+                    by_mode[m][i] = Some(c);
+                }
+            }
+            let (crossings, unlocated) =
+                locate_crossings(func, track, frequencies, search, &result.track, &by_mode);
+            result.soil = by_mode;
+            result.crossings = crossings;
+            result.unlocated = unlocated;
+            result.rescanned = true;
+        }
+    }
+    Ok(result)
+}
+
+/// Every crossing of every track branch with every soil mode on the grid, located by Brent's
+/// method in frequency; and the bracketed crossings that could not be located.
+fn locate_crossings<F: SecularFunction>(
+    func: &F,
+    track: &Track,
+    frequencies: &[f64],
+    search: &ModeSearch,
+    track_curve: &[TrackRoots],
+    soil: &[Vec<Option<f64>>],
+) -> (Vec<Crossing>, Vec<Unlocated>) {
     // The modes found at each grid point (ascending: mode m exists only where all below do).
     let grid_roots: Vec<Vec<f64>> = (0..frequencies.len())
         .map(|i| soil.iter().map_while(|mode| mode[i]).collect())
         .collect();
-
     let mut crossings = Vec::new();
     let mut unlocated = Vec::new();
     for branch in 0..track.branch_count() {
@@ -186,16 +235,17 @@ fn run<F: SecularFunction>(
                     continue;
                 }
                 let (fa, fb) = (frequencies[i], frequencies[i + 1]);
-                // Modes 0..=m exist at both ends (mode m does).
-                let (lo, hi) = (&grid_roots[i][..=m], grid_roots[i + 1].as_slice());
-                let up_to_m = ModeSearch {
-                    modes: m + 1,
+                let (lo, hi) = (grid_roots[i].as_slice(), grid_roots[i + 1].as_slice());
+                // Every mode found at fa is followed (the checks on the higher ones also catch
+                // a jump of mode m), but no mode entering above them is looked for.
+                let followed = ModeSearch {
+                    modes: lo.len(),
                     ..*search
                 };
                 let g = |f: f64| -> f64 {
                     let t = track.phase_velocities(f)[branch];
-                    let seeds = Seed::all(f, (fa, lo), Some((fb, hi)));
-                    let s = up_to_m
+                    let seeds = Seed::all(f, &[(fa, lo), (fb, hi)]);
+                    let s = followed
                         .follow_seeded(func, f, &seeds)
                         .ok()
                         .and_then(|r| r.get(m).copied());
@@ -219,13 +269,7 @@ fn run<F: SecularFunction>(
         }
     }
     crossings.sort_by(|a, b| a.speed.total_cmp(&b.speed));
-    Ok(DispersionResult {
-        frequencies: frequencies.to_vec(),
-        track: track_curve,
-        soil,
-        crossings,
-        unlocated,
-    })
+    (crossings, unlocated)
 }
 
 /// Evenly spaced frequency grid from `min` to `max` (Hz) with `count` >= 2 points.

@@ -38,6 +38,13 @@ pub(super) fn report(case: &Case, r: &DispersionResult, summary: &Value, out: &P
             let _ = writeln!(s, "  NO CRITICAL SPEED: {}", no_crossing_message(r));
         }
     }
+    if r.rescanned {
+        let _ = writeln!(
+            s,
+            "  note: the followed soil curves failed the check at the critical crossing and were \
+             recomputed by full scans"
+        );
+    }
     for w in warnings(r) {
         let _ = writeln!(s, "  WARNING: {w}");
     }

@@ -142,6 +142,7 @@ pub(super) fn summary(case_path: &Path, case: &Case, r: &DispersionResult, wall:
         "intersections": r.crossings.iter().map(crossing_json).collect::<Vec<_>>(),
         "message": message,
         "warnings": warnings(r),
+        "soil_curves_rescanned": r.rescanned,
         "line_speed": line_speed_json(case, crit.as_ref()),
         "layers": layers_json(case),
         "curves": curve_ranges(r),

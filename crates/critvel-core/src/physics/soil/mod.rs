@@ -160,13 +160,6 @@ impl Profile {
     pub fn depth(&self) -> f64 {
         self.layers.iter().map(|l| l.thickness).sum()
     }
-
-    /// Smallest shear-wave speed of all layers and the half-space (m/s).
-    pub fn min_shear_wave_speed(&self) -> f64 {
-        self.materials()
-            .map(Material::shear_wave_speed)
-            .fold(f64::INFINITY, f64::min)
-    }
 }
 
 #[cfg(test)]

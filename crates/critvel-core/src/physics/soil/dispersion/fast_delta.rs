@@ -9,19 +9,19 @@
 //! Every output component of a layer step is bilinear in one P term (cosh, sinh) and one S term,
 //! except the constant path of X1. Each layer's terms are therefore multiplied by
 //! exp(-k (r + s) h) (cosh and sinh by their own exp(-k r h), exp(-k s h); the constant path by
-//! the product), a positive factor, and X is rescaled after every layer by the power of two that
-//! brings its largest component into [1, 2): the sign of F is kept and nothing can overflow,
-//! whatever the depth and frequency.
+//! the product), a positive factor, and X is rescaled by an exact power of two whenever its
+//! largest component leaves [2^-500, 2^501) after a layer (and once more at the end): the sign
+//! of F is kept and nothing can overflow, whatever the depth and frequency.
 //!
-//! The powers of two are exact and are multiplied back at the end, so F is the (smooth) scaled
-//! secular function itself, not a renormalised one. This matters for the root search: at a
+//! The powers of two are multiplied back at the end, so F is the (smooth) scaled secular
+//! function itself, not a renormalised one. This matters for the root search: at a
 //! mode the delta vector below some layer is nearly the zero vector (the coefficient of the
 //! growing wave vanishes), and renormalising it by its own length would turn the simple zero of
 //! F into a jump of F between two values of opposite sign, on which Brent's method can only
 //! bisect. Only where the accumulated factor leaves [2^-900, 2^900] (far beyond any realistic
 //! profile) is it clamped, continuously, to that range.
 
-use super::{Profile, SecularFunction};
+use super::{search_range, Profile, SecularFunction};
 
 /// Per-layer constants of the recursion, precomputed once per profile.
 #[derive(Debug, Clone, Copy)]
@@ -43,6 +43,9 @@ pub struct FastDelta {
     top_beta2: f64,
     hs_inv_alpha2: f64,
     hs_inv_beta2: f64,
+    /// [`search_range`] of the profile, computed once (it solves a Rayleigh equation per
+    /// material, and the mode search asks for it at every frequency).
+    range: (f64, f64),
 }
 
 impl FastDelta {
@@ -74,6 +77,7 @@ impl FastDelta {
             top_beta2: mats[0].shear_wave_speed().powi(2),
             hs_inv_alpha2: hs.p_wave_speed().powi(-2),
             hs_inv_beta2: hs.shear_wave_speed().powi(-2),
+            range: search_range(profile),
         }
     }
 }
@@ -87,17 +91,23 @@ fn wave_terms(q: f64, k: f64, h: f64) -> (f64, f64, f64, f64) {
     if q > 0.0 {
         let r = q.sqrt();
         let x = k * r * h;
-        let m = (-x).exp_m1(); // e^-x - 1, accurate for small x
-        let em1 = m * (2.0 + m); // e^-2x - 1
+        // e^-x and e^-2x - 1; exp_m1 (twice the cost of exp) only where 1 - e^-2x cancels.
+        let (e, em1) = if x > 0.5 {
+            let e = (-x).exp();
+            (e, e * e - 1.0)
+        } else {
+            let m = (-x).exp_m1();
+            (1.0 + m, m * (2.0 + m))
+        };
         let c = 1.0 + 0.5 * em1;
         let s = -0.5 * em1;
-        let s_over_r = if x > 1e-12 { k * h * s / x } else { k * h };
-        (c, r * s, s_over_r, 1.0 + m)
+        let s_over_r = if x > 1e-12 { s / r } else { k * h };
+        (c, r * s, s_over_r, e)
     } else {
         let r = (-q).sqrt();
         let x = k * r * h;
         let (sin, cos) = x.sin_cos();
-        let s_over_r = if x > 1e-12 { k * h * sin / x } else { k * h };
+        let s_over_r = if x > 1e-12 { sin / r } else { k * h };
         (cos, -r * sin, s_over_r, 1.0)
     }
 }
@@ -108,10 +118,20 @@ fn pow2(e: i64) -> f64 {
     f64::from_bits(((1023 + e) as u64) << 52)
 }
 
-/// Largest |component| of the delta vector.
+/// Binary exponent of the largest |component| of the delta vector: -1023 for zero (or
+/// subnormal), 1024 for a non-finite component.
 #[inline]
-fn max_abs(x: &[f64; 5]) -> f64 {
-    x.iter().fold(0.0_f64, |m, v| m.max(v.abs()))
+fn max_exponent(x: &[f64; 5]) -> i64 {
+    let m = x.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+    ((m.to_bits() >> 52) & 0x7ff) as i64 - 1023
+}
+
+/// Divides x by 2^e (exact) and adds e to `exponent`.
+#[inline]
+fn rescale(x: &mut [f64; 5], exponent: &mut i64, e: i64) {
+    let scale = pow2(-e);
+    x.iter_mut().for_each(|v| *v *= scale);
+    *exponent += e;
 }
 
 impl SecularFunction for FastDelta {
@@ -153,14 +173,18 @@ impl SecularFunction for FastDelta {
                 eps * q4,
                 bk * z1 + b * z2,
             ];
-            // Rescale by the power of two that brings the largest component into [1, 2) (exact;
-            // skipped for a zero, subnormal or non-finite maximum).
-            let e = ((max_abs(&x).to_bits() >> 52) & 0x7ff) as i64 - 1023;
-            if (-1022..=1023).contains(&e) {
-                let scale = pow2(-e);
-                x.iter_mut().for_each(|v| *v *= scale);
-                exponent += e;
+            // Rescale by a power of two (exact) once the largest component leaves
+            // [2^-500, 2^501): a single layer cannot move it near over- or underflow, and the
+            // rarely taken branch keeps the rescaling off the recursion's critical path.
+            let e = max_exponent(&x);
+            if (-1022..-500).contains(&e) || (501..=1023).contains(&e) {
+                rescale(&mut x, &mut exponent, e);
             }
+        }
+        // Bring the largest component into [1, 2).
+        let e = max_exponent(&x);
+        if (-1022..=1023).contains(&e) {
+            rescale(&mut x, &mut exponent, e);
         }
         let r = (1.0 - c2 * self.hs_inv_alpha2).max(0.0).sqrt();
         let s = (1.0 - c2 * self.hs_inv_beta2).max(0.0).sqrt();
@@ -169,7 +193,7 @@ impl SecularFunction for FastDelta {
             return f * pow2(exponent);
         }
         // Clamp the accumulated factor |X| = max|x| 2^exponent continuously to [2^-900, 2^900].
-        let norm = max_abs(&x);
+        let norm = x.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
         if norm == 0.0 {
             return f;
         }
@@ -179,5 +203,9 @@ impl SecularFunction for FastDelta {
 
     fn profile(&self) -> &Profile {
         &self.profile
+    }
+
+    fn search_range(&self) -> (f64, f64) {
+        self.range
     }
 }

@@ -7,7 +7,7 @@
 //! implemented:
 //! - [`FastDelta`] (production): the fast delta-matrix algorithm of Buchen & Ben-Hador (1996),
 //!   real arithmetic, with every layer's hyperbolic terms scaled by exp(-(nu_p + nu_s) h) and the
-//!   vector renormalised after each layer, so it cannot overflow at any k h;
+//!   vector rescaled by exact powers of two, so it cannot overflow at any k h;
 //! - [`Compound`] (reference): the compound-matrix (2x2 minor) propagation of the first-order
 //!   P-SV system of Aki & Richards (2002, eq. 7.28), built from the layer eigenvectors in complex
 //!   arithmetic; slower, derived independently, used to cross-check [`FastDelta`].
