@@ -4,71 +4,17 @@
 //!
 //! Run with `cargo bench -p critvel-core --bench dispersion`.
 //!
-//! The profiles and the track are copies of those in `tests/common/mod.rs` (a bench cannot
-//! import the integration tests' module); keep them in step.
+//! The profiles and the track are those of the verification tests (`tests/common/mod.rs`).
+
+#[path = "../tests/common/mod.rs"]
+mod common;
 
 use std::hint::black_box;
 
+use common::{profile3, seven_layers, table41_ballasted};
 use criterion::{criterion_group, criterion_main, Criterion};
 use critvel_core::methods::dispersion::{critical_speed, linear_grid, DispersionOptions};
 use critvel_core::physics::soil::dispersion::{FastDelta, ModeSearch, SecularFunction};
-use critvel_core::physics::soil::{Layer, Material, Profile};
-use critvel_core::physics::track::{BallastedTrack, Track};
-
-fn mat(e: f64, nu: f64, rho: f64) -> Material {
-    Material::new(e, nu, rho, 0.0).unwrap()
-}
-
-fn layered(layers: &[(f64, f64, f64, f64)], hs: (f64, f64, f64)) -> Profile {
-    Profile::new(
-        layers
-            .iter()
-            .map(|&(h, e, nu, rho)| Layer::new(h, mat(e, nu, rho)).unwrap())
-            .collect(),
-        mat(hs.0, hs.1, hs.2),
-    )
-}
-
-/// Thesis Profile 3 (as `tests/common::profile3`).
-fn profile3() -> Profile {
-    layered(
-        &[(2.0, 30e6, 0.35, 2000.0), (4.0, 40e6, 0.35, 2000.0)],
-        (75e6, 0.40, 2000.0),
-    )
-}
-
-/// Seven-layer normally dispersive profile (as `tests/common::seven_layers`).
-fn seven_layers() -> Profile {
-    layered(
-        &[
-            (1.5, 25e6, 0.33, 1800.0),
-            (2.0, 40e6, 0.33, 1850.0),
-            (2.5, 60e6, 0.35, 1900.0),
-            (3.0, 90e6, 0.35, 1950.0),
-            (3.0, 130e6, 0.38, 2000.0),
-            (4.0, 180e6, 0.40, 2050.0),
-            (4.0, 250e6, 0.40, 2100.0),
-        ],
-        (400e6, 0.42, 2200.0),
-    )
-}
-
-/// Thesis Table 4.1 ballasted track (as `tests/common::table41_ballasted`).
-fn table41_ballasted() -> Track {
-    Track::Ballasted(BallastedTrack {
-        rail_bending_stiffness: 12.9e6,
-        rail_mass: 120.0,
-        railpad_stiffness: 500e6,
-        railpad_damping: 0.25e6,
-        sleeper_mass: 490.0,
-        ballast_height: 0.35,
-        ballast_youngs_modulus: 130e6,
-        ballast_density: 1700.0,
-        half_width: 1.25,
-        ballast_alpha: 0.5,
-        foundation_stiffness: 0.0,
-    })
-}
 
 fn benches(c: &mut Criterion) {
     let track = table41_ballasted();
