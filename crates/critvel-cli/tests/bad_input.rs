@@ -95,8 +95,13 @@ fn missing_half_space_or_thickness() {
     expect_error(&c, &["soil.layers[3]", "thickness = 8", "half-space"]);
     let c = profile3_case().replace("thickness = 4.0", "");
     expect_error(&c, &["soil.layers[2] has no thickness"]);
-    let c = "[soil]\nlayers = []\n[track]\nkind = \"ballasted\"\n";
-    expect_error(c, &["soil.layers is empty"]);
+    let case = profile3_case();
+    let track = &case[case.find("[track]").unwrap()..case.find("[train]").unwrap()];
+    let c = format!("[soil]\nlayers = []\n{track}");
+    expect_error(
+        &c,
+        &["critvel speed needs a soil profile", "[[soil.layers]]"],
+    );
 }
 
 #[test]
@@ -124,6 +129,30 @@ fn unknown_keys_are_errors() {
         &profile3_case().replace("kind = \"ballasted\"", "kind = \"floating\""),
         &["track.kind = \"floating\""],
     );
+}
+
+#[test]
+fn speed_takes_exactly_one_track() {
+    let track = profile3_case();
+    let table = &track[track.find("[track]").unwrap()..track.find("[train]").unwrap()];
+    let two = format!(
+        "{}\n{}",
+        table.replace("[track]", "[[tracks]]\nname = \"a\""),
+        table.replace("[track]", "[[tracks]]\nname = \"b\"")
+    );
+    let c = profile3_case().replace(table, &two);
+    expect_error(&c, &["critvel speed takes one track", "2"]);
+    let c = profile3_case().replace(
+        table,
+        &format!(
+            "{}\n{}",
+            table.replace("[track]", "[[tracks]]"),
+            table.replace("[track]", "[[tracks]]")
+        ),
+    );
+    expect_error(&c, &["tracks[2]", "used twice"]);
+    let c = profile3_case().replace(table, "");
+    expect_error(&c, &["critvel speed needs a track"]);
 }
 
 #[test]

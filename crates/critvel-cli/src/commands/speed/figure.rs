@@ -20,7 +20,13 @@ const MODE_COLORS: [RGBColor; 4] = [
     RGBColor(120, 120, 120),
 ];
 
-pub(super) fn plot(case: &Case, r: &DispersionResult, png: &Path, svg: &Path) -> Result<()> {
+pub(super) fn plot(
+    case: &Case,
+    track: &Track,
+    r: &DispersionResult,
+    png: &Path,
+    svg: &Path,
+) -> Result<()> {
     let fmax = r.frequencies[r.frequencies.len() - 1];
     let fmin = r.frequencies[0];
     let soil_max = r
@@ -31,7 +37,7 @@ pub(super) fn plot(case: &Case, r: &DispersionResult, png: &Path, svg: &Path) ->
         .fold(0.0_f64, |a, &b| a.max(b));
     let ymax = (soil_max * 1.5).max(r.critical().map_or(0.0, |c| c.speed * 1.5));
     let mut curves = vec![Curve {
-        label: match case.track {
+        label: match track {
             Track::Ballasted(_) => "ballasted track (eq. 4.1)".into(),
             Track::Slab(_) => "slab track (eq. 4.2)".into(),
         },

@@ -37,22 +37,22 @@ pub fn run(case_path: &Path, case: &Case, out: &Path, json: bool) -> Result<Outc
         },
         formulation: case.formulation,
     };
-    let result = critical_speed(&case.profile, &case.track, &case.frequencies, &options)?;
+    let profile = case.require_profile("speed")?;
+    let track = &case.require_single_track("speed")?.track;
+    let result = critical_speed(profile, track, &case.frequencies, &options)?;
     let wall = start.elapsed().as_secs_f64();
 
     std::fs::create_dir_all(out)
         .map_err(|e| anyhow::anyhow!("cannot create output folder {}: {e}", out.display()))?;
-    write_file(
-        &out.join("dispersion.csv"),
-        &dispersion_csv(&result, &case.track),
-    )?;
+    write_file(&out.join("dispersion.csv"), &dispersion_csv(&result, track))?;
     figure::plot(
         case,
+        track,
         &result,
         &out.join("dispersion.png"),
         &out.join("dispersion.svg"),
     )?;
-    let summary = summary::summary(case_path, case, &result, wall);
+    let summary = summary::summary(case_path, case, profile, track, &result, wall);
     write_file(
         &out.join("summary.json"),
         &serde_json::to_string_pretty(&summary)?,

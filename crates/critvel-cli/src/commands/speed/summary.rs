@@ -8,7 +8,7 @@ use critvel_core::methods::indicators::{
     ground_mach_ratio, layer_resonance, mach_half_angle, resonant_train_track_velocity,
     TrackCondition,
 };
-use critvel_core::physics::soil::Material;
+use critvel_core::physics::soil::{Material, Profile};
 use critvel_core::physics::track::Track;
 use serde_json::{json, Value};
 
@@ -41,15 +41,24 @@ fn material_json(m: &Material) -> Value {
 
 /// Per-layer table: depth, material, wave speeds, quarter-wavelength resonances (eq. 2.17) and
 /// V_RTT (eq. 2.18) when a bogie spacing is given.
-fn layers_json(case: &Case) -> Vec<Value> {
+/// The `name` of layer `i` (0-based) in the case file.
+fn layer_name(case: &Case, i: usize) -> Option<String> {
+    case.raw
+        .soil
+        .as_ref()
+        .and_then(|s| s.layers.get(i))
+        .and_then(|l| l.name.clone())
+}
+
+fn layers_json(case: &Case, profile: &Profile) -> Vec<Value> {
     let mut depth = 0.0;
     let mut out = Vec::new();
-    for (i, l) in case.profile.layers().iter().enumerate() {
+    for (i, l) in profile.layers().iter().enumerate() {
         let mut v = material_json(&l.material);
         let fs = layer_resonance(l.material.shear_wave_speed(), l.thickness, 1);
         let fp = layer_resonance(l.material.p_wave_speed(), l.thickness, 1);
         v["layer"] = json!(i + 1);
-        v["name"] = json!(case.raw.soil.layers[i].name);
+        v["name"] = json!(layer_name(case, i));
         v["thickness"] = json!(l.thickness);
         v["depth_top"] = json!(depth);
         v["resonance_s_hz"] = json!(fs);
@@ -62,9 +71,9 @@ fn layers_json(case: &Case) -> Vec<Value> {
         out.push(v);
     }
     let n = out.len();
-    let mut hs = material_json(case.profile.half_space_material());
+    let mut hs = material_json(profile.half_space_material());
     hs["layer"] = json!(n + 1);
-    hs["name"] = json!(case.raw.soil.layers[n].name);
+    hs["name"] = json!(layer_name(case, n));
     hs["thickness"] = Value::Null;
     hs["depth_top"] = json!(depth);
     hs["half_space"] = json!(true);
@@ -72,12 +81,11 @@ fn layers_json(case: &Case) -> Vec<Value> {
     out
 }
 
-fn line_speed_json(case: &Case, critical: Option<&Crossing>) -> Value {
+fn line_speed_json(case: &Case, profile: &Profile, critical: Option<&Crossing>) -> Value {
     let Some(v) = case.line_speed else {
         return Value::Null;
     };
-    let top = case
-        .profile
+    let top = profile
         .materials()
         .next()
         .expect("a profile has a material");
@@ -123,7 +131,14 @@ fn curve_ranges(r: &DispersionResult) -> Value {
     })
 }
 
-pub(super) fn summary(case_path: &Path, case: &Case, r: &DispersionResult, wall: f64) -> Value {
+pub(super) fn summary(
+    case_path: &Path,
+    case: &Case,
+    profile: &Profile,
+    track: &Track,
+    r: &DispersionResult,
+    wall: f64,
+) -> Value {
     let crit = r.critical();
     let message = match &crit {
         Some(_) => Value::Null,
@@ -143,12 +158,12 @@ pub(super) fn summary(case_path: &Path, case: &Case, r: &DispersionResult, wall:
         "message": message,
         "warnings": warnings(r),
         "soil_curves_rescanned": r.rescanned,
-        "line_speed": line_speed_json(case, crit.as_ref()),
-        "layers": layers_json(case),
+        "line_speed": line_speed_json(case, profile, crit.as_ref()),
+        "layers": layers_json(case, profile),
         "curves": curve_ranges(r),
         "input": {
             "case": case.raw,
-            "track_resolved": track_json(&case.track),
+            "track_resolved": track_json(track),
             "frequency_count": r.frequencies.len(),
             "frequency_min": r.frequencies.first(),
             "frequency_max": r.frequencies.last(),

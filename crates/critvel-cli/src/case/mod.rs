@@ -21,8 +21,12 @@ pub struct CaseFile {
     pub line_speed: Option<f64>,
     /// Line (train) speed, km/h (instead of `line_speed`).
     pub line_speed_kmh: Option<f64>,
-    pub soil: SoilSection,
-    pub track: TrackSection,
+    /// The soil profile and the mode-search settings (the profile is required by `speed`).
+    pub soil: Option<SoilSection>,
+    /// One track ...
+    pub track: Option<TrackSection>,
+    /// ... or several, each with a `name` (for `study` and `screen`).
+    pub tracks: Option<Vec<TrackSection>>,
     pub frequencies: Option<FrequencySection>,
     pub train: Option<TrainSection>,
 }
@@ -31,6 +35,7 @@ pub struct CaseFile {
 #[serde(deny_unknown_fields)]
 pub struct SoilSection {
     /// Layers top to bottom; the last one, without `thickness`, is the half-space.
+    #[serde(default)]
     pub layers: Vec<LayerEntry>,
     /// Number of Rayleigh modes to compute (fundamental + higher), default 3.
     pub modes: Option<usize>,
@@ -53,6 +58,8 @@ pub struct LayerEntry {
 #[derive(Debug, Clone, Default, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct TrackSection {
+    /// Label of the track in reports (default: its kind).
+    pub name: Option<String>,
     pub kind: String,
     pub rail_bending_stiffness: Option<f64>,
     pub rail_mass: Option<f64>,
@@ -95,12 +102,21 @@ pub const DEFAULT_GRID: (f64, f64, usize) = (0.5, 60.0, 200);
 /// Default ballast load-spread factor alpha (SPEC §3: 0.5 as in the open peers).
 pub const DEFAULT_BALLAST_ALPHA: f64 = 0.5;
 
+/// A track with its label.
+#[derive(Debug, Clone)]
+pub struct NamedTrack {
+    pub name: String,
+    pub track: Track,
+}
+
 /// A validated case: physical objects ready for the methods.
 #[derive(Debug, Clone)]
 pub struct Case {
     pub raw: CaseFile,
-    pub profile: Profile,
-    pub track: Track,
+    /// The soil profile, when the case gives `[[soil.layers]]`.
+    pub profile: Option<Profile>,
+    /// The tracks, from `[track]` or `[[tracks]]`, in file order.
+    pub tracks: Vec<NamedTrack>,
     pub frequencies: Vec<f64>,
     pub modes: usize,
     pub formulation: Formulation,
@@ -121,14 +137,18 @@ impl Case {
     pub fn parse(text: &str) -> Result<Self> {
         let raw: CaseFile =
             toml::from_str(text).map_err(|e| anyhow!("{}", e.to_string().trim_end()))?;
-        let profile = profile(&raw.soil.layers)?;
-        let track = track(&raw.track)?;
+        let soil = raw.soil.as_ref();
+        let profile = match soil.map(|s| s.layers.as_slice()) {
+            Some(layers) if !layers.is_empty() => Some(profile(layers)?),
+            _ => None,
+        };
+        let tracks = tracks(raw.track.as_ref(), raw.tracks.as_deref())?;
         let frequencies = frequencies(raw.frequencies.as_ref())?;
-        let modes = raw.soil.modes.unwrap_or(3);
+        let modes = soil.and_then(|s| s.modes).unwrap_or(3);
         if !(1..=20).contains(&modes) {
             bail!("soil.modes = {modes}: must be between 1 and 20");
         }
-        let formulation = match raw.soil.formulation.as_deref() {
+        let formulation = match soil.and_then(|s| s.formulation.as_deref()) {
             None | Some("fast-delta") => Formulation::FastDelta,
             Some("compound") => Formulation::Compound,
             Some(other) => {
@@ -148,13 +168,34 @@ impl Case {
         Ok(Self {
             raw,
             profile,
-            track,
+            tracks,
             frequencies,
             modes,
             formulation,
             line_speed,
             bogie_spacing,
         })
+    }
+}
+
+impl Case {
+    /// The soil profile, required by `command`.
+    pub fn require_profile(&self, command: &str) -> Result<&Profile> {
+        self.profile.as_ref().ok_or_else(|| {
+            anyhow!("critvel {command} needs a soil profile: give [[soil.layers]] (the last one, without thickness, is the half-space)")
+        })
+    }
+
+    /// The single track, required by `command`.
+    pub fn require_single_track(&self, command: &str) -> Result<&NamedTrack> {
+        match self.tracks.as_slice() {
+            [t] => Ok(t),
+            [] => bail!("critvel {command} needs a track: give a [track] table"),
+            many => bail!(
+                "critvel {command} takes one track, the case gives {} in [[tracks]]",
+                many.len()
+            ),
+        }
     }
 }
 
@@ -211,11 +252,36 @@ fn profile(entries: &[LayerEntry]) -> Result<Profile> {
     ))
 }
 
-fn track(t: &TrackSection) -> Result<Track> {
+fn tracks(one: Option<&TrackSection>, many: Option<&[TrackSection]>) -> Result<Vec<NamedTrack>> {
+    let sections: Vec<(String, &TrackSection)> = match (one, many) {
+        (Some(_), Some(_)) => bail!("give either [track] or [[tracks]], not both"),
+        (Some(t), None) => vec![("track".to_string(), t)],
+        (None, Some(ts)) => ts
+            .iter()
+            .enumerate()
+            .map(|(i, t)| (format!("tracks[{}]", i + 1), t))
+            .collect(),
+        (None, None) => Vec::new(),
+    };
+    let mut out: Vec<NamedTrack> = Vec::with_capacity(sections.len());
+    for (key, t) in sections {
+        let name = t.name.clone().unwrap_or_else(|| t.kind.clone());
+        if out.iter().any(|o| o.name == name) {
+            bail!("{key}: the track name \"{name}\" is used twice: give each track its own name");
+        }
+        out.push(NamedTrack {
+            track: track(&key, t)?,
+            name,
+        });
+    }
+    Ok(out)
+}
+
+fn track(table: &str, t: &TrackSection) -> Result<Track> {
     let req = |key: &str, v: Option<f64>| {
         v.ok_or_else(|| {
             anyhow!(
-                "track.{key} is missing (required for kind = \"{}\")",
+                "{table}.{key} is missing (required for kind = \"{}\")",
                 t.kind
             )
         })
@@ -223,12 +289,12 @@ fn track(t: &TrackSection) -> Result<Track> {
     let forbid = |keys: &[(&str, Option<f64>)]| -> Result<()> {
         for (key, v) in keys {
             if v.is_some() {
-                bail!("track.{key} is not a key of a {} track", t.kind);
+                bail!("{table}.{key} is not a key of a {} track", t.kind);
             }
         }
         Ok(())
     };
-    let prefixed = |e: critvel_core::ParameterError| e.within("track");
+    let prefixed = |e: critvel_core::ParameterError| e.within(table);
     match t.kind.as_str() {
         "ballasted" => {
             forbid(&[
@@ -265,12 +331,21 @@ fn track(t: &TrackSection) -> Result<Track> {
             let need_rect = t.slab_bending_stiffness.is_none() || t.slab_mass.is_none();
             let (ei_rect, m_rect) = if need_rect {
                 let e = positive(
-                    "track.slab_youngs_modulus",
+                    &format!("{table}.slab_youngs_modulus"),
                     req("slab_youngs_modulus", t.slab_youngs_modulus)?,
                 )?;
-                let rho = positive("track.slab_density", req("slab_density", t.slab_density)?)?;
-                let h = positive("track.slab_height", req("slab_height", t.slab_height)?)?;
-                let b = positive("track.half_width", req("half_width", t.half_width)?)?;
+                let rho = positive(
+                    &format!("{table}.slab_density"),
+                    req("slab_density", t.slab_density)?,
+                )?;
+                let h = positive(
+                    &format!("{table}.slab_height"),
+                    req("slab_height", t.slab_height)?,
+                )?;
+                let b = positive(
+                    &format!("{table}.half_width"),
+                    req("half_width", t.half_width)?,
+                )?;
                 SlabTrack::rectangular_slab(e, rho, h, b)
             } else {
                 (f64::NAN, f64::NAN)
@@ -286,11 +361,11 @@ fn track(t: &TrackSection) -> Result<Track> {
             };
             s.validate().map_err(prefixed)?;
             if let Some(b) = t.half_width {
-                positive("track.half_width", b)?;
+                positive(&format!("{table}.half_width"), b)?;
             }
             Ok(Track::Slab(s))
         }
-        other => bail!("track.kind = \"{other}\": must be \"ballasted\" or \"slab\""),
+        other => bail!("{table}.kind = \"{other}\": must be \"ballasted\" or \"slab\""),
     }
 }
 
