@@ -1,11 +1,13 @@
 //! `critvel`: critical velocity of railway lines (command-line tool).
 //!
 //! Exit codes: 0 success; 1 invalid input or I/O error; 2 usage error (from clap);
-//! 3 the computation ran but found no critical speed (outputs are still written).
+//! 3 the computation ran but found no critical speed (outputs are still written). `screen`
+//! exits with 0 once every site is computed, whether or not sites fail: failures are results.
 
 mod case;
 mod commands;
 mod output;
+mod progress;
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -36,6 +38,29 @@ enum Command {
     /// dispersion.csv, dispersion.png and dispersion.svg. Exits with 3 when the curves do not
     /// cross in the frequency range.
     Speed(CommonArgs),
+    /// Screening of many sites along a line by the dispersion method (thesis ch. 4, §4.5).
+    ///
+    /// Reads the soil of every site from the sites file named by [screen] sites (CSV, one row
+    /// per layer), computes the critical speed (lowest crossing of the track curve with the
+    /// fundamental Rayleigh mode) of each site under each track ([track] or [[tracks]]) in
+    /// parallel, and compares the line speed with the permissible 70 %: a site passes when it
+    /// has a critical speed and the line speed is at most 70 % of it. An invalid site or one
+    /// without a crossing is reported in its row and does not stop the run; a malformed sites
+    /// file does (the error names the file, line and column). Writes screening.csv,
+    /// summary.json, screening.png and screening.svg. Exits with 0 when every site was
+    /// computed, even if some fail (see docs/screening.md).
+    Screen(CommonArgs),
+    /// Random-profile study and sensitivity sweeps by the dispersion method (thesis §4.4).
+    ///
+    /// Draws [study] count random layered profiles (seeded: [study] seed; thesis §4.4
+    /// distributions, unrealistic draws rejected and counted), computes the critical speed of
+    /// each under each track ([track] or [[tracks]]) and for every value of every
+    /// [[study.sweep]] (a numeric track key or soil.poisson_ratio), on the same profiles, in
+    /// parallel. Writes profiles.csv (re-readable as a sites file), results.csv (one row per
+    /// profile and variant), summary.json (count, mean, sd, 5/50/95 % percentiles per variant),
+    /// histogram.png/svg and one sweep-<parameter>.png/svg per sweep. The same seed gives the
+    /// same results.csv on any number of threads.
+    Study(CommonArgs),
 }
 
 #[derive(Args)]
@@ -72,6 +97,16 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
                     ExitCode::from(3)
                 }
             })
+        }
+        Command::Study(args) => {
+            let case = case::Case::load(&args.case)?;
+            commands::study::run(&args.case, &case, &out_dir(&args), args.json)?;
+            Ok(ExitCode::SUCCESS)
+        }
+        Command::Screen(args) => {
+            let case = case::Case::load(&args.case)?;
+            commands::screen::run(&args.case, &case, &out_dir(&args), args.json)?;
+            Ok(ExitCode::SUCCESS)
         }
     }
 }

@@ -2,6 +2,8 @@
 //! errors) and turned into validated physical objects of `critvel-core`. Every error names the
 //! key and the value. The keys are documented in `docs/case-files.md`.
 
+pub mod screen;
+
 use std::path::Path;
 
 use anyhow::{anyhow, bail, Context, Result};
@@ -10,6 +12,8 @@ use critvel_core::physics::soil::dispersion::Formulation;
 use critvel_core::physics::soil::{Layer, Material, Profile};
 use critvel_core::physics::track::{BallastedTrack, SlabTrack, Track};
 use serde::{Deserialize, Serialize};
+
+pub mod study;
 
 /// The raw case file, as written by the user.
 #[derive(Debug, Clone, Deserialize, Serialize)]
@@ -29,6 +33,10 @@ pub struct CaseFile {
     pub tracks: Option<Vec<TrackSection>>,
     pub frequencies: Option<FrequencySection>,
     pub train: Option<TrainSection>,
+    /// Random-profile study and sweeps (`critvel study`).
+    pub study: Option<study::StudySection>,
+    /// Sites file and line speed of `critvel screen`.
+    pub screen: Option<screen::ScreenSection>,
 }
 
 #[derive(Debug, Clone, Deserialize, Serialize)]
@@ -277,7 +285,8 @@ fn tracks(one: Option<&TrackSection>, many: Option<&[TrackSection]>) -> Result<V
     Ok(out)
 }
 
-fn track(table: &str, t: &TrackSection) -> Result<Track> {
+/// A validated track from its table (`table` names it in errors).
+pub fn track(table: &str, t: &TrackSection) -> Result<Track> {
     let req = |key: &str, v: Option<f64>| {
         v.ok_or_else(|| {
             anyhow!(

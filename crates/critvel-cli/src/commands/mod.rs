@@ -1,3 +1,5 @@
 //! One module per subcommand.
 
+pub mod screen;
 pub mod speed;
+pub mod study;

@@ -113,7 +113,7 @@ impl LineChart {
                         .draw_series(LineSeries::new(run, style))
                         .map_err(err)?
                 };
-                if !labelled {
+                if !labelled && !curve.label.is_empty() {
                     labelled = true;
                     let dashed = curve.dashed;
                     anno.label(curve.label.clone()).legend(move |(x, y)| {

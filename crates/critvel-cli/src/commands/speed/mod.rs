@@ -5,7 +5,7 @@
 
 mod figure;
 mod report;
-mod summary;
+pub(crate) mod summary;
 
 use std::path::Path;
 use std::time::Instant;
@@ -92,7 +92,7 @@ fn dispersion_csv(r: &DispersionResult, track: &Track) -> String {
 }
 
 /// Speed in km/h from m/s.
-fn kmh(v: f64) -> f64 {
+pub(crate) fn kmh(v: f64) -> f64 {
     v * 3.6
 }
 

@@ -175,7 +175,7 @@ pub(super) fn summary(
 }
 
 /// Numerical conditions the user must know about (not errors: the outputs are still valid).
-pub(super) fn warnings(r: &DispersionResult) -> Vec<String> {
+pub(crate) fn warnings(r: &DispersionResult) -> Vec<String> {
     let mut w = Vec::new();
     let untrapped = r.untrapped_frequencies();
     if let (Some(a), Some(b)) = (untrapped.first(), untrapped.last()) {
@@ -196,7 +196,8 @@ pub(super) fn warnings(r: &DispersionResult) -> Vec<String> {
     w
 }
 
-fn track_json(t: &Track) -> Value {
+/// The resolved track parameters (SI units), as in `input.track_resolved`.
+pub(crate) fn track_json(t: &Track) -> Value {
     match t {
         Track::Ballasted(b) => json!({
             "kind": "ballasted",
@@ -221,7 +222,7 @@ fn fmt_range(v: Option<(f64, f64)>) -> String {
     v.map_or("none".into(), |(a, b)| format!("{a:.1}-{b:.1} m/s"))
 }
 
-pub(super) fn no_crossing_message(r: &DispersionResult) -> String {
+pub(crate) fn no_crossing_message(r: &DispersionResult) -> String {
     let track = range(r.track.iter().filter_map(|t| t[0]));
     let soil = range(r.soil[0].iter().flatten().copied());
     format!(

@@ -156,6 +156,23 @@ impl Profile {
             .chain(std::iter::once(&self.half_space))
     }
 
+    /// The same profile with Poisson's ratio `nu` in every layer and the half-space (the
+    /// thesis' saturation study, §4.4.7: only nu changes, E and rho stay).
+    pub fn with_poisson_ratio(&self, nu: f64) -> Result<Self, ParameterError> {
+        let set = |m: &Material| Material::new(m.youngs_modulus, nu, m.density, m.damping);
+        let layers = self
+            .layers
+            .iter()
+            .map(|l| {
+                Ok(Layer {
+                    thickness: l.thickness,
+                    material: set(&l.material)?,
+                })
+            })
+            .collect::<Result<_, ParameterError>>()?;
+        Ok(Self::new(layers, set(&self.half_space)?))
+    }
+
     /// Depth of the top of the half-space (m): the sum of the layer thicknesses.
     pub fn depth(&self) -> f64 {
         self.layers.iter().map(|l| l.thickness).sum()

@@ -1,0 +1,233 @@
+//! The `[study]` section: random-profile studies and sensitivity sweeps (thesis §4.4).
+
+use anyhow::{bail, Result};
+use critvel_core::methods::study::stochastic_site::{Property, StochasticLayer, StochasticSite};
+use serde::{Deserialize, Serialize};
+
+use super::TrackSection;
+
+/// `[study]` as written in the case file.
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct StudySection {
+    /// Number of random profiles (default 1000).
+    pub count: Option<usize>,
+    /// Seed of the random profiles (default 42).
+    pub seed: Option<u64>,
+    /// Sweeps: one parameter over a list or range each.
+    pub sweep: Option<Vec<SweepSection>>,
+    /// A stochastic site instead of the thesis' random profiles.
+    pub site: Option<SiteSection>,
+}
+
+/// `[study.site]`: layers with distributed properties.
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct SiteSection {
+    /// Correlation of each property between layers, in [0, 1] (default 0).
+    pub correlation: Option<f64>,
+    /// Layers top to bottom; the last, without thickness, is the half-space.
+    pub layers: Vec<SiteLayer>,
+}
+
+/// One `[[study.site.layers]]` entry: each property a number or a distribution table.
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct SiteLayer {
+    pub thickness: Option<PropertyEntry>,
+    pub youngs_modulus: PropertyEntry,
+    pub poisson_ratio: PropertyEntry,
+    pub density: PropertyEntry,
+}
+
+/// A number, or `{ mean = ..., sd = ..., distribution = "normal" | "lognormal" }`.
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(untagged)]
+pub enum PropertyEntry {
+    Fixed(f64),
+    Distributed(Distributed),
+}
+
+/// A distributed property.
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct Distributed {
+    pub mean: f64,
+    pub sd: f64,
+    /// "normal" (default) or "lognormal".
+    pub distribution: Option<String>,
+}
+
+impl PropertyEntry {
+    fn resolve(&self, key: &str) -> Result<Property> {
+        Ok(match self {
+            Self::Fixed(v) => Property::Fixed(*v),
+            Self::Distributed(d) => match d.distribution.as_deref() {
+                None | Some("normal") => Property::Normal {
+                    mean: d.mean,
+                    sd: d.sd,
+                },
+                Some("lognormal") => Property::LogNormal {
+                    mean: d.mean,
+                    sd: d.sd,
+                },
+                Some(other) => {
+                    bail!("{key}.distribution = \"{other}\": must be \"normal\" or \"lognormal\"")
+                }
+            },
+        })
+    }
+}
+
+impl SiteSection {
+    fn resolve(&self) -> Result<StochasticSite> {
+        let n = self.layers.len();
+        if n == 0 {
+            bail!("study.site.layers is empty: give at least the half-space");
+        }
+        let mut layers = Vec::with_capacity(n);
+        for (i, l) in self.layers.iter().enumerate() {
+            let key = format!("study.site.layers[{}]", i + 1);
+            let last = i + 1 == n;
+            let thickness = match (&l.thickness, last) {
+                (Some(_), true) => {
+                    bail!("{key}: the last layer is the half-space and must not give a thickness")
+                }
+                (None, false) => bail!(
+                    "{key} has no thickness: only the last layer (the half-space) may omit it"
+                ),
+                (t, _) => t
+                    .as_ref()
+                    .map(|t| t.resolve(&format!("{key}.thickness")))
+                    .transpose()?,
+            };
+            layers.push(StochasticLayer {
+                thickness,
+                youngs_modulus: l.youngs_modulus.resolve(&format!("{key}.youngs_modulus"))?,
+                poisson_ratio: l.poisson_ratio.resolve(&format!("{key}.poisson_ratio"))?,
+                density: l.density.resolve(&format!("{key}.density"))?,
+            });
+        }
+        let site = StochasticSite {
+            layers,
+            correlation: self.correlation.unwrap_or(0.0),
+        };
+        site.validate()
+            .map_err(|e| anyhow::anyhow!("study.site: {e}"))?;
+        Ok(site)
+    }
+}
+
+/// One `[[study.sweep]]`.
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct SweepSection {
+    /// A numeric `[track]` key (`ballast_height`, `slab_height`, `railpad_stiffness`, ...) or
+    /// `soil.poisson_ratio` (every layer and the half-space).
+    pub parameter: String,
+    pub values: Option<Vec<f64>>,
+    pub min: Option<f64>,
+    pub max: Option<f64>,
+    pub count: Option<usize>,
+}
+
+/// A validated study.
+#[derive(Debug, Clone)]
+pub struct Study {
+    pub count: usize,
+    pub seed: u64,
+    pub sweeps: Vec<Sweep>,
+    /// The stochastic site, or `None` for the thesis' random profiles.
+    pub site: Option<StochasticSite>,
+}
+
+/// A validated sweep.
+#[derive(Debug, Clone)]
+pub struct Sweep {
+    pub parameter: String,
+    pub values: Vec<f64>,
+}
+
+/// The soil parameter a sweep may name.
+pub const SOIL_POISSON: &str = "soil.poisson_ratio";
+
+impl StudySection {
+    /// Validates the section.
+    pub fn resolve(&self) -> Result<Study> {
+        let count = self.count.unwrap_or(1000);
+        if !(1..=1_000_000).contains(&count) {
+            bail!("study.count = {count}: must be between 1 and 1000000");
+        }
+        let mut sweeps = Vec::new();
+        for (i, s) in self.sweep.iter().flatten().enumerate() {
+            let key = format!("study.sweep[{}]", i + 1);
+            if s.parameter != SOIL_POISSON
+                && TrackSection::default().set(&s.parameter, 1.0).is_err()
+            {
+                bail!(
+                    "{key}.parameter = \"{}\": must be a numeric [track] key (e.g. ballast_height, slab_height, \
+                     railpad_stiffness) or \"{SOIL_POISSON}\"",
+                    s.parameter
+                );
+            }
+            let values = match (&s.values, s.min, s.max, s.count) {
+                (Some(v), None, None, None) => v.clone(),
+                (None, Some(min), Some(max), Some(n)) => {
+                    if !(min.is_finite() && max.is_finite() && max > min && n >= 2) {
+                        bail!("{key}: min = {min}, max = {max}, count = {n}: needs finite min < max and count >= 2");
+                    }
+                    // Rounded to 12 significant digits: 0.3, not 0.30000000000000004.
+                    (0..n)
+                        .map(|j| min + (max - min) * j as f64 / (n - 1) as f64)
+                        .map(|v| format!("{v:.11e}").parse().unwrap_or(v))
+                        .collect()
+                }
+                _ => bail!("{key}: give either values = [...] or min, max and count"),
+            };
+            if values.is_empty() {
+                bail!("{key}.values is empty");
+            }
+            if let Some(v) = values.iter().find(|v| !v.is_finite()) {
+                bail!("{key}.values: {v} is not a finite number");
+            }
+            sweeps.push(Sweep {
+                parameter: s.parameter.clone(),
+                values,
+            });
+        }
+        let site = self.site.as_ref().map(SiteSection::resolve).transpose()?;
+        Ok(Study {
+            count,
+            seed: self.seed.unwrap_or(42),
+            sweeps,
+            site,
+        })
+    }
+}
+
+impl TrackSection {
+    /// Sets the numeric key `key` to `value` (for sweeps); an error for other keys.
+    pub fn set(&mut self, key: &str, value: f64) -> Result<(), String> {
+        let slot = match key {
+            "rail_bending_stiffness" => &mut self.rail_bending_stiffness,
+            "rail_mass" => &mut self.rail_mass,
+            "railpad_stiffness" => &mut self.railpad_stiffness,
+            "railpad_damping" => &mut self.railpad_damping,
+            "half_width" => &mut self.half_width,
+            "foundation_stiffness" => &mut self.foundation_stiffness,
+            "sleeper_mass" => &mut self.sleeper_mass,
+            "ballast_height" => &mut self.ballast_height,
+            "ballast_youngs_modulus" => &mut self.ballast_youngs_modulus,
+            "ballast_density" => &mut self.ballast_density,
+            "ballast_alpha" => &mut self.ballast_alpha,
+            "slab_height" => &mut self.slab_height,
+            "slab_youngs_modulus" => &mut self.slab_youngs_modulus,
+            "slab_density" => &mut self.slab_density,
+            "slab_bending_stiffness" => &mut self.slab_bending_stiffness,
+            "slab_mass" => &mut self.slab_mass,
+            other => return Err(format!("{other} is not a numeric track key")),
+        };
+        *slot = Some(value);
+        Ok(())
+    }
+}

@@ -1,0 +1,136 @@
+//! `critvel screen`: the dispersion method (thesis ch. 4) for many sites along a line, each
+//! under every track of the case, against the line speed and the permissible 70 % (§4.5).
+//!
+//! [`sites`] reads the sites file, [`compute`] runs the sites in parallel; [`summary`] builds
+//! `summary.json`, [`report`] the text report and [`figure`] the plot along the line.
+
+mod compute;
+mod figure;
+mod report;
+mod sites;
+mod summary;
+
+use std::path::Path;
+use std::time::Instant;
+
+use anyhow::{Context, Result};
+
+use crate::case::screen::Screen;
+use crate::case::Case;
+use crate::output::write_file;
+use compute::{Row, Status};
+use sites::Site;
+
+/// The screening of one case: its sites, line speed and rows.
+pub struct Screening<'a> {
+    /// The sites, in file order.
+    pub sites: Vec<Site>,
+    /// The case: tracks, frequency grid, title.
+    pub case: &'a Case,
+    /// Line speed, m/s.
+    pub line_speed: f64,
+    /// One row per site and track, site by site.
+    pub rows: Vec<Row>,
+}
+
+impl Screening<'_> {
+    /// Number of rows with `status`, over all tracks or for track `track` only.
+    fn count(&self, status: Status, track: Option<usize>) -> usize {
+        self.rows
+            .iter()
+            .filter(|r| r.status == status && track.is_none_or(|t| r.track == t))
+            .count()
+    }
+
+    /// Rows that do not pass, in file order.
+    fn failing(&self) -> impl Iterator<Item = &Row> {
+        self.rows.iter().filter(|r| r.status != Status::Passed)
+    }
+
+    /// Rows with a margin, smallest margin first (ties in file order).
+    fn by_margin(&self) -> Vec<&Row> {
+        let mut rows: Vec<&Row> = self.rows.iter().filter(|r| r.margin.is_some()).collect();
+        rows.sort_by(|a, b| a.margin.unwrap_or(0.0).total_cmp(&b.margin.unwrap_or(0.0)));
+        rows
+    }
+}
+
+/// Screens every site of the case's sites file, writes the outputs into `out` and prints the
+/// report (or the JSON summary when `json` is set) on stdout.
+pub fn run(case_path: &Path, case: &Case, out: &Path, json: bool) -> Result<()> {
+    let start = Instant::now();
+    let setup = Screen::from_case(case, case_path)?;
+    let sites = sites::read(&setup.sites)?;
+    let rows = compute::screen(
+        &sites,
+        &case.tracks,
+        &case.frequencies,
+        case.formulation,
+        setup.line_speed,
+    );
+    let screening = Screening {
+        sites,
+        case,
+        line_speed: setup.line_speed,
+        rows,
+    };
+    let wall = start.elapsed().as_secs_f64();
+
+    std::fs::create_dir_all(out)
+        .with_context(|| format!("cannot create output folder {}", out.display()))?;
+    write_file(&out.join("screening.csv"), &screening_csv(&screening)?)?;
+    figure::plot(
+        &screening,
+        &out.join("screening.png"),
+        &out.join("screening.svg"),
+    )?;
+    let summary = summary::summary(case_path, &setup, &screening, wall);
+    write_file(
+        &out.join("summary.json"),
+        &serde_json::to_string_pretty(&summary)?,
+    )?;
+    if json {
+        println!("{}", serde_json::to_string_pretty(&summary)?);
+    } else {
+        print!("{}", report::report(&setup, &screening, out, wall));
+    }
+    Ok(())
+}
+
+/// `screening.csv`: one row per site and track; speeds m/s, frequency Hz, chainage m; empty
+/// cells where there is no value.
+fn screening_csv(s: &Screening<'_>) -> Result<String> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    w.write_record([
+        "site_id",
+        "critical_speed",
+        "critical_frequency",
+        "permissible_speed",
+        "pass",
+        "track",
+        "chainage",
+        "margin",
+        "reason",
+    ])?;
+    let cell = |v: Option<f64>| v.map_or(String::new(), |v| v.to_string());
+    for r in &s.rows {
+        let site = &s.sites[r.site];
+        w.write_record([
+            site.id.as_str(),
+            &cell(r.critical.map(|c| c.speed)),
+            &cell(r.critical.map(|c| c.frequency)),
+            &cell(r.permissible_speed),
+            if r.status == Status::Passed {
+                "true"
+            } else {
+                "false"
+            },
+            &s.case.tracks[r.track].name,
+            &cell(site.chainage),
+            &cell(r.margin),
+            r.reason.as_deref().unwrap_or(""),
+        ])?;
+    }
+    let bytes = w.into_inner().context("cannot write screening.csv")?;
+    String::from_utf8(bytes).context("screening.csv is not UTF-8")
+}

@@ -1,0 +1,433 @@
+//! The sites file of `critvel screen`: CSV with a header row and one row per soil layer,
+//! `site_id,layer,thickness,youngs_modulus,poisson_ratio,density` (m, Pa, -, kg/m3), or
+//! `shear_wave_speed` (m/s) instead of `youngs_modulus`, and optionally `chainage` (m, one value
+//! per site) and `damping` (-). The layers of a site are consecutive rows numbered 1, 2, ...
+//! from the top; the last one, with an empty `thickness`, is the half-space. Lines starting
+//! with `#` are comments.
+//!
+//! A malformed file (unknown or missing column, a non-number where a number is required, a
+//! site split in two blocks, bad layer numbering) is an error naming the line and column. Layer
+//! values that are numbers but not physical (nu = 0.5, a missing half-space, ...) only make
+//! their site invalid: [`Site::soil`] holds the reason and the run goes on.
+
+use std::collections::HashMap;
+use std::path::Path;
+
+use anyhow::{anyhow, bail, Context, Result};
+use critvel_core::physics::soil::{Layer, Material, Profile};
+
+/// One site of the sites file.
+#[derive(Debug, Clone)]
+pub struct Site {
+    /// The `site_id`.
+    pub id: String,
+    /// Chainage (m), when the file has a `chainage` column.
+    pub chainage: Option<f64>,
+    /// The site's soil, or why it is invalid (a sentence naming the layer, key and value).
+    pub soil: Result<Profile, String>,
+}
+
+/// Which column gives the layer stiffness.
+#[derive(Debug, Clone, Copy)]
+enum Stiffness {
+    /// `youngs_modulus`, Pa.
+    YoungsModulus,
+    /// `shear_wave_speed`, m/s.
+    ShearWaveSpeed,
+}
+
+/// Positions of the columns in a row.
+struct Columns {
+    site_id: usize,
+    layer: usize,
+    thickness: usize,
+    stiffness: (Stiffness, usize),
+    poisson_ratio: usize,
+    density: usize,
+    chainage: Option<usize>,
+    damping: Option<usize>,
+}
+
+const KNOWN: [&str; 9] = [
+    "site_id",
+    "layer",
+    "thickness",
+    "youngs_modulus",
+    "shear_wave_speed",
+    "poisson_ratio",
+    "density",
+    "chainage",
+    "damping",
+];
+
+impl Columns {
+    fn from_header(header: &csv::StringRecord) -> Result<Self> {
+        let mut at = HashMap::new();
+        for (i, name) in header.iter().enumerate() {
+            if !KNOWN.contains(&name) {
+                bail!(
+                    "line 1, column \"{name}\": unknown column; the columns are site_id, layer, \
+                     thickness, youngs_modulus or shear_wave_speed, poisson_ratio, density, and \
+                     optionally chainage and damping"
+                );
+            }
+            if at.insert(name, i).is_some() {
+                bail!("line 1, column \"{name}\": the column is given twice");
+            }
+        }
+        let required = |name: &str| {
+            at.get(name)
+                .copied()
+                .ok_or_else(|| anyhow!("line 1: missing column \"{name}\""))
+        };
+        let stiffness = match (at.get("youngs_modulus"), at.get("shear_wave_speed")) {
+            (Some(&i), None) => (Stiffness::YoungsModulus, i),
+            (None, Some(&i)) => (Stiffness::ShearWaveSpeed, i),
+            (Some(_), Some(_)) => bail!(
+                "line 1: give either the column \"youngs_modulus\" or \"shear_wave_speed\", not both"
+            ),
+            (None, None) => bail!(
+                "line 1: missing column \"youngs_modulus\" (Pa) or \"shear_wave_speed\" (m/s)"
+            ),
+        };
+        Ok(Self {
+            site_id: required("site_id")?,
+            layer: required("layer")?,
+            thickness: required("thickness")?,
+            stiffness,
+            poisson_ratio: required("poisson_ratio")?,
+            density: required("density")?,
+            chainage: at.get("chainage").copied(),
+            damping: at.get("damping").copied(),
+        })
+    }
+}
+
+/// One layer row, parsed but not yet checked physically.
+struct Row {
+    /// Line in the file.
+    line: u64,
+    layer: u32,
+    /// m; `None` for the half-space.
+    thickness: Option<f64>,
+    /// Pa or m/s, by [`Columns::stiffness`].
+    stiffness: f64,
+    poisson_ratio: f64,
+    /// kg/m3.
+    density: f64,
+    /// -; 0 when empty.
+    damping: f64,
+    /// m.
+    chainage: Option<f64>,
+}
+
+/// The cells of one record, with its line for errors.
+struct Cells<'a> {
+    record: &'a csv::StringRecord,
+    header: &'a csv::StringRecord,
+    line: u64,
+}
+
+impl Cells<'_> {
+    fn text(&self, i: usize) -> &str {
+        self.record.get(i).unwrap_or("")
+    }
+
+    fn error(&self, i: usize, what: &str) -> anyhow::Error {
+        anyhow!(
+            "line {}, column {}: {what}",
+            self.line,
+            self.header.get(i).unwrap_or("?")
+        )
+    }
+
+    /// A number, or `None` for an empty cell.
+    fn optional(&self, i: usize) -> Result<Option<f64>> {
+        let t = self.text(i);
+        if t.is_empty() {
+            return Ok(None);
+        }
+        t.parse()
+            .map(Some)
+            .map_err(|_| self.error(i, &format!("\"{t}\" is not a number")))
+    }
+
+    /// A number that must be given.
+    fn number(&self, i: usize) -> Result<f64> {
+        self.optional(i)?
+            .ok_or_else(|| self.error(i, "empty: a number is required"))
+    }
+}
+
+/// Reads the sites file at `path`; errors name the file.
+pub fn read(path: &Path) -> Result<Vec<Site>> {
+    let file = std::fs::File::open(path)
+        .with_context(|| format!("cannot read sites file {}", path.display()))?;
+    parse(file).with_context(|| format!("in sites file {}", path.display()))
+}
+
+/// Parses a sites file from `input`.
+fn parse(input: impl std::io::Read) -> Result<Vec<Site>> {
+    let mut reader = csv::ReaderBuilder::new()
+        .trim(csv::Trim::All)
+        .comment(Some(b'#'))
+        .from_reader(input);
+    let header = reader.headers().map_err(csv_error)?.clone();
+    let columns = Columns::from_header(&header)?;
+    let mut sites: Vec<Site> = Vec::new();
+    // Site id -> line of its first row, to catch a site split in two blocks.
+    let mut first_line: HashMap<String, u64> = HashMap::new();
+    let mut current: Option<(String, Vec<Row>)> = None;
+    for record in reader.records() {
+        let record = record.map_err(csv_error)?;
+        let cells = Cells {
+            record: &record,
+            header: &header,
+            line: record.position().map_or(0, csv::Position::line),
+        };
+        let id = cells.text(columns.site_id);
+        if id.is_empty() {
+            return Err(cells.error(columns.site_id, "empty: every row needs its site_id"));
+        }
+        let row = parse_row(&cells, &columns)?;
+        match &mut current {
+            Some((cur, rows)) if cur == id => {
+                let last = rows.last().expect("a site has a row");
+                if row.layer - 1 != last.layer {
+                    return Err(cells.error(
+                        columns.layer,
+                        &format!(
+                            "layer {} follows layer {} of site \"{id}\": number the layers of a \
+                             site 1, 2, 3, ... from the top",
+                            row.layer, last.layer
+                        ),
+                    ));
+                }
+                if let (Some(c), Some(first)) = (row.chainage, rows[0].chainage) {
+                    if c != first {
+                        return Err(cells.error(
+                            columns.chainage.expect("chainage is a column"),
+                            &format!(
+                                "{c} differs from {first} on the first row of site \"{id}\" \
+                                 (line {}): a site has one chainage",
+                                rows[0].line
+                            ),
+                        ));
+                    }
+                }
+                rows.push(row);
+            }
+            _ => {
+                if let Some(&line) = first_line.get(id) {
+                    return Err(cells.error(
+                        columns.site_id,
+                        &format!(
+                            "site \"{id}\" continues here after other sites (its rows start at \
+                             line {line}): the rows of a site must be consecutive"
+                        ),
+                    ));
+                }
+                if row.layer != 1 {
+                    return Err(cells.error(
+                        columns.layer,
+                        &format!(
+                            "site \"{id}\" starts with layer {}: its first row is layer 1 (the top)",
+                            row.layer
+                        ),
+                    ));
+                }
+                if let (Some(i), None) = (columns.chainage, row.chainage) {
+                    return Err(cells.error(
+                        i,
+                        &format!("empty on the first row of site \"{id}\": give its chainage (m)"),
+                    ));
+                }
+                first_line.insert(id.to_string(), row.line);
+                if let Some((cur, rows)) = current.replace((id.to_string(), vec![row])) {
+                    sites.push(site(cur, &rows, columns.stiffness.0));
+                }
+            }
+        }
+    }
+    if let Some((cur, rows)) = current {
+        sites.push(site(cur, &rows, columns.stiffness.0));
+    }
+    if sites.is_empty() {
+        bail!("no sites: the file has a header but no rows");
+    }
+    Ok(sites)
+}
+
+fn parse_row(cells: &Cells<'_>, columns: &Columns) -> Result<Row> {
+    let layer_text = cells.text(columns.layer);
+    let layer = layer_text
+        .parse::<u32>()
+        .ok()
+        .filter(|&l| l >= 1)
+        .ok_or_else(|| {
+            cells.error(
+                columns.layer,
+                &format!("\"{layer_text}\" is not a layer number (1, 2, ... from the top)"),
+            )
+        })?;
+    Ok(Row {
+        line: cells.line,
+        layer,
+        thickness: cells.optional(columns.thickness)?,
+        stiffness: cells.number(columns.stiffness.1)?,
+        poisson_ratio: cells.number(columns.poisson_ratio)?,
+        density: cells.number(columns.density)?,
+        damping: match columns.damping {
+            Some(i) => cells.optional(i)?.unwrap_or(0.0),
+            None => 0.0,
+        },
+        chainage: match columns.chainage {
+            Some(i) => cells.optional(i)?,
+            None => None,
+        },
+    })
+}
+
+/// A site from its rows: the profile, or why its values are not physical.
+fn site(id: String, rows: &[Row], stiffness: Stiffness) -> Site {
+    Site {
+        id,
+        chainage: rows[0].chainage,
+        soil: profile(rows, stiffness),
+    }
+}
+
+fn profile(rows: &[Row], stiffness: Stiffness) -> Result<Profile, String> {
+    let n = rows.len();
+    let mut layers = Vec::with_capacity(n);
+    for (i, r) in rows.iter().enumerate() {
+        let loc = format!("layer {} (line {})", r.layer, r.line);
+        let material = match stiffness {
+            Stiffness::YoungsModulus => {
+                Material::new(r.stiffness, r.poisson_ratio, r.density, r.damping)
+            }
+            Stiffness::ShearWaveSpeed => {
+                Material::from_shear_wave_speed(r.stiffness, r.poisson_ratio, r.density, r.damping)
+            }
+        }
+        .map_err(|e| e.within(&loc).to_string())?;
+        match (r.thickness, i + 1 == n) {
+            (Some(h), false) => {
+                layers.push(Layer::new(h, material).map_err(|e| e.within(&loc).to_string())?)
+            }
+            (None, true) => return Ok(Profile::new(layers, material)),
+            (None, false) => {
+                return Err(format!(
+                    "{loc} has no thickness: only the last layer of a site (the half-space) may \
+                     leave it empty"
+                ))
+            }
+            (Some(h), true) => {
+                return Err(format!(
+                    "no half-space: the last layer, {loc}, has thickness = {h}; add a row with \
+                     an empty thickness for the half-space"
+                ))
+            }
+        }
+    }
+    unreachable!("the last row returns")
+}
+
+/// A CSV syntax error, with its line.
+fn csv_error(e: csv::Error) -> anyhow::Error {
+    match e.kind() {
+        csv::ErrorKind::UnequalLengths {
+            pos: Some(pos),
+            expected_len,
+            len,
+        } => anyhow!(
+            "line {}: {len} fields, but the header has {expected_len}",
+            pos.line()
+        ),
+        _ => anyhow!("{e}"),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const HEADER: &str = "site_id,layer,thickness,youngs_modulus,poisson_ratio,density\n";
+
+    fn parse_str(text: &str) -> Result<Vec<Site>> {
+        parse(text.as_bytes())
+    }
+
+    fn error(text: &str) -> String {
+        format!("{:#}", parse_str(text).unwrap_err())
+    }
+
+    #[test]
+    fn reads_sites_with_comments_and_chainage() {
+        let text = "# two sites\nsite_id,chainage,layer,thickness,shear_wave_speed,poisson_ratio,density,damping\n\
+                    A,100,1,2.0,80,0.35,2000,0.02\nA,,2,,150,0.4,2000,\n# next\nB,250,1,,200,0.3,1900,\n";
+        let sites = parse_str(text).unwrap();
+        assert_eq!(sites.len(), 2);
+        assert_eq!(sites[0].chainage, Some(100.0));
+        let p = sites[0].soil.as_ref().unwrap();
+        assert_eq!(p.layers().len(), 1);
+        assert!((p.layers()[0].material.shear_wave_speed() - 80.0).abs() < 1e-9);
+        assert_eq!(p.layers()[0].material.damping, 0.02);
+        assert_eq!(sites[1].soil.as_ref().unwrap().layers().len(), 0);
+    }
+
+    #[test]
+    fn bad_values_make_only_their_site_invalid() {
+        let text = format!(
+            "{HEADER}A,1,2,30e6,0.5,2000\nA,2,,75e6,0.4,2000\nB,1,2,30e6,0.35,2000\nB,2,4,40e6,0.35,2000\n\
+             C,1,,75e6,0.4,2000\n"
+        );
+        let sites = parse_str(&text).unwrap();
+        let a = sites[0].soil.as_ref().unwrap_err();
+        assert!(a.contains("layer 1 (line 2): poisson_ratio = 0.5"), "{a}");
+        let b = sites[1].soil.as_ref().unwrap_err();
+        assert!(
+            b.contains("no half-space") && b.contains("layer 2 (line 5)"),
+            "{b}"
+        );
+        assert!(sites[2].soil.is_ok());
+    }
+
+    #[test]
+    fn malformed_files_name_line_and_column() {
+        let e = error(&format!(
+            "{HEADER}A,1,2,30e6,0.35,2000\nA,2,,75e6,0.4,2ooo\n"
+        ));
+        assert!(
+            e.contains("line 3, column density: \"2ooo\" is not a number"),
+            "{e}"
+        );
+        let e = error("site_id,layer,thickness,youngs_modulus,poisson_ratio\n");
+        assert!(e.contains("line 1: missing column \"density\""), "{e}");
+        let e = error("site_id,layer,thickness,youngs_modulus,poisson_ratio,density,colour\n");
+        assert!(
+            e.contains("line 1, column \"colour\": unknown column"),
+            "{e}"
+        );
+        let e = error(&format!(
+            "{HEADER}A,1,,75e6,0.4,2000\nB,1,,75e6,0.4,2000\nA,1,,75e6,0.4,2000\n"
+        ));
+        assert!(
+            e.contains("line 4, column site_id") && e.contains("line 2"),
+            "{e}"
+        );
+        let e = error(&format!(
+            "{HEADER}A,1,2,30e6,0.35,2000\nA,3,,75e6,0.4,2000\n"
+        ));
+        assert!(
+            e.contains("line 3, column layer: layer 3 follows layer 1"),
+            "{e}"
+        );
+        let e = error(&format!("{HEADER}A,2,,75e6,0.4,2000\n"));
+        assert!(e.contains("line 2, column layer"), "{e}");
+        let e = error(&format!("{HEADER}A,1,,75e6,0.4\n"));
+        assert!(e.contains("line 2: 5 fields, but the header has 6"), "{e}");
+        let e = error(HEADER);
+        assert!(e.contains("no sites"), "{e}");
+    }
+}

@@ -1,0 +1,415 @@
+//! `critvel study`: random-profile studies and sensitivity sweeps with the dispersion method
+//! (thesis §4.4). Every profile runs through every track (the baseline) and through every
+//! value of every sweep, on the same profiles.
+
+mod figures;
+
+use std::collections::BTreeMap;
+use std::fmt::Write as _;
+use std::path::Path;
+use std::time::Instant;
+
+use anyhow::{anyhow, Result};
+use critvel_core::methods::dispersion::{Crossing, DispersionOptions, PERMISSIBLE_FRACTION};
+use critvel_core::methods::study::critical_speeds;
+use critvel_core::methods::study::random_profiles::{ProfileDistribution, Sample};
+use critvel_core::methods::study::statistics::{summarize, Summary};
+use critvel_core::physics::soil::dispersion::ModeSearch;
+use critvel_core::physics::soil::Profile;
+use critvel_core::physics::track::Track;
+use serde_json::{json, Value};
+
+use crate::case::study::{Study, SOIL_POISSON};
+use crate::case::{track, Case};
+use crate::output::{csv_table, json_number, write_file};
+use crate::progress::Progress;
+
+/// One run of all profiles: a track, possibly with a swept parameter.
+pub struct Variant {
+    /// Track name.
+    pub track: String,
+    /// Swept parameter, `None` for the baseline.
+    pub parameter: Option<String>,
+    /// Its value.
+    pub value: Option<f64>,
+    /// Critical crossing (or the reason there is none) per profile.
+    pub outcomes: Vec<Result<Crossing, String>>,
+}
+
+impl Variant {
+    fn speeds(&self) -> Vec<f64> {
+        self.outcomes
+            .iter()
+            .filter_map(|o| o.as_ref().ok())
+            .map(|c| c.speed)
+            .collect()
+    }
+
+    fn frequencies(&self) -> Vec<f64> {
+        self.outcomes
+            .iter()
+            .filter_map(|o| o.as_ref().ok())
+            .map(|c| c.frequency)
+            .collect()
+    }
+
+    /// Speed statistics of the profiles with a crossing.
+    pub fn speed_summary(&self) -> Option<Summary> {
+        summarize(&self.speeds())
+    }
+}
+
+/// One planned run: a track (possibly with a swept key set) over a set of profiles.
+struct Plan {
+    track_name: String,
+    sweep: Option<(String, f64)>,
+    track: Track,
+    profiles: Vec<Profile>,
+}
+
+/// The runs of a study: the baseline per track, then each sweep value for each track that has
+/// the swept key.
+fn plan(case: &Case, study: &Study, profiles: &[Profile]) -> Result<Vec<Plan>> {
+    let raw_tracks: Vec<_> = match (&case.raw.track, &case.raw.tracks) {
+        (Some(t), _) => vec![t.clone()],
+        (None, Some(ts)) => ts.clone(),
+        (None, None) => Vec::new(),
+    };
+    let mut out: Vec<Plan> = case
+        .tracks
+        .iter()
+        .map(|named| Plan {
+            track_name: named.name.clone(),
+            sweep: None,
+            track: named.track.clone(),
+            profiles: profiles.to_vec(),
+        })
+        .collect();
+    for sweep in &study.sweeps {
+        let mut used = false;
+        for (named, raw) in case.tracks.iter().zip(&raw_tracks) {
+            let soil = sweep.parameter == SOIL_POISSON;
+            // A key the track's kind does not have (ballast_height on a slab) skips the track.
+            if !soil && !applies(raw.kind.as_str(), &sweep.parameter) {
+                continue;
+            }
+            used = true;
+            for &v in &sweep.values {
+                let (track, profs) = if soil {
+                    let p = profiles
+                        .iter()
+                        .map(|p| p.with_poisson_ratio(v))
+                        .collect::<Result<Vec<_>, _>>()
+                        .map_err(|e| anyhow!("study sweep {SOIL_POISSON}: {e}"))?;
+                    (named.track.clone(), p)
+                } else {
+                    let mut section = raw.clone();
+                    section.set(&sweep.parameter, v).map_err(|e| anyhow!(e))?;
+                    if [
+                        "slab_height",
+                        "slab_youngs_modulus",
+                        "slab_density",
+                        "half_width",
+                    ]
+                    .contains(&sweep.parameter.as_str())
+                    {
+                        // A rectangular-slab key: EI_s and m_s follow from it.
+                        section.slab_bending_stiffness = None;
+                        section.slab_mass = None;
+                    }
+                    let table = format!(
+                        "study sweep {} = {v} on track \"{}\"",
+                        sweep.parameter, named.name
+                    );
+                    (track(&table, &section)?, profiles.to_vec())
+                };
+                out.push(Plan {
+                    track_name: named.name.clone(),
+                    sweep: Some((sweep.parameter.clone(), v)),
+                    track,
+                    profiles: profs,
+                });
+            }
+        }
+        if !used {
+            anyhow::bail!(
+                "study sweep parameter {} is not a key of any of the case's tracks",
+                sweep.parameter
+            );
+        }
+    }
+    Ok(out)
+}
+
+fn applies(kind: &str, key: &str) -> bool {
+    let ballast = key == "sleeper_mass" || key.starts_with("ballast_");
+    let slab = key.starts_with("slab_");
+    match kind {
+        "ballasted" => !slab,
+        "slab" => !ballast,
+        _ => false,
+    }
+}
+
+/// Runs the study on `case`, writes the outputs into `out`, prints the report or the JSON.
+pub fn run(case_path: &Path, case: &Case, out: &Path, json_out: bool) -> Result<()> {
+    let start = Instant::now();
+    let study = case
+        .raw
+        .study
+        .as_ref()
+        .ok_or_else(|| anyhow!("critvel study needs a [study] section (count, seed, sweeps)"))?
+        .resolve()?;
+    if case.tracks.is_empty() {
+        anyhow::bail!("critvel study needs a track: give [track] or [[tracks]]");
+    }
+    if case.profile.is_some() {
+        anyhow::bail!(
+            "critvel study draws its own random profiles: remove [[soil.layers]] from the case"
+        );
+    }
+    let samples: Vec<Sample> = match &study.site {
+        Some(site) => site.generate(study.count, study.seed),
+        None => ProfileDistribution::default().generate(study.count, study.seed),
+    }
+    .map_err(|e| anyhow!("study: {e}"))?;
+    let profiles: Vec<Profile> = samples.iter().map(|s| s.profile.clone()).collect();
+    let options = DispersionOptions {
+        search: ModeSearch {
+            modes: 1,
+            ..Default::default()
+        },
+        formulation: case.formulation,
+    };
+    let runs = plan(case, &study, &profiles)?;
+    let progress = Progress::new((runs.len() * profiles.len()) as u64, "study");
+    let variants: Vec<Variant> = runs
+        .into_iter()
+        .map(|p| {
+            let outcomes = critical_speeds(&p.profiles, &p.track, &case.frequencies, &options);
+            progress.inc(p.profiles.len() as u64);
+            Variant {
+                track: p.track_name,
+                parameter: p.sweep.as_ref().map(|s| s.0.clone()),
+                value: p.sweep.map(|s| s.1),
+                outcomes,
+            }
+        })
+        .collect();
+    progress.finish();
+    let wall = start.elapsed().as_secs_f64();
+
+    std::fs::create_dir_all(out)
+        .map_err(|e| anyhow!("cannot create output folder {}: {e}", out.display()))?;
+    write_file(&out.join("profiles.csv"), &profiles_csv(&profiles))?;
+    write_file(&out.join("results.csv"), &results_csv(&variants))?;
+    figures::histogram(
+        &variants,
+        &out.join("histogram.png"),
+        &out.join("histogram.svg"),
+    )?;
+    for sweep in &study.sweeps {
+        let stem = format!("sweep-{}", sweep.parameter.replace('.', "-"));
+        figures::sweep(
+            &variants,
+            &sweep.parameter,
+            &out.join(format!("{stem}.png")),
+            &out.join(format!("{stem}.svg")),
+        )?;
+    }
+    let summary = summary(case_path, case, &study, &samples, &variants, wall);
+    write_file(
+        &out.join("summary.json"),
+        &serde_json::to_string_pretty(&summary)?,
+    )?;
+    if json_out {
+        println!("{}", serde_json::to_string_pretty(&summary)?);
+    } else {
+        print!("{}", report(case, &study, &samples, &variants, out));
+    }
+    Ok(())
+}
+
+/// The profiles in the sites-file format (one row per layer; empty thickness: half-space).
+fn profiles_csv(profiles: &[Profile]) -> String {
+    let header: Vec<String> = [
+        "site_id",
+        "layer",
+        "thickness",
+        "youngs_modulus",
+        "poisson_ratio",
+        "density",
+    ]
+    .map(String::from)
+    .to_vec();
+    let rows = profiles.iter().enumerate().flat_map(|(i, p)| {
+        let thicknesses = p
+            .layers()
+            .iter()
+            .map(|l| Some(l.thickness))
+            .chain(std::iter::once(None));
+        p.materials()
+            .zip(thicknesses)
+            .enumerate()
+            .map(move |(j, (m, h))| {
+                vec![
+                    Some((i + 1) as f64),
+                    Some((j + 1) as f64),
+                    h,
+                    Some(m.youngs_modulus),
+                    Some(m.poisson_ratio),
+                    Some(m.density),
+                ]
+            })
+            .collect::<Vec<_>>()
+    });
+    csv_table(&header, rows)
+}
+
+fn results_csv(variants: &[Variant]) -> String {
+    let mut s =
+        String::from("profile,track,parameter,value,critical_speed,critical_frequency,reason\n");
+    for v in variants {
+        for (i, o) in v.outcomes.iter().enumerate() {
+            let value = v.value.map_or(String::new(), |x| x.to_string());
+            let parameter = v.parameter.as_deref().unwrap_or("baseline");
+            let _ = match o {
+                Ok(c) => writeln!(
+                    s,
+                    "{},{},{parameter},{value},{},{},",
+                    i + 1,
+                    v.track,
+                    c.speed,
+                    c.frequency
+                ),
+                Err(why) => writeln!(
+                    s,
+                    "{},{},{parameter},{value},,,\"{}\"",
+                    i + 1,
+                    v.track,
+                    why.replace('"', "'")
+                ),
+            };
+        }
+    }
+    s
+}
+
+fn stats_json(s: Option<Summary>) -> Value {
+    match s {
+        None => Value::Null,
+        Some(s) => json!({
+            "count": s.count, "mean": json_number(s.mean), "sd": json_number(s.sd),
+            "p5": json_number(s.p5), "p50": json_number(s.p50), "p95": json_number(s.p95),
+        }),
+    }
+}
+
+/// Fraction of the profiles whose critical speed is below `required` (m/s), among those with a
+/// crossing; `None` without any.
+fn probability_below(v: &Variant, required: f64) -> Option<f64> {
+    let speeds = v.speeds();
+    (!speeds.is_empty())
+        .then(|| speeds.iter().filter(|&&s| s < required).count() as f64 / speeds.len() as f64)
+}
+
+fn summary(
+    case_path: &Path,
+    case: &Case,
+    study: &Study,
+    samples: &[Sample],
+    variants: &[Variant],
+    wall: f64,
+) -> Value {
+    // A line speed v is permissible where v <= 0.7 v_cr, i.e. v_cr >= v / 0.7.
+    let required = case.line_speed.map(|v| v / PERMISSIBLE_FRACTION);
+    let mut rejected: BTreeMap<&str, usize> = BTreeMap::new();
+    for r in samples.iter().flat_map(|s| &s.rejected) {
+        *rejected.entry(r.label()).or_default() += 1;
+    }
+    json!({
+        "tool": {"name": "critvel", "version": env!("CARGO_PKG_VERSION"), "command": "study"},
+        "case_file": case_path.display().to_string(),
+        "count": study.count,
+        "seed": study.seed,
+        "rejected_draws": rejected,
+        "profiles": if study.site.is_some() { "stochastic site" } else { "thesis 4.4 random profiles" },
+        "line_speed": case.line_speed,
+        "required_critical_speed": required,
+        "variants": variants.iter().map(|v| json!({
+            "track": v.track,
+            "parameter": v.parameter.as_deref().unwrap_or("baseline"),
+            "value": v.value,
+            "found": v.outcomes.iter().filter(|o| o.is_ok()).count(),
+            "failures": v.outcomes.iter().filter(|o| o.is_err()).count(),
+            "critical_speed": stats_json(v.speed_summary()),
+            "critical_frequency": stats_json(summarize(&v.frequencies())),
+            "probability_below_required": required.and_then(|r| probability_below(v, r)),
+        })).collect::<Vec<_>>(),
+        "wall_time_s": wall,
+    })
+}
+
+fn report(
+    case: &Case,
+    study: &Study,
+    samples: &[Sample],
+    variants: &[Variant],
+    out: &Path,
+) -> String {
+    let mut s = String::new();
+    let rejected: usize = samples.iter().map(|x| x.rejected.len()).sum();
+    let what = match study.site {
+        Some(_) => "profiles of the stochastic site",
+        None => "random profiles (thesis 4.4)",
+    };
+    let _ = writeln!(
+        s,
+        "critvel study: {} {what} (seed {}), {rejected} draws rejected",
+        study.count, study.seed
+    );
+    let _ = writeln!(
+        s,
+        "  {:<14} {:<22} {:>10} {:>7} {:>9} {:>8} {:>8} {:>8} {:>8}",
+        "track", "parameter", "value", "found", "mean m/s", "sd", "p5", "p50", "p95"
+    );
+    for v in variants {
+        let st = v.speed_summary();
+        let cell = |f: fn(&Summary) -> f64| {
+            st.as_ref()
+                .map_or("-".to_string(), |x| format!("{:.2}", f(x)))
+        };
+        let _ = writeln!(
+            s,
+            "  {:<14} {:<22} {:>10} {:>7} {:>9} {:>8} {:>8} {:>8} {:>8}",
+            v.track,
+            v.parameter.as_deref().unwrap_or("baseline"),
+            v.value.map_or("-".to_string(), |x| format!("{x}")),
+            v.outcomes.iter().filter(|o| o.is_ok()).count(),
+            cell(|x| x.mean),
+            cell(|x| x.sd),
+            cell(|x| x.p5),
+            cell(|x| x.p50),
+            cell(|x| x.p95),
+        );
+    }
+    if let Some(v) = case.line_speed {
+        let required = v / PERMISSIBLE_FRACTION;
+        let _ = writeln!(s, "\n  line speed {v:.2} m/s needs a critical speed of at least {required:.2} m/s (70 % rule):");
+        for var in variants {
+            if let Some(p) = probability_below(var, required) {
+                let label = var.parameter.as_deref().map_or(String::new(), |p| {
+                    format!(" {p} = {}", var.value.unwrap_or(f64::NAN))
+                });
+                let _ = writeln!(
+                    s,
+                    "    {}{label}: P(critical speed below it) = {:.1} %",
+                    var.track,
+                    100.0 * p
+                );
+            }
+        }
+    }
+    let _ = writeln!(s, "\n  wrote {}/{{summary.json, results.csv, profiles.csv, histogram.png/svg, sweep-*.png/svg}}", out.display());
+    s
+}
