@@ -172,3 +172,18 @@ fn stochastic_site_gives_the_probability_of_a_too_low_critical_speed() {
     };
     assert!(sd("0.0") < sd("1.0"));
 }
+
+#[test]
+fn a_written_profiles_file_reruns_to_the_same_results() {
+    let (first, _) = run_study("study-rerun-a", &small_case(40, 5), "2");
+    let profiles = first.join("profiles.csv");
+    let case = small_case(40, 5).replace(
+        "seed = 5",
+        &format!("seed = 5\nprofiles = \"{}\"", profiles.display()),
+    );
+    let (second, v) = run_study("study-rerun-b", &case, "2");
+    assert_eq!(v["count"], 40);
+    let read = |d: &std::path::Path| std::fs::read_to_string(d.join("results.csv")).unwrap();
+    // The CSV holds the shortest round-trip representation of every number: identical results.
+    assert_eq!(read(&first), read(&second));
+}

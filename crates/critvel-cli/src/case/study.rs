@@ -18,6 +18,9 @@ pub struct StudySection {
     pub sweep: Option<Vec<SweepSection>>,
     /// A stochastic site instead of the thesis' random profiles.
     pub site: Option<SiteSection>,
+    /// A profiles file (sites-file format, e.g. an earlier study's `profiles.csv`, path
+    /// relative to the case file) instead of generated profiles.
+    pub profiles: Option<String>,
 }
 
 /// `[study.site]`: layers with distributed properties.
@@ -139,6 +142,8 @@ pub struct Study {
     pub sweeps: Vec<Sweep>,
     /// The stochastic site, or `None` for the thesis' random profiles.
     pub site: Option<StochasticSite>,
+    /// A profiles file to read instead of generating (relative to the case file).
+    pub profiles: Option<String>,
 }
 
 /// A validated sweep.
@@ -196,11 +201,15 @@ impl StudySection {
             });
         }
         let site = self.site.as_ref().map(SiteSection::resolve).transpose()?;
+        if site.is_some() && self.profiles.is_some() {
+            bail!("study: give either [study.site] or study.profiles, not both");
+        }
         Ok(Study {
             count,
             seed: self.seed.unwrap_or(42),
             sweeps,
             site,
+            profiles: self.profiles.clone(),
         })
     }
 }

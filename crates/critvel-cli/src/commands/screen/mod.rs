@@ -7,7 +7,7 @@
 mod compute;
 mod figure;
 mod report;
-mod sites;
+pub(crate) mod sites;
 mod summary;
 
 use std::path::Path;

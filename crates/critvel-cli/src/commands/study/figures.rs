@@ -7,6 +7,8 @@ use std::path::Path;
 use anyhow::Result;
 use plotters::style::RGBColor;
 
+use critvel_core::methods::study::statistics::Summary;
+
 use super::Variant;
 use crate::output::plot::{Curve, LineChart};
 
@@ -72,8 +74,22 @@ pub fn histogram(variants: &[Variant], png: &Path, svg: &Path) -> Result<()> {
     .write(png, svg)
 }
 
-/// Mean critical speed and the 5 % / 95 % percentiles against the swept value, per track.
-pub fn sweep(variants: &[Variant], parameter: &str, png: &Path, svg: &Path) -> Result<()> {
+/// What a sweep plot shows: its axis label and the statistics of a variant.
+pub struct Quantity {
+    /// Axis label with unit.
+    pub label: &'static str,
+    /// Statistics of the quantity over a variant's profiles.
+    pub stats: fn(&Variant) -> Option<Summary>,
+}
+
+/// Mean of `quantity` and its 5 % / 95 % percentiles against the swept value, per track.
+pub fn sweep(
+    variants: &[Variant],
+    parameter: &str,
+    quantity: &Quantity,
+    png: &Path,
+    svg: &Path,
+) -> Result<()> {
     let mut curves = Vec::new();
     let mut tracks: Vec<&str> = variants
         .iter()
@@ -89,7 +105,7 @@ pub fn sweep(variants: &[Variant], parameter: &str, png: &Path, svg: &Path) -> R
         let rows: Vec<_> = variants
             .iter()
             .filter(|v| v.parameter.as_deref() == Some(parameter) && v.track == *t)
-            .filter_map(|v| Some((v.value?, v.speed_summary()?)))
+            .filter_map(|v| Some((v.value?, (quantity.stats)(v)?)))
             .collect();
         for (x, s) in &rows {
             xr = (xr.0.min(*x), xr.1.max(*x));
@@ -127,9 +143,12 @@ pub fn sweep(variants: &[Variant], parameter: &str, png: &Path, svg: &Path) -> R
         }
     };
     LineChart {
-        title: format!("Critical speed against {parameter}"),
+        title: format!(
+            "{} against {parameter}",
+            quantity.label.split(" (").next().unwrap_or(quantity.label)
+        ),
         x_label: parameter.to_string(),
-        y_label: "Critical speed (m/s)".into(),
+        y_label: quantity.label.into(),
         x_range: pad(xr, 0.02),
         y_range: pad(yr, 0.1),
         curves,

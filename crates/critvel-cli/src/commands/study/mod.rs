@@ -53,6 +53,11 @@ impl Variant {
             .collect()
     }
 
+    /// Critical-frequency statistics of the profiles with a crossing.
+    pub fn frequency_summary(&self) -> Option<Summary> {
+        summarize(&self.frequencies())
+    }
+
     /// Speed statistics of the profiles with a crossing.
     pub fn speed_summary(&self) -> Option<Summary> {
         summarize(&self.speeds())
@@ -168,11 +173,15 @@ pub fn run(case_path: &Path, case: &Case, out: &Path, json_out: bool) -> Result<
             "critvel study draws its own random profiles: remove [[soil.layers]] from the case"
         );
     }
-    let samples: Vec<Sample> = match &study.site {
-        Some(site) => site.generate(study.count, study.seed),
-        None => ProfileDistribution::default().generate(study.count, study.seed),
-    }
-    .map_err(|e| anyhow!("study: {e}"))?;
+    let samples: Vec<Sample> = match (&study.profiles, &study.site) {
+        (Some(file), _) => read_profiles(&case_path.parent().unwrap_or(Path::new(".")).join(file))?,
+        (None, Some(site)) => site
+            .generate(study.count, study.seed)
+            .map_err(|e| anyhow!("study: {e}"))?,
+        (None, None) => ProfileDistribution::default()
+            .generate(study.count, study.seed)
+            .map_err(|e| anyhow!("study: {e}"))?,
+    };
     let profiles: Vec<Profile> = samples.iter().map(|s| s.profile.clone()).collect();
     let options = DispersionOptions {
         search: ModeSearch {
@@ -208,14 +217,31 @@ pub fn run(case_path: &Path, case: &Case, out: &Path, json_out: bool) -> Result<
         &out.join("histogram.png"),
         &out.join("histogram.svg"),
     )?;
+    let quantities = [
+        (
+            "",
+            figures::Quantity {
+                label: "Critical speed (m/s)",
+                stats: Variant::speed_summary,
+            },
+        ),
+        (
+            "-frequency",
+            figures::Quantity {
+                label: "Critical frequency (Hz)",
+                stats: Variant::frequency_summary,
+            },
+        ),
+    ];
     for sweep in &study.sweeps {
-        let stem = format!("sweep-{}", sweep.parameter.replace('.', "-"));
-        figures::sweep(
-            &variants,
-            &sweep.parameter,
-            &out.join(format!("{stem}.png")),
-            &out.join(format!("{stem}.svg")),
-        )?;
+        for (suffix, quantity) in &quantities {
+            let stem = format!("sweep-{}{suffix}", sweep.parameter.replace('.', "-"));
+            let (png, svg) = (
+                out.join(format!("{stem}.png")),
+                out.join(format!("{stem}.svg")),
+            );
+            figures::sweep(&variants, &sweep.parameter, quantity, &png, &svg)?;
+        }
     }
     let summary = summary(case_path, case, &study, &samples, &variants, wall);
     write_file(
@@ -228,6 +254,24 @@ pub fn run(case_path: &Path, case: &Case, out: &Path, json_out: bool) -> Result<
         print!("{}", report(case, &study, &samples, &variants, out));
     }
     Ok(())
+}
+
+/// Profiles from a sites-format file (every site must be valid).
+fn read_profiles(path: &Path) -> Result<Vec<Sample>> {
+    crate::commands::screen::sites::read(path)?
+        .into_iter()
+        .map(|site| match site.soil {
+            Ok(profile) => Ok(Sample {
+                profile,
+                rejected: Vec::new(),
+            }),
+            Err(why) => Err(anyhow!(
+                "study.profiles {}: site {}: {why}",
+                path.display(),
+                site.id
+            )),
+        })
+        .collect()
 }
 
 /// The profiles in the sites-file format (one row per layer; empty thickness: half-space).
@@ -330,10 +374,14 @@ fn summary(
     json!({
         "tool": {"name": "critvel", "version": env!("CARGO_PKG_VERSION"), "command": "study"},
         "case_file": case_path.display().to_string(),
-        "count": study.count,
+        "count": samples.len(),
         "seed": study.seed,
         "rejected_draws": rejected,
-        "profiles": if study.site.is_some() { "stochastic site" } else { "thesis 4.4 random profiles" },
+        "profiles": match (&study.profiles, &study.site) {
+            (Some(file), _) => file.clone(),
+            (None, Some(_)) => "stochastic site".to_string(),
+            (None, None) => "thesis 4.4 random profiles".to_string(),
+        },
         "line_speed": case.line_speed,
         "required_critical_speed": required,
         "variants": variants.iter().map(|v| json!({
@@ -343,7 +391,7 @@ fn summary(
             "found": v.outcomes.iter().filter(|o| o.is_ok()).count(),
             "failures": v.outcomes.iter().filter(|o| o.is_err()).count(),
             "critical_speed": stats_json(v.speed_summary()),
-            "critical_frequency": stats_json(summarize(&v.frequencies())),
+            "critical_frequency": stats_json(v.frequency_summary()),
             "probability_below_required": required.and_then(|r| probability_below(v, r)),
         })).collect::<Vec<_>>(),
         "wall_time_s": wall,
@@ -359,14 +407,16 @@ fn report(
 ) -> String {
     let mut s = String::new();
     let rejected: usize = samples.iter().map(|x| x.rejected.len()).sum();
-    let what = match study.site {
-        Some(_) => "profiles of the stochastic site",
-        None => "random profiles (thesis 4.4)",
+    let what = match (&study.profiles, &study.site) {
+        (Some(file), _) => format!("profiles from {file}"),
+        (None, Some(_)) => "profiles of the stochastic site".to_string(),
+        (None, None) => "random profiles (thesis 4.4)".to_string(),
     };
     let _ = writeln!(
         s,
         "critvel study: {} {what} (seed {}), {rejected} draws rejected",
-        study.count, study.seed
+        samples.len(),
+        study.seed
     );
     let _ = writeln!(
         s,
