@@ -120,7 +120,7 @@ fn example_gives_the_counts_in_its_header() {
     printed["wall_time_s"] = Value::Null;
     assert_eq!(disk, printed);
     let csv = std::fs::read_to_string(out.join("screening.csv")).unwrap();
-    assert!(csv.starts_with(&format!("{CONTRACT},track,chainage,margin,reason\n")));
+    assert!(csv.starts_with(&format!("{CONTRACT},track,chainage_m,margin_m_s,reason\n")));
     assert_eq!(csv.lines().count(), 59);
     // S08 is thesis Profile 3: the numbers of examples/profile3-{ballasted,slab}.toml.
     let s08: Vec<f64> = rows(&out)
@@ -159,7 +159,7 @@ fn broken_sites_are_reported_in_their_rows_and_the_others_computed() {
         assert!((c - 78.22).abs() < 0.006, "{c}");
         // Profile 3 at 200 km/h: 71 % of the critical speed, above the permissible 70 %.
         assert_eq!(r["pass"], "false");
-        assert!(r["margin"].parse::<f64>().unwrap() < 0.0);
+        assert!(r["margin_m_s"].parse::<f64>().unwrap() < 0.0);
         assert!(r["reason"].contains("> permissible"), "{}", r["reason"]);
     }
     for (r, needle) in [
@@ -168,7 +168,7 @@ fn broken_sites_are_reported_in_their_rows_and_the_others_computed() {
     ] {
         assert_eq!(r["pass"], "false");
         assert_eq!(r["critical_speed"], "");
-        assert_eq!(r["margin"], "");
+        assert_eq!(r["margin_m_s"], "");
         assert!(r["reason"].contains(needle), "{}", r["reason"]);
     }
 }

@@ -108,8 +108,8 @@ fn screening_csv(s: &Screening<'_>) -> Result<String> {
         "permissible_speed",
         "pass",
         "track",
-        "chainage",
-        "margin",
+        "chainage_m",
+        "margin_m_s",
         "reason",
     ])?;
     let cell = |v: Option<f64>| v.map_or(String::new(), |v| v.to_string());
