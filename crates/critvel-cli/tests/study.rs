@@ -187,3 +187,18 @@ fn a_written_profiles_file_reruns_to_the_same_results() {
     // The CSV holds the shortest round-trip representation of every number: identical results.
     assert_eq!(read(&first), read(&second));
 }
+
+#[test]
+fn full_examples_give_their_headline_numbers() {
+    let text = std::fs::read_to_string(repo_root().join("examples/study-thesis.toml")).unwrap();
+    let (_, v) = run_study("study-thesis-full", &text, "2");
+    assert!((mean(&v, "ballasted", "baseline", None) - 92.51).abs() < 0.006);
+    assert!((mean(&v, "slab", "baseline", None) - 101.56).abs() < 0.006);
+    let text = std::fs::read_to_string(repo_root().join("examples/study-site.toml")).unwrap();
+    let (_, v) = run_study("study-site-full", &text, "2");
+    assert!((mean(&v, "ballasted", "baseline", None) - 78.12).abs() < 0.006);
+    let p = v["variants"][0]["probability_below_required"]
+        .as_f64()
+        .unwrap();
+    assert!((p - 0.587).abs() < 1e-9, "{p}");
+}
