@@ -12,6 +12,24 @@ pub fn write_file(path: &Path, text: &str) -> Result<()> {
     std::fs::write(path, text).with_context(|| format!("cannot write {}", path.display()))
 }
 
+/// Writes `summary` to `out/summary.json`, then prints it on stdout when `json` is set (and
+/// nothing else), else the text report that `report` builds.
+pub fn emit_summary(
+    out: &Path,
+    summary: &serde_json::Value,
+    json: bool,
+    report: impl FnOnce() -> String,
+) -> Result<()> {
+    let text = serde_json::to_string_pretty(summary)?;
+    write_file(&out.join("summary.json"), &text)?;
+    if json {
+        println!("{text}");
+    } else {
+        print!("{}", report());
+    }
+    Ok(())
+}
+
 /// A CSV table: a header row and rows of optional numbers (empty cell for `None`).
 pub fn csv_table(header: &[String], rows: impl Iterator<Item = Vec<Option<f64>>>) -> String {
     let mut out = header.join(",");

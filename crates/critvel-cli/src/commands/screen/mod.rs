@@ -17,7 +17,7 @@ use anyhow::{Context, Result};
 
 use crate::case::screen::Screen;
 use crate::case::Case;
-use crate::output::write_file;
+use crate::output::{emit_summary, write_file};
 use compute::{Row, Status};
 use sites::Site;
 
@@ -85,15 +85,9 @@ pub fn run(case_path: &Path, case: &Case, out: &Path, json: bool) -> Result<()> 
         &out.join("screening.svg"),
     )?;
     let summary = summary::summary(case_path, &setup, &screening, wall);
-    write_file(
-        &out.join("summary.json"),
-        &serde_json::to_string_pretty(&summary)?,
-    )?;
-    if json {
-        println!("{}", serde_json::to_string_pretty(&summary)?);
-    } else {
-        print!("{}", report::report(&setup, &screening, out, wall));
-    }
+    emit_summary(out, &summary, json, || {
+        report::report(&setup, &screening, out, wall)
+    })?;
     Ok(())
 }
 

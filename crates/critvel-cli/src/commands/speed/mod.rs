@@ -16,7 +16,7 @@ use critvel_core::physics::soil::dispersion::ModeSearch;
 use critvel_core::physics::track::Track;
 
 use crate::case::Case;
-use crate::output::{csv_table, write_file};
+use crate::output::{csv_table, emit_summary, write_file};
 
 /// Outcome of the command for the exit code.
 pub enum Outcome {
@@ -53,16 +53,9 @@ pub fn run(case_path: &Path, case: &Case, out: &Path, json: bool) -> Result<Outc
         &out.join("dispersion.svg"),
     )?;
     let summary = summary::summary(case_path, case, profile, track, &result, wall);
-    write_file(
-        &out.join("summary.json"),
-        &serde_json::to_string_pretty(&summary)?,
-    )?;
-
-    if json {
-        println!("{}", serde_json::to_string_pretty(&summary)?);
-    } else {
-        print!("{}", report::report(case, &result, &summary, out));
-    }
+    emit_summary(out, &summary, json, || {
+        report::report(case, &result, &summary, out)
+    })?;
     Ok(if result.critical().is_some() {
         Outcome::Found
     } else {

@@ -21,7 +21,7 @@ use serde_json::{json, Value};
 
 use crate::case::study::{Study, SOIL_POISSON};
 use crate::case::{track, Case};
-use crate::output::{csv_table, json_number, write_file};
+use crate::output::{csv_table, emit_summary, json_number, write_file};
 use crate::progress::Progress;
 
 /// One run of all profiles: a track, possibly with a swept parameter.
@@ -244,15 +244,9 @@ pub fn run(case_path: &Path, case: &Case, out: &Path, json_out: bool) -> Result<
         }
     }
     let summary = summary(case_path, case, &study, &samples, &variants, wall);
-    write_file(
-        &out.join("summary.json"),
-        &serde_json::to_string_pretty(&summary)?,
-    )?;
-    if json_out {
-        println!("{}", serde_json::to_string_pretty(&summary)?);
-    } else {
-        print!("{}", report(case, &study, &samples, &variants, out));
-    }
+    emit_summary(out, &summary, json_out, || {
+        report(case, &study, &samples, &variants, out)
+    })?;
     Ok(())
 }
 
