@@ -1,5 +1,6 @@
 //! Timing of a random-profile study (docs/performance.md): 1000 thesis §4.4 profiles through
-//! the Table 4.1 ballasted track, fundamental mode, 200 frequencies, on all cores (rayon).
+//! the Table 4.1 ballasted track, fundamental mode, 200 frequencies, on all cores (rayon); and
+//! the computing part of a 10 000-site screening.
 //!
 //! Run with `cargo bench -p critvel-core --bench study`.
 
@@ -43,6 +44,18 @@ fn benches(c: &mut Criterion) {
         .collect();
     group.bench_function("critical_speeds/1000_profiles/ballasted", |b| {
         b.iter(|| critical_speeds(black_box(&profiles), &track, &grid, &options))
+    });
+    // The computing part of a 10 000-site screening (critvel screen): one track, the
+    // screening's default grid (0.5-60 Hz, 200 points).
+    let sites: Vec<Profile> = ProfileDistribution::default()
+        .generate(10_000, 7)
+        .unwrap()
+        .into_iter()
+        .map(|s| s.profile)
+        .collect();
+    let screen_grid = linear_grid(0.5, 60.0, 200);
+    group.bench_function("critical_speeds/10000_sites/ballasted", |b| {
+        b.iter(|| critical_speeds(black_box(&sites), &track, &screen_grid, &options))
     });
     group.finish();
 }
