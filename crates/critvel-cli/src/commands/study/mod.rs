@@ -64,12 +64,13 @@ impl Variant {
     }
 }
 
-/// One planned run: a track (possibly with a swept key set) over a set of profiles.
+/// One planned run: a track (possibly with a swept key set) over the study's profiles, or over
+/// modified copies of them (a soil sweep).
 struct Plan {
     track_name: String,
     sweep: Option<(String, f64)>,
     track: Track,
-    profiles: Vec<Profile>,
+    modified_profiles: Option<Vec<Profile>>,
 }
 
 /// The runs of a study: the baseline per track, then each sweep value for each track that has
@@ -87,7 +88,7 @@ fn plan(case: &Case, study: &Study, profiles: &[Profile]) -> Result<Vec<Plan>> {
             track_name: named.name.clone(),
             sweep: None,
             track: named.track.clone(),
-            profiles: profiles.to_vec(),
+            modified_profiles: None,
         })
         .collect();
     for sweep in &study.sweeps {
@@ -106,7 +107,7 @@ fn plan(case: &Case, study: &Study, profiles: &[Profile]) -> Result<Vec<Plan>> {
                         .map(|p| p.with_poisson_ratio(v))
                         .collect::<Result<Vec<_>, _>>()
                         .map_err(|e| anyhow!("study sweep {SOIL_POISSON}: {e}"))?;
-                    (named.track.clone(), p)
+                    (named.track.clone(), Some(p))
                 } else {
                     let mut section = raw.clone();
                     section.set(&sweep.parameter, v).map_err(|e| anyhow!(e))?;
@@ -126,13 +127,13 @@ fn plan(case: &Case, study: &Study, profiles: &[Profile]) -> Result<Vec<Plan>> {
                         "study sweep {} = {v} on track \"{}\"",
                         sweep.parameter, named.name
                     );
-                    (track(&table, &section)?, profiles.to_vec())
+                    (track(&table, &section)?, None)
                 };
                 out.push(Plan {
                     track_name: named.name.clone(),
                     sweep: Some((sweep.parameter.clone(), v)),
                     track,
-                    profiles: profs,
+                    modified_profiles: profs,
                 });
             }
         }
@@ -195,8 +196,9 @@ pub fn run(case_path: &Path, case: &Case, out: &Path, json_out: bool) -> Result<
     let variants: Vec<Variant> = runs
         .into_iter()
         .map(|p| {
-            let outcomes = critical_speeds(&p.profiles, &p.track, &case.frequencies, &options);
-            progress.inc(p.profiles.len() as u64);
+            let profs = p.modified_profiles.as_deref().unwrap_or(&profiles);
+            let outcomes = critical_speeds(profs, &p.track, &case.frequencies, &options);
+            progress.inc(profs.len() as u64);
             Variant {
                 track: p.track_name,
                 parameter: p.sweep.as_ref().map(|s| s.0.clone()),
