@@ -43,7 +43,14 @@ fn benches(c: &mut Criterion) {
         .map(|s| s.profile)
         .collect();
     group.bench_function("critical_speeds/1000_profiles/ballasted", |b| {
-        b.iter(|| critical_speeds(black_box(&profiles), &track, &grid, &options))
+        b.iter(|| {
+            critical_speeds(
+                black_box(&profiles),
+                std::slice::from_ref(&track),
+                &grid,
+                &options,
+            )
+        })
     });
     // The computing part of a 10 000-site screening (critvel screen): one track, the
     // screening's default grid (0.5-60 Hz, 200 points).
@@ -55,7 +62,14 @@ fn benches(c: &mut Criterion) {
         .collect();
     let screen_grid = linear_grid(0.5, 60.0, 200);
     group.bench_function("critical_speeds/10000_sites/ballasted", |b| {
-        b.iter(|| critical_speeds(black_box(&sites), &track, &screen_grid, &options))
+        b.iter(|| {
+            critical_speeds(
+                black_box(&sites),
+                std::slice::from_ref(&track),
+                &screen_grid,
+                &options,
+            )
+        })
     });
     group.finish();
 }

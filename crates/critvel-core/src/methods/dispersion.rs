@@ -107,21 +107,94 @@ pub enum DispersionError {
 }
 
 /// Runs the dispersion method for `track` on `profile` over `frequencies` (Hz, ascending).
+/// For several tracks on one soil, build a [`SoilDispersion`] once and call
+/// [`SoilDispersion::with_track`] for each.
 pub fn critical_speed(
     profile: &Profile,
     track: &Track,
     frequencies: &[f64],
     options: &DispersionOptions,
 ) -> Result<DispersionResult, DispersionError> {
-    check_grid(frequencies)?;
-    match options.formulation {
-        Formulation::FastDelta => run(
-            &FastDelta::new(profile),
+    SoilDispersion::new(profile, frequencies, options)?.with_track(track)
+}
+
+/// The secular function of the chosen formulation.
+#[derive(Debug, Clone)]
+enum SoilFunction {
+    FastDelta(FastDelta),
+    Compound(Compound),
+}
+
+impl SecularFunction for SoilFunction {
+    fn value(&self, c: f64, omega: f64) -> f64 {
+        match self {
+            Self::FastDelta(f) => f.value(c, omega),
+            Self::Compound(f) => f.value(c, omega),
+        }
+    }
+
+    fn profile(&self) -> &Profile {
+        match self {
+            Self::FastDelta(f) => f.profile(),
+            Self::Compound(f) => f.profile(),
+        }
+    }
+
+    fn search_range(&self) -> (f64, f64) {
+        match self {
+            Self::FastDelta(f) => f.search_range(),
+            Self::Compound(f) => f.search_range(),
+        }
+    }
+}
+
+/// The soil half of the dispersion method for one profile: its secular function and its
+/// Rayleigh-mode curves on a frequency grid. The soil does not depend on the track (ch. 4 is
+/// uncoupled), so the curves are computed once and shared by every track and track variant.
+#[derive(Debug, Clone)]
+pub struct SoilDispersion {
+    func: SoilFunction,
+    frequencies: Vec<f64>,
+    search: ModeSearch,
+    curves: Vec<Vec<Option<f64>>>,
+}
+
+impl SoilDispersion {
+    /// The Rayleigh-mode curves of `profile` on `frequencies` (Hz, strictly increasing).
+    pub fn new(
+        profile: &Profile,
+        frequencies: &[f64],
+        options: &DispersionOptions,
+    ) -> Result<Self, DispersionError> {
+        check_grid(frequencies)?;
+        let func = match options.formulation {
+            Formulation::FastDelta => SoilFunction::FastDelta(FastDelta::new(profile)),
+            Formulation::Compound => SoilFunction::Compound(Compound::new(profile)),
+        };
+        let curves = options.search.curves(&func, frequencies)?;
+        Ok(Self {
+            func,
+            frequencies: frequencies.to_vec(),
+            search: options.search,
+            curves,
+        })
+    }
+
+    /// The mode curves: `curves()[m][i]` is mode m at grid frequency i (m/s), `None` below
+    /// its cut-off.
+    pub fn curves(&self) -> &[Vec<Option<f64>>] {
+        &self.curves
+    }
+
+    /// The dispersion method for `track` on this soil.
+    pub fn with_track(&self, track: &Track) -> Result<DispersionResult, DispersionError> {
+        run(
+            &self.func,
             track,
-            frequencies,
-            &options.search,
-        ),
-        Formulation::Compound => run(&Compound::new(profile), track, frequencies, &options.search),
+            &self.frequencies,
+            &self.search,
+            &self.curves,
+        )
     }
 }
 
@@ -148,12 +221,13 @@ fn run<F: SecularFunction>(
     track: &Track,
     frequencies: &[f64],
     search: &ModeSearch,
+    soil: &[Vec<Option<f64>>],
 ) -> Result<DispersionResult, DispersionError> {
     let track_curve: Vec<TrackRoots> = frequencies
         .iter()
         .map(|&f| track.phase_velocities(f))
         .collect();
-    let soil = search.curves(func, frequencies)?;
+    let soil = soil.to_vec();
     let (crossings, unlocated) =
         locate_crossings(func, track, frequencies, search, &track_curve, &soil);
     let mut result = DispersionResult {

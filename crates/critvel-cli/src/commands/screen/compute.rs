@@ -3,7 +3,7 @@
 //! input order, so the results do not depend on the thread count.
 
 use critvel_core::methods::dispersion::{
-    critical_speed, Crossing, DispersionOptions, PERMISSIBLE_FRACTION,
+    Crossing, DispersionOptions, SoilDispersion, PERMISSIBLE_FRACTION,
 };
 use critvel_core::physics::soil::dispersion::{Formulation, ModeSearch};
 use critvel_core::physics::track::Track;
@@ -96,13 +96,19 @@ pub fn screen(
         .par_iter()
         .enumerate()
         .flat_map_iter(|(i, site)| {
+            // The site's soil curves, computed once for all tracks.
+            let soil = site
+                .soil
+                .as_ref()
+                .map_err(|e| format!("invalid site: {e}"))
+                .and_then(|p| {
+                    SoilDispersion::new(p, frequencies, &options)
+                        .map_err(|e| format!("dispersion method failed: {e}"))
+                });
             let rows: Vec<Row> = tracks
                 .iter()
                 .enumerate()
-                .map(|(t, track)| {
-                    let c = critical(site, &track.track, frequencies, &options);
-                    Row::new(i, t, c, line_speed)
-                })
+                .map(|(t, track)| Row::new(i, t, critical(&soil, &track.track), line_speed))
                 .collect();
             progress.inc(1);
             rows
@@ -114,17 +120,10 @@ pub fn screen(
 
 /// The critical crossing of `track` on the site's soil, or why there is none (with the
 /// warnings of `critvel speed`, e.g. where the soil mode is not trapped).
-fn critical(
-    site: &Site,
-    track: &Track,
-    frequencies: &[f64],
-    options: &DispersionOptions,
-) -> Result<Crossing, String> {
-    let profile = site
-        .soil
-        .as_ref()
-        .map_err(|e| format!("invalid site: {e}"))?;
-    let result = critical_speed(profile, track, frequencies, options)
+fn critical(soil: &Result<SoilDispersion, String>, track: &Track) -> Result<Crossing, String> {
+    let soil = soil.as_ref().map_err(String::clone)?;
+    let result = soil
+        .with_track(track)
         .map_err(|e| format!("dispersion method failed: {e}"))?;
     result.critical().ok_or_else(|| {
         std::iter::once(no_crossing_message(&result))

@@ -64,18 +64,24 @@ impl Variant {
     }
 }
 
-/// One planned run: a track (possibly with a swept key set) over the study's profiles, or over
-/// modified copies of them (a soil sweep).
+/// One planned run: a track (possibly with a swept key set) over a soil set.
 struct Plan {
     track_name: String,
     sweep: Option<(String, f64)>,
     track: Track,
-    modified_profiles: Option<Vec<Profile>>,
+    /// Index into the soil sets: 0 = the study's profiles, k > 0 = a soil-sweep value.
+    soil: usize,
 }
 
-/// The runs of a study: the baseline per track, then each sweep value for each track that has
-/// the swept key.
-fn plan(case: &Case, study: &Study, profiles: &[Profile]) -> Result<Vec<Plan>> {
+/// The runs of a study (the baseline per track, then each sweep value for each track that has
+/// the swept key) and the soil sets they run on: the study's profiles first, then one modified
+/// copy per soil-sweep value (shared by all tracks).
+fn plan(
+    case: &Case,
+    study: &Study,
+    profiles: &[Profile],
+) -> Result<(Vec<Plan>, Vec<Vec<Profile>>)> {
+    let mut soils: Vec<Vec<Profile>> = vec![profiles.to_vec()];
     let raw_tracks: Vec<_> = match (&case.raw.track, &case.raw.tracks) {
         (Some(t), _) => vec![t.clone()],
         (None, Some(ts)) => ts.clone(),
@@ -88,11 +94,23 @@ fn plan(case: &Case, study: &Study, profiles: &[Profile]) -> Result<Vec<Plan>> {
             track_name: named.name.clone(),
             sweep: None,
             track: named.track.clone(),
-            modified_profiles: None,
+            soil: 0,
         })
         .collect();
     for sweep in &study.sweeps {
         let mut used = false;
+        // A soil sweep: one modified copy of the profiles per value, for every track.
+        let first_soil = soils.len();
+        if sweep.parameter == SOIL_POISSON {
+            for &v in &sweep.values {
+                let p = profiles
+                    .iter()
+                    .map(|p| p.with_poisson_ratio(v))
+                    .collect::<Result<Vec<_>, _>>()
+                    .map_err(|e| anyhow!("study sweep {SOIL_POISSON}: {e}"))?;
+                soils.push(p);
+            }
+        }
         for (named, raw) in case.tracks.iter().zip(&raw_tracks) {
             let soil = sweep.parameter == SOIL_POISSON;
             // A key the track's kind does not have (ballast_height on a slab) skips the track.
@@ -100,14 +118,9 @@ fn plan(case: &Case, study: &Study, profiles: &[Profile]) -> Result<Vec<Plan>> {
                 continue;
             }
             used = true;
-            for &v in &sweep.values {
-                let (track, profs) = if soil {
-                    let p = profiles
-                        .iter()
-                        .map(|p| p.with_poisson_ratio(v))
-                        .collect::<Result<Vec<_>, _>>()
-                        .map_err(|e| anyhow!("study sweep {SOIL_POISSON}: {e}"))?;
-                    (named.track.clone(), Some(p))
+            for (j, &v) in sweep.values.iter().enumerate() {
+                let (track, soil_set) = if soil {
+                    (named.track.clone(), first_soil + j)
                 } else {
                     let mut section = raw.clone();
                     section.set(&sweep.parameter, v).map_err(|e| anyhow!(e))?;
@@ -127,13 +140,13 @@ fn plan(case: &Case, study: &Study, profiles: &[Profile]) -> Result<Vec<Plan>> {
                         "study sweep {} = {v} on track \"{}\"",
                         sweep.parameter, named.name
                     );
-                    (track(&table, &section)?, None)
+                    (track(&table, &section)?, 0)
                 };
                 out.push(Plan {
                     track_name: named.name.clone(),
                     sweep: Some((sweep.parameter.clone(), v)),
                     track,
-                    modified_profiles: profs,
+                    soil: soil_set,
                 });
             }
         }
@@ -144,7 +157,7 @@ fn plan(case: &Case, study: &Study, profiles: &[Profile]) -> Result<Vec<Plan>> {
             );
         }
     }
-    Ok(out)
+    Ok((out, soils))
 }
 
 fn applies(kind: &str, key: &str) -> bool {
@@ -191,20 +204,30 @@ pub fn run(case_path: &Path, case: &Case, out: &Path, json_out: bool) -> Result<
         },
         formulation: case.formulation,
     };
-    let runs = plan(case, &study, &profiles)?;
-    let progress = Progress::new((runs.len() * profiles.len()) as u64, "study");
+    let (runs, soils) = plan(case, &study, &profiles)?;
+    let progress = Progress::new(runs.len() as u64 * profiles.len() as u64, "study");
+    // One soil computation per profile and soil set, shared by all the runs on that set.
+    let mut outcomes: Vec<Option<Vec<Result<Crossing, String>>>> = vec![None; runs.len()];
+    for (k, soil) in soils.iter().enumerate() {
+        let members: Vec<usize> = (0..runs.len()).filter(|&i| runs[i].soil == k).collect();
+        let tracks: Vec<Track> = members.iter().map(|&i| runs[i].track.clone()).collect();
+        for (i, o) in
+            members
+                .iter()
+                .zip(critical_speeds(soil, &tracks, &case.frequencies, &options))
+        {
+            outcomes[*i] = Some(o);
+        }
+        progress.inc((members.len() * soil.len()) as u64);
+    }
     let variants: Vec<Variant> = runs
         .into_iter()
-        .map(|p| {
-            let profs = p.modified_profiles.as_deref().unwrap_or(&profiles);
-            let outcomes = critical_speeds(profs, &p.track, &case.frequencies, &options);
-            progress.inc(profs.len() as u64);
-            Variant {
-                track: p.track_name,
-                parameter: p.sweep.as_ref().map(|s| s.0.clone()),
-                value: p.sweep.map(|s| s.1),
-                outcomes,
-            }
+        .zip(outcomes)
+        .map(|(p, o)| Variant {
+            track: p.track_name,
+            parameter: p.sweep.as_ref().map(|s| s.0.clone()),
+            value: p.sweep.map(|s| s.1),
+            outcomes: o.unwrap_or_default(),
         })
         .collect();
     progress.finish();
