@@ -55,6 +55,8 @@ pub struct LineChart {
     pub curves: Vec<Curve>,
     pub levels: Vec<Level>,
     pub markers: Vec<Marker>,
+    /// Corner of the legend: upper right where the data leave it free, else lower right.
+    pub legend_upper: bool,
 }
 
 impl LineChart {
@@ -163,7 +165,11 @@ impl LineChart {
             .label_font((FONT, 20))
             .background_style(WHITE.mix(0.9))
             .border_style(BLACK)
-            .position(SeriesLabelPosition::LowerRight)
+            .position(if self.legend_upper {
+                SeriesLabelPosition::UpperRight
+            } else {
+                SeriesLabelPosition::LowerRight
+            })
             .draw()
             .map_err(err)?;
         root.present().map_err(err)?;

@@ -128,6 +128,7 @@ pub(super) fn plot(
         curves,
         levels,
         markers,
+        legend_upper: false,
     }
     .write(png, svg)
 }

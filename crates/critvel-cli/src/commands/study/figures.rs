@@ -70,6 +70,7 @@ pub fn histogram(variants: &[Variant], png: &Path, svg: &Path) -> Result<()> {
         curves,
         levels: Vec::new(),
         markers: Vec::new(),
+        legend_upper: true,
     }
     .write(png, svg)
 }
@@ -154,6 +155,7 @@ pub fn sweep(
         curves,
         levels: Vec::new(),
         markers: Vec::new(),
+        legend_upper: false,
     }
     .write(png, svg)
 }
