@@ -10,11 +10,14 @@
 //!   the track ([`physics::track`]: ballasted eq. 4.1 and slab eq. 4.2 dispersion);
 //! - [`methods`]: the thesis' methods built on the physics — the dispersion method for the
 //!   critical speed (ch. 4) and the quick indicators of ch. 2;
-//! - [`numerics`]: small numerical building blocks (bracketed root finding).
+//! - [`numerics`]: small numerical building blocks (bracketed root finding);
+//! - [`analytical`]: closed-form references (half-space Green's function, Boussinesq,
+//!   Winkler beam) for the tests and the validation record.
 //!
 //! Units are SI throughout: m, s, kg, N, Pa; frequencies in Hz at the interfaces (`omega` in
 //! rad/s only where a function says so); speeds in m/s.
 
+pub mod analytical;
 pub mod error;
 pub mod methods;
 pub mod numerics;

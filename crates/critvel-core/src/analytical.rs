@@ -1,0 +1,143 @@
+//! Closed-form solutions used as independent references by the tests and by
+//! `docs/validation.md` (SPEC §6): the homogeneous half-space's surface Green's function and
+//! its static limit, Boussinesq's point-load settlement, the uniform disk, and the beam on a
+//! Winkler foundation under a moving load. Units SI; a downward load and displacement are
+//! positive.
+
+use num_complex::Complex64 as C64;
+
+use crate::physics::soil::Material;
+
+/// Complex Lamé constants with hysteretic damping, thesis eq. 5.5-5.6 with xi_p = xi_s = xi:
+/// lambda* = lambda (1 + 2 i xi sgn omega), mu* = mu (1 + 2 i xi sgn omega). The sign keeps
+/// u(-k, -omega) = conj u(k, omega), so that time histories are real.
+pub fn damped_lame(material: &Material, omega: f64) -> (C64, C64) {
+    let f = C64::new(1.0, 2.0 * material.damping * omega.signum());
+    (material.lame_lambda() * f, material.shear_modulus() * f)
+}
+
+/// Vertical surface displacement of a homogeneous (damped) half-space under a unit vertical
+/// surface point load, in the wavenumber-frequency domain (m / N x m^2), for the radial
+/// wavenumber `k` (rad/m) and angular frequency `omega` (rad/s) (SPEC §4):
+///
+/// u_zz = -k_s^2 nu_p / (G [(2 k^2 - k_s^2)^2 - 4 k^2 nu_p nu_s]),
+/// nu_p = sqrt(k^2 - k_p^2), nu_s = sqrt(k^2 - k_s^2), k_s = omega / c_s, k_p = omega / c_p,
+///
+/// with the complex moduli of [`damped_lame`] and the branches Re nu >= 0 (decaying with
+/// depth). Singular at the Rayleigh pole k = omega / c_R when undamped; for omega -> 0 it tends
+/// to [`half_space_static_green`].
+pub fn half_space_surface_green(material: &Material, k: f64, omega: f64) -> C64 {
+    if omega == 0.0 {
+        return C64::new(half_space_static_green(material, k), 0.0);
+    }
+    let (lambda, mu) = damped_lame(material, omega);
+    let rho = material.density;
+    let ks2 = rho * omega * omega / mu;
+    let kp2 = rho * omega * omega / (lambda + 2.0 * mu);
+    let k2 = C64::new(k * k, 0.0);
+    let nu_p = principal_decaying(k2 - kp2);
+    let nu_s = principal_decaying(k2 - ks2);
+    let rayleigh = (2.0 * k2 - ks2).powi(2) - 4.0 * k2 * nu_p * nu_s;
+    -ks2 * nu_p / (mu * rayleigh)
+}
+
+/// sqrt with Re >= 0 (the root decaying with depth); for a negative real argument (undamped,
+/// propagating) the root on the positive imaginary axis.
+fn principal_decaying(z: C64) -> C64 {
+    let r = z.sqrt();
+    if r.re < 0.0 {
+        -r
+    } else {
+        r
+    }
+}
+
+/// Static limit of [`half_space_surface_green`]: (1 - nu) / (G k) (m / N x m^2).
+pub fn half_space_static_green(material: &Material, k: f64) -> f64 {
+    (1.0 - material.poisson_ratio) / (material.shear_modulus() * k)
+}
+
+/// Boussinesq: static surface settlement at distance `r` (m) from a vertical point load `p`
+/// (N) on a homogeneous half-space, P (1 - nu) / (2 pi G r) (m). It is the inverse Hankel
+/// transform (1 / 2 pi) int_0^inf u(k) J0(k r) k dk of [`half_space_static_green`].
+pub fn boussinesq_settlement(material: &Material, p: f64, r: f64) -> f64 {
+    p * (1.0 - material.poisson_ratio) / (2.0 * std::f64::consts::PI * material.shear_modulus() * r)
+}
+
+/// Static settlement of the centre of a uniform pressure `q` (Pa) on a disk of radius `a` (m):
+/// 2 q a (1 - nu^2) / E (m).
+pub fn uniform_disk_centre_settlement(material: &Material, q: f64, a: f64) -> f64 {
+    2.0 * q * a * (1.0 - material.poisson_ratio.powi(2)) / material.youngs_modulus
+}
+
+/// Critical speed of an Euler beam (bending stiffness `ei`, N m2; mass `m`, kg/m) on a Winkler
+/// foundation of stiffness `k` (N/m per m): sqrt(2 sqrt(k EI) / m) (m/s), the minimum phase
+/// velocity of its free waves.
+pub fn winkler_critical_speed(k: f64, ei: f64, m: f64) -> f64 {
+    (2.0 * (k * ei).sqrt() / m).sqrt()
+}
+
+/// Peak deflection of the undamped beam on a Winkler foundation under a constant moving load,
+/// relative to the static peak: 1 / sqrt(1 - a^2) for a = speed / critical speed < 1.
+pub fn winkler_undamped_daf(speed_ratio: f64) -> f64 {
+    1.0 / (1.0 - speed_ratio * speed_ratio).sqrt()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn soil(damping: f64) -> Material {
+        Material::new(75e6, 0.40, 2000.0, damping).unwrap()
+    }
+
+    #[test]
+    fn static_limit_and_rayleigh_pole() {
+        let m = soil(0.0);
+        for k in [0.05, 0.5, 3.0] {
+            let low = half_space_surface_green(&m, k, 1e-4 * k * m.shear_wave_speed());
+            let st = half_space_static_green(&m, k);
+            assert!(
+                (low.re / st - 1.0).abs() < 1e-6 && low.im.abs() < 1e-9 * st,
+                "{k}: {low} vs {st}"
+            );
+        }
+        // The denominator vanishes at k = omega / c_R: |u| grows without bound.
+        let omega = 2.0 * std::f64::consts::PI * 10.0;
+        let kr = omega / m.rayleigh_wave_speed();
+        let near = half_space_surface_green(&m, kr * (1.0 + 1e-7), omega).norm();
+        let away = half_space_surface_green(&m, kr * 1.2, omega).norm();
+        assert!(near > 1e4 * away, "{near} vs {away}");
+    }
+
+    #[test]
+    fn hermitian_symmetry_with_hysteretic_damping() {
+        // u(-k, -omega) = conj u(k, omega): the function depends on k^2, and the damping sign
+        // follows sgn omega.
+        let m = soil(0.05);
+        for (k, w) in [(0.3, 20.0), (1.0, 60.0), (2.0, 5.0)] {
+            let u = half_space_surface_green(&m, k, w);
+            let v = half_space_surface_green(&m, -k, -w);
+            assert!((u.conj() - v).norm() < 1e-12 * u.norm(), "{u} vs {v}");
+            assert!(u.im.abs() > 0.0, "damping makes the response complex");
+        }
+    }
+
+    #[test]
+    fn winkler_and_static_formulas() {
+        // k = 40 MN/m2, EI = 12.9 MN m2, m = 610 kg/m: c_cr = sqrt(2 sqrt(k EI) / m).
+        let c = winkler_critical_speed(40e6, 12.9e6, 610.0);
+        assert!((c - (2.0 * (40e6_f64 * 12.9e6).sqrt() / 610.0).sqrt()).abs() < 1e-12);
+        assert!((winkler_undamped_daf(0.5) - 1.1547005383792517).abs() < 1e-12);
+        // Boussinesq and the disk scale as 1/r and a.
+        let m = soil(0.0);
+        assert!(
+            (boussinesq_settlement(&m, 1e5, 2.0) * 2.0 - boussinesq_settlement(&m, 1e5, 1.0)).abs()
+                < 1e-18
+        );
+        let g = m.shear_modulus();
+        assert!(
+            (uniform_disk_centre_settlement(&m, 1e5, 1.0) - 1e5 * (1.0 - 0.4) / g).abs() < 1e-15
+        );
+    }
+}
