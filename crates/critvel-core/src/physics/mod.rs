@@ -1,4 +1,5 @@
-//! Physical models: the layered soil and the railway track.
+//! Physical models: the layered soil, the railway track and the train.
 
 pub mod soil;
 pub mod track;
+pub mod train;
