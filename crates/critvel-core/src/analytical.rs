@@ -37,7 +37,19 @@ pub fn half_space_surface_green(material: &Material, k: f64, omega: f64) -> C64 
     let k2 = C64::new(k * k, 0.0);
     let nu_p = principal_decaying(k2 - kp2);
     let nu_s = principal_decaying(k2 - ks2);
-    let rayleigh = (2.0 * k2 - ks2).powi(2) - 4.0 * k2 * nu_p * nu_s;
+    // The Rayleigh function R = (2k^2 - k_s^2)^2 - 4 k^2 nu_p nu_s. At low frequency its O(k^4)
+    // terms cancel (R is O(omega^2)); there it is rationalised so that they cancel exactly:
+    // R = [(2x - s)^4 - 16 x^2 (x - p)(x - s)] / [(2x - s)^2 + 4 x nu_p nu_s], x = k^2,
+    // s = k_s^2, p = k_p^2 (the denominator has no zero for s << x).
+    let (x, s, p) = (k2, ks2, kp2);
+    let rayleigh = if s.norm() < 0.01 * k * k {
+        let numerator = 16.0 * x.powi(3) * (p - s) + 8.0 * x * x * s * (3.0 * s - 2.0 * p)
+            - 8.0 * x * s.powi(3)
+            + s.powi(4);
+        numerator / ((2.0 * x - s).powi(2) + 4.0 * x * nu_p * nu_s)
+    } else {
+        (2.0 * x - s).powi(2) - 4.0 * x * nu_p * nu_s
+    };
     -ks2 * nu_p / (mu * rayleigh)
 }
 

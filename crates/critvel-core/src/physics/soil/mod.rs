@@ -3,6 +3,7 @@
 
 pub mod dispersion;
 pub mod rayleigh;
+pub mod thin_layer;
 
 use crate::error::{non_negative, positive, ParameterError};
 
