@@ -2,6 +2,7 @@
 //! profiles over a half-space, and their Rayleigh-wave dispersion ([`dispersion`]).
 
 pub mod dispersion;
+pub mod equivalent_stiffness;
 pub mod rayleigh;
 pub mod thin_layer;
 
