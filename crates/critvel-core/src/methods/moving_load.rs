@@ -1,0 +1,128 @@
+//! Constant axle loads moving at speed c along an infinite, x-invariant track (thesis §5.2,
+//! eq. 5.7 with Omega = 0): the rail displacement in the frame moving with the train, by an
+//! inverse FFT over the wavenumber k1.
+//!
+//! Conventions: the spatial transform is f(k1) = int f(x) e^{+i k1 x} dx and the track's
+//! receptance H(k1, omega) is the displacement per unit force e^{i omega t} (damping as
+//! + i omega c). A load P moving as delta(x - c t + d) (d behind the front) has the transform
+//! P e^{i k1 (c t - d)}, i.e. it drives each wavenumber at omega = k1 c (the thesis writes
+//! omega = -k1 c with the opposite sign of the transform). In the moving frame xi = x - c t,
+//!
+//! u(xi) = (1 / 2 pi) int H(k1, k1 c) sum_j P_j e^{-i k1 d_j} e^{-i k1 xi} dk1,
+//!
+//! evaluated on n wavenumbers spaced dk (FFT order), which gives u on n points spaced
+//! 2 pi / (n dk) over a periodic window of length 2 pi / dk: the window must be much longer than
+//! the train plus the decay length of the response.
+
+use num_complex::Complex64 as C64;
+use rustfft::FftPlanner;
+
+/// The rail displacement in the moving frame: `xi[m]` (m, xi = x - c t, negative behind the
+/// front) and `displacement[m]` (m, downward positive), ascending in xi.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MovingFrameResponse {
+    /// Positions relative to the train front (m).
+    pub xi: Vec<f64>,
+    /// Displacement (m).
+    pub displacement: Vec<f64>,
+}
+
+/// The response to `loads` (position behind the front, m; load, N) moving at `speed` (m/s)
+/// over a track of receptance `receptance(k1, omega)` (m/N per m, see module docs), on `n`
+/// wavenumbers (a power of two) spaced `dk` (rad/m).
+pub fn moving_frame_response(
+    receptance: impl Fn(f64, f64) -> C64,
+    loads: &[(f64, f64)],
+    speed: f64,
+    n: usize,
+    dk: f64,
+) -> MovingFrameResponse {
+    let mut spectrum: Vec<C64> = (0..n)
+        .map(|j| {
+            let k = if j < n / 2 {
+                j as f64
+            } else {
+                j as f64 - n as f64
+            } * dk;
+            let forcing: C64 = loads.iter().map(|&(d, p)| C64::from_polar(p, -k * d)).sum();
+            receptance(k, k * speed) * forcing
+        })
+        .collect();
+    FftPlanner::new().plan_fft_forward(n).process(&mut spectrum);
+    let dxi = 2.0 * std::f64::consts::PI / (n as f64 * dk);
+    let scale = dk / (2.0 * std::f64::consts::PI);
+    // FFT order to ascending xi: indices n/2..n are the negative positions.
+    let order = (n / 2..n).chain(0..n / 2);
+    let (xi, displacement) = order
+        .map(|m| {
+            let x = if m < n / 2 {
+                m as f64
+            } else {
+                m as f64 - n as f64
+            } * dxi;
+            (x, spectrum[m].re * scale)
+        })
+        .unzip();
+    MovingFrameResponse { xi, displacement }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::analytical::{winkler_critical_speed, winkler_undamped_daf};
+
+    const EI: f64 = 12.9e6;
+    const MASS: f64 = 610.0;
+    const KW: f64 = 40e6;
+
+    fn winkler(k: f64, omega: f64) -> C64 {
+        C64::new(1.0, 0.0) / C64::new(EI * k.powi(4) + KW - MASS * omega * omega, 0.0)
+    }
+
+    fn peak(speed: f64) -> f64 {
+        let r = moving_frame_response(winkler, &[(0.0, 100e3)], speed, 1 << 14, 0.01);
+        r.displacement.iter().fold(0.0_f64, |a, &b| a.max(b))
+    }
+
+    #[test]
+    fn quasi_static_peak_is_the_winkler_beam_deflection() {
+        // Static beam on elastic foundation: w_max = P / (8 EI beta^3), beta = (k / 4EI)^(1/4).
+        let beta = (KW / (4.0 * EI)).powf(0.25);
+        let exact = 100e3 / (8.0 * EI * beta.powi(3));
+        let w = peak(1e-3);
+        assert!((w / exact - 1.0).abs() < 1e-3, "{w} vs {exact}");
+    }
+
+    #[test]
+    fn undamped_dynamic_amplification_matches_the_closed_form() {
+        let c_cr = winkler_critical_speed(KW, EI, MASS);
+        let stat = peak(1e-3);
+        for a in [0.5, 0.9] {
+            let daf = peak(a * c_cr) / stat;
+            let exact = winkler_undamped_daf(a);
+            assert!(
+                (daf / exact - 1.0).abs() < 0.01,
+                "a = {a}: {daf} vs {exact}"
+            );
+        }
+    }
+
+    #[test]
+    fn two_loads_superpose_and_sit_where_they_act() {
+        // dk = 2 pi / 256 m: the grid step in xi is 256 / 8192 = 1/32 m, so 10 m is on the grid.
+        let dk = 2.0 * std::f64::consts::PI / 256.0;
+        let one = moving_frame_response(winkler, &[(0.0, 100e3)], 20.0, 1 << 13, dk);
+        let loads = [(0.0, 100e3), (10.0, 100e3)];
+        let two = moving_frame_response(winkler, &loads, 20.0, 1 << 13, dk);
+        let at = |r: &MovingFrameResponse, x: f64| {
+            let i = r.xi.iter().position(|&v| (v - x).abs() < 1e-9).unwrap();
+            r.displacement[i]
+        };
+        // The second load acts 10 m behind the front: the response there is as large as at the
+        // front; at the front it adds the single load's response 10 m ahead of it.
+        let scale = at(&one, 0.0);
+        assert!((at(&two, -10.0) - at(&two, 0.0)).abs() < 0.02 * scale);
+        let superposed = at(&one, 0.0) + at(&one, 10.0);
+        assert!((at(&two, 0.0) - superposed).abs() < 1e-9 * scale);
+    }
+}
