@@ -3,8 +3,8 @@
 //! inverse FFT over the wavenumber k1.
 //!
 //! Conventions: the spatial transform is f(k1) = int f(x) e^{+i k1 x} dx and the track's
-//! receptance H(k1, omega) is the displacement per unit force e^{i omega t} (damping as
-//! + i omega c). A load P moving as delta(x - c t + d) (d behind the front) has the transform
+//! receptance H(k1, omega) is the displacement per unit force e^{i omega t} (a viscous damper
+//! c adds i omega c to the stiffness). A load P moving as delta(x - c t + d) (d behind the front) has the transform
 //! P e^{i k1 (c t - d)}, i.e. it drives each wavenumber at omega = k1 c (the thesis writes
 //! omega = -k1 c with the opposite sign of the transform). In the moving frame xi = x - c t,
 //!
