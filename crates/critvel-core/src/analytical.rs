@@ -55,7 +55,7 @@ pub fn half_space_surface_green(material: &Material, k: f64, omega: f64) -> C64 
 
 /// sqrt with Re >= 0 (the root decaying with depth); for a negative real argument (undamped,
 /// propagating) the root on the positive imaginary axis.
-fn principal_decaying(z: C64) -> C64 {
+pub(crate) fn principal_decaying(z: C64) -> C64 {
     let r = z.sqrt();
     if r.re < 0.0 {
         -r

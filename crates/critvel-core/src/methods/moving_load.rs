@@ -39,11 +39,7 @@ pub fn moving_frame_response(
 ) -> MovingFrameResponse {
     let mut spectrum: Vec<C64> = (0..n)
         .map(|j| {
-            let k = if j < n / 2 {
-                j as f64
-            } else {
-                j as f64 - n as f64
-            } * dk;
+            let k = signed_index(j, n) * dk;
             let forcing: C64 = loads.iter().map(|&(d, p)| C64::from_polar(p, -k * d)).sum();
             receptance(k, k * speed) * forcing
         })
@@ -55,15 +51,20 @@ pub fn moving_frame_response(
     let order = (n / 2..n).chain(0..n / 2);
     let (xi, displacement) = order
         .map(|m| {
-            let x = if m < n / 2 {
-                m as f64
-            } else {
-                m as f64 - n as f64
-            } * dxi;
+            let x = signed_index(m, n) * dxi;
             (x, spectrum[m].re * scale)
         })
         .unzip();
     MovingFrameResponse { xi, displacement }
+}
+
+/// The signed frequency index of FFT slot `j` of `n`: j below n/2, j - n from n/2 on.
+fn signed_index(j: usize, n: usize) -> f64 {
+    if j < n / 2 {
+        j as f64
+    } else {
+        j as f64 - n as f64
+    }
 }
 
 #[cfg(test)]

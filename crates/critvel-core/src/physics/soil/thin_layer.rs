@@ -20,7 +20,7 @@
 use num_complex::Complex64 as C64;
 
 use super::Profile;
-use crate::analytical::damped_lame;
+use crate::analytical::{damped_lame, principal_decaying};
 
 type M2 = [[C64; 2]; 2];
 
@@ -129,21 +129,12 @@ fn sublayer_blocks(s: &Sublayer, k: f64, omega: f64) -> (M2, M2, M2) {
 fn half_space_stiffness(l: C64, m: C64, rho: f64, k: f64, omega: f64) -> M2 {
     let p = l + 2.0 * m;
     let ks2 = omega * omega * rho / m;
-    let nu_p = decaying_root(k * k - omega * omega * rho / p);
-    let nu_s = decaying_root(k * k - ks2);
+    let nu_p = principal_decaying(k * k - omega * omega * rho / p);
+    let nu_s = principal_decaying(k * k - ks2);
     let kappa = m / p;
     let q = (k * k + nu_p * nu_s) / (k * k * (1.0 + kappa) - kappa * ks2);
     let off = m * k * (2.0 - q);
     [[m * nu_p * q, off], [off, m * nu_s * q]]
-}
-
-fn decaying_root(z: C64) -> C64 {
-    let r = z.sqrt();
-    if r.re < 0.0 {
-        -r
-    } else {
-        r
-    }
 }
 
 fn add(a: &mut M2, b: &M2) {
