@@ -61,6 +61,19 @@ enum Command {
     /// histogram.png/svg and one sweep-<parameter>.png/svg per sweep. The same seed gives the
     /// same results.csv on any number of threads.
     Study(CommonArgs),
+    /// DAF curve of a moving train by the semi-analytical method (thesis ch. 5).
+    ///
+    /// Runs the train of [train] (builtin = "x2000" or an axles list; reversed; coach_length)
+    /// at every speed of [daf] speeds over the track ([track]: ballasted eq. 4.1, slab eq. 4.2
+    /// or a bare rail beam) on the layered soil ([[soil.layers]], thin-layer Green's functions
+    /// coupled by the equivalent stiffness of eq. 4.3) or on a Winkler bed ([foundation]), in
+    /// the wavenumber domain with inverse FFT (wavenumber grid chosen from the train, track
+    /// and soil unless given). Per-speed soil modulus factors: [[daf.modulus_factors]].
+    /// Writes histories.csv (speed,time,displacement: the rail at a fixed point), peaks.csv
+    /// (speed,max_downward,max_upward,daf; downward positive), summary.json (speeds of the
+    /// largest settlement and uplift, the DAF curve, the dispersion-method critical speed of the
+    /// same case for comparison), histories.png/svg and peaks.png/svg.
+    Daf(CommonArgs),
 }
 
 #[derive(Args)]
@@ -101,6 +114,11 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
         Command::Study(args) => {
             let case = case::Case::load(&args.case)?;
             commands::study::run(&args.case, &case, &out_dir(&args), args.json)?;
+            Ok(ExitCode::SUCCESS)
+        }
+        Command::Daf(args) => {
+            let case = case::Case::load(&args.case)?;
+            commands::daf::run(&args.case, &case, &out_dir(&args), args.json)?;
             Ok(ExitCode::SUCCESS)
         }
         Command::Screen(args) => {

@@ -207,3 +207,100 @@ fn unreadable_or_malformed_file() {
         &["TOML parse error", "line 1"],
     );
 }
+
+/// Profile 3 with its `[track]` table replaced by `table` (which starts with `[track]`).
+fn with_track(table: &str) -> String {
+    let case = profile3_case();
+    let old = &case[case.find("[track]").unwrap()..case.find("[train]").unwrap()];
+    case.replace(old, &format!("{table}\n"))
+}
+
+const BEAM: &str = "[track]\nkind = \"beam\"\nrail_bending_stiffness = 12.9e6\nrail_mass = 120.0\n";
+
+const LAYERED_SLAB: &str = "[track]\nkind = \"slab\"\nrail_bending_stiffness = 12.9e6\n\
+    rail_mass = 120.0\nrailpad_stiffness = 500e6\nhalf_width = 1.25\n\
+    slab_layers = [{ height = 0.54, youngs_modulus = 34e9, density = 2400.0 }, \
+    { height = 0.33, youngs_modulus = 5e9, density = 2400.0 }]\n";
+
+#[test]
+fn beam_track_keys() {
+    expect_error(
+        &with_track(&format!("{BEAM}ballast_height = 0.35\n")),
+        &["track.ballast_height is not a key of a beam track"],
+    );
+    expect_error(
+        &with_track(&format!("{BEAM}railpad_stiffness = 500e6\n")),
+        &["track.railpad_stiffness is not a key of a beam track"],
+    );
+    expect_error(
+        &with_track(&BEAM.replace("rail_mass = 120.0\n", "")),
+        &["track.rail_mass is missing", "kind = \"beam\""],
+    );
+    expect_error(
+        &with_track(&format!("{BEAM}foundation_stiffness = -1.0\n")),
+        &["track: foundation_stiffness = -1", ">= 0"],
+    );
+    expect_error(
+        &profile3_case().replace("kind = \"ballasted\"", "kind = \"floating\""),
+        &["\"ballasted\", \"slab\" or \"beam\""],
+    );
+}
+
+#[test]
+fn ballast_damping_range_and_kind() {
+    expect_error(
+        &profile3_case().replace(
+            "ballast_alpha = 0.5",
+            "ballast_alpha = 0.5\nballast_damping = 0.7",
+        ),
+        &["track: ballast_damping = 0.7", "< 0.5"],
+    );
+    expect_error(
+        &profile3_case().replace(
+            "ballast_alpha = 0.5",
+            "ballast_alpha = 0.5\nballast_damping = -0.1",
+        ),
+        &["track: ballast_damping = -0.1", ">= 0"],
+    );
+    expect_error(
+        &with_track(&format!("{LAYERED_SLAB}ballast_damping = 0.05\n")),
+        &["track.ballast_damping is not a key of a slab track"],
+    );
+}
+
+#[test]
+fn slab_layers_entries_and_exclusions() {
+    expect_error(
+        &with_track(&LAYERED_SLAB.replace("height = 0.33", "height = -0.33")),
+        &["track.slab_layers[2].height = -0.33", "> 0"],
+    );
+    expect_error(
+        &with_track(&LAYERED_SLAB.replace("youngs_modulus = 34e9", "youngs_modulus = nan")),
+        &["track.slab_layers[1].youngs_modulus = NaN"],
+    );
+    expect_error(
+        &with_track(&LAYERED_SLAB.replace(", density = 2400.0 }]", " }]")),
+        &["missing field `density`"],
+    );
+    expect_error(
+        &with_track(&format!("{LAYERED_SLAB}slab_height = 0.3\n")),
+        &["slab_layers or slab_height, not both"],
+    );
+    expect_error(
+        &with_track(&format!("{LAYERED_SLAB}slab_mass = 5000.0\n")),
+        &["slab_layers or slab_mass, not both"],
+    );
+    expect_error(
+        &with_track(&LAYERED_SLAB.replace("half_width = 1.25\n", "")),
+        &["track.half_width is missing"],
+    );
+    let empty = LAYERED_SLAB[..LAYERED_SLAB.find("slab_layers").unwrap()].to_string();
+    expect_error(
+        &with_track(&format!("{empty}slab_layers = []\n")),
+        &["track.slab_layers is empty"],
+    );
+    expect_error(
+        &with_track(&format!("{BEAM}slab_layers = []\n")),
+        &["track.slab_layers is not a key of a beam track"],
+    );
+}

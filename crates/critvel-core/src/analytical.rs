@@ -12,7 +12,15 @@ use crate::physics::soil::Material;
 /// lambda* = lambda (1 + 2 i xi sgn omega), mu* = mu (1 + 2 i xi sgn omega). The sign keeps
 /// u(-k, -omega) = conj u(k, omega), so that time histories are real.
 pub fn damped_lame(material: &Material, omega: f64) -> (C64, C64) {
-    let f = C64::new(1.0, 2.0 * material.damping * omega.signum());
+    // sgn 0 = 0 (f64::signum would give 1 for +0): the static moduli are real.
+    let sign = if omega > 0.0 {
+        1.0
+    } else if omega < 0.0 {
+        -1.0
+    } else {
+        0.0
+    };
+    let f = C64::new(1.0, 2.0 * material.damping * sign);
     (material.lame_lambda() * f, material.shear_modulus() * f)
 }
 

@@ -2,6 +2,7 @@
 //! errors) and turned into validated physical objects of `critvel-core`. Every error names the
 //! key and the value. The keys are documented in `docs/case-files.md`.
 
+pub mod daf;
 pub mod screen;
 
 use std::path::Path;
@@ -10,7 +11,7 @@ use anyhow::{anyhow, bail, Context, Result};
 use critvel_core::methods::dispersion::linear_grid;
 use critvel_core::physics::soil::dispersion::Formulation;
 use critvel_core::physics::soil::{Layer, Material, Profile};
-use critvel_core::physics::track::{BallastedTrack, SlabTrack, Track};
+use critvel_core::physics::track::{BallastedTrack, BeamTrack, SlabTrack, Track};
 use serde::{Deserialize, Serialize};
 
 pub mod study;
@@ -37,6 +38,10 @@ pub struct CaseFile {
     pub study: Option<study::StudySection>,
     /// Sites file and line speed of `critvel screen`.
     pub screen: Option<screen::ScreenSection>,
+    /// Speeds and numerical settings of `critvel daf`.
+    pub daf: Option<daf::DafSection>,
+    /// A Winkler bed instead of the soil (`critvel daf`).
+    pub foundation: Option<daf::FoundationSection>,
 }
 
 #[derive(Debug, Clone, Deserialize, Serialize)]
@@ -81,12 +86,119 @@ pub struct TrackSection {
     pub ballast_youngs_modulus: Option<f64>,
     pub ballast_density: Option<f64>,
     pub ballast_alpha: Option<f64>,
+    pub ballast_damping: Option<f64>,
     // slab
     pub slab_height: Option<f64>,
     pub slab_youngs_modulus: Option<f64>,
     pub slab_density: Option<f64>,
     pub slab_bending_stiffness: Option<f64>,
     pub slab_mass: Option<f64>,
+    /// Bonded slab layers, top to bottom, instead of the rectangular slab keys.
+    pub slab_layers: Option<Vec<SlabLayerEntry>>,
+}
+
+/// One `slab_layers` entry: a layer of the composite slab, 2b wide.
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct SlabLayerEntry {
+    /// m.
+    pub height: f64,
+    /// Pa.
+    pub youngs_modulus: f64,
+    /// kg/m3.
+    pub density: f64,
+}
+
+/// The track kinds and the physical keys each accepts (every key of [`TrackSection`] but
+/// `name` and `kind`).
+const TRACK_KINDS: [(&str, &[&str]); 3] = [
+    (
+        "ballasted",
+        &[
+            "rail_bending_stiffness",
+            "rail_mass",
+            "railpad_stiffness",
+            "railpad_damping",
+            "half_width",
+            "foundation_stiffness",
+            "sleeper_mass",
+            "ballast_height",
+            "ballast_youngs_modulus",
+            "ballast_density",
+            "ballast_alpha",
+            "ballast_damping",
+        ],
+    ),
+    (
+        "slab",
+        &[
+            "rail_bending_stiffness",
+            "rail_mass",
+            "railpad_stiffness",
+            "railpad_damping",
+            "half_width",
+            "foundation_stiffness",
+            "slab_height",
+            "slab_youngs_modulus",
+            "slab_density",
+            "slab_bending_stiffness",
+            "slab_mass",
+            "slab_layers",
+        ],
+    ),
+    (
+        "beam",
+        &[
+            "rail_bending_stiffness",
+            "rail_mass",
+            "foundation_stiffness",
+        ],
+    ),
+];
+
+/// Whether a track of `kind` has the key `key` (false for an unknown kind).
+pub fn track_kind_has_key(kind: &str, key: &str) -> bool {
+    TRACK_KINDS
+        .iter()
+        .any(|(k, keys)| *k == kind && keys.contains(&key))
+}
+
+impl TrackSection {
+    /// The physical keys given in the table, in declaration order.
+    fn given_keys(&self) -> Vec<&'static str> {
+        [
+            (
+                "rail_bending_stiffness",
+                self.rail_bending_stiffness.is_some(),
+            ),
+            ("rail_mass", self.rail_mass.is_some()),
+            ("railpad_stiffness", self.railpad_stiffness.is_some()),
+            ("railpad_damping", self.railpad_damping.is_some()),
+            ("half_width", self.half_width.is_some()),
+            ("foundation_stiffness", self.foundation_stiffness.is_some()),
+            ("sleeper_mass", self.sleeper_mass.is_some()),
+            ("ballast_height", self.ballast_height.is_some()),
+            (
+                "ballast_youngs_modulus",
+                self.ballast_youngs_modulus.is_some(),
+            ),
+            ("ballast_density", self.ballast_density.is_some()),
+            ("ballast_alpha", self.ballast_alpha.is_some()),
+            ("ballast_damping", self.ballast_damping.is_some()),
+            ("slab_height", self.slab_height.is_some()),
+            ("slab_youngs_modulus", self.slab_youngs_modulus.is_some()),
+            ("slab_density", self.slab_density.is_some()),
+            (
+                "slab_bending_stiffness",
+                self.slab_bending_stiffness.is_some(),
+            ),
+            ("slab_mass", self.slab_mass.is_some()),
+            ("slab_layers", self.slab_layers.is_some()),
+        ]
+        .into_iter()
+        .filter_map(|(key, given)| given.then_some(key))
+        .collect()
+    }
 }
 
 #[derive(Debug, Clone, Deserialize, Serialize)]
@@ -103,6 +215,14 @@ pub struct FrequencySection {
 pub struct TrainSection {
     /// Centre-to-centre distance of the double bogie (m), the loading wavelength of eq. 2.18.
     pub bogie_spacing: Option<f64>,
+    /// A built-in train (`critvel daf`): "x2000".
+    pub builtin: Option<String>,
+    /// Carriage length of the built-in X2000 (m, default 24.95).
+    pub coach_length: Option<f64>,
+    /// The axles (`critvel daf`), instead of `builtin`.
+    pub axles: Option<Vec<daf::AxleEntry>>,
+    /// Run the train the other way (axle list flipped), default false.
+    pub reversed: Option<bool>,
 }
 
 /// Default frequency grid (Hz): min, max, count.
@@ -287,32 +407,27 @@ fn tracks(one: Option<&TrackSection>, many: Option<&[TrackSection]>) -> Result<V
 
 /// A validated track from its table (`table` names it in errors).
 pub fn track(table: &str, t: &TrackSection) -> Result<Track> {
-    let req = |key: &str, v: Option<f64>| {
-        v.ok_or_else(|| {
-            anyhow!(
-                "{table}.{key} is missing (required for kind = \"{}\")",
-                t.kind
-            )
-        })
+    let Some((kind, keys)) = TRACK_KINDS.iter().find(|(k, _)| *k == t.kind) else {
+        let names: Vec<String> = TRACK_KINDS
+            .iter()
+            .map(|(k, _)| format!("\"{k}\""))
+            .collect();
+        let (last, rest) = names.split_last().expect("at least one track kind");
+        bail!(
+            "{table}.kind = \"{}\": must be {} or {last}",
+            t.kind,
+            rest.join(", ")
+        );
     };
-    let forbid = |keys: &[(&str, Option<f64>)]| -> Result<()> {
-        for (key, v) in keys {
-            if v.is_some() {
-                bail!("{table}.{key} is not a key of a {} track", t.kind);
-            }
-        }
-        Ok(())
+    if let Some(key) = t.given_keys().into_iter().find(|key| !keys.contains(key)) {
+        bail!("{table}.{key} is not a key of a {kind} track");
+    }
+    let req = |key: &str, v: Option<f64>| {
+        v.ok_or_else(|| anyhow!("{table}.{key} is missing (required for kind = \"{kind}\")"))
     };
     let prefixed = |e: critvel_core::ParameterError| e.within(table);
-    match t.kind.as_str() {
+    match *kind {
         "ballasted" => {
-            forbid(&[
-                ("slab_height", t.slab_height),
-                ("slab_youngs_modulus", t.slab_youngs_modulus),
-                ("slab_density", t.slab_density),
-                ("slab_bending_stiffness", t.slab_bending_stiffness),
-                ("slab_mass", t.slab_mass),
-            ])?;
             let b = BallastedTrack {
                 rail_bending_stiffness: req("rail_bending_stiffness", t.rail_bending_stiffness)?,
                 rail_mass: req("rail_mass", t.rail_mass)?,
@@ -325,47 +440,20 @@ pub fn track(table: &str, t: &TrackSection) -> Result<Track> {
                 half_width: req("half_width", t.half_width)?,
                 ballast_alpha: t.ballast_alpha.unwrap_or(DEFAULT_BALLAST_ALPHA),
                 foundation_stiffness: t.foundation_stiffness.unwrap_or(0.0),
+                ballast_damping: t.ballast_damping.unwrap_or(0.0),
             };
             b.validate().map_err(prefixed)?;
             Ok(Track::Ballasted(b))
         }
         "slab" => {
-            forbid(&[
-                ("sleeper_mass", t.sleeper_mass),
-                ("ballast_height", t.ballast_height),
-                ("ballast_youngs_modulus", t.ballast_youngs_modulus),
-                ("ballast_density", t.ballast_density),
-                ("ballast_alpha", t.ballast_alpha),
-            ])?;
-            let need_rect = t.slab_bending_stiffness.is_none() || t.slab_mass.is_none();
-            let (ei_rect, m_rect) = if need_rect {
-                let e = positive(
-                    &format!("{table}.slab_youngs_modulus"),
-                    req("slab_youngs_modulus", t.slab_youngs_modulus)?,
-                )?;
-                let rho = positive(
-                    &format!("{table}.slab_density"),
-                    req("slab_density", t.slab_density)?,
-                )?;
-                let h = positive(
-                    &format!("{table}.slab_height"),
-                    req("slab_height", t.slab_height)?,
-                )?;
-                let b = positive(
-                    &format!("{table}.half_width"),
-                    req("half_width", t.half_width)?,
-                )?;
-                SlabTrack::rectangular_slab(e, rho, h, b)
-            } else {
-                (f64::NAN, f64::NAN)
-            };
+            let (ei_slab, m_slab) = slab_section(table, t, &req)?;
             let s = SlabTrack {
                 rail_bending_stiffness: req("rail_bending_stiffness", t.rail_bending_stiffness)?,
                 rail_mass: req("rail_mass", t.rail_mass)?,
                 railpad_stiffness: req("railpad_stiffness", t.railpad_stiffness)?,
                 railpad_damping: t.railpad_damping.unwrap_or(0.0),
-                slab_bending_stiffness: t.slab_bending_stiffness.unwrap_or(ei_rect),
-                slab_mass: t.slab_mass.unwrap_or(m_rect),
+                slab_bending_stiffness: ei_slab,
+                slab_mass: m_slab,
                 foundation_stiffness: t.foundation_stiffness.unwrap_or(0.0),
             };
             s.validate().map_err(prefixed)?;
@@ -374,8 +462,78 @@ pub fn track(table: &str, t: &TrackSection) -> Result<Track> {
             }
             Ok(Track::Slab(s))
         }
-        other => bail!("{table}.kind = \"{other}\": must be \"ballasted\" or \"slab\""),
+        "beam" => {
+            let b = BeamTrack {
+                rail_bending_stiffness: req("rail_bending_stiffness", t.rail_bending_stiffness)?,
+                rail_mass: req("rail_mass", t.rail_mass)?,
+                foundation_stiffness: t.foundation_stiffness.unwrap_or(0.0),
+            };
+            b.validate().map_err(prefixed)?;
+            Ok(Track::Beam(b))
+        }
+        other => unreachable!("track kind {other} is in TRACK_KINDS but has no constructor"),
     }
+}
+
+/// The slab's (EI_s, m_s) from `slab_layers`, or from the rectangular-slab keys where
+/// `slab_bending_stiffness` / `slab_mass` do not give them.
+fn slab_section(
+    table: &str,
+    t: &TrackSection,
+    req: &dyn Fn(&str, Option<f64>) -> Result<f64>,
+) -> Result<(f64, f64)> {
+    let half_width = || {
+        positive(
+            &format!("{table}.half_width"),
+            req("half_width", t.half_width)?,
+        )
+    };
+    if let Some(entries) = &t.slab_layers {
+        let rectangular = [
+            ("slab_height", t.slab_height),
+            ("slab_youngs_modulus", t.slab_youngs_modulus),
+            ("slab_density", t.slab_density),
+            ("slab_bending_stiffness", t.slab_bending_stiffness),
+            ("slab_mass", t.slab_mass),
+        ];
+        if let Some((key, _)) = rectangular.iter().find(|(_, v)| v.is_some()) {
+            bail!("{table}: give either slab_layers or {key}, not both (slab_layers defines the whole slab)");
+        }
+        if entries.is_empty() {
+            bail!("{table}.slab_layers is empty: give at least one {{ height, youngs_modulus, density }}");
+        }
+        let mut layers = Vec::with_capacity(entries.len());
+        for (i, l) in entries.iter().enumerate() {
+            let key = |name: &str| format!("{table}.slab_layers[{}].{name}", i + 1);
+            layers.push((
+                positive(&key("height"), l.height)?,
+                positive(&key("youngs_modulus"), l.youngs_modulus)?,
+                positive(&key("density"), l.density)?,
+            ));
+        }
+        return Ok(SlabTrack::layered_slab(&layers, half_width()?));
+    }
+    let (ei_rect, m_rect) = if t.slab_bending_stiffness.is_none() || t.slab_mass.is_none() {
+        let e = positive(
+            &format!("{table}.slab_youngs_modulus"),
+            req("slab_youngs_modulus", t.slab_youngs_modulus)?,
+        )?;
+        let rho = positive(
+            &format!("{table}.slab_density"),
+            req("slab_density", t.slab_density)?,
+        )?;
+        let h = positive(
+            &format!("{table}.slab_height"),
+            req("slab_height", t.slab_height)?,
+        )?;
+        SlabTrack::rectangular_slab(e, rho, h, half_width()?)
+    } else {
+        (f64::NAN, f64::NAN)
+    };
+    Ok((
+        t.slab_bending_stiffness.unwrap_or(ei_rect),
+        t.slab_mass.unwrap_or(m_rect),
+    ))
 }
 
 fn frequencies(section: Option<&FrequencySection>) -> Result<Vec<f64>> {

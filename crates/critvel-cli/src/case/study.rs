@@ -229,6 +229,7 @@ impl TrackSection {
             "ballast_youngs_modulus" => &mut self.ballast_youngs_modulus,
             "ballast_density" => &mut self.ballast_density,
             "ballast_alpha" => &mut self.ballast_alpha,
+            "ballast_damping" => &mut self.ballast_damping,
             "slab_height" => &mut self.slab_height,
             "slab_youngs_modulus" => &mut self.slab_youngs_modulus,
             "slab_density" => &mut self.slab_density,

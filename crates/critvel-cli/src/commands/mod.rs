@@ -1,5 +1,6 @@
 //! One module per subcommand.
 
+pub mod daf;
 pub mod screen;
 pub mod speed;
 pub mod study;

@@ -71,6 +71,30 @@ impl LineChart {
         Ok(())
     }
 
+    /// Writes `charts` as a grid of panels, `columns` wide (each panel 700x380 px), as PNG
+    /// and SVG.
+    pub fn write_grid(charts: &[LineChart], columns: usize, png: &Path, svg: &Path) -> Result<()> {
+        register_font();
+        let columns = columns.clamp(1, charts.len().max(1));
+        let rows = charts.len().div_ceil(columns).max(1);
+        let size = (700 * columns as u32, 380 * rows as u32);
+        let draw_all = |root: DrawingArea<_, Shift>| -> Result<(), String> {
+            for (chart, area) in charts.iter().zip(root.split_evenly((rows, columns))) {
+                chart.draw(area)?;
+            }
+            Ok(())
+        };
+        draw_all(BitMapBackend::new(png, size).into_drawing_area())
+            .map_err(|e| anyhow!("cannot draw {}: {e}", png.display()))?;
+        let svg_root = SVGBackend::new(svg, size).into_drawing_area();
+        for (chart, area) in charts.iter().zip(svg_root.split_evenly((rows, columns))) {
+            chart
+                .draw(area)
+                .map_err(|e| anyhow!("cannot draw {}: {e}", svg.display()))?;
+        }
+        Ok(())
+    }
+
     fn draw<DB: DrawingBackend>(&self, root: DrawingArea<DB, Shift>) -> Result<(), String>
     where
         DB::ErrorType: 'static,
@@ -159,6 +183,11 @@ impl LineChart {
                     (FONT, 22),
                 )))
                 .map_err(err)?;
+        }
+        let labelled = self.curves.iter().any(|c| !c.label.is_empty()) || !self.levels.is_empty();
+        if !labelled {
+            root.present().map_err(err)?;
+            return Ok(());
         }
         chart
             .configure_series_labels()

@@ -4,9 +4,11 @@
 //!   (thesis ch. 4);
 //! - [`indicators`]: the quick indicators of thesis ch. 2 (Mach ratio, layer resonance, ...);
 //! - [`moving_load`]: constant loads moving along an infinite track, by inverse FFT (ch. 5);
+//! - [`semi_analytical`]: the train on the track on thin-layer soil, DAF curves (ch. 5);
 //! - [`study`]: many profiles through one track, random profiles and statistics (thesis §4.4).
 
 pub mod dispersion;
 pub mod indicators;
 pub mod moving_load;
+pub mod semi_analytical;
 pub mod study;

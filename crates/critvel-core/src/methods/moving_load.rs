@@ -10,12 +10,57 @@
 //!
 //! u(xi) = (1 / 2 pi) int H(k1, k1 c) sum_j P_j e^{-i k1 d_j} e^{-i k1 xi} dk1,
 //!
-//! evaluated on n wavenumbers spaced dk (FFT order), which gives u on n points spaced
+//! evaluated on n wavenumbers spaced dk ([`WavenumberGrid`]), which gives u on n points spaced
 //! 2 pi / (n dk) over a periodic window of length 2 pi / dk: the window must be much longer than
 //! the train plus the decay length of the response.
 
 use num_complex::Complex64 as C64;
 use rustfft::FftPlanner;
+
+/// The discrete wavenumbers of the inverse FFT: `n` (a power of two) bins spaced `dk` (rad/m),
+/// i.e. a periodic window of length 2 pi / dk in the moving frame sampled every
+/// 2 pi / (n dk) m, up to the largest wavenumber n dk / 2.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WavenumberGrid {
+    /// Number of bins, a power of two (>= 4).
+    pub n: usize,
+    /// Bin spacing (rad/m).
+    pub dk: f64,
+}
+
+impl WavenumberGrid {
+    /// The wavenumbers (rad/m) at which the receptance is needed, bins 0..=n/2. Bin 0 is taken
+    /// at dk / (2 e) instead of 0: the receptance of a track on a half-space grows like
+    /// ln(1 / |k1|) as k1 -> 0 (the static k_eq vanishes), and for H = A + B ln |k1| the value
+    /// at dk / (2 e) is exactly the mean of H over the bin [-dk/2, dk/2]; a bounded H changes
+    /// by O(dk^2) there.
+    pub fn nonnegative_wavenumbers(&self) -> Vec<f64> {
+        (0..=self.n / 2)
+            .map(|j| {
+                if j == 0 {
+                    self.dk / (2.0 * std::f64::consts::E)
+                } else {
+                    j as f64 * self.dk
+                }
+            })
+            .collect()
+    }
+
+    /// Length of the periodic window (m), 2 pi / dk.
+    pub fn window_length(&self) -> f64 {
+        2.0 * std::f64::consts::PI / self.dk
+    }
+
+    /// Largest wavenumber (rad/m), n dk / 2.
+    pub fn max_wavenumber(&self) -> f64 {
+        0.5 * self.n as f64 * self.dk
+    }
+
+    /// Spacing of the output points in the moving frame (m), 2 pi / (n dk).
+    pub fn spacing(&self) -> f64 {
+        self.window_length() / self.n as f64
+    }
+}
 
 /// The rail displacement in the moving frame: `xi[m]` (m, xi = x - c t, negative behind the
 /// front) and `displacement[m]` (m, downward positive), ascending in xi.
@@ -27,25 +72,36 @@ pub struct MovingFrameResponse {
     pub displacement: Vec<f64>,
 }
 
-/// The response to `loads` (position behind the front, m; load, N) moving at `speed` (m/s)
-/// over a track of receptance `receptance(k1, omega)` (m/N per m, see module docs), on `n`
-/// wavenumbers (a power of two) spaced `dk` (rad/m).
+/// The response to `loads` (position behind the front, m; load, N) moving along a track whose
+/// receptance at the moving load's frequency, H(k1, k1 c) (m/N per m, see the module docs),
+/// is `receptance[j]` at `grid.nonnegative_wavenumbers()[j]`; the negative wavenumbers follow
+/// from H(-k1, -omega) = conj H(k1, omega), so the displacement is real by construction.
 pub fn moving_frame_response(
-    receptance: impl Fn(f64, f64) -> C64,
+    receptance: &[C64],
     loads: &[(f64, f64)],
-    speed: f64,
-    n: usize,
-    dk: f64,
+    grid: WavenumberGrid,
 ) -> MovingFrameResponse {
-    let mut spectrum: Vec<C64> = (0..n)
-        .map(|j| {
-            let k = signed_index(j, n) * dk;
-            let forcing: C64 = loads.iter().map(|&(d, p)| C64::from_polar(p, -k * d)).sum();
-            receptance(k, k * speed) * forcing
-        })
-        .collect();
+    let (n, dk) = (grid.n, grid.dk);
+    assert_eq!(
+        receptance.len(),
+        n / 2 + 1,
+        "one receptance per bin 0..=n/2"
+    );
+    let mut spectrum = vec![C64::new(0.0, 0.0); n];
+    for (j, h) in receptance.iter().enumerate() {
+        let k = j as f64 * dk;
+        let forcing: C64 = loads.iter().map(|&(d, p)| C64::from_polar(p, -k * d)).sum();
+        let x = h * forcing;
+        if j == 0 || j == n / 2 {
+            // The mean and the Nyquist bin of a real signal are real.
+            spectrum[j] = C64::new(x.re, 0.0);
+        } else {
+            spectrum[j] = x;
+            spectrum[n - j] = x.conj();
+        }
+    }
     FftPlanner::new().plan_fft_forward(n).process(&mut spectrum);
-    let dxi = 2.0 * std::f64::consts::PI / (n as f64 * dk);
+    let dxi = grid.spacing();
     let scale = dk / (2.0 * std::f64::consts::PI);
     // FFT order to ascending xi: indices n/2..n are the negative positions.
     let order = (n / 2..n).chain(0..n / 2);
@@ -80,8 +136,21 @@ mod tests {
         C64::new(1.0, 0.0) / C64::new(EI * k.powi(4) + KW - MASS * omega * omega, 0.0)
     }
 
+    fn response(loads: &[(f64, f64)], speed: f64, grid: WavenumberGrid) -> MovingFrameResponse {
+        let h: Vec<C64> = grid
+            .nonnegative_wavenumbers()
+            .iter()
+            .map(|&k| winkler(k, k * speed))
+            .collect();
+        moving_frame_response(&h, loads, grid)
+    }
+
     fn peak(speed: f64) -> f64 {
-        let r = moving_frame_response(winkler, &[(0.0, 100e3)], speed, 1 << 14, 0.01);
+        let grid = WavenumberGrid {
+            n: 1 << 14,
+            dk: 0.01,
+        };
+        let r = response(&[(0.0, 100e3)], speed, grid);
         r.displacement.iter().fold(0.0_f64, |a, &b| a.max(b))
     }
 
@@ -111,10 +180,13 @@ mod tests {
     #[test]
     fn two_loads_superpose_and_sit_where_they_act() {
         // dk = 2 pi / 256 m: the grid step in xi is 256 / 8192 = 1/32 m, so 10 m is on the grid.
-        let dk = 2.0 * std::f64::consts::PI / 256.0;
-        let one = moving_frame_response(winkler, &[(0.0, 100e3)], 20.0, 1 << 13, dk);
+        let grid = WavenumberGrid {
+            n: 1 << 13,
+            dk: 2.0 * std::f64::consts::PI / 256.0,
+        };
+        let one = response(&[(0.0, 100e3)], 20.0, grid);
         let loads = [(0.0, 100e3), (10.0, 100e3)];
-        let two = moving_frame_response(winkler, &loads, 20.0, 1 << 13, dk);
+        let two = response(&loads, 20.0, grid);
         let at = |r: &MovingFrameResponse, x: f64| {
             let i = r.xi.iter().position(|&v| (v - x).abs() < 1e-9).unwrap();
             r.displacement[i]

@@ -1,5 +1,7 @@
-//! Physical models: the layered soil, the railway track and the train.
+//! Physical models: the layered soil, the railway track, the ground under it (foundation) and
+//! the train.
 
+pub mod foundation;
 pub mod soil;
 pub mod track;
 pub mod train;

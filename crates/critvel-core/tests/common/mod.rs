@@ -66,6 +66,7 @@ pub fn table41_ballasted() -> Track {
         half_width: 1.25,
         ballast_alpha: 0.5,
         foundation_stiffness: 0.0,
+        ballast_damping: 0.0,
     })
 }
 

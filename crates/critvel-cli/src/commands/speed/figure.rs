@@ -40,6 +40,7 @@ pub(super) fn plot(
         label: match track {
             Track::Ballasted(_) => "ballasted track (eq. 4.1)".into(),
             Track::Slab(_) => "slab track (eq. 4.2)".into(),
+            Track::Beam(_) => "bare rail beam".into(),
         },
         points: r
             .frequencies

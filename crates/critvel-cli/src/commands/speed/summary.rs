@@ -50,7 +50,7 @@ fn layer_name(case: &Case, i: usize) -> Option<String> {
         .and_then(|l| l.name.clone())
 }
 
-fn layers_json(case: &Case, profile: &Profile) -> Vec<Value> {
+pub(crate) fn layers_json(case: &Case, profile: &Profile) -> Vec<Value> {
     let mut depth = 0.0;
     let mut out = Vec::new();
     for (i, l) in profile.layers().iter().enumerate() {
@@ -206,7 +206,7 @@ pub(crate) fn track_json(t: &Track) -> Value {
             "sleeper_mass": b.sleeper_mass, "ballast_height": b.ballast_height,
             "ballast_youngs_modulus": b.ballast_youngs_modulus, "ballast_density": b.ballast_density,
             "half_width": b.half_width, "ballast_alpha": b.ballast_alpha,
-            "foundation_stiffness": b.foundation_stiffness,
+            "foundation_stiffness": b.foundation_stiffness, "ballast_damping": b.ballast_damping,
         }),
         Track::Slab(s) => json!({
             "kind": "slab",
@@ -214,6 +214,11 @@ pub(crate) fn track_json(t: &Track) -> Value {
             "railpad_stiffness": s.railpad_stiffness, "railpad_damping": s.railpad_damping,
             "slab_bending_stiffness": s.slab_bending_stiffness, "slab_mass": s.slab_mass,
             "foundation_stiffness": s.foundation_stiffness,
+        }),
+        Track::Beam(b) => json!({
+            "kind": "beam",
+            "rail_bending_stiffness": b.rail_bending_stiffness, "rail_mass": b.rail_mass,
+            "foundation_stiffness": b.foundation_stiffness,
         }),
     }
 }

@@ -20,7 +20,7 @@ use critvel_core::physics::track::Track;
 use serde_json::{json, Value};
 
 use crate::case::study::{Study, SOIL_POISSON};
-use crate::case::{track, Case};
+use crate::case::{track, track_kind_has_key, Case};
 use crate::output::{csv_table, emit_summary, json_number, write_file};
 use crate::progress::Progress;
 
@@ -114,7 +114,7 @@ fn plan(
         for (named, raw) in case.tracks.iter().zip(&raw_tracks) {
             let soil = sweep.parameter == SOIL_POISSON;
             // A key the track's kind does not have (ballast_height on a slab) skips the track.
-            if !soil && !applies(raw.kind.as_str(), &sweep.parameter) {
+            if !soil && !track_kind_has_key(&raw.kind, &sweep.parameter) {
                 continue;
             }
             used = true;
@@ -158,16 +158,6 @@ fn plan(
         }
     }
     Ok((out, soils))
-}
-
-fn applies(kind: &str, key: &str) -> bool {
-    let ballast = key == "sleeper_mass" || key.starts_with("ballast_");
-    let slab = key.starts_with("slab_");
-    match kind {
-        "ballasted" => !slab,
-        "slab" => !ballast,
-        _ => false,
-    }
 }
 
 /// Runs the study on `case`, writes the outputs into `out`, prints the report or the JSON.

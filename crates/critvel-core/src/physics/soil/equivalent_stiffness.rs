@@ -1,15 +1,22 @@
 //! Equivalent stiffness of the ground under a track (thesis eq. 4.3, after Steenbergen &
-//! Metrikine 2007): the soil spring k_eq(k1, omega) (N/m per m) that couples a track of contact
-//! half-width b to the surface Green's function u_zz of the soil,
+//! Metrikine 2007): the soil spring k_eq(k1, omega) (N/m per m) that couples a track resting
+//! on a strip of half-width b to the surface Green's function u_zz of the soil,
 //!
 //! k_eq(k1, omega) = 2 pi / int_{-inf}^{inf} u_zz(sqrt(k1^2 + k2^2), omega) sinc^2(k2 b) dk2,
 //!
-//! with sinc x = sin x / x (1 at x = 0). The integrand is even in k2; it is integrated on
-//! [0, K] by adaptive Simpson quadrature, split at the Rayleigh pole of the surface wave when
-//! it lies on the path (hysteretic damping keeps it finite), plus the tail beyond
-//! K = 2000 / b, where u_zz falls like 1/k and sinc^2 averages 1 / (2 (k2 b)^2):
-//! int_K^inf ~ u_zz(K) K / (4 b^2 K^2). On a half-space the static k_eq vanishes
-//! (logarithmically) as k1 -> 0: k1 = 0 is a regular argument here, not a special case.
+//! with sinc x = sin x / x (1 at x = 0): the load is spread uniformly over the strip and the
+//! displacement averaged over it (each gives one sinc). The integrand is even in k2; it is
+//! integrated on [0, K] by globally adaptive Gauss-Kronrod (7-15) quadrature on panels that
+//! start at the zeros of sinc^2, the width k1 of the 1/k peak of static responses, and the
+//! wavenumbers where u_zz has poles and branch points (surface-wave poles, k_s and k_p of each
+//! material: see [`equivalent_stiffness`]), plus the tail beyond K, where u_zz falls like 1/k
+//! and sinc^2 averages 1 / (2 (k2 b)^2): int_K^inf ~ u_zz(K) / (4 b^2 K).
+//!
+//! On a half-space the static k_eq vanishes (logarithmically) as k1 -> 0: k1 = 0 with
+//! omega = 0 is singular (k_eq = 0) and callers must not ask for it (the moving-load solver
+//! evaluates its k1 = 0 bin at dk / (2 e), see `methods::moving_load`).
+
+use std::collections::BinaryHeap;
 
 use num_complex::Complex64 as C64;
 
@@ -23,68 +30,149 @@ fn sinc(x: f64) -> f64 {
 }
 
 /// k_eq(k1, omega) (N/m per m) for a surface Green's function `u_zz(k)` (m / N x m^2, radial
-/// wavenumber k in rad/m, at the frequency of interest), track half-width `b` (m), and the
-/// wavenumber `pole` (rad/m) of the dominant surface wave (omega / c_R; 0 for static), to a
-/// relative tolerance of about `tolerance`.
+/// wavenumber k in rad/m, at the frequency of interest), strip half-width `b` (m), and the
+/// radial wavenumbers `features` (rad/m) near which u_zz varies sharply (poles, branch points;
+/// more points only cost a few evaluations), to a relative tolerance `tolerance`.
 pub fn equivalent_stiffness(
     u_zz: impl Fn(f64) -> C64,
     k1: f64,
     b: f64,
-    pole: f64,
+    features: &[f64],
     tolerance: f64,
 ) -> C64 {
-    let f = |k2: f64| u_zz((k1 * k1 + k2 * k2).sqrt().max(1e-12)) * sinc(k2 * b).powi(2);
-    let big = 2000.0 / b;
-    let mut breaks = vec![0.0];
-    if pole > k1 {
-        let at = (pole * pole - k1 * k1).sqrt();
-        if at < big {
-            breaks.extend([at * 0.9, at, at * 1.1]);
-        }
-    }
-    breaks.push(big);
-    let scale = f(0.0).norm().max(f64::MIN_POSITIVE);
-    let mut integral = C64::new(0.0, 0.0);
-    for w in breaks.windows(2) {
-        integral += adaptive_simpson(
-            &f,
-            w[0],
-            w[1],
-            tolerance * scale * (w[1] - w[0]).max(1.0 / b),
-            60,
+    let f = |k2: f64| u_zz((k1 * k1 + k2 * k2).sqrt()) * sinc(k2 * b).powi(2);
+    let top_feature = features.iter().fold(0.0_f64, |a, &k| a.max(k));
+    let big = (40.0 / b).max(4.0 * top_feature).max(4.0 * k1);
+    let mut breaks = vec![0.0, big];
+    // Zeros of sinc^2 (its lobes are smooth panels).
+    let lobe = std::f64::consts::PI / b;
+    breaks.extend((1..).map(|n| n as f64 * lobe).take_while(|&x| x < big));
+    // The k1-wide peak at k2 = 0 of a 1/k response, on a geometric scale.
+    if k1 > 0.0 {
+        breaks.extend(
+            std::iter::successors(Some(0.25 * k1), |x| Some(4.0 * x)).take_while(|&x| x < lobe),
         );
     }
-    let tail = u_zz((k1 * k1 + big * big).sqrt()) * big / (4.0 * b * b * big * big);
+    // Features on the integration path: k2 = sqrt(k^2 - k1^2) for k > k1.
+    breaks.extend(
+        features
+            .iter()
+            .filter(|&&k| k > k1 && k < big)
+            .map(|&k| (k * k - k1 * k1).sqrt()),
+    );
+    breaks.sort_by(f64::total_cmp);
+    breaks.dedup_by(|a, b| (*a - *b).abs() <= 1e-9 * big);
+    let integral = adaptive_gauss_kronrod(&f, &breaks, tolerance);
+    let tail = u_zz((k1 * k1 + big * big).sqrt()) / (4.0 * b * b * big);
     2.0 * std::f64::consts::PI / (2.0 * (integral + tail))
 }
 
-/// Adaptive Simpson quadrature of a complex function on [a, b] to an absolute tolerance.
-fn adaptive_simpson(f: &impl Fn(f64) -> C64, a: f64, b: f64, tol: f64, depth: u32) -> C64 {
-    let m = 0.5 * (a + b);
-    let (fa, fm, fb) = (f(a), f(m), f(b));
-    let whole = (b - a) / 6.0 * (fa + 4.0 * fm + fb);
-    refine(f, (a, fa), (m, fm), (b, fb), whole, tol, depth)
+/// Gauss-Kronrod 7-15 abscissae on [-1, 1] (the positive half; x = 0 last) and weights
+/// (Kronrod, then Gauss on the odd-indexed abscissae), as in QUADPACK (Piessens et al. 1983).
+const XGK: [f64; 8] = [
+    0.991_455_371_120_812_6,
+    0.949_107_912_342_758_5,
+    0.864_864_423_359_769_1,
+    0.741_531_185_599_394_4,
+    0.586_087_235_467_691_1,
+    0.405_845_151_377_397_2,
+    0.207_784_955_007_898_5,
+    0.0,
+];
+const WGK: [f64; 8] = [
+    0.022_935_322_010_529_22,
+    0.063_092_092_629_978_55,
+    0.104_790_010_322_250_18,
+    0.140_653_259_715_525_92,
+    0.169_004_726_639_267_9,
+    0.190_350_578_064_785_4,
+    0.204_432_940_075_298_9,
+    0.209_482_141_084_727_83,
+];
+const WG: [f64; 4] = [
+    0.129_484_966_168_869_7,
+    0.279_705_391_489_276_7,
+    0.381_830_050_505_118_9,
+    0.417_959_183_673_469_4,
+];
+
+/// One panel's Kronrod estimate and the Gauss-Kronrod difference (the error estimate).
+fn gauss_kronrod(f: &impl Fn(f64) -> C64, a: f64, b: f64) -> (C64, f64) {
+    let (c, h) = (0.5 * (a + b), 0.5 * (b - a));
+    let centre = f(c);
+    let mut kronrod = centre * WGK[7];
+    let mut gauss = centre * WG[3];
+    for j in 0..7 {
+        let pair = f(c - h * XGK[j]) + f(c + h * XGK[j]);
+        kronrod += pair * WGK[j];
+        if j % 2 == 1 {
+            gauss += pair * WG[j / 2];
+        }
+    }
+    (kronrod * h, ((kronrod - gauss) * h).norm())
 }
 
-fn refine(
-    f: &impl Fn(f64) -> C64,
-    (a, fa): (f64, C64),
-    (m, fm): (f64, C64),
-    (b, fb): (f64, C64),
-    whole: C64,
-    tol: f64,
-    depth: u32,
-) -> C64 {
-    let (lm, rm) = (0.5 * (a + m), 0.5 * (m + b));
-    let (flm, frm) = (f(lm), f(rm));
-    let left = (m - a) / 6.0 * (fa + 4.0 * flm + fm);
-    let right = (b - m) / 6.0 * (fm + 4.0 * frm + fb);
-    let delta = left + right - whole;
-    if depth == 0 || delta.norm() <= 15.0 * tol {
-        return left + right + delta / 15.0;
+/// A panel in the adaptive queue, ordered by its error estimate.
+struct Panel {
+    a: f64,
+    b: f64,
+    value: C64,
+    error: f64,
+}
+
+impl PartialEq for Panel {
+    fn eq(&self, other: &Self) -> bool {
+        self.error == other.error
     }
-    refine(f, (a, fa), (lm, flm), (m, fm), left, 0.5 * tol, depth - 1)
-        + refine(f, (m, fm), (rm, frm), (b, fb), right, 0.5 * tol, depth - 1)
+}
+impl Eq for Panel {}
+impl PartialOrd for Panel {
+    fn partial_cmp(&self, other: &Self) -> Option<std::cmp::Ordering> {
+        Some(self.cmp(other))
+    }
+}
+impl Ord for Panel {
+    fn cmp(&self, other: &Self) -> std::cmp::Ordering {
+        self.error.total_cmp(&other.error)
+    }
+}
+
+/// Globally adaptive quadrature over the panels between consecutive `breaks`: the panel with
+/// the largest error estimate is halved until the total estimate is below `tolerance` times
+/// the magnitude of the integral (or 4000 panels).
+fn adaptive_gauss_kronrod(f: &impl Fn(f64) -> C64, breaks: &[f64], tolerance: f64) -> C64 {
+    let mut queue: BinaryHeap<Panel> = breaks
+        .windows(2)
+        .map(|w| {
+            let (value, error) = gauss_kronrod(f, w[0], w[1]);
+            Panel {
+                a: w[0],
+                b: w[1],
+                value,
+                error,
+            }
+        })
+        .collect();
+    let mut total: C64 = queue.iter().map(|p| p.value).sum();
+    let mut error: f64 = queue.iter().map(|p| p.error).sum();
+    while error > tolerance * total.norm() && queue.len() < 4000 {
+        let worst = queue.pop().expect("at least one panel");
+        let m = 0.5 * (worst.a + worst.b);
+        total -= worst.value;
+        error -= worst.error;
+        for (a, b) in [(worst.a, m), (m, worst.b)] {
+            let (value, err) = gauss_kronrod(f, a, b);
+            total += value;
+            error += err;
+            queue.push(Panel {
+                a,
+                b,
+                value,
+                error: err,
+            });
+        }
+    }
+    total
 }
 
 #[cfg(test)]
@@ -101,35 +189,82 @@ mod tests {
         // Short waves (k1 b >> 1): the strip sees u(k1) times int sinc^2 = pi / b, so
         // k_eq -> 2 G k1 b / (1 - nu).
         let k1 = 40.0 / b;
-        let keq = equivalent_stiffness(u, k1, b, 0.0, 1e-8);
+        let keq = equivalent_stiffness(u, k1, b, &[], 1e-8);
         let asymptote = 2.0 * m.shear_modulus() * k1 * b / (1.0 - m.poisson_ratio);
         assert!(
             (keq.re / asymptote - 1.0).abs() < 0.02,
             "{keq} vs {asymptote}"
         );
-        // It varies with k1 and vanishes (slowly) as k1 -> 0.
-        let small = equivalent_stiffness(u, 1e-4, b, 0.0, 1e-8).re;
-        let smaller = equivalent_stiffness(u, 1e-6, b, 0.0, 1e-8).re;
-        let mid = equivalent_stiffness(u, 0.5, b, 0.0, 1e-8).re;
+        // It varies with k1 (SPEC §8: one open script applied the last k1's value everywhere)
+        // and vanishes (slowly) as k1 -> 0.
+        let small = equivalent_stiffness(u, 1e-4, b, &[], 1e-8).re;
+        let smaller = equivalent_stiffness(u, 1e-6, b, &[], 1e-8).re;
+        let mid = equivalent_stiffness(u, 0.5, b, &[], 1e-8).re;
         assert!(
             smaller < small && small < mid && smaller > 0.0,
             "{smaller} {small} {mid}"
         );
         // Logarithmic: 1 / k_eq grows by a constant per decade of k1.
-        let tiny = equivalent_stiffness(u, 1e-8, b, 0.0, 1e-8).re;
+        let tiny = equivalent_stiffness(u, 1e-8, b, &[], 1e-8).re;
         let (d1, d2) = (1.0 / smaller - 1.0 / small, 1.0 / tiny - 1.0 / smaller);
         assert!((d1 / d2 - 1.0).abs() < 0.02, "{d1} {d2}");
     }
 
     #[test]
-    fn damped_dynamic_stiffness_is_finite_and_complex() {
+    fn static_strip_compliance_has_the_closed_form() {
+        // 1 / k_eq = (1 / pi) int_0^inf u(sqrt(k1^2 + k2^2)) sinc^2(k2 b) dk2; for the static
+        // half-space u = C / k and k1 b = 1 the integral is, with s = k2 / k1,
+        // C int_0^inf sin^2(s)/(s^2 sqrt(1 + s^2)) ds, evaluated independently here by a plain
+        // composite Simpson rule on a substitution s = sinh t (smooth integrand).
+        let m = Material::new(60e6, 0.3, 1900.0, 0.0).unwrap();
+        let c = (1.0 - m.poisson_ratio) / m.shear_modulus();
+        let (k1, b) = (0.8, 1.25);
+        let u = |k: f64| C64::new(c / k, 0.0);
+        let keq = equivalent_stiffness(u, k1, b, &[], 1e-10).re;
+        // s = k2 b; k = sqrt(k1^2 + k2^2) = sqrt(k1^2 + s^2 / b^2); dk2 = ds / b; s = sinh t.
+        let g = |t: f64| {
+            let s = t.sinh();
+            let k = (k1 * k1 + s * s / (b * b)).sqrt();
+            c / k * sinc(s).powi(2) * t.cosh() / b
+        };
+        let (n, top) = (400_000, 14.0);
+        let h = top / n as f64;
+        let simpson: f64 = (0..=n)
+            .map(|i| {
+                let w = if i == 0 || i == n {
+                    1.0
+                } else if i % 2 == 1 {
+                    4.0
+                } else {
+                    2.0
+                };
+                w * g(i as f64 * h)
+            })
+            .sum::<f64>()
+            * h
+            / 3.0;
+        let reference = std::f64::consts::PI / simpson;
+        // The asymptotic tail beyond K = 40 / b carries about 1e-4 of the integral, to a few
+        // per cent: 2e-5 is the accuracy the scheme claims.
+        assert!((keq / reference - 1.0).abs() < 2e-5, "{keq} vs {reference}");
+    }
+
+    #[test]
+    fn damped_dynamic_stiffness_is_finite_complex_and_converged() {
         let m = Material::new(75e6, 0.40, 2000.0, 0.05).unwrap();
         let omega = 2.0 * std::f64::consts::PI * 10.0;
-        let pole = omega / m.rayleigh_wave_speed();
+        let features = [
+            omega / m.rayleigh_wave_speed(),
+            omega / m.shear_wave_speed(),
+            omega / m.p_wave_speed(),
+        ];
         let u = |k: f64| half_space_surface_green(&m, k, omega);
-        let a = equivalent_stiffness(u, 0.2, 1.25, pole, 1e-7);
-        let b = equivalent_stiffness(u, 0.2, 1.25, pole, 1e-9);
+        let a = equivalent_stiffness(u, 0.2, 1.25, &features, 1e-5);
+        let b = equivalent_stiffness(u, 0.2, 1.25, &features, 1e-10);
         assert!(a.re.is_finite() && a.im.abs() > 0.0, "{a}");
         assert!((a / b - 1.0).norm() < 1e-4, "converged: {a} vs {b}");
+        // Without the feature hints the adaptive scheme still finds the pole.
+        let blind = equivalent_stiffness(u, 0.2, 1.25, &[], 1e-10);
+        assert!((blind / b - 1.0).norm() < 1e-6, "{blind} vs {b}");
     }
 }

@@ -1,9 +1,10 @@
-//! Thin-layer method (TLM, Kausel 1981) for the surface response of a layered half-space in the
-//! wavenumber-frequency domain: the vertical surface displacement u_zz(k, omega) under a unit
-//! vertical surface point load (thesis §5.2, SPEC §4), groundwork for the semi-analytical method.
+//! Thin-layer method (TLM, Kausel 1981; thesis §5.2, SPEC §4) for the surface response of a
+//! layered soil in the wavenumber-frequency domain: the vertical surface displacement
+//! u_zz(k, omega) under a unit vertical surface point load, over an exact half-space (or a
+//! rigid base).
 //!
-//! For a wave e^{-i k x} in plane strain (the 3D point-load response depends on (k1, k2) only
-//! through k = |k|, with the same equations) write u_x = i v_x so that every matrix is real
+//! For a wave e^{-i k x} (the 3D point-load response depends on (k1, k2) only through
+//! k = |k|, with the plane-strain equations) write u_x = i v_x so that every matrix is real
 //! (complex with damping) and symmetric. The energy density of one Fourier mode is
 //!
 //! ```text
@@ -11,112 +12,258 @@
 //!     - omega^2 rho (v_x^2 + u_z^2)
 //! ```
 //!
-//! (l, m the Lamé constants, complex with hysteretic damping, eq. 5.5-5.6). Each sublayer is a
-//! linear element in z (nodes at its top and bottom), giving K = k^2 A + k B + G - omega^2 M;
-//! the half-space below is represented exactly by its dynamic stiffness (see
-//! `half_space_stiffness`). The stiffness matrix is block tridiagonal; one block-Thomas solve
-//! per (k, omega) gives the surface displacement.
+//! (z depth, l and m the Lamé constants, complex with hysteretic damping
+//! (1 + 2 i xi sgn omega), eq. 5.5-5.6). Each sublayer is a quadratic element in z (nodes at its
+//! top, middle and bottom): K = k^2 A + k B + G - omega^2 M, the thesis' eq. 5.3 written for
+//! the radial wavenumber, with the volumetric (lambda) part integrated at two Gauss points
+//! (selective reduced integration: without it the element locks as nu -> 0.5). The middle node is condensed out, so the stiffness of the stack is
+//! block tridiagonal in 2x2 blocks and one block-Thomas sweep from the bottom up gives the
+//! surface displacement: O(number of sublayers) per (k, omega), no global matrix.
+//!
+//! Sublayer thickness (eq. 5.2 and its wavenumber counterpart): every layer is cut into equal
+//! sublayers no thicker than 2 pi / (D max(k, omega / c_s)), i.e. lambda_s / D for the shear
+//! wavelength and lambda / D for the wavelength of the load, D = `per_wavelength` (the thesis'
+//! Delta_gamma, 8 by default, 4-20 allowed). Quadratic elements at D = 8 err by about 1e-4.
+//! Below the depth at which an evanescent wave (k > omega / c_s) has decayed by e^-25 the stack
+//! is closed by the half-space stiffness of the material there (its influence on the surface is
+//! below e^-50), so short waves cost a bounded number of sublayers.
+//!
+//! The half-space below the layers is represented exactly by its dynamic stiffness (see
+//! `half_space_stiffness`), so no depth of soil needs to be meshed (thesis Appendix A, with the
+//! garbled A.1-A.9 replaced by the closed form derived here and checked against the exact
+//! Green's function).
 
 use num_complex::Complex64 as C64;
 
-use super::Profile;
+use super::{Material, Profile};
 use crate::analytical::{damped_lame, principal_decaying};
+use crate::error::ParameterError;
 
 type M2 = [[C64; 2]; 2];
 
 const ZERO: C64 = C64::new(0.0, 0.0);
 
-/// A sublayer: thickness (m) and complex (lambda, mu), density.
-#[derive(Debug, Clone, Copy)]
-struct Sublayer {
-    h: f64,
-    lambda: C64,
-    mu: C64,
-    rho: f64,
+/// Decay exponent (int Re nu_s dz) below which the stack is closed by a half-space.
+const TRUNCATION_DECAY: f64 = 25.0;
+
+/// What lies under the last layer.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Base {
+    /// An elastic half-space (exact dynamic stiffness).
+    HalfSpace(Material),
+    /// A rigid, bonded base (bedrock): zero displacement.
+    Rigid,
 }
 
-/// The thin-layer model of a profile at one angular frequency.
-#[derive(Debug, Clone)]
-pub struct ThinLayerModel {
-    sublayers: Vec<Sublayer>,
-    half_space: (C64, C64, f64),
-    omega: f64,
+/// The thin-layer model of a layered soil.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ThinLayerSoil {
+    layers: Vec<(f64, Material)>,
+    base: Base,
+    per_wavelength: f64,
 }
 
-impl ThinLayerModel {
-    /// The profile's layers cut into sublayers no thicker than `max_thickness` (m), at
-    /// angular frequency `omega` (rad/s) (damping from each material's `damping`).
-    pub fn new(profile: &Profile, omega: f64, max_thickness: f64) -> Self {
-        let mut sublayers = Vec::new();
-        for l in profile.layers() {
-            let n = (l.thickness / max_thickness).ceil().max(1.0) as usize;
-            let (lambda, mu) = damped_lame(&l.material, omega);
+/// The admissible range of the sublayers-per-wavelength factor (thesis eq. 5.2: 4-20).
+pub const PER_WAVELENGTH_RANGE: (f64, f64) = (4.0, 20.0);
+
+impl ThinLayerSoil {
+    /// The thesis' choice of sublayers per wavelength (eq. 5.2, Delta_gamma = 8).
+    pub const DEFAULT_PER_WAVELENGTH: f64 = 8.0;
+
+    /// The profile's layers over its half-space, `per_wavelength` sublayers per wavelength
+    /// (eq. 5.2; within [`PER_WAVELENGTH_RANGE`]).
+    pub fn new(profile: &Profile, per_wavelength: f64) -> Result<Self, ParameterError> {
+        Self::with_base(
+            profile,
+            Base::HalfSpace(*profile.half_space_material()),
+            per_wavelength,
+        )
+    }
+
+    /// The profile's layers over `base` (the profile's half-space material is ignored for a
+    /// rigid base).
+    pub fn with_base(
+        profile: &Profile,
+        base: Base,
+        per_wavelength: f64,
+    ) -> Result<Self, ParameterError> {
+        let (lo, hi) = PER_WAVELENGTH_RANGE;
+        if !(lo..=hi).contains(&per_wavelength) {
+            return Err(ParameterError::new(
+                "layers_per_wavelength",
+                per_wavelength,
+                "must be between 4 and 20 (thesis eq. 5.2); below 4 the thin layers are too thick for the shear wavelength",
+            ));
+        }
+        if base == Base::Rigid && profile.layers().is_empty() {
+            return Err(ParameterError::new(
+                "layers",
+                0.0,
+                "a rigid base needs at least one layer above it",
+            ));
+        }
+        Ok(Self {
+            layers: profile
+                .layers()
+                .iter()
+                .map(|l| (l.thickness, l.material))
+                .collect(),
+            base,
+            per_wavelength,
+        })
+    }
+
+    /// Sublayer thickness (m) allowed in `material` at radial wavenumber `k` (rad/m) and
+    /// angular frequency `omega` (rad/s): 2 pi / (D max(k, |omega| / c_s)).
+    pub fn sublayer_thickness(&self, material: &Material, k: f64, omega: f64) -> f64 {
+        let ks = omega.abs() / material.shear_wave_speed();
+        2.0 * std::f64::consts::PI / (self.per_wavelength * k.max(ks))
+    }
+
+    /// Vertical surface displacement under a unit vertical surface point load (m / N x m^2)
+    /// at radial wavenumber `k` (rad/m, > 0; or 0 with omega != 0) and angular frequency
+    /// `omega` (rad/s, any sign): compare [`crate::analytical::half_space_surface_green`].
+    /// u(k, -omega) = conj u(k, omega).
+    pub fn surface_displacement(&self, k: f64, omega: f64) -> C64 {
+        // Walk down: (material, sublayer thickness, count) per layer until the wave has decayed.
+        let mut stack: Vec<(Material, f64, usize)> = Vec::with_capacity(self.layers.len());
+        let mut termination = self.base;
+        let mut decay = 0.0;
+        for &(thickness, material) in &self.layers {
+            let ks = omega.abs() / material.shear_wave_speed();
+            let nu = (k * k - ks * ks).max(0.0).sqrt();
+            let mut used = thickness;
+            let truncated = nu > 0.0 && decay + nu * thickness > TRUNCATION_DECAY;
+            if truncated {
+                used = ((TRUNCATION_DECAY - decay) / nu).max(0.0);
+            }
+            if used > 0.0 {
+                let h_max = self.sublayer_thickness(&material, k, omega);
+                let n = (used / h_max).ceil().max(1.0) as usize;
+                stack.push((material, used / n as f64, n));
+            }
+            decay += nu * used;
+            if truncated {
+                termination = Base::HalfSpace(material);
+                break;
+            }
+        }
+        let mut s: Option<M2> = match termination {
+            Base::HalfSpace(m) => {
+                let (l, mu) = damped_lame(&m, omega);
+                Some(half_space_stiffness(l, mu, m.density, k, omega))
+            }
+            Base::Rigid => None,
+        };
+        for &(material, h, n) in stack.iter().rev() {
+            let (top, off, bottom) = condensed_sublayer(&material, h, k, omega);
             for _ in 0..n {
-                sublayers.push(Sublayer {
-                    h: l.thickness / n as f64,
-                    lambda,
-                    mu,
-                    rho: l.material.density,
+                s = Some(match s {
+                    // A rigid base: the bottom node is fixed and drops out.
+                    None => top,
+                    // Schur complement of the bottom node: top - off (bottom + s)^-1 off^T.
+                    Some(below) => {
+                        let inv = inv2(&add(&bottom, &below));
+                        sub(&top, &mul(&mul(&off, &inv), &transpose(&off)))
+                    }
                 });
             }
         }
-        let hs = profile.half_space_material();
-        let (lambda, mu) = damped_lame(hs, omega);
-        Self {
-            sublayers,
-            half_space: (lambda, mu, hs.density),
-            omega,
-        }
-    }
-
-    /// Vertical surface displacement under a unit vertical surface point load at radial
-    /// wavenumber `k` (rad/m, > 0), m / (N x m^2): compare
-    /// [`crate::analytical::half_space_surface_green`].
-    pub fn surface_displacement(&self, k: f64) -> C64 {
-        let n = self.sublayers.len();
-        // Diagonal blocks d[i] (node i) and off-diagonal blocks o[i] (nodes i, i + 1).
-        let mut d = vec![[[ZERO; 2]; 2]; n + 1];
-        let mut o = vec![[[ZERO; 2]; 2]; n];
-        for (i, s) in self.sublayers.iter().enumerate() {
-            let (top, off, bottom) = sublayer_blocks(s, k, self.omega);
-            add(&mut d[i], &top);
-            add(&mut d[i + 1], &bottom);
-            o[i] = off;
-        }
-        let (l, m, rho) = self.half_space;
-        add(&mut d[n], &half_space_stiffness(l, m, rho, k, self.omega));
-        // Block Thomas from the bottom up, eliminating towards node 0 (the surface).
-        let mut s = d[n];
-        for i in (0..n).rev() {
-            // Schur complement: d[i] - o[i] s^-1 o[i]^T.
-            let inv = inv2(&s);
-            let t = mul(&mul(&o[i], &inv), &transpose(&o[i]));
-            s = sub(&d[i], &t);
-        }
-        // Surface: s u = (0, 1) -> u_z = (s^-1)_{zz}.
-        inv2(&s)[1][1]
+        let surface = s.expect("a rigid base has at least one layer above it");
+        // Surface: s u = (0, 1) -> u_z = (s^-1)_zz.
+        inv2(&surface)[1][1]
     }
 }
 
-/// The element blocks of a linear sublayer: (top-top, top-bottom, bottom-bottom), DOFs (v_x, u_z).
-fn sublayer_blocks(s: &Sublayer, k: f64, omega: f64) -> (M2, M2, M2) {
-    let (l, m, h) = (s.lambda, s.mu, s.h);
-    let p = l + 2.0 * m;
-    let w2 = omega * omega * s.rho;
-    // Shape functions N1 = 1 - z/h, N2 = z/h: int N_a N_b = h/6 [2 1; 1 2], int N_a' N_b' = 1/h
-    // [1 -1; -1 1], int N_a N_b' = 1/2 [-1 1; -1 1].
-    let nn = |a: usize, b: usize| if a == b { h / 3.0 } else { h / 6.0 };
-    let dd = |a: usize, b: usize| if a == b { 1.0 / h } else { -1.0 / h };
-    let nd = |_a: usize, b: usize| if b == 0 { -0.5 } else { 0.5 };
-    let block = |a: usize, b: usize| -> M2 {
-        let xx = (k * k * p - w2) * nn(a, b) + m * dd(a, b);
-        let zz = (k * k * m - w2) * nn(a, b) + p * dd(a, b);
-        // Coupling 2k [l v_x u_z' - m v_x' u_z], symmetrised: (x of a, z of b).
-        let xz = k * (l * nd(a, b) - m * nd(b, a));
-        let zx = k * (l * nd(b, a) - m * nd(a, b));
-        [[xx, xz], [zx, zz]]
-    };
-    (block(0, 0), block(0, 1), block(1, 1))
+/// The element blocks of a quadratic sublayer of thickness `h` after condensing its middle
+/// node: (top-top, top-bottom, bottom-bottom), DOFs (v_x, u_z) at each node.
+fn condensed_sublayer(material: &Material, h: f64, k: f64, omega: f64) -> (M2, M2, M2) {
+    // Integrals of the quadratic shape functions on [0, h] (nodes top, middle, bottom):
+    // int N_a N_b = h NN, int N_a' N_b' = DD / h, int N_a N_b' = ND.
+    const NN: [[f64; 3]; 3] = [
+        [2.0 / 15.0, 1.0 / 15.0, -1.0 / 30.0],
+        [1.0 / 15.0, 8.0 / 15.0, 1.0 / 15.0],
+        [-1.0 / 30.0, 1.0 / 15.0, 2.0 / 15.0],
+    ];
+    const DD: [[f64; 3]; 3] = [
+        [7.0 / 3.0, -8.0 / 3.0, 1.0 / 3.0],
+        [-8.0 / 3.0, 16.0 / 3.0, -8.0 / 3.0],
+        [1.0 / 3.0, -8.0 / 3.0, 7.0 / 3.0],
+    ];
+    // Shape functions N and their derivatives dN/d(z/h) at the two Gauss points
+    // z/h = 1/2 -+ 1/(2 sqrt 3) (weights 1/2).
+    const G1: f64 = 0.5 - 0.288_675_134_594_812_9;
+    const G2: f64 = 0.5 + 0.288_675_134_594_812_9;
+    const GAUSS_N: [[f64; 3]; 2] = [
+        [
+            1.0 - 3.0 * G1 + 2.0 * G1 * G1,
+            4.0 * G1 - 4.0 * G1 * G1,
+            -G1 + 2.0 * G1 * G1,
+        ],
+        [
+            1.0 - 3.0 * G2 + 2.0 * G2 * G2,
+            4.0 * G2 - 4.0 * G2 * G2,
+            -G2 + 2.0 * G2 * G2,
+        ],
+    ];
+    const GAUSS_D: [[f64; 3]; 2] = [
+        [-3.0 + 4.0 * G1, 4.0 - 8.0 * G1, -1.0 + 4.0 * G1],
+        [-3.0 + 4.0 * G2, 4.0 - 8.0 * G2, -1.0 + 4.0 * G2],
+    ];
+    const ND: [[f64; 3]; 3] = [
+        [-0.5, 2.0 / 3.0, -1.0 / 6.0],
+        [-2.0 / 3.0, 0.0, 2.0 / 3.0],
+        [1.0 / 6.0, -2.0 / 3.0, 0.5],
+    ];
+    let (l, m) = damped_lame(material, omega);
+    let w2 = omega * omega * material.density;
+    // Full 6x6 element matrix, DOF 2a = v_x and 2a + 1 = u_z of node a. Shear and inertia
+    // terms integrated exactly:
+    // k^2 [2m v_x^2 + m u_z^2] - 2k m v_x' u_z + 2m u_z'^2 + m v_x'^2 - omega^2 rho |u|^2.
+    let mut e = [[ZERO; 6]; 6];
+    for a in 0..3 {
+        for b in 0..3 {
+            let (nn, dd) = (h * NN[a][b], DD[a][b] / h);
+            e[2 * a][2 * b] = (2.0 * k * k * m - w2) * nn + m * dd;
+            e[2 * a + 1][2 * b + 1] = (k * k * m - w2) * nn + 2.0 * m * dd;
+            // -2k m v_x' u_z, symmetrised: (x of a, z of b) and (z of a, x of b).
+            e[2 * a][2 * b + 1] = -k * m * ND[b][a];
+            e[2 * a + 1][2 * b] = -k * m * ND[a][b];
+        }
+    }
+    // The volumetric term l (k v_x + u_z')^2 by two-point Gauss quadrature (selective reduced
+    // integration): exact integration locks the element as nu -> 0.5 (Ledsgård's clays have
+    // nu = 0.498), because v_x is quadratic and u_z' linear in z.
+    for g in 0..2 {
+        let row = |a: usize| [k * GAUSS_N[g][a], GAUSS_D[g][a] / h];
+        for a in 0..3 {
+            for b in 0..3 {
+                let (ra, rb) = (row(a), row(b));
+                for i in 0..2 {
+                    for j in 0..2 {
+                        e[2 * a + i][2 * b + j] += l * (0.5 * h * ra[i] * rb[j]);
+                    }
+                }
+            }
+        }
+    }
+    // Condense the middle node (DOFs 2, 3): K_rr - K_rm K_mm^-1 K_mr for r in {top, bottom}.
+    let kmm = [[e[2][2], e[2][3]], [e[3][2], e[3][3]]];
+    let inv = inv2(&kmm);
+    let outer = [0, 1, 4, 5];
+    let mut c = [[ZERO; 4]; 4];
+    for (i, &r) in outer.iter().enumerate() {
+        // row r of K_rm K_mm^-1
+        let g = [
+            e[r][2] * inv[0][0] + e[r][3] * inv[1][0],
+            e[r][2] * inv[0][1] + e[r][3] * inv[1][1],
+        ];
+        for (j, &s) in outer.iter().enumerate() {
+            c[i][j] = e[r][s] - (g[0] * e[2][s] + g[1] * e[3][s]);
+        }
+    }
+    let block = |i: usize, j: usize| [[c[i][j], c[i][j + 1]], [c[i + 1][j], c[i + 1][j + 1]]];
+    (block(0, 0), block(0, 2), block(2, 2))
 }
 
 /// Exact dynamic stiffness of the half-space top for DOFs (v_x, u_z): with its decaying
@@ -137,12 +284,11 @@ fn half_space_stiffness(l: C64, m: C64, rho: f64, k: f64, omega: f64) -> M2 {
     [[m * nu_p * q, off], [off, m * nu_s * q]]
 }
 
-fn add(a: &mut M2, b: &M2) {
-    for i in 0..2 {
-        for j in 0..2 {
-            a[i][j] += b[i][j];
-        }
-    }
+fn add(a: &M2, b: &M2) -> M2 {
+    [
+        [a[0][0] + b[0][0], a[0][1] + b[0][1]],
+        [a[1][0] + b[1][0], a[1][1] + b[1][1]],
+    ]
 }
 
 fn sub(a: &M2, b: &M2) -> M2 {
@@ -178,31 +324,42 @@ fn inv2(a: &M2) -> M2 {
 mod tests {
     use super::*;
     use crate::analytical::half_space_surface_green;
-    use crate::physics::soil::{Layer, Material};
+    use crate::physics::soil::Layer;
+    use std::f64::consts::PI;
+
+    fn stack(m: Material) -> Profile {
+        Profile::new(
+            vec![Layer::new(3.0, m).unwrap(), Layer::new(5.0, m).unwrap()],
+            m,
+        )
+    }
 
     #[test]
     fn homogeneous_stack_over_its_own_half_space_equals_the_closed_form() {
+        // N thin layers of the half-space's own material over it must give the closed form,
+        // at several (k, omega) including static, within 0.5 % (SPEC §4); the termination
+        // alone must be exact.
         let m = Material::new(75e6, 0.40, 2000.0, 0.05).unwrap();
-        let pure = Profile::half_space(m);
-        let stacked = Profile::new(
-            vec![Layer::new(3.0, m).unwrap(), Layer::new(5.0, m).unwrap()],
-            m,
-        );
+        let pure = ThinLayerSoil::new(&Profile::half_space(m), 8.0).unwrap();
+        let stacked = ThinLayerSoil::new(&stack(m), 8.0).unwrap();
         for (k, f) in [
             (0.5, 5.0),
             (1.0, 20.0),
             (2.0, 10.0),
             (0.2, 40.0),
             (1.5, 1e-3),
+            (0.8, 0.0),
+            (0.05, 0.0),
+            (30.0, 10.0),
         ] {
-            let omega = 2.0 * std::f64::consts::PI * f;
+            let omega = 2.0 * PI * f;
             let exact = half_space_surface_green(&m, k, omega);
-            let only_hs = ThinLayerModel::new(&pure, omega, 0.1).surface_displacement(k);
+            let only_hs = pure.surface_displacement(k, omega);
             assert!(
                 (only_hs / exact - 1.0).norm() < 1e-9,
                 "k {k} f {f}: {only_hs} vs {exact}"
             );
-            let tlm = ThinLayerModel::new(&stacked, omega, 0.05).surface_displacement(k);
+            let tlm = stacked.surface_displacement(k, omega);
             assert!(
                 (tlm / exact - 1.0).norm() < 5e-3,
                 "k {k} f {f}: {tlm} vs {exact}"
@@ -211,34 +368,133 @@ mod tests {
     }
 
     #[test]
-    fn linear_sublayers_converge_at_second_order() {
-        // Halving the sublayer thickness divides the error by about 4.
+    fn quadratic_sublayers_converge_at_fourth_order() {
+        // Doubling the sublayers per wavelength (halving their thickness) divides the error by
+        // about 2^4 = 16.
         let m = Material::new(40e6, 0.35, 1900.0, 0.03).unwrap();
-        let stacked = Profile::new(vec![Layer::new(4.0, m).unwrap()], m);
-        let (k, omega) = (1.2, 2.0 * std::f64::consts::PI * 15.0);
+        let (k, omega) = (1.2, 2.0 * PI * 15.0);
         let exact = half_space_surface_green(&m, k, omega);
-        let err = |h: f64| {
-            (ThinLayerModel::new(&stacked, omega, h).surface_displacement(k) / exact - 1.0).norm()
+        let profile = Profile::new(vec![Layer::new(4.0, m).unwrap()], m);
+        let err = |d: f64| {
+            let u = ThinLayerSoil::new(&profile, d)
+                .unwrap()
+                .surface_displacement(k, omega);
+            (u / exact - 1.0).norm()
         };
-        let (e1, e2) = (err(0.2), err(0.1));
-        assert!(e1 > 0.0 && (3.0..5.0).contains(&(e1 / e2)), "{e1} {e2}");
+        let (e1, e2) = (err(5.0), err(10.0));
+        assert!(e1 > 0.0 && (10.0..24.0).contains(&(e1 / e2)), "{e1} {e2}");
+        // (k is 4 % above the Rayleigh pole, where errors are amplified most.)
+        assert!(err(8.0) < 5e-3, "{}", err(8.0));
     }
 
     #[test]
-    fn layered_static_response_is_stiffer_over_a_stiff_half_space() {
+    fn negative_frequency_gives_the_complex_conjugate() {
+        // u(-k, -omega) = conj u(k, omega) (u depends on |k|): real time histories.
+        let soil = ThinLayerSoil::new(&ledsgard(), 8.0).unwrap();
+        for (k, f) in [(0.3, 4.0), (1.0, 12.0), (2.5, 30.0), (0.05, 1.0)] {
+            let omega = 2.0 * PI * f;
+            let (up, um) = (
+                soil.surface_displacement(k, omega),
+                soil.surface_displacement(k, -omega),
+            );
+            assert!((um - up.conj()).norm() <= 1e-12 * up.norm(), "{up} {um}");
+            assert!(up.im.abs() > 1e-3 * up.norm(), "damped: {up}");
+        }
+    }
+
+    #[test]
+    fn stratum_on_a_rigid_base_follows_the_one_dimensional_rod() {
+        // k = 0 is a uniform pressure: a layer of height H on a rigid base responds as a 1D
+        // constrained rod, u = tan(kappa H) / (M kappa), kappa = omega / c_p, M = lambda + 2 mu
+        // (complex with damping); static limit H / M (oedometer settlement), resonance at
+        // f = c_p / (4 H) (SPEC §6 stratum formula).
+        let m = Material::new(30e6, 0.3, 1900.0, 0.04).unwrap();
+        let h = 6.0;
+        let profile = Profile::new(vec![Layer::new(h, m).unwrap()], m);
+        let soil = ThinLayerSoil::with_base(&profile, Base::Rigid, 8.0).unwrap();
+        let static_u = soil.surface_displacement(0.0, 0.0).re;
+        let oedometer = h / (m.lame_lambda() + 2.0 * m.shear_modulus());
+        assert!(
+            (static_u / oedometer - 1.0).abs() < 1e-9,
+            "{static_u} {oedometer}"
+        );
+        let resonance = m.p_wave_speed() / (4.0 * h);
+        for f in [0.3 * resonance, resonance, 2.2 * resonance] {
+            let omega = 2.0 * PI * f;
+            let (l, mu) = damped_lame(&m, omega);
+            let modulus = l + 2.0 * mu;
+            let kappa = omega * (m.density / modulus).sqrt();
+            let exact = (kappa * h).tan() / (modulus * kappa);
+            let u = soil.surface_displacement(0.0, omega);
+            assert!((u / exact - 1.0).norm() < 1e-3, "f {f}: {u} vs {exact}");
+        }
+    }
+
+    #[test]
+    fn layered_static_response_lies_between_its_materials() {
         // A soft layer over a stiff half-space settles less than the soft half-space and more
         // than the stiff one (static, long wavelength: kH ~ 1).
         let soft = Material::new(20e6, 0.3, 1800.0, 0.0).unwrap();
         let stiff = Material::new(200e6, 0.3, 2000.0, 0.0).unwrap();
         let layered = Profile::new(vec![Layer::new(2.0, soft).unwrap()], stiff);
-        let (k, omega) = (0.5, 1e-6);
-        let u = ThinLayerModel::new(&layered, omega, 0.05)
-            .surface_displacement(k)
+        let k = 0.5;
+        let u = ThinLayerSoil::new(&layered, 8.0)
+            .unwrap()
+            .surface_displacement(k, 0.0)
             .re;
         let (us, uh) = (
-            half_space_surface_green(&soft, k, omega).re,
-            half_space_surface_green(&stiff, k, omega).re,
+            half_space_surface_green(&soft, k, 0.0).re,
+            half_space_surface_green(&stiff, k, 0.0).re,
         );
         assert!(uh < u && u < us, "{uh} < {u} < {us}");
+    }
+
+    #[test]
+    fn short_waves_see_only_the_top_layer() {
+        // k h >> 1: the truncated stack answers as the top layer's half-space, to the
+        // discretisation error of quadratic elements at k h = 2 pi / 8 (about 1e-3).
+        let p = ledsgard();
+        let soil = ThinLayerSoil::new(&p, 8.0).unwrap();
+        let top = p.layers()[0].material;
+        let (k, omega) = (60.0, 2.0 * PI * 20.0);
+        let u = soil.surface_displacement(k, omega);
+        let exact = half_space_surface_green(&top, k, omega);
+        assert!((u / exact - 1.0).norm() < 2e-3, "{u} vs {exact}");
+    }
+
+    #[test]
+    fn near_incompressible_layers_do_not_lock() {
+        // nu = 0.498 (Ledsgård's clays): with the volumetric term integrated exactly the error
+        // at D = 8 grew to 5 %; reduced integration keeps it at the compressible level.
+        let m = Material::new(6e6, 0.498, 1250.0, 0.05).unwrap();
+        let p = Profile::new(vec![Layer::new(3.0, m).unwrap()], m);
+        let soil = ThinLayerSoil::new(&p, 8.0).unwrap();
+        for (k, f) in [(0.5, 3.0), (1.0, 8.0), (2.0, 10.0), (0.3, 1.0)] {
+            let omega = 2.0 * PI * f;
+            let exact = half_space_surface_green(&m, k, omega);
+            let u = soil.surface_displacement(k, omega);
+            assert!(
+                (u / exact - 1.0).norm() < 2e-3,
+                "k {k} f {f}: {u} vs {exact}"
+            );
+        }
+    }
+
+    #[test]
+    fn rejects_a_rule_outside_the_thesis_range() {
+        let e = ThinLayerSoil::new(&ledsgard(), 2.0).unwrap_err();
+        assert_eq!(e.name, "layers_per_wavelength");
+    }
+
+    fn ledsgard() -> Profile {
+        let mat = |e, nu, rho| Material::new(e, nu, rho, 0.05).unwrap();
+        Profile::new(
+            vec![
+                Layer::new(0.5, mat(430e6, 0.3, 1900.0)).unwrap(),
+                Layer::new(1.0, mat(20e6, 0.491, 1500.0)).unwrap(),
+                Layer::new(3.0, mat(6e6, 0.498, 1250.0)).unwrap(),
+            ],
+            mat(24.5e6, 0.498, 1470.0),
+        )
     }
 }

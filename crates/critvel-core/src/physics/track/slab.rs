@@ -1,5 +1,7 @@
 //! Slab track, thesis eq. 4.2: rail and slab, two Euler-Bernoulli beams coupled by the railpad.
 
+use num_complex::Complex64 as C64;
+
 use crate::error::{non_negative, positive, ParameterError};
 
 /// A slab track.
@@ -11,9 +13,11 @@ pub struct SlabTrack {
     pub rail_mass: f64,
     /// k_p, per metre of track (N/m2).
     pub railpad_stiffness: f64,
-    /// c_p, per metre of track (N s/m2); not used by the undamped dispersion relation.
+    /// c_p, per metre of track (N s/m2); acts in the receptance only, not in the undamped
+    /// dispersion relation.
     pub railpad_damping: f64,
-    /// EI_s of the slab (N m2); E_s (2b) h^3 / 12 for a rectangular slab.
+    /// EI_s of the slab (N m2); E_s (2b) h^3 / 12 for a rectangular slab, see also
+    /// [`SlabTrack::layered_slab`].
     pub slab_bending_stiffness: f64,
     /// m_s of the slab (kg/m); rho (2b) h for a rectangular slab.
     pub slab_mass: f64,
@@ -34,6 +38,45 @@ impl SlabTrack {
             youngs_modulus * w * height.powi(3) / 12.0,
             density * w * height,
         )
+    }
+
+    /// A slab of bonded layers, top to bottom, each `(height, youngs_modulus, density)`
+    /// (m, Pa, kg/m3) and 2b wide (b = `half_width`, m), acting as one composite Euler beam (the
+    /// layers fully bonded, plane sections plane): returns (EI_s, m_s) in (N m2, kg/m) with
+    /// A_i = 2b h_i, I_i = 2b h_i^3 / 12, the neutral axis at the modulus-weighted centroid
+    /// z_n = sum E_i A_i z_i / sum E_i A_i (z_i the centre of layer i),
+    /// EI_s = sum E_i (I_i + A_i (z_i - z_n)^2) and m_s = sum rho_i A_i. For example the thesis'
+    /// Table 5.4 slab: 0.54 m of concrete on a 0.33 m hydraulically bonded layer. One layer
+    /// gives [`Self::rectangular_slab`]. The values are taken as given (the caller validates
+    /// them); no layers give (0, 0).
+    pub fn layered_slab(layers: &[(f64, f64, f64)], half_width: f64) -> (f64, f64) {
+        if layers.is_empty() {
+            return (0.0, 0.0);
+        }
+        let w = 2.0 * half_width;
+        // Centre depth of each layer below the top.
+        let centres: Vec<f64> = layers
+            .iter()
+            .scan(0.0, |top, &(h, _, _)| {
+                let z = *top + 0.5 * h;
+                *top += h;
+                Some(z)
+            })
+            .collect();
+        let ea: f64 = layers.iter().map(|&(h, e, _)| e * w * h).sum();
+        let ea_z: f64 = layers
+            .iter()
+            .zip(&centres)
+            .map(|(&(h, e, _), z)| e * w * h * z)
+            .sum();
+        let z_n = ea_z / ea;
+        let ei = layers
+            .iter()
+            .zip(&centres)
+            .map(|(&(h, e, _), z)| e * w * (h.powi(3) / 12.0 + h * (z - z_n).powi(2)))
+            .sum();
+        let m = layers.iter().map(|&(h, _, rho)| rho * w * h).sum();
+        (ei, m)
     }
 
     /// Checks every parameter: stiffnesses and masses > 0; damping and foundation >= 0.
@@ -82,5 +125,58 @@ impl SlabTrack {
         let d22 = self.slab_bending_stiffness * x + kp + self.foundation_stiffness
             - omega * omega * self.slab_mass;
         d11 * d22 - kp * kp
+    }
+
+    /// Rail receptance of eq. 4.2 (m/N per m), see [`super::Track::rail_receptance`]:
+    /// d11 = EI_r k1^4 + k_p* - omega^2 m_r, d22 = EI_s k1^4 + k_p* - omega^2 m_s + k_f + k_eq,
+    /// d12 = -k_p*, k_p* = k_p + i omega c_p; H = d22 / (d11 d22 - k_p*^2), with the determinant
+    /// expanded as a_r a_s + k_p* (a_r + a_s) (a_r = d11 - k_p*, a_s = d22 - k_p*) so that the
+    /// k_p*^2 terms do not cancel at low wavenumber and frequency.
+    pub(super) fn rail_receptance(&self, k1: f64, omega: f64, ground: C64) -> C64 {
+        let x = k1.powi(4);
+        let w2 = omega * omega;
+        let kp = C64::new(self.railpad_stiffness, omega * self.railpad_damping);
+        let a_r = C64::from(self.rail_bending_stiffness * x - w2 * self.rail_mass);
+        let a_s = ground
+            + (self.slab_bending_stiffness * x - w2 * self.slab_mass)
+            + self.foundation_stiffness;
+        (a_s + kp) / (a_r * a_s + kp * (a_r + a_s))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn rel(a: f64, b: f64) -> f64 {
+        (a / b - 1.0).abs()
+    }
+
+    #[test]
+    fn one_layer_split_in_two_is_the_rectangular_slab() {
+        let (h, e, rho, b) = (0.35, 30e9, 2500.0, 1.25);
+        let (ei1, m1) = SlabTrack::rectangular_slab(e, rho, h, b);
+        let (ei2, m2) = SlabTrack::layered_slab(&[(0.5 * h, e, rho), (0.5 * h, e, rho)], b);
+        let (ei3, m3) = SlabTrack::layered_slab(&[(h, e, rho)], b);
+        // A handful of roundings apart.
+        assert!(
+            rel(ei2, ei1) < 1e-12 && rel(m2, m1) < 1e-12,
+            "{ei2} {ei1} {m2} {m1}"
+        );
+        assert!(rel(ei3, ei1) < 1e-12 && rel(m3, m1) < 1e-12);
+        assert_eq!(SlabTrack::layered_slab(&[], b), (0.0, 0.0));
+    }
+
+    #[test]
+    fn two_materials_by_the_transformed_section() {
+        // Thesis Table 5.4: 0.54 m of concrete (34 GPa) on a 0.33 m hydraulically bonded layer
+        // (5 GPa), both 2400 kg/m3, 2b = 2.5 m. By hand, transforming the lower layer into
+        // concrete (width 2.5 x 5/34): areas 1.35 and 0.121324 m2 at depths 0.27 and 0.705 m,
+        // neutral axis 0.3058696 m; EI = 34e9 x (2.5 x 0.54^3 / 12 + 1.35 x 0.0358696^2
+        // + 0.367647 x 0.33^3 / 12 + 0.121324 x 0.3991304^2) = 1.868994e9 N m2, in exact
+        // rational arithmetic 42986863125 / 23; m = 2400 x 2.5 x 0.87 = 5220 kg/m.
+        let (ei, m) = SlabTrack::layered_slab(&[(0.54, 34e9, 2400.0), (0.33, 5e9, 2400.0)], 1.25);
+        assert!(rel(ei, 42_986_863_125.0 / 23.0) < 1e-12, "{ei}");
+        assert!(rel(m, 5220.0) < 1e-14, "{m}");
     }
 }

@@ -1,0 +1,157 @@
+//! The figures of `critvel daf`: rail displacement histories at selected speeds (thesis fig.
+//! 5.4 style, one panel per speed) and the peak settlement and uplift against speed (fig. 5.6
+//! style), as PNG and SVG.
+
+use std::path::Path;
+
+use anyhow::Result;
+use critvel_core::methods::semi_analytical::DafCurve;
+use plotters::style::RGBColor;
+
+use super::summary::largest;
+use super::MethodOne;
+use crate::case::daf::DafCase;
+use crate::case::Case;
+use crate::output::plot::{Curve, Level, LineChart, Marker};
+
+const DOWN_COLOR: RGBColor = RGBColor(0, 70, 160);
+const UP_COLOR: RGBColor = RGBColor(200, 90, 0);
+const STATIC_COLOR: RGBColor = RGBColor(120, 120, 120);
+
+/// `histories.png/svg`: one panel per plotted speed (the speed of the largest settlement is
+/// always among them), displacement in mm (downward positive) against time, all on the same
+/// displacement scale.
+pub(super) fn histories(daf: &DafCase, curve: &DafCurve, out: &Path) -> Result<()> {
+    let mut speeds = daf.plot_speeds.clone();
+    let peak = largest(curve, |r| r.max_downward).speed;
+    if !speeds.contains(&peak) {
+        if speeds.len() >= 6 {
+            speeds.pop();
+        }
+        speeds.push(peak);
+        speeds.sort_by(f64::total_cmp);
+    }
+    let chosen: Vec<_> = speeds
+        .iter()
+        .filter_map(|&s| curve.speeds.iter().find(|r| r.speed == s))
+        .collect();
+    let top = chosen.iter().map(|r| r.max_downward).fold(0.0, f64::max) * 1e3;
+    let bottom = chosen.iter().map(|r| r.max_upward).fold(0.0, f64::max) * 1e3;
+    let pad = 0.08 * (top + bottom).max(1e-6);
+    let charts: Vec<LineChart> = chosen
+        .iter()
+        .map(|r| {
+            let t = r.time();
+            LineChart {
+                title: format!(
+                    "rail at a fixed point, {} m/s ({:.0} km/h)",
+                    r.speed,
+                    r.speed * 3.6
+                ),
+                x_label: "time (s)".into(),
+                y_label: "rail displacement (mm, down +)".into(),
+                x_range: (0.0, t.last().copied().unwrap_or(1.0).max(1e-6)),
+                y_range: (-bottom - pad, top + pad),
+                curves: vec![Curve {
+                    label: String::new(),
+                    points: t
+                        .iter()
+                        .zip(&r.displacement)
+                        .map(|(&t, &u)| (t, Some(u * 1e3)))
+                        .collect(),
+                    color: DOWN_COLOR,
+                    dashed: false,
+                    width: 2,
+                }],
+                levels: vec![],
+                markers: vec![],
+                legend_upper: true,
+            }
+        })
+        .collect();
+    let columns = if charts.len() > 3 { 2 } else { 1 };
+    LineChart::write_grid(
+        &charts,
+        columns,
+        &out.join("histories.png"),
+        &out.join("histories.svg"),
+    )
+}
+
+/// `peaks.png/svg`: largest settlement and uplift (mm) against speed, the quasi-static
+/// settlement, the speeds of the largest values and the dispersion-method critical speed.
+pub(super) fn peaks(
+    case: &Case,
+    daf: &DafCase,
+    curve: &DafCurve,
+    method_one: &MethodOne,
+    out: &Path,
+) -> Result<()> {
+    let mut rows: Vec<_> = curve.speeds.iter().collect();
+    rows.sort_by(|a, b| a.speed.total_cmp(&b.speed));
+    let (lo, hi) = (rows[0].speed, rows[rows.len() - 1].speed);
+    let span = (hi - lo).max(1.0);
+    let top = rows
+        .iter()
+        .map(|r| r.max_downward.max(r.max_upward))
+        .fold(curve.reference.max_downward, f64::max)
+        * 1e3;
+    let line = |f: &dyn Fn(f64, f64) -> f64| -> Vec<(f64, Option<f64>)> {
+        rows.iter()
+            .map(|r| (r.speed, Some(f(r.max_downward, r.max_upward) * 1e3)))
+            .collect()
+    };
+    let down = largest(curve, |r| r.max_downward);
+    let mut markers = vec![Marker {
+        label: format!("{:.1} mm at {} m/s", down.max_downward * 1e3, down.speed),
+        x: down.speed,
+        y: down.max_downward * 1e3,
+    }];
+    if let Ok(Some((c, _))) = method_one {
+        if (lo - 0.05 * span..=hi + 0.05 * span).contains(c) {
+            markers.push(Marker {
+                label: format!("dispersion method: {c:.1} m/s"),
+                x: *c,
+                y: 0.0,
+            });
+        }
+    }
+    let chart = LineChart {
+        title: format!(
+            "{}: peak rail displacement ({})",
+            case.raw.title.as_deref().unwrap_or("DAF curve"),
+            daf.train_label
+        ),
+        x_label: "train speed (m/s)".into(),
+        y_label: "peak rail displacement (mm)".into(),
+        x_range: (lo - 0.05 * span, hi + 0.05 * span),
+        y_range: (-0.05 * top, 1.15 * top),
+        curves: vec![
+            Curve {
+                label: "settlement (max downward)".into(),
+                points: line(&|d, _| d),
+                color: DOWN_COLOR,
+                dashed: false,
+                width: 3,
+            },
+            Curve {
+                label: "uplift (max upward)".into(),
+                points: line(&|_, u| u),
+                color: UP_COLOR,
+                dashed: false,
+                width: 3,
+            },
+        ],
+        levels: vec![Level {
+            label: format!(
+                "quasi-static settlement {:.2} mm",
+                curve.reference.max_downward * 1e3
+            ),
+            y: curve.reference.max_downward * 1e3,
+            color: STATIC_COLOR,
+        }],
+        markers,
+        legend_upper: true,
+    };
+    chart.write(&out.join("peaks.png"), &out.join("peaks.svg"))
+}

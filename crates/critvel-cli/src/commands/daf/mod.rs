@@ -1,0 +1,100 @@
+//! `critvel daf`: the semi-analytical moving-train model (thesis ch. 5): rail displacement
+//! time histories, peaks and the DAF curve of a train over a list of speeds.
+//!
+//! [`run`] computes and writes histories.csv, peaks.csv, summary.json ([`summary`]) and the
+//! figures ([`figures`]).
+
+mod figures;
+mod summary;
+
+use std::fmt::Write as _;
+use std::path::Path;
+use std::time::Instant;
+
+use anyhow::Result;
+use critvel_core::methods::dispersion::{critical_speed, DispersionOptions};
+use critvel_core::methods::semi_analytical::{daf_curve, DafCurve};
+use critvel_core::physics::soil::dispersion::ModeSearch;
+
+use crate::case::daf::{daf_case, DafCase};
+use crate::case::Case;
+use crate::output::{emit_summary, write_file};
+use crate::progress::Progress;
+
+/// The dispersion-method (ch. 4) critical speed of the same track and soil, for comparison:
+/// `Ok(None)` when the curves do not cross, `Err(reason)` when it does not apply.
+pub(crate) type MethodOne = Result<Option<(f64, f64)>, String>;
+
+/// Runs the semi-analytical method on `case`, writes the outputs into `out`, prints the report
+/// (or the JSON summary when `json` is set).
+pub fn run(case_path: &Path, case: &Case, out: &Path, json: bool) -> Result<()> {
+    let start = Instant::now();
+    let daf = daf_case(case)?;
+    for w in &daf.warnings {
+        eprintln!("warning: {w}");
+    }
+    let progress = Progress::new(daf.cases.len() as u64, "daf");
+    let curve = daf_curve(
+        &daf.track.track,
+        &daf.train,
+        &daf.reference,
+        &daf.cases,
+        daf.grid,
+        &|| progress.inc(1),
+    )
+    .map_err(|e| anyhow::anyhow!("{}", e.within("daf")))?;
+    progress.finish();
+    let method_one = method_one(case, &daf);
+    let wall = start.elapsed().as_secs_f64();
+
+    std::fs::create_dir_all(out)
+        .map_err(|e| anyhow::anyhow!("cannot create output folder {}: {e}", out.display()))?;
+    write_file(&out.join("histories.csv"), &histories_csv(&curve))?;
+    write_file(&out.join("peaks.csv"), &peaks_csv(&curve))?;
+    figures::histories(&daf, &curve, out)?;
+    figures::peaks(case, &daf, &curve, &method_one, out)?;
+    let summary = summary::summary(case_path, case, &daf, &curve, &method_one, wall);
+    emit_summary(out, &summary, json, || {
+        summary::report(case, &daf, &curve, &method_one, out, wall)
+    })?;
+    Ok(())
+}
+
+fn method_one(case: &Case, daf: &DafCase) -> MethodOne {
+    let Some(profile) = &daf.profile else {
+        return Err("a Winkler bed has no Rayleigh waves".to_string());
+    };
+    let options = DispersionOptions {
+        search: ModeSearch {
+            modes: case.modes,
+            ..Default::default()
+        },
+        formulation: case.formulation,
+    };
+    critical_speed(profile, &daf.track.track, &case.frequencies, &options)
+        .map(|r| r.critical().map(|c| (c.speed, c.frequency)))
+        .map_err(|e| e.to_string())
+}
+
+/// Long format: one row per speed and time step.
+fn histories_csv(curve: &DafCurve) -> String {
+    let mut s = String::from("speed,time,displacement\n");
+    for r in &curve.speeds {
+        for (t, u) in r.time().iter().zip(&r.displacement) {
+            let _ = writeln!(s, "{},{t:.6},{u:.6e}", r.speed);
+        }
+    }
+    s
+}
+
+fn peaks_csv(curve: &DafCurve) -> String {
+    let mut s = String::from("speed,max_downward,max_upward,daf\n");
+    for (r, daf) in curve.speeds.iter().zip(curve.daf()) {
+        let _ = writeln!(
+            s,
+            "{},{:.6e},{:.6e},{daf:.5}",
+            r.speed, r.max_downward, r.max_upward
+        );
+    }
+    s
+}

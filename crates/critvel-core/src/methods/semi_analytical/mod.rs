@@ -1,0 +1,180 @@
+//! The semi-analytical method (thesis ch. 5): an analytical track (eq. 4.1 ballasted, eq. 4.2
+//! slab, or a bare rail beam) on the ground's equivalent stiffness k_eq(k1, omega) (eq. 4.3,
+//! thin-layer Green's functions of the layered soil, or a Winkler bed), loaded by the constant
+//! axle loads of a train moving at speed c (eq. 5.7 with Omega = 0), solved in the
+//! wavenumber domain and brought to the moving frame and to time histories by inverse FFT.
+//!
+//! Per speed: the ground is tabulated along the ray omega = k1 c ([`ray_table`]), the rail
+//! receptance H(k1, k1 c) is evaluated on every FFT bin of the automatic grid ([`grid`]), the
+//! train's forcing applied and the moving-frame displacement u(xi) computed
+//! ([`crate::methods::moving_load`]). The time history at a fixed point is u(t) = u(lead - c t):
+//! time 0 is when the front of the train is `LEAD` m before the point. Speeds run in parallel.
+//!
+//! The quasi-static reference is the same calculation at `QUASI_STATIC_SPEED`: the DAF of a
+//! speed is its largest downward displacement over the quasi-static one. (Hysteretic damping
+//! (1 + 2 i xi sgn omega) acts at any omega != 0, so a slowly moving load sees moduli of
+//! magnitude |1 + 2 i xi| and settles by about 4 xi^2 less than the undamped elastic static
+//! solution at omega = 0, 1 % for xi = 0.05: the reference is the limit c -> 0+, so that the
+//! DAF tends to 1.)
+
+pub mod grid;
+pub mod ray_table;
+
+use num_complex::Complex64 as C64;
+use rayon::prelude::*;
+
+use crate::error::ParameterError;
+use crate::methods::moving_load::{moving_frame_response, WavenumberGrid};
+use crate::physics::foundation::Foundation;
+use crate::physics::track::Track;
+use crate::physics::train::Train;
+use ray_table::RayTable;
+
+/// Speed of the quasi-static reference (m/s): at 1 mm/s the largest frequency of the grid is
+/// below 0.01 Hz.
+pub const QUASI_STATIC_SPEED: f64 = 1e-3;
+
+/// Distance (m) of the train front before the observation point at time 0; the histories
+/// end when the rear is as far past it.
+pub const LEAD: f64 = 30.0;
+
+/// One speed and the ground the train runs on at that speed (its moduli possibly reduced).
+#[derive(Debug, Clone, PartialEq)]
+pub struct SpeedCase {
+    /// Train speed (m/s), > 0.
+    pub speed: f64,
+    /// The ground at this speed.
+    pub foundation: Foundation,
+}
+
+/// The rail's response to the train at one speed.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SpeedResponse {
+    /// Train speed (m/s); 0 for the undamped elastic static solution.
+    pub speed: f64,
+    /// Moving-frame positions (m, from `LEAD` ahead of the front down to `LEAD` behind the
+    /// rear; descending, i.e. in the order a fixed point sees them).
+    pub xi: Vec<f64>,
+    /// Rail displacement at those positions (m, downward positive).
+    pub displacement: Vec<f64>,
+    /// Largest downward displacement (m).
+    pub max_downward: f64,
+    /// Largest upward displacement (m, positive when the rail rises above its rest position).
+    pub max_upward: f64,
+    /// Number of k_eq evaluations (each a k2 quadrature of thin-layer solves).
+    pub ground_evaluations: usize,
+}
+
+impl SpeedResponse {
+    /// Times (s) at the fixed point for each `xi`: (LEAD - xi) / c (undefined for static).
+    pub fn time(&self) -> Vec<f64> {
+        self.xi.iter().map(|x| (LEAD - x) / self.speed).collect()
+    }
+}
+
+/// A DAF curve: the static reference and one response per speed.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DafCurve {
+    /// The wavenumber grid used for every speed.
+    pub grid: WavenumberGrid,
+    /// The quasi-static solution (at `QUASI_STATIC_SPEED`).
+    pub reference: SpeedResponse,
+    /// One response per speed, in the order given.
+    pub speeds: Vec<SpeedResponse>,
+}
+
+impl DafCurve {
+    /// DAF of each speed: max downward / static max downward.
+    pub fn daf(&self) -> Vec<f64> {
+        self.speeds
+            .iter()
+            .map(|s| s.max_downward / self.reference.max_downward)
+            .collect()
+    }
+}
+
+/// The rail response to `train` moving at `speed` (m/s; 0 = static) on `track` over
+/// `foundation`, on `grid`.
+pub fn respond(
+    track: &Track,
+    train: &Train,
+    foundation: &Foundation,
+    speed: f64,
+    grid: WavenumberGrid,
+) -> SpeedResponse {
+    let ks = grid.nonnegative_wavenumbers();
+    let (receptance, evaluations): (Vec<C64>, usize) = if foundation.is_dispersive() {
+        let table = RayTable::new(foundation, track, speed, ks[0], ks[ks.len() - 1]);
+        let h = ks
+            .par_iter()
+            .map(|&k| track.rail_receptance(k, k * speed, table.at(k)))
+            .collect();
+        (h, table.len())
+    } else {
+        let h = ks
+            .iter()
+            .map(|&k| {
+                let omega = k * speed;
+                track.rail_receptance(k, omega, foundation.equivalent_stiffness(k, omega))
+            })
+            .collect();
+        (h, 0)
+    };
+    let loads: Vec<(f64, f64)> = train.axles().iter().map(|a| (a.position, a.load)).collect();
+    let r = moving_frame_response(&receptance, &loads, grid);
+    let rear = -(train.length() + LEAD);
+    let (mut xi, mut displacement): (Vec<f64>, Vec<f64>) =
+        r.xi.iter()
+            .zip(&r.displacement)
+            .filter(|(&x, _)| (rear..=LEAD).contains(&x))
+            .map(|(&x, &u)| (x, u))
+            .unzip();
+    xi.reverse();
+    displacement.reverse();
+    let max_downward = displacement.iter().copied().fold(f64::MIN, f64::max);
+    let max_upward = displacement.iter().map(|u| -u).fold(f64::MIN, f64::max);
+    SpeedResponse {
+        speed,
+        xi,
+        displacement,
+        max_downward,
+        max_upward,
+        ground_evaluations: evaluations,
+    }
+}
+
+/// The DAF curve of `train` on `track`: the quasi-static solution over `reference` and one response
+/// per entry of `cases`, computed in parallel; `progress` is called after each speed.
+pub fn daf_curve(
+    track: &Track,
+    train: &Train,
+    reference: &Foundation,
+    cases: &[SpeedCase],
+    grid: WavenumberGrid,
+    progress: &(dyn Fn() + Sync),
+) -> Result<DafCurve, ParameterError> {
+    if cases.is_empty() {
+        return Err(ParameterError::new(
+            "speeds",
+            0.0,
+            "give at least one speed (m/s)",
+        ));
+    }
+    for (i, c) in cases.iter().enumerate() {
+        crate::error::positive(&format!("speeds[{}]", i + 1), c.speed)?;
+    }
+    let reference = respond(track, train, reference, QUASI_STATIC_SPEED, grid);
+    let speeds = cases
+        .par_iter()
+        .map(|c| {
+            let r = respond(track, train, &c.foundation, c.speed, grid);
+            progress();
+            r
+        })
+        .collect();
+    Ok(DafCurve {
+        grid,
+        reference,
+        speeds,
+    })
+}

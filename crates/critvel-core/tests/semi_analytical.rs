@@ -1,0 +1,254 @@
+//! The semi-analytical method (thesis ch. 5) against closed forms and its own convergence.
+
+mod common;
+
+use critvel_core::analytical::{winkler_critical_speed, winkler_undamped_daf};
+use critvel_core::methods::moving_load::WavenumberGrid;
+use critvel_core::methods::semi_analytical::grid::{automatic_grid, GridOverrides};
+use critvel_core::methods::semi_analytical::{daf_curve, respond, SpeedCase, QUASI_STATIC_SPEED};
+use critvel_core::physics::foundation::{Foundation, SoilFoundation, WinklerFoundation};
+use critvel_core::physics::soil::thin_layer::ThinLayerSoil;
+use critvel_core::physics::soil::{Layer, Material, Profile};
+use critvel_core::physics::track::{BallastedTrack, BeamTrack, Track};
+use critvel_core::physics::train::{Axle, Train};
+
+fn ledsgard_profile() -> Profile {
+    let mat = |e, nu, rho, xi| Material::new(e, nu, rho, xi).unwrap();
+    Profile::new(
+        vec![
+            Layer::new(0.5, mat(430e6, 0.3, 1900.0, 0.061)).unwrap(),
+            Layer::new(1.0, mat(20e6, 0.491, 1500.0, 0.05)).unwrap(),
+            Layer::new(3.0, mat(6e6, 0.498, 1250.0, 0.05)).unwrap(),
+        ],
+        mat(24.5e6, 0.498, 1470.0, 0.05),
+    )
+}
+
+fn ledsgard_track() -> Track {
+    Track::Ballasted(BallastedTrack {
+        rail_bending_stiffness: 12.89e6,
+        rail_mass: 120.0,
+        railpad_stiffness: 600e6,
+        railpad_damping: 22.5e3,
+        sleeper_mass: 490.0,
+        ballast_height: 0.4,
+        ballast_youngs_modulus: 124e6,
+        ballast_density: 1800.0,
+        half_width: 1.25,
+        ballast_alpha: 3.3 / 2.5,
+        foundation_stiffness: 0.0,
+        ballast_damping: 0.061,
+    })
+}
+
+fn soil(profile: &Profile, b: f64, per_wavelength: f64) -> Foundation {
+    Foundation::Soil(
+        SoilFoundation::new(
+            ThinLayerSoil::new(profile, per_wavelength).unwrap(),
+            profile.materials().copied().collect(),
+            b,
+        )
+        .unwrap(),
+    )
+}
+
+fn beam_on_winkler(damping: f64) -> (Track, Foundation) {
+    (
+        Track::Beam(BeamTrack {
+            rail_bending_stiffness: EI,
+            rail_mass: MASS,
+            foundation_stiffness: 0.0,
+        }),
+        Foundation::Winkler(WinklerFoundation::new(KW, damping).unwrap()),
+    )
+}
+
+const EI: f64 = 12.9e6;
+const MASS: f64 = 610.0;
+const KW: f64 = 40e6;
+
+fn single_load() -> Train {
+    Train::new(vec![Axle {
+        position: 0.0,
+        load: 100e3,
+    }])
+    .unwrap()
+}
+
+fn cases(speeds: &[f64], f: &Foundation) -> Vec<SpeedCase> {
+    speeds
+        .iter()
+        .map(|&speed| SpeedCase {
+            speed,
+            foundation: f.clone(),
+        })
+        .collect()
+}
+
+#[test]
+fn winkler_beam_daf_and_critical_speed_match_the_closed_forms() {
+    let (track, bed) = beam_on_winkler(0.0);
+    let train = single_load();
+    let grid = automatic_grid(&train, &track, &bed, GridOverrides::default()).unwrap();
+    let c_cr = winkler_critical_speed(KW, EI, MASS);
+    let curve = daf_curve(
+        &track,
+        &train,
+        &bed,
+        &cases(&[0.5 * c_cr, 0.9 * c_cr], &bed),
+        grid,
+        &|| {},
+    )
+    .unwrap();
+    // Static deflection P / (8 EI beta^3), beta = (k / 4 EI)^(1/4).
+    let beta = (KW / (4.0 * EI)).powf(0.25);
+    let exact = 100e3 / (8.0 * EI * beta.powi(3));
+    let stat = curve.reference.max_downward;
+    assert!((stat / exact - 1.0).abs() < 1e-3, "{stat} vs {exact}");
+    for (daf, a) in curve.daf().iter().zip([0.5, 0.9]) {
+        let closed = winkler_undamped_daf(a);
+        assert!(
+            (daf / closed - 1.0).abs() < 0.01,
+            "a = {a}: {daf} vs {closed}"
+        );
+    }
+    // Lightly damped (5 % of the critical damping 2 sqrt(k m)): the DAF peaks at c_cr.
+    let (track, bed) = beam_on_winkler(0.05 * 2.0 * (KW * MASS).sqrt());
+    let ratios = [0.90, 0.94, 0.97, 1.0, 1.03, 1.06, 1.10];
+    let speeds: Vec<f64> = ratios.iter().map(|r| r * c_cr).collect();
+    let curve = daf_curve(&track, &train, &bed, &cases(&speeds, &bed), grid, &|| {}).unwrap();
+    let daf = curve.daf();
+    let best = (0..daf.len())
+        .max_by(|&i, &j| daf[i].total_cmp(&daf[j]))
+        .unwrap();
+    assert_eq!(ratios[best], 1.0, "DAF {daf:?}");
+}
+
+#[test]
+fn static_strip_load_on_a_half_space_settles_as_boussinesq() {
+    // A point load spread over the 2b-wide strip, displacement averaged over the strip, on a
+    // homogeneous half-space (thin layers of its own material over it): at distance x the
+    // Boussinesq settlement P (1 - nu) / (2 pi G r) averaged over both strips,
+    // u(x) = P (1 - nu) / (2 pi G) (1 / 4b^2) int_{-2b}^{2b} (2b - |s|) / sqrt(x^2 + s^2) ds.
+    // The rail is a negligible beam (EI = 1 N m2): the rail displacement is the strip's.
+    let m = Material::new(60e6, 0.3, 1900.0, 0.0).unwrap();
+    let profile = Profile::new(vec![Layer::new(4.0, m).unwrap()], m);
+    let b = 0.5;
+    let ground = soil(&profile, b, 8.0);
+    let track = Track::Beam(BeamTrack {
+        rail_bending_stiffness: 1.0,
+        rail_mass: 1.0,
+        foundation_stiffness: 0.0,
+    });
+    let train = single_load();
+    let overrides = GridOverrides {
+        window_length: Some(4000.0),
+        max_wavenumber: Some(40.0),
+    };
+    let grid = automatic_grid(&train, &track, &ground, overrides).unwrap();
+    let r = respond(&track, &train, &ground, 0.0, grid);
+    let c = 100e3 * (1.0 - m.poisson_ratio) / (2.0 * std::f64::consts::PI * m.shear_modulus());
+    let strip = |x: f64| {
+        let w = 2.0 * b;
+        2.0 * (w * (w / x).asinh() - ((x * x + w * w).sqrt() - x)) / (w * w)
+    };
+    for x in [3.0, 6.0, 12.0, 24.0] {
+        let i =
+            r.xi.iter()
+                .position(|&v| (v + x).abs() < 0.5 * grid.spacing())
+                .unwrap();
+        let exact = c * strip(r.xi[i].abs());
+        let u = r.displacement[i];
+        eprintln!("Boussinesq strip x = {x} m: {u:.6e} vs {exact:.6e} m");
+        assert!((u / exact - 1.0).abs() < 5e-3, "x {x}: {u} vs {exact}");
+    }
+}
+
+#[test]
+fn quasi_static_limit_is_the_static_solution_and_ledsgard_converges() {
+    let track = ledsgard_track();
+    let train = Train::x2000();
+    let profile = ledsgard_profile();
+    let f = soil(&profile, 1.65, 8.0);
+    let grid = automatic_grid(&train, &track, &f, GridOverrides::default()).unwrap();
+    let stat = respond(&track, &train, &f, QUASI_STATIC_SPEED, grid);
+    let slow = respond(&track, &train, &f, 0.5, grid);
+    assert!(
+        (slow.max_downward / stat.max_downward - 1.0).abs() < 5e-3,
+        "{} vs {}",
+        slow.max_downward,
+        stat.max_downward
+    );
+    // Near the site's critical speed (the hardest case): halving the wavenumber step, doubling
+    // the largest wavenumber or halving the thin layers changes the peaks by < 1 %.
+    let speed = 56.0;
+    let base = respond(&track, &train, &f, speed, grid);
+    let finer_k = WavenumberGrid {
+        n: 2 * grid.n,
+        dk: 0.5 * grid.dk,
+    };
+    let wider_k = WavenumberGrid {
+        n: 2 * grid.n,
+        dk: grid.dk,
+    };
+    let thinner = soil(&profile, 1.65, 16.0);
+    for (what, r) in [
+        ("dk / 2", respond(&track, &train, &f, speed, finer_k)),
+        ("2 k_max", respond(&track, &train, &f, speed, wider_k)),
+        ("layers / 2", respond(&track, &train, &thinner, speed, grid)),
+    ] {
+        for (a, b, name) in [
+            (r.max_downward, base.max_downward, "down"),
+            (r.max_upward, base.max_upward, "up"),
+        ] {
+            // The uplift is relative to the downward peak (it is a few mm of a 13 mm swing).
+            let change = (a - b).abs() / base.max_downward;
+            eprintln!(
+                "{what}, {name}: {a:.6e} vs {b:.6e} m ({:.3} %)",
+                100.0 * change
+            );
+            assert!(change < 0.01, "{what}, {name}: {a} vs {b}");
+        }
+    }
+    assert!(
+        base.max_downward > 1.5 * stat.max_downward,
+        "amplified at 56 m/s"
+    );
+}
+
+#[test]
+#[ignore]
+fn ledsgard_timing() {
+    let track = ledsgard_track();
+    let train = Train::x2000();
+    let f = soil(&ledsgard_profile(), 1.65, 8.0);
+    let grid = automatic_grid(&train, &track, &f, GridOverrides::default()).unwrap();
+    eprintln!("grid {grid:?} kmax {}", grid.max_wavenumber());
+    for d in [6.0, 8.0, 10.0, 12.0, 16.0, 20.0] {
+        let g = soil(&ledsgard_profile(), 1.65, d);
+        let r = respond(&track, &train, &g, 56.0, grid);
+        eprintln!(
+            "D {d}: down {:.4} mm up {:.4} mm",
+            r.max_downward * 1e3,
+            r.max_upward * 1e3
+        );
+    }
+    for speed in [0.0, 20.0, 40.0, 50.0, 56.0, 70.0] {
+        let t = std::time::Instant::now();
+        let r = respond(&track, &train, &f, speed, grid);
+        eprintln!(
+            "{speed}: down {:.3} mm up {:.3} mm, {} evals, {:.2} s",
+            r.max_downward * 1e3,
+            r.max_upward * 1e3,
+            r.ground_evaluations,
+            t.elapsed().as_secs_f64()
+        );
+    }
+    let _ = (
+        daf_curve,
+        SpeedCase {
+            speed: 1.0,
+            foundation: f.clone(),
+        },
+    );
+}
