@@ -2,55 +2,16 @@
 
 mod common;
 
+use common::{ledsgard_profile, ledsgard_soil_foundation as soil, ledsgard_track};
+
 use critvel_core::analytical::{winkler_critical_speed, winkler_undamped_daf};
 use critvel_core::methods::moving_load::WavenumberGrid;
 use critvel_core::methods::semi_analytical::grid::{automatic_grid, GridOverrides};
 use critvel_core::methods::semi_analytical::{daf_curve, respond, SpeedCase, QUASI_STATIC_SPEED};
-use critvel_core::physics::foundation::{Foundation, SoilFoundation, WinklerFoundation};
-use critvel_core::physics::soil::thin_layer::ThinLayerSoil;
+use critvel_core::physics::foundation::{Foundation, WinklerFoundation};
 use critvel_core::physics::soil::{Layer, Material, Profile};
-use critvel_core::physics::track::{BallastedTrack, BeamTrack, Track};
+use critvel_core::physics::track::{BeamTrack, Track};
 use critvel_core::physics::train::{Axle, Train};
-
-fn ledsgard_profile() -> Profile {
-    let mat = |e, nu, rho, xi| Material::new(e, nu, rho, xi).unwrap();
-    Profile::new(
-        vec![
-            Layer::new(0.5, mat(430e6, 0.3, 1900.0, 0.061)).unwrap(),
-            Layer::new(1.0, mat(20e6, 0.491, 1500.0, 0.05)).unwrap(),
-            Layer::new(3.0, mat(6e6, 0.498, 1250.0, 0.05)).unwrap(),
-        ],
-        mat(24.5e6, 0.498, 1470.0, 0.05),
-    )
-}
-
-fn ledsgard_track() -> Track {
-    Track::Ballasted(BallastedTrack {
-        rail_bending_stiffness: 12.89e6,
-        rail_mass: 120.0,
-        railpad_stiffness: 600e6,
-        railpad_damping: 22.5e3,
-        sleeper_mass: 490.0,
-        ballast_height: 0.4,
-        ballast_youngs_modulus: 124e6,
-        ballast_density: 1800.0,
-        half_width: 1.25,
-        ballast_alpha: 3.3 / 2.5,
-        foundation_stiffness: 0.0,
-        ballast_damping: 0.061,
-    })
-}
-
-fn soil(profile: &Profile, b: f64, per_wavelength: f64) -> Foundation {
-    Foundation::Soil(
-        SoilFoundation::new(
-            ThinLayerSoil::new(profile, per_wavelength).unwrap(),
-            profile.materials().copied().collect(),
-            b,
-        )
-        .unwrap(),
-    )
-}
 
 fn beam_on_winkler(damping: f64) -> (Track, Foundation) {
     (
@@ -213,42 +174,5 @@ fn quasi_static_limit_is_the_static_solution_and_ledsgard_converges() {
     assert!(
         base.max_downward > 1.5 * stat.max_downward,
         "amplified at 56 m/s"
-    );
-}
-
-#[test]
-#[ignore]
-fn ledsgard_timing() {
-    let track = ledsgard_track();
-    let train = Train::x2000();
-    let f = soil(&ledsgard_profile(), 1.65, 8.0);
-    let grid = automatic_grid(&train, &track, &f, GridOverrides::default()).unwrap();
-    eprintln!("grid {grid:?} kmax {}", grid.max_wavenumber());
-    for d in [6.0, 8.0, 10.0, 12.0, 16.0, 20.0] {
-        let g = soil(&ledsgard_profile(), 1.65, d);
-        let r = respond(&track, &train, &g, 56.0, grid);
-        eprintln!(
-            "D {d}: down {:.4} mm up {:.4} mm",
-            r.max_downward * 1e3,
-            r.max_upward * 1e3
-        );
-    }
-    for speed in [0.0, 20.0, 40.0, 50.0, 56.0, 70.0] {
-        let t = std::time::Instant::now();
-        let r = respond(&track, &train, &f, speed, grid);
-        eprintln!(
-            "{speed}: down {:.3} mm up {:.3} mm, {} evals, {:.2} s",
-            r.max_downward * 1e3,
-            r.max_upward * 1e3,
-            r.ground_evaluations,
-            t.elapsed().as_secs_f64()
-        );
-    }
-    let _ = (
-        daf_curve,
-        SpeedCase {
-            speed: 1.0,
-            foundation: f.clone(),
-        },
     );
 }

@@ -121,6 +121,9 @@ pub fn daf_case(case: &Case) -> Result<DafCase> {
             if section.modulus_factors.is_some() {
                 bail!("daf.modulus_factors scales soil layers; a Winkler bed has none");
             }
+            if let Some(n) = section.layers_per_wavelength {
+                bail!("daf.layers_per_wavelength = {n}: it sets the thin sublayers of a soil; a Winkler bed has none");
+            }
             (winkler(f)?, None, None)
         }
         (None, Some(p)) => {
@@ -210,6 +213,19 @@ fn train(case: &Case) -> Result<(Train, String)> {
         (None, Some(axles)) => {
             if section.coach_length.is_some() {
                 bail!("train.coach_length scales the built-in X2000; it does not apply to an axles list");
+            }
+            if axles.is_empty() {
+                bail!("train.axles is empty: give at least one axle, axles = [{{ position = 0.0, load = 100e3 }}, ...] (m behind the front, N)");
+            }
+            for (i, a) in axles.iter().enumerate() {
+                positive(&format!("train.axles[{}].load", i + 1), a.load)?;
+                if !(a.position.is_finite() && a.position >= 0.0) {
+                    bail!(
+                        "train.axles[{}].position = {}: must be a finite number >= 0 (m behind the front)",
+                        i + 1,
+                        a.position
+                    );
+                }
             }
             let list = axles
                 .iter()

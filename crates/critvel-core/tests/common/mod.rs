@@ -2,6 +2,8 @@
 //! al. 2016, and two profiles of the issue).
 #![allow(dead_code)]
 
+use critvel_core::physics::foundation::{Foundation, SoilFoundation};
+use critvel_core::physics::soil::thin_layer::ThinLayerSoil;
 use critvel_core::physics::soil::{Layer, Material, Profile};
 use critvel_core::physics::track::{BallastedTrack, SlabTrack, Track};
 
@@ -82,4 +84,48 @@ pub fn table41_slab(h: f64) -> Track {
         slab_mass: m,
         foundation_stiffness: 0.0,
     })
+}
+
+/// Ledsgård for the semi-analytical method (thesis Table 5.3): embankment, crust, organic clay
+/// over marine clay, with their hysteretic damping.
+pub fn ledsgard_profile() -> Profile {
+    let mat = |e, nu, rho, xi| Material::new(e, nu, rho, xi).unwrap();
+    Profile::new(
+        vec![
+            Layer::new(0.5, mat(430e6, 0.3, 1900.0, 0.061)).unwrap(),
+            Layer::new(1.0, mat(20e6, 0.491, 1500.0, 0.05)).unwrap(),
+            Layer::new(3.0, mat(6e6, 0.498, 1250.0, 0.05)).unwrap(),
+        ],
+        mat(24.5e6, 0.498, 1470.0, 0.05),
+    )
+}
+
+/// The Ledsgård ballasted track (thesis Tables 5.1 and 5.3; ballast 3.3 m wide on average).
+pub fn ledsgard_track() -> Track {
+    Track::Ballasted(BallastedTrack {
+        rail_bending_stiffness: 12.89e6,
+        rail_mass: 120.0,
+        railpad_stiffness: 600e6,
+        railpad_damping: 22.5e3,
+        sleeper_mass: 490.0,
+        ballast_height: 0.4,
+        ballast_youngs_modulus: 124e6,
+        ballast_density: 1800.0,
+        half_width: 1.25,
+        ballast_alpha: 3.3 / 2.5,
+        foundation_stiffness: 0.0,
+        ballast_damping: 0.061,
+    })
+}
+
+/// A thin-layer soil foundation under a strip of half-width `b` (m).
+pub fn ledsgard_soil_foundation(profile: &Profile, b: f64, per_wavelength: f64) -> Foundation {
+    Foundation::Soil(
+        SoilFoundation::new(
+            ThinLayerSoil::new(profile, per_wavelength).unwrap(),
+            profile.materials().copied().collect(),
+            b,
+        )
+        .unwrap(),
+    )
 }

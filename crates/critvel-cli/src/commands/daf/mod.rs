@@ -12,17 +12,21 @@ use std::path::Path;
 use std::time::Instant;
 
 use anyhow::Result;
+use critvel_core::analytical::winkler_critical_speed;
 use critvel_core::methods::dispersion::{critical_speed, DispersionOptions};
 use critvel_core::methods::semi_analytical::{daf_curve, DafCurve};
+use critvel_core::physics::foundation::Foundation;
 use critvel_core::physics::soil::dispersion::ModeSearch;
+use critvel_core::physics::track::Track;
 
 use crate::case::daf::{daf_case, DafCase};
 use crate::case::Case;
 use crate::output::{emit_summary, write_file};
 use crate::progress::Progress;
 
-/// The dispersion-method (ch. 4) critical speed of the same track and soil, for comparison:
-/// `Ok(None)` when the curves do not cross, `Err(reason)` when it does not apply.
+/// The dispersion-method (ch. 4) critical speed and frequency of the same track and soil (for a
+/// beam on a Winkler bed, the closed form), for comparison: `Ok(None)` when the curves do not
+/// cross, `Err(reason)` when it does not apply.
 pub(crate) type MethodOne = Result<Option<(f64, f64)>, String>;
 
 /// Runs the semi-analytical method on `case`, writes the outputs into `out`, prints the report
@@ -62,7 +66,20 @@ pub fn run(case_path: &Path, case: &Case, out: &Path, json: bool) -> Result<()> 
 
 fn method_one(case: &Case, daf: &DafCase) -> MethodOne {
     let Some(profile) = &daf.profile else {
-        return Err("a Winkler bed has no Rayleigh waves".to_string());
+        // A beam on a Winkler bed has the closed-form critical speed sqrt(2 sqrt(k EI) / m).
+        return match (&daf.track.track, &daf.reference) {
+            (Track::Beam(b), Foundation::Winkler(w)) => {
+                let k = w.stiffness + b.foundation_stiffness;
+                let c = winkler_critical_speed(k, b.rail_bending_stiffness, b.rail_mass);
+                // The phase velocity is least at k1 = (k / EI)^(1/4): f = c k1 / (2 pi).
+                let k1 = (k / b.rail_bending_stiffness).powf(0.25);
+                Ok(Some((c, c * k1 / (2.0 * std::f64::consts::PI))))
+            }
+            _ => Err(
+                "a Winkler bed has no Rayleigh waves; the closed form covers a bare beam only"
+                    .to_string(),
+            ),
+        };
     };
     let options = DispersionOptions {
         search: ModeSearch {

@@ -182,7 +182,7 @@ pub(super) fn report(
         Ok(Some((c, f))) => {
             let _ = writeln!(
                 s,
-                "Dispersion method (ch. 4) on the same track and soil: critical speed {c:.2} m/s at {f:.2} Hz"
+                "Dispersion method (ch. 4; closed form on a Winkler bed), same track and ground: critical speed {c:.2} m/s at {f:.2} Hz"
             );
         }
         Ok(None) => {

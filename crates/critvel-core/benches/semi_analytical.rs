@@ -1,0 +1,59 @@
+//! Timing of the semi-analytical method (docs/performance.md): the 20-axle X2000 over the
+//! Ledsgård ballasted track on its thin-layer soil, one speed near the site's critical speed
+//! and the 30-speed DAF curve of examples/ledsgard.toml, on all cores (rayon); and the two
+//! kernels, one thin-layer solve and one equivalent stiffness.
+//!
+//! Run with `cargo bench -p critvel-core --bench semi_analytical`.
+
+#[path = "../tests/common/mod.rs"]
+mod common;
+
+use std::hint::black_box;
+
+use common::{ledsgard_profile, ledsgard_soil_foundation, ledsgard_track};
+use criterion::{criterion_group, criterion_main, Criterion};
+use critvel_core::methods::semi_analytical::grid::{automatic_grid, GridOverrides};
+use critvel_core::methods::semi_analytical::{daf_curve, respond, SpeedCase};
+use critvel_core::physics::soil::thin_layer::ThinLayerSoil;
+use critvel_core::physics::train::Train;
+
+/// The speeds of examples/ledsgard.toml (m/s).
+const SPEEDS: [f64; 30] = [
+    10.0, 19.0, 25.0, 30.0, 33.0, 36.0, 38.9, 41.0, 44.4, 46.0, 47.8, 49.7, 50.0, 51.1, 51.4, 52.5,
+    53.5, 54.5, 55.3, 56.0, 56.7, 56.9, 58.0, 59.5, 61.0, 63.0, 65.0, 67.5, 70.0, 75.0,
+];
+
+fn benches(c: &mut Criterion) {
+    let track = ledsgard_track();
+    let train = Train::x2000();
+    let ground = ledsgard_soil_foundation(&ledsgard_profile(), 1.65, 8.0);
+    let grid = automatic_grid(&train, &track, &ground, GridOverrides::default()).unwrap();
+    let cases: Vec<SpeedCase> = SPEEDS
+        .iter()
+        .map(|&speed| SpeedCase {
+            speed,
+            foundation: ground.clone(),
+        })
+        .collect();
+    let mut group = c.benchmark_group("semi_analytical");
+    // The kernels: one thin-layer surface solve and one k_eq (k2 quadrature) at 56 m/s,
+    // k1 = 0.5 rad/m (omega = 28 rad/s, 4.5 Hz).
+    let soil = ThinLayerSoil::new(&ledsgard_profile(), 8.0).unwrap();
+    group.bench_function("thin_layer_u_zz", |b| {
+        b.iter(|| black_box(soil.surface_displacement(black_box(0.6), 28.0)))
+    });
+    group.bench_function("equivalent_stiffness", |b| {
+        b.iter(|| black_box(ground.equivalent_stiffness(black_box(0.5), 28.0)))
+    });
+    group.sample_size(10);
+    group.bench_function("x2000_ledsgard_one_speed_56", |b| {
+        b.iter(|| black_box(respond(&track, &train, &ground, 56.0, grid)))
+    });
+    group.bench_function("x2000_ledsgard_daf_30_speeds", |b| {
+        b.iter(|| black_box(daf_curve(&track, &train, &ground, &cases, grid, &|| {}).unwrap()))
+    });
+    group.finish();
+}
+
+criterion_group!(semi, benches);
+criterion_main!(semi);
