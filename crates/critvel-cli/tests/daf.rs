@@ -346,21 +346,8 @@ fn bare_beam_on_a_soil_with_a_contact_half_width() {
 fn expect_error(case_text: &str, needles: &[&str]) {
     let dir = scratch(&format!("daf-bad-{:x}", fxhash(case_text)));
     let (out, o) = daf_run(&dir, case_text, false);
-    let err = stderr(&o);
-    assert_eq!(o.status.code(), Some(1), "exit code for {needles:?}: {err}");
-    assert!(!err.contains("panicked"), "{err}");
-    assert!(err.starts_with("error:"), "{err}");
-    for n in needles {
-        assert!(err.contains(n), "missing {n:?} in: {err}");
-    }
-    assert!(stdout(&o).is_empty(), "{}", stdout(&o));
+    assert_input_error(&o, needles);
     assert!(!out.join("summary.json").exists());
-}
-
-fn fxhash(s: &str) -> u64 {
-    s.bytes().fold(0xcbf29ce484222325, |h, b| {
-        (h ^ b as u64).wrapping_mul(0x100000001b3)
-    })
 }
 
 const SPEEDS: &str = "speeds = [20.0, 40.0, 60.0]";

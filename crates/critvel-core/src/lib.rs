@@ -6,10 +6,14 @@
 //! results. The `critvel` binary (crate `critvel-cli`) reads case files and writes reports.
 //!
 //! Layout:
-//! - [`physics`]: the soil ([`physics::soil`]: materials, layered profiles, Rayleigh modes) and
-//!   the track ([`physics::track`]: ballasted eq. 4.1 and slab eq. 4.2 dispersion);
+//! - [`physics`]: the soil ([`physics::soil`]: materials, layered profiles, Rayleigh modes,
+//!   thin-layer Green's functions, the equivalent stiffness of eq. 4.3), the track
+//!   ([`physics::track`]: ballasted eq. 4.1, slab eq. 4.2 and a bare rail beam, dispersion and
+//!   receptance), the ground under it ([`physics::foundation`]) and the train
+//!   ([`physics::train`]);
 //! - [`methods`]: the thesis' methods built on the physics — the dispersion method for the
-//!   critical speed (ch. 4) and the quick indicators of ch. 2;
+//!   critical speed (ch. 4), the quick indicators of ch. 2, studies (§4.4) and the
+//!   semi-analytical moving-train method with DAF curves (ch. 5);
 //! - [`numerics`]: small numerical building blocks (bracketed root finding);
 //! - [`analytical`]: closed-form references (half-space Green's function, Boussinesq,
 //!   Winkler beam) for the tests and the validation record.

@@ -327,8 +327,8 @@ fn scaled(p: &Profile, factors: &[f64]) -> Result<Profile> {
     ))
 }
 
-/// The speeds to plot: those given (each must be one of `speeds`), else up to six spread
-/// over the list.
+/// The speeds to plot: those given (each must be one of `speeds`; at most 12), else up to six
+/// spread over the list. The command adds the speed of the largest settlement.
 fn plot_speeds(
     given: Option<&[f64]>,
     speeds: &[f64],

@@ -36,3 +36,23 @@ pub fn stdout(o: &Output) -> String {
 pub fn profile3_case() -> String {
     std::fs::read_to_string(repo_root().join("examples/profile3-ballasted.toml")).unwrap()
 }
+
+/// A short hash of a text, for per-case scratch folder names (FNV-1a).
+pub fn fxhash(s: &str) -> u64 {
+    s.bytes().fold(0xcbf29ce484222325, |h, b| {
+        (h ^ b as u64).wrapping_mul(0x100000001b3)
+    })
+}
+
+/// Asserts that `o` is a bad-input failure: exit code 1, no panic, an `error:` message on
+/// stderr containing every needle, nothing on stdout.
+pub fn assert_input_error(o: &Output, needles: &[&str]) {
+    let err = stderr(o);
+    assert_eq!(o.status.code(), Some(1), "exit code for {needles:?}: {err}");
+    assert!(!err.contains("panicked"), "{err}");
+    assert!(err.starts_with("error:"), "{err}");
+    for n in needles {
+        assert!(err.contains(n), "missing {n:?} in: {err}");
+    }
+    assert!(stdout(o).is_empty(), "{}", stdout(o));
+}

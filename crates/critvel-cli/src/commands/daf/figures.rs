@@ -25,9 +25,6 @@ pub(super) fn histories(daf: &DafCase, curve: &DafCurve, out: &Path) -> Result<(
     let mut speeds = daf.plot_speeds.clone();
     let peak = largest(curve, |r| r.max_downward).speed;
     if !speeds.contains(&peak) {
-        if speeds.len() >= 6 {
-            speeds.pop();
-        }
         speeds.push(peak);
         speeds.sort_by(f64::total_cmp);
     }

@@ -180,10 +180,12 @@ pub(super) fn report(
     );
     match method_one {
         Ok(Some((c, f))) => {
-            let _ = writeln!(
-                s,
-                "Dispersion method (ch. 4; closed form on a Winkler bed), same track and ground: critical speed {c:.2} m/s at {f:.2} Hz"
-            );
+            let how = if daf.profile.is_some() {
+                "Dispersion method (ch. 4) on the same track and soil"
+            } else {
+                "Beam on a Winkler bed, closed form"
+            };
+            let _ = writeln!(s, "{how}: critical speed {c:.2} m/s at {f:.2} Hz");
         }
         Ok(None) => {
             let _ = writeln!(
