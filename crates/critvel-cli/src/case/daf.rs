@@ -278,8 +278,7 @@ fn contact_half_width(section: &DafSection, track: &Track) -> Result<f64> {
 fn soil(profile: &Profile, b: f64, per_wavelength: f64) -> Result<Foundation> {
     let tls =
         ThinLayerSoil::new(profile, per_wavelength).map_err(|e| anyhow!("{}", e.within("daf")))?;
-    let s = SoilFoundation::new(tls, profile.materials().copied().collect(), b)
-        .map_err(|e| anyhow!("{}", e.within("daf")))?;
+    let s = SoilFoundation::new(tls, b).map_err(|e| anyhow!("{}", e.within("daf")))?;
     Ok(Foundation::Soil(s))
 }
 

@@ -6,7 +6,6 @@ use num_complex::Complex64 as C64;
 
 use super::soil::equivalent_stiffness::equivalent_stiffness;
 use super::soil::thin_layer::ThinLayerSoil;
-use super::soil::Material;
 use crate::error::{non_negative, positive, ParameterError};
 
 /// Relative accuracy of one k_eq evaluation (the k2 quadrature of eq. 4.3).
@@ -26,7 +25,6 @@ pub enum Foundation {
 #[derive(Debug, Clone, PartialEq)]
 pub struct SoilFoundation {
     soil: ThinLayerSoil,
-    materials: Vec<Material>,
     contact_half_width: f64,
 }
 
@@ -52,17 +50,11 @@ impl WinklerFoundation {
 }
 
 impl SoilFoundation {
-    /// The thin-layer soil `soil` (whose materials are `materials`, top first, the base's
-    /// last, for the quadrature hints) under a strip of half-width `contact_half_width` (m).
-    pub fn new(
-        soil: ThinLayerSoil,
-        materials: Vec<Material>,
-        contact_half_width: f64,
-    ) -> Result<Self, ParameterError> {
+    /// The thin-layer soil `soil` under a strip of half-width `contact_half_width` (m).
+    pub fn new(soil: ThinLayerSoil, contact_half_width: f64) -> Result<Self, ParameterError> {
         positive("contact_half_width", contact_half_width)?;
         Ok(Self {
             soil,
-            materials,
             contact_half_width,
         })
     }
@@ -77,7 +69,7 @@ impl SoilFoundation {
         }
         let mut out = Vec::new();
         let (mut vs_min, mut vs_max) = (f64::INFINITY, 0.0_f64);
-        for m in &self.materials {
+        for m in self.soil.materials() {
             let vs = m.shear_wave_speed();
             vs_min = vs_min.min(vs);
             vs_max = vs_max.max(vs);
@@ -125,24 +117,19 @@ impl Foundation {
             }
         }
     }
-
-    /// Whether k_eq depends on k1 and omega (and is worth tabulating): true for a soil.
-    pub fn is_dispersive(&self) -> bool {
-        matches!(self, Foundation::Soil(_))
-    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::physics::soil::{Layer, Profile};
+    use crate::physics::soil::{Layer, Material, Profile};
 
     fn soil() -> Foundation {
         let m = Material::new(40e6, 0.35, 1900.0, 0.05).unwrap();
         let hs = Material::new(90e6, 0.4, 2000.0, 0.05).unwrap();
         let p = Profile::new(vec![Layer::new(2.0, m).unwrap()], hs);
         let tls = ThinLayerSoil::new(&p, 8.0).unwrap();
-        Foundation::Soil(SoilFoundation::new(tls, p.materials().copied().collect(), 1.5).unwrap())
+        Foundation::Soil(SoilFoundation::new(tls, 1.5).unwrap())
     }
 
     #[test]

@@ -121,11 +121,6 @@ pub fn ledsgard_track() -> Track {
 /// A thin-layer soil foundation under a strip of half-width `b` (m).
 pub fn ledsgard_soil_foundation(profile: &Profile, b: f64, per_wavelength: f64) -> Foundation {
     Foundation::Soil(
-        SoilFoundation::new(
-            ThinLayerSoil::new(profile, per_wavelength).unwrap(),
-            profile.materials().copied().collect(),
-            b,
-        )
-        .unwrap(),
+        SoilFoundation::new(ThinLayerSoil::new(profile, per_wavelength).unwrap(), b).unwrap(),
     )
 }

@@ -103,7 +103,8 @@ pub fn respond(
     grid: WavenumberGrid,
 ) -> SpeedResponse {
     let ks = grid.nonnegative_wavenumbers();
-    let (receptance, evaluations): (Vec<C64>, usize) = if foundation.is_dispersive() {
+    // A soil's k_eq costs a quadrature per (k1, omega): tabulate it along the ray.
+    let (receptance, evaluations): (Vec<C64>, usize) = if let Foundation::Soil(_) = foundation {
         let table = RayTable::new(foundation, track, speed, ks[0], ks[ks.len() - 1]);
         let h = ks
             .par_iter()

@@ -113,6 +113,15 @@ impl ThinLayerSoil {
         })
     }
 
+    /// The materials, top first, the half-space's last (none for a rigid base).
+    pub fn materials(&self) -> impl Iterator<Item = &Material> {
+        let base = match &self.base {
+            Base::HalfSpace(m) => Some(m),
+            Base::Rigid => None,
+        };
+        self.layers.iter().map(|(_, m)| m).chain(base)
+    }
+
     /// Sublayer thickness (m) allowed in `material` at radial wavenumber `k` (rad/m) and
     /// angular frequency `omega` (rad/s): 2 pi / (D max(k, |omega| / c_s)).
     pub fn sublayer_thickness(&self, material: &Material, k: f64, omega: f64) -> f64 {
