@@ -2,12 +2,14 @@
 //!
 //! - [`dispersion`]: critical speed as the crossing of the track and soil dispersion curves
 //!   (thesis ch. 4);
+//! - [`fem`]: the 3D explicit finite-element model (ch. 6), in progress;
 //! - [`indicators`]: the quick indicators of thesis ch. 2 (Mach ratio, layer resonance, ...);
 //! - [`moving_load`]: constant loads moving along an infinite track, by inverse FFT (ch. 5);
 //! - [`semi_analytical`]: the train on the track on thin-layer soil, DAF curves (ch. 5);
 //! - [`study`]: many profiles through one track, random profiles and statistics (thesis §4.4).
 
 pub mod dispersion;
+pub mod fem;
 pub mod indicators;
 pub mod moving_load;
 pub mod semi_analytical;

@@ -1,0 +1,69 @@
+//! Timing of the explicit finite-element kernel (docs/performance.md): one central-difference
+//! step of a 60 x 20 x 25 element block (30 000 hexahedra, Rayleigh damping, absorbing sides),
+//! reported as element updates per second; run with RAYON_NUM_THREADS=1 for one core.
+//!
+//! Run with `cargo bench -p critvel-core --bench fem`.
+
+use std::hint::black_box;
+
+use criterion::{criterion_group, criterion_main, Criterion, Throughput};
+use critvel_core::methods::fem::explicit::{Explicit, Face, Faces, FemMaterial, Model};
+use critvel_core::methods::fem::grid::{Axis, Grid};
+use critvel_core::methods::fem::hex8::BoxElement;
+use critvel_core::physics::soil::Material;
+
+fn benches(c: &mut Criterion) {
+    let soil = Material::new(20e6, 0.49, 1500.0, 0.0).unwrap();
+    let grid = Grid {
+        x: Axis::uniform(0.0, 36.0, 60).unwrap(),
+        y: Axis::uniform(0.0, 12.0, 20).unwrap(),
+        z: Axis::uniform(0.0, 15.0, 25).unwrap(),
+    };
+    let n = grid.element_count();
+    let model = Model {
+        grid,
+        materials: vec![FemMaterial::with_damping_ratio(soil, 0.05, 5.0, 20.0)],
+        element_material: vec![0; n],
+        faces: Faces {
+            x_min: Face::Absorbing,
+            x_max: Face::Absorbing,
+            y_min: Face::Roller,
+            y_max: Face::Absorbing,
+            z_min: Face::Free,
+            z_max: Face::Fixed,
+        },
+    };
+    let mut solver = Explicit::new(&model, 0.9).unwrap();
+    let load_node = solver.grid().node(30, 0, 0);
+    let mut group = c.benchmark_group("fem");
+    let element = BoxElement::new([0.6, 0.6, 0.6]);
+    let ue: [f64; 24] = std::array::from_fn(|i| 1e-3 * (i as f64).sin());
+    let mut fe = [0.0; 24];
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma") {
+        group.bench_function("box_element_force_avx2", |b| {
+            b.iter(|| {
+                // SAFETY: the features were detected above.
+                unsafe { element.force_avx2(5e6, 1e9, black_box(&ue), &mut fe) };
+                black_box(fe[3])
+            })
+        });
+    }
+    group.bench_function("box_element_force", |b| {
+        b.iter(|| {
+            element.force(black_box(5e6), black_box(1e9), black_box(&ue), &mut fe);
+            black_box(fe[3])
+        })
+    });
+    group.throughput(Throughput::Elements(n as u64));
+    group.bench_function("explicit_step_30k_hex", |b| {
+        b.iter(|| {
+            solver.step(|t, f| f[3 * load_node + 2] = 1e4 * (t * 50.0).sin());
+            black_box(solver.displacements()[3 * load_node + 2])
+        })
+    });
+    group.finish();
+}
+
+criterion_group!(fem, benches);
+criterion_main!(fem);

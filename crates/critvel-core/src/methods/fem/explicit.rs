@@ -1,0 +1,526 @@
+//! Explicit central-difference time integration of the structured hexahedral model (thesis
+//! eq. 6.1-6.3) with a lumped mass, matrix-free element kernels and Rayleigh damping applied
+//! as internal forces (SPEC §5, §8).
+//!
+//! One step, with v the velocity at the half step before:
+//!
+//! ```text
+//! a   = M^-1 (f_ext - K (u + beta v) - alpha M v - C_b v)
+//! v  += dt a        (v at the half step after)
+//! u  += dt v
+//! ```
+//!
+//! K (u + beta v) is the internal force of C = alpha M + beta K (eq. 6.7) with the beta K part
+//! on the velocity, so it is not lost to row-sum lumping (SPEC §8); C_b are the boundary
+//! dashpots. K is never assembled: every element applies its shape's matrix
+//! ([`super::hex8::BoxElement`], shared by all elements of the same size) to its 24
+//! displacements. Rows of elements along x are processed in parallel in four colours (by the
+//! parity of j and k), so no two rows of a colour share a node and the scatter has no race.
+//!
+//! The stable step (eq. 6.4-6.5) is computed from the mesh: 2 / omega_max with omega_max the
+//! largest element eigenfrequency (an upper bound for the lumped-mass mesh), reduced for the
+//! stiffness damping at omega_max, times a safety factor.
+
+use std::collections::HashMap;
+
+use rayon::prelude::*;
+
+use super::grid::Grid;
+use super::hex8::BoxElement;
+use crate::error::ParameterError;
+use crate::physics::soil::Material;
+
+/// A material of the 3D model: elastic constants and Rayleigh damping C = alpha M + beta K.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FemMaterial {
+    /// E, nu, rho (the hysteretic `damping` is not used).
+    pub elastic: Material,
+    /// Mass-proportional damping alpha (1/s).
+    pub alpha: f64,
+    /// Stiffness-proportional damping beta (s).
+    pub beta: f64,
+}
+
+impl FemMaterial {
+    /// Rayleigh coefficients for the damping ratio `xi` at the two frequencies `f1`, `f2`
+    /// (Hz): alpha = 2 xi w1 w2 / (w1 + w2), beta = 2 xi / (w1 + w2), w = 2 pi f (eq. 6.8-6.9).
+    pub fn with_damping_ratio(elastic: Material, xi: f64, f1: f64, f2: f64) -> Self {
+        let (w1, w2) = (
+            2.0 * std::f64::consts::PI * f1,
+            2.0 * std::f64::consts::PI * f2,
+        );
+        Self {
+            elastic,
+            alpha: 2.0 * xi * w1 * w2 / (w1 + w2),
+            beta: 2.0 * xi / (w1 + w2),
+        }
+    }
+
+    /// Undamped.
+    pub fn undamped(elastic: Material) -> Self {
+        Self {
+            elastic,
+            alpha: 0.0,
+            beta: 0.0,
+        }
+    }
+}
+
+/// The condition on one face of the box.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Face {
+    /// Traction free.
+    Free,
+    /// All displacements zero (a fixed base).
+    Fixed,
+    /// Normal displacement zero, tangential free (a symmetry plane, a roller).
+    Roller,
+    /// Lysmer-Kuhlemeyer dashpots: rho c_p normal and rho c_s tangential per unit area.
+    Absorbing,
+}
+
+/// Conditions on the six faces.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Faces {
+    pub x_min: Face,
+    pub x_max: Face,
+    /// The symmetry plane of the half model: `Roller`.
+    pub y_min: Face,
+    pub y_max: Face,
+    /// The ground surface: `Free`.
+    pub z_min: Face,
+    /// The base.
+    pub z_max: Face,
+}
+
+/// The model: grid, one material per element, face conditions.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Model {
+    pub grid: Grid,
+    pub materials: Vec<FemMaterial>,
+    /// Index into `materials` of each element (in `Grid::element` order).
+    pub element_material: Vec<u16>,
+    pub faces: Faces,
+}
+
+/// The explicit solver state.
+pub struct Explicit {
+    grid: Grid,
+    /// Distinct box shapes and the shape of each element.
+    shapes: Vec<BoxElement>,
+    element_shape: Vec<u32>,
+    /// Per material: (mu, lambda, alpha, beta).
+    constants: Vec<(f64, f64, f64, f64)>,
+    element_material: Vec<u16>,
+    /// Lumped mass per node (kg).
+    mass: Vec<f64>,
+    /// The alpha M damping per node (N s/m): sum of alpha rho V / 8 of its elements.
+    alpha_mass: Vec<f64>,
+    /// Boundary dashpot per DOF (N s/m).
+    dashpot: Vec<f64>,
+    /// Constrained DOFs.
+    fixed: Vec<bool>,
+    u: Vec<f64>,
+    v: Vec<f64>,
+    force: Vec<f64>,
+    dt: f64,
+    stable: f64,
+    time: f64,
+    steps: u64,
+}
+
+/// Pointer for the race-free coloured scatter (see the module docs).
+#[derive(Clone, Copy)]
+struct Shared(*mut f64);
+// SAFETY: rows of one colour touch disjoint node sets, so concurrent writes never alias.
+unsafe impl Send for Shared {}
+unsafe impl Sync for Shared {}
+
+impl Explicit {
+    /// The solver for `model` with time step `safety` (0 < safety <= 1) times the stable step.
+    pub fn new(model: &Model, safety: f64) -> Result<Self, ParameterError> {
+        if !(safety > 0.0 && safety <= 1.0) {
+            return Err(ParameterError::new(
+                "time_step_safety",
+                safety,
+                "must be in (0, 1]: the central-difference step is stable only below 2 / omega_max",
+            ));
+        }
+        let g = &model.grid;
+        if model.element_material.len() != g.element_count() {
+            return Err(ParameterError::new(
+                "element_material",
+                model.element_material.len() as f64,
+                format!("needs one material per element ({})", g.element_count()),
+            ));
+        }
+        if let Some(&m) = model
+            .element_material
+            .iter()
+            .find(|&&m| m as usize >= model.materials.len())
+        {
+            return Err(ParameterError::new(
+                "element_material",
+                m as f64,
+                "names a material that does not exist",
+            ));
+        }
+        let constants: Vec<_> = model
+            .materials
+            .iter()
+            .map(|m| {
+                (
+                    m.elastic.shear_modulus(),
+                    m.elastic.lame_lambda(),
+                    m.alpha,
+                    m.beta,
+                )
+            })
+            .collect();
+        let [ex, ey, ez] = g.shape();
+        let mut keys: HashMap<[u64; 3], u32> = HashMap::new();
+        let mut shapes = Vec::new();
+        let mut element_shape = vec![0; g.element_count()];
+        let mut mass = vec![0.0; g.node_count()];
+        let mut alpha_mass = vec![0.0; g.node_count()];
+        let mut omega_max: f64 = 0.0;
+        let mut seen: HashMap<(u32, u16), ()> = HashMap::new();
+        for k in 0..ez {
+            for j in 0..ey {
+                for i in 0..ex {
+                    let size = [g.x.size(i), g.y.size(j), g.z.size(k)];
+                    let key = size.map(f64::to_bits);
+                    let s = *keys.entry(key).or_insert_with(|| {
+                        shapes.push(BoxElement::new(size));
+                        (shapes.len() - 1) as u32
+                    });
+                    let e = g.element(i, j, k);
+                    element_shape[e] = s;
+                    let mat = model.element_material[e];
+                    let m = &model.materials[mat as usize];
+                    let node_mass = m.elastic.density * shapes[s as usize].volume / 8.0;
+                    for n in g.element_nodes(i, j, k) {
+                        mass[n] += node_mass;
+                        alpha_mass[n] += m.alpha * node_mass;
+                    }
+                    if seen.insert((s, mat), ()).is_none() {
+                        let (mu, lambda, _, beta) = constants[mat as usize];
+                        let w = shapes[s as usize]
+                            .max_eigenvalue(mu, lambda, m.elastic.density)
+                            .sqrt();
+                        // Eq. 6.5 with the stiffness damping ratio xi = beta w / 2 at w.
+                        let xi = 0.5 * beta * w;
+                        omega_max = omega_max.max(w / ((1.0 + xi * xi).sqrt() - xi));
+                    }
+                }
+            }
+        }
+        let stable = 2.0 / omega_max;
+        let mut solver = Self {
+            grid: g.clone(),
+            shapes,
+            element_shape,
+            constants,
+            element_material: model.element_material.clone(),
+            mass,
+            alpha_mass,
+            dashpot: vec![0.0; 3 * g.node_count()],
+            fixed: vec![false; 3 * g.node_count()],
+            u: vec![0.0; 3 * g.node_count()],
+            v: vec![0.0; 3 * g.node_count()],
+            force: vec![0.0; 3 * g.node_count()],
+            dt: safety * stable,
+            stable,
+            time: 0.0,
+            steps: 0,
+        };
+        solver.apply_faces(model);
+        Ok(solver)
+    }
+
+    /// Constraints and dashpots of the faces.
+    fn apply_faces(&mut self, model: &Model) {
+        let g = self.grid.clone();
+        let (nx, ny, nz) = (g.x.nodes().len(), g.y.nodes().len(), g.z.nodes().len());
+        let f = model.faces;
+        // (face, axis of its normal, index of the node plane, elements' plane index)
+        let faces = [
+            (f.x_min, 0, 0, 0),
+            (f.x_max, 0, nx - 1, nx - 2),
+            (f.y_min, 1, 0, 0),
+            (f.y_max, 1, ny - 1, ny - 2),
+            (f.z_min, 2, 0, 0),
+            (f.z_max, 2, nz - 1, nz - 2),
+        ];
+        for (face, axis, plane, element_plane) in faces {
+            // The two in-plane axes.
+            let (a1, a2) = match axis {
+                0 => (1, 2),
+                1 => (0, 2),
+                _ => (0, 1),
+            };
+            let axes = [&g.x, &g.y, &g.z];
+            let (n1, n2) = (axes[a1].nodes().len(), axes[a2].nodes().len());
+            for p in 0..n1 {
+                for q in 0..n2 {
+                    let mut ijk = [0; 3];
+                    ijk[axis] = plane;
+                    ijk[a1] = p;
+                    ijk[a2] = q;
+                    let node = g.node(ijk[0], ijk[1], ijk[2]);
+                    match face {
+                        Face::Free => {}
+                        Face::Fixed => {
+                            for c in 0..3 {
+                                self.fixed[3 * node + c] = true;
+                            }
+                        }
+                        Face::Roller => self.fixed[3 * node + axis] = true,
+                        Face::Absorbing => {
+                            // Tributary area and material: the (up to 4) face elements at the node.
+                            for (dp, dq) in [(0, 0), (0, 1), (1, 0), (1, 1)] {
+                                let (ep, eq) = (p as isize - dp, q as isize - dq);
+                                if ep < 0
+                                    || eq < 0
+                                    || ep as usize >= n1 - 1
+                                    || eq as usize >= n2 - 1
+                                {
+                                    continue;
+                                }
+                                let (ep, eq) = (ep as usize, eq as usize);
+                                let area = 0.25 * axes[a1].size(ep) * axes[a2].size(eq);
+                                let mut e = [0; 3];
+                                e[axis] = element_plane;
+                                e[a1] = ep;
+                                e[a2] = eq;
+                                let mat = self.element_material[g.element(e[0], e[1], e[2])];
+                                let m = &model.materials[mat as usize].elastic;
+                                let rho = m.density;
+                                for c in 0..3 {
+                                    let speed = if c == axis {
+                                        m.p_wave_speed()
+                                    } else {
+                                        m.shear_wave_speed()
+                                    };
+                                    self.dashpot[3 * node + c] += rho * speed * area;
+                                }
+                            }
+                        }
+                    }
+                }
+            }
+        }
+    }
+
+    /// Constrains component `c` (0 = x, 1 = y, 2 = z) at every node (for one- and
+    /// two-dimensional checks and plane models).
+    pub fn fix_component(&mut self, c: usize) {
+        for n in 0..self.mass.len() {
+            self.fixed[3 * n + c] = true;
+            self.u[3 * n + c] = 0.0;
+            self.v[3 * n + c] = 0.0;
+        }
+    }
+
+    /// The stable step 2 / omega_max of the mesh (s), before the safety factor.
+    pub fn stable_step(&self) -> f64 {
+        self.stable
+    }
+
+    /// The time step in use (s).
+    pub fn time_step(&self) -> f64 {
+        self.dt
+    }
+
+    /// Sets the time step (s); an error above the stable step.
+    pub fn set_time_step(&mut self, dt: f64) -> Result<(), ParameterError> {
+        if !(dt > 0.0 && dt <= self.stable) {
+            return Err(ParameterError::new(
+                "time_step",
+                dt,
+                format!(
+                    "must be > 0 and at most the stable step {:.4e} s of this mesh (eq. 6.4-6.5): the run would be unstable",
+                    self.stable
+                ),
+            ));
+        }
+        self.dt = dt;
+        Ok(())
+    }
+
+    /// Time reached (s) and steps taken.
+    pub fn time(&self) -> (f64, u64) {
+        (self.time, self.steps)
+    }
+
+    /// The grid.
+    pub fn grid(&self) -> &Grid {
+        &self.grid
+    }
+
+    /// Displacements (m), 3 per node (x, y, z; z downward).
+    pub fn displacements(&self) -> &[f64] {
+        &self.u
+    }
+
+    /// Velocities at the last half step (m/s), 3 per node.
+    pub fn velocities(&self) -> &[f64] {
+        &self.v
+    }
+
+    /// Lumped nodal masses (kg).
+    pub fn masses(&self) -> &[f64] {
+        &self.mass
+    }
+
+    /// Sets initial displacements (m), 3 per node; constrained DOFs stay zero.
+    pub fn set_displacements(&mut self, u: &[f64]) {
+        for (i, (d, &s)) in self.u.iter_mut().zip(u).enumerate() {
+            *d = if self.fixed[i] { 0.0 } else { s };
+        }
+    }
+
+    /// K w for a field `w` (3 per node), the elastic internal force (N).
+    pub fn stiffness_times(&self, w: &[f64]) -> Vec<f64> {
+        let mut out = vec![0.0; w.len()];
+        self.internal_force(w, None, &mut out);
+        out
+    }
+
+    /// Adds K (u + beta v) into `out` (beta per element's material; `v` None for beta = 0).
+    fn internal_force(&self, u: &[f64], v: Option<&[f64]>, out: &mut [f64]) {
+        let g = &self.grid;
+        let [_, ey, ez] = g.shape();
+        let ptr = Shared(out.as_mut_ptr());
+        for colour in 0..4 {
+            let rows: Vec<(usize, usize)> = (0..ez)
+                .filter(|k| k % 2 == colour / 2)
+                .flat_map(|k| {
+                    (0..ey)
+                        .filter(move |j| j % 2 == colour % 2)
+                        .map(move |j| (j, k))
+                })
+                .collect();
+            #[cfg(target_arch = "x86_64")]
+            let fast = std::arch::is_x86_feature_detected!("avx2")
+                && std::arch::is_x86_feature_detected!("fma");
+            #[cfg(not(target_arch = "x86_64"))]
+            let fast = false;
+            rows.par_iter().for_each(|&(j, k)| {
+                #[cfg(target_arch = "x86_64")]
+                if fast {
+                    // SAFETY: the features the kernel is compiled for were detected above.
+                    unsafe { self.row_forces_avx2(j, k, u, v, ptr) };
+                    return;
+                }
+                let _ = fast;
+                self.row_forces::<false>(j, k, u, v, ptr);
+            });
+        }
+    }
+
+    /// The row kernel compiled for AVX2 and FMA.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    unsafe fn row_forces_avx2(
+        &self,
+        j: usize,
+        k: usize,
+        u: &[f64],
+        v: Option<&[f64]>,
+        out: Shared,
+    ) {
+        self.row_forces::<true>(j, k, u, v, out)
+    }
+
+    /// Adds the forces of the elements of row (j, k) into `out`.
+    #[inline(always)]
+    fn row_forces<const AVX2: bool>(
+        &self,
+        j: usize,
+        k: usize,
+        u: &[f64],
+        v: Option<&[f64]>,
+        out: Shared,
+    ) {
+        let g = &self.grid;
+        let (nx, ny) = (g.x.nodes().len(), g.y.nodes().len());
+        // Node offsets of the element's 8 nodes from its first, in the local order.
+        let offsets: [usize; 8] =
+            std::array::from_fn(|a| (a & 1) + nx * ((a >> 1) & 1) + nx * ny * ((a >> 2) & 1));
+        let (first_element, first_node) = (g.element(0, j, k), g.node(0, j, k));
+        let mut ue = [0.0; 24];
+        let mut fe = [0.0; 24];
+        for i in 0..g.shape()[0] {
+            let e = first_element + i;
+            let shape = &self.shapes[self.element_shape[e] as usize];
+            let (mu, lambda, _, beta) = self.constants[self.element_material[e] as usize];
+            let base = first_node + i;
+            for (a, off) in offsets.iter().enumerate() {
+                let d = 3 * (base + off);
+                let ua = &u[d..d + 3];
+                let slot = &mut ue[3 * a..3 * a + 3];
+                match v {
+                    Some(v) => {
+                        let va = &v[d..d + 3];
+                        for c in 0..3 {
+                            slot[c] = ua[c] + beta * va[c];
+                        }
+                    }
+                    None => slot.copy_from_slice(ua),
+                }
+            }
+            #[cfg(target_arch = "x86_64")]
+            if AVX2 {
+                // SAFETY: AVX2 is only true in `row_forces_avx2`, called after detection.
+                unsafe { shape.force_avx2(mu, lambda, &ue, &mut fe) };
+            } else {
+                shape.force(mu, lambda, &ue, &mut fe);
+            }
+            #[cfg(not(target_arch = "x86_64"))]
+            shape.force(mu, lambda, &ue, &mut fe);
+            for (a, off) in offsets.iter().enumerate() {
+                let d = 3 * (base + off);
+                for c in 0..3 {
+                    // SAFETY: see `Shared`; d + c < 3 x nodes = out.len() (the gather above
+                    // indexed the same positions of u, which has that length).
+                    unsafe { *out.0.add(d + c) += fe[3 * a + c] };
+                }
+            }
+        }
+    }
+
+    /// One central-difference step with the external nodal forces that `load` adds into its
+    /// argument (N, 3 per node, zeroed before) at the current time.
+    pub fn step(&mut self, load: impl Fn(f64, &mut [f64])) {
+        let mut f = std::mem::take(&mut self.force);
+        f.iter_mut().for_each(|x| *x = 0.0);
+        load(self.time, &mut f);
+        // f_ext - K (u + beta v): negate, add the internal force, negate back.
+        f.iter_mut().for_each(|x| *x = -*x);
+        self.internal_force(&self.u, Some(&self.v), &mut f);
+        let dt = self.dt;
+        f.par_chunks_mut(3)
+            .zip(self.v.par_chunks_mut(3))
+            .zip(self.u.par_chunks_mut(3))
+            .enumerate()
+            .for_each(|(n, ((fn_, vn), un))| {
+                let m = self.mass[n];
+                for c in 0..3 {
+                    let d = 3 * n + c;
+                    if self.fixed[d] {
+                        vn[c] = 0.0;
+                        un[c] = 0.0;
+                        continue;
+                    }
+                    let damping = self.alpha_mass[n] + self.dashpot[d];
+                    let a = (-fn_[c] - damping * vn[c]) / m;
+                    vn[c] += dt * a;
+                    un[c] += dt * vn[c];
+                }
+            });
+        self.force = f;
+        self.time += dt;
+        self.steps += 1;
+    }
+}

@@ -1,0 +1,283 @@
+//! The 8-node hexahedron of the structured mesh (thesis §6.5.1: "8-noded brick elements"), for
+//! axis-aligned boxes dx x dy x dz: trilinear shape functions, lumped mass, and a stiffness
+//! split K_e = mu K_mu + lambda V b b^T.
+//!
+//! - K_mu integrates the shear energy mu (grad u : grad u + grad u : grad u^T) exactly (2x2x2
+//!   Gauss points), so it carries every non-rigid deformation mode;
+//! - the volumetric energy lambda (div u)^2 is integrated at the centre (selective reduced
+//!   integration, Hughes 1980): b is the element's mean divergence operator, so the
+//!   lambda-part has rank one and the element does not lock as nu -> 0.5 (Ledsgård's clays:
+//!   nu = 0.498, lambda / mu = 250). On a box the centre value is the mean (B-bar).
+//!
+//! Node order: a = ix + 2 iy + 4 iz with ix, iy, iz in {0, 1} the low/high side on each axis;
+//! DOF 3a + c for the component c (x, y, z).
+
+/// The matrices of one box shape (mu and lambda factored out).
+#[derive(Debug, Clone, PartialEq)]
+pub struct BoxElement {
+    /// Element size (m) along x, y, z.
+    pub size: [f64; 3],
+    /// Shear stiffness per unit shear modulus (m), 24 x 24, row-major.
+    pub k_mu: Box<[[f64; 24]; 24]>,
+    /// Mean divergence operator (1/m): div u = b . u_e.
+    pub b: [f64; 24],
+    /// Volume (m3).
+    pub volume: f64,
+}
+
+/// Sign (-1 low side, +1 high side) of node `a` on axis `axis`.
+fn side(a: usize, axis: usize) -> f64 {
+    if (a >> axis) & 1 == 1 {
+        1.0
+    } else {
+        -1.0
+    }
+}
+
+impl BoxElement {
+    /// The element matrices of a dx x dy x dz box (m, > 0).
+    pub fn new(size: [f64; 3]) -> Self {
+        let volume = size[0] * size[1] * size[2];
+        // Gradients of the shape functions at the 2x2x2 Gauss points (natural coordinates
+        // +-1/sqrt 3), each point of weight volume / 8.
+        let g = 1.0 / 3.0_f64.sqrt();
+        let mut k_mu = Box::new([[0.0; 24]; 24]);
+        for p in 0..8 {
+            let xi = [side(p, 0) * g, side(p, 1) * g, side(p, 2) * g];
+            let mut grad = [[0.0; 3]; 8];
+            for (a, ga) in grad.iter_mut().enumerate() {
+                let s = [side(a, 0), side(a, 1), side(a, 2)];
+                let f = [
+                    0.5 * (1.0 + s[0] * xi[0]),
+                    0.5 * (1.0 + s[1] * xi[1]),
+                    0.5 * (1.0 + s[2] * xi[2]),
+                ];
+                // d/dx of the product, natural -> physical: d xi / dx = 2 / dx.
+                ga[0] = s[0] / size[0] * f[1] * f[2];
+                ga[1] = s[1] / size[1] * f[0] * f[2];
+                ga[2] = s[2] / size[2] * f[0] * f[1];
+            }
+            let w = volume / 8.0;
+            for a in 0..8 {
+                for b in 0..8 {
+                    let dot: f64 = (0..3).map(|e| grad[a][e] * grad[b][e]).sum();
+                    for c in 0..3 {
+                        for d in 0..3 {
+                            let diag = if c == d { dot } else { 0.0 };
+                            k_mu[3 * a + c][3 * b + d] += w * (diag + grad[a][d] * grad[b][c]);
+                        }
+                    }
+                }
+            }
+        }
+        let mut b = [0.0; 24];
+        for a in 0..8 {
+            for c in 0..3 {
+                b[3 * a + c] = side(a, c) / (4.0 * size[c]);
+            }
+        }
+        Self {
+            size,
+            k_mu,
+            b,
+            volume,
+        }
+    }
+
+    /// Internal force f = (mu K_mu + lambda V b b^T) u of the element's displacement `u`.
+    ///
+    /// The hot loop of the explicit solver. K_mu is symmetric, so f is accumulated as the sum of
+    /// its rows scaled by the entries of u: 24 axpys on six 4-wide lanes, which vectorise.
+    #[inline(always)]
+    pub fn force(&self, mu: f64, lambda: f64, u: &[f64; 24], f: &mut [f64; 24]) {
+        let dil = lambda * self.volume * dot24(&self.b, u);
+        let mut acc = [[0.0; 4]; 6];
+        for (row, &uc) in self.k_mu.iter().zip(u) {
+            for (q, lane) in acc.iter_mut().enumerate() {
+                for (l, a) in lane.iter_mut().enumerate() {
+                    *a += row[4 * q + l] * uc;
+                }
+            }
+        }
+        for (r, fr) in f.iter_mut().enumerate() {
+            *fr = mu * acc[r / 4][r % 4] + dil * self.b[r];
+        }
+    }
+
+    /// [`Self::force`] with AVX2 fused multiply-adds on six 4-wide registers.
+    ///
+    /// # Safety
+    /// The CPU must support AVX2 and FMA (`is_x86_feature_detected!`).
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    #[inline]
+    pub unsafe fn force_avx2(&self, mu: f64, lambda: f64, u: &[f64; 24], f: &mut [f64; 24]) {
+        use std::arch::x86_64::{
+            _mm256_fmadd_pd, _mm256_loadu_pd, _mm256_set1_pd, _mm256_setzero_pd, _mm256_storeu_pd,
+        };
+        let dil = lambda * self.volume * dot24(&self.b, u);
+        let mut acc = [_mm256_setzero_pd(); 6];
+        for (row, &uc) in self.k_mu.iter().zip(u) {
+            let s = _mm256_set1_pd(uc);
+            for (q, a) in acc.iter_mut().enumerate() {
+                // SAFETY: 4 q + 3 < 24 = row.len().
+                *a = _mm256_fmadd_pd(unsafe { _mm256_loadu_pd(row.as_ptr().add(4 * q)) }, s, *a);
+            }
+        }
+        let mut sum = [0.0; 24];
+        for (q, a) in acc.iter().enumerate() {
+            // SAFETY: 4 q + 3 < 24 = sum.len().
+            unsafe { _mm256_storeu_pd(sum.as_mut_ptr().add(4 * q), *a) };
+        }
+        for ((fr, a), b) in f.iter_mut().zip(sum).zip(&self.b) {
+            *fr = mu * a + dil * b;
+        }
+    }
+
+    /// Largest eigenvalue omega_max^2 of M^-1 K for the lumped mass rho V / 8 per node
+    /// (power iteration; an upper bound of the whole mesh's is the largest element's, so the
+    /// stable step of eq. 6.4 is 2 / omega_max).
+    pub fn max_eigenvalue(&self, mu: f64, lambda: f64, rho: f64) -> f64 {
+        let m = rho * self.volume / 8.0;
+        // Start away from the rigid-body modes: an alternating pattern.
+        let mut v = [0.0; 24];
+        for (i, x) in v.iter_mut().enumerate() {
+            *x = if (i * 7 + i / 3) % 2 == 0 { 1.0 } else { -0.7 } + 0.01 * i as f64;
+        }
+        let mut lambda_max = 0.0;
+        let mut f = [0.0; 24];
+        for _ in 0..500 {
+            self.force(mu, lambda, &v, &mut f);
+            let norm = dot24(&f, &f).sqrt() / m;
+            if norm == 0.0 {
+                return 0.0;
+            }
+            let rayleigh = dot24(&v, &f) / (m * dot24(&v, &v));
+            for (x, y) in v.iter_mut().zip(&f) {
+                *x = y / (m * norm);
+            }
+            if (rayleigh - lambda_max).abs() <= 1e-12 * rayleigh.abs() {
+                return rayleigh;
+            }
+            lambda_max = rayleigh;
+        }
+        lambda_max
+    }
+}
+
+#[inline(always)]
+fn dot24(a: &[f64; 24], b: &[f64; 24]) -> f64 {
+    let mut s = [0.0; 4];
+    for i in 0..6 {
+        for j in 0..4 {
+            s[j] += a[4 * i + j] * b[4 * i + j];
+        }
+    }
+    (s[0] + s[1]) + (s[2] + s[3])
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn node_position(e: &BoxElement, a: usize) -> [f64; 3] {
+        [
+            (side(a, 0) + 1.0) * 0.5 * e.size[0],
+            (side(a, 1) + 1.0) * 0.5 * e.size[1],
+            (side(a, 2) + 1.0) * 0.5 * e.size[2],
+        ]
+    }
+
+    fn field(e: &BoxElement, u: impl Fn([f64; 3]) -> [f64; 3]) -> [f64; 24] {
+        let mut out = [0.0; 24];
+        for a in 0..8 {
+            let v = u(node_position(e, a));
+            out[3 * a..3 * a + 3].copy_from_slice(&v);
+        }
+        out
+    }
+
+    #[test]
+    fn rigid_body_motions_cost_no_force() {
+        let e = BoxElement::new([0.6, 0.4, 0.25]);
+        let motions: [fn([f64; 3]) -> [f64; 3]; 6] = [
+            |_| [1.0, 0.0, 0.0],
+            |_| [0.0, 1.0, 0.0],
+            |_| [0.0, 0.0, 1.0],
+            |x| [-x[1], x[0], 0.0],
+            |x| [0.0, -x[2], x[1]],
+            |x| [x[2], 0.0, -x[0]],
+        ];
+        let mut f = [0.0; 24];
+        for m in motions {
+            e.force(3e6, 1e9, &field(&e, m), &mut f);
+            let norm = f.iter().map(|v| v * v).sum::<f64>().sqrt();
+            assert!(norm < 1e-6, "{norm}");
+        }
+    }
+
+    #[test]
+    fn uniform_strain_energy_is_exact_and_the_matrix_symmetric() {
+        // u = E x with a symmetric E: energy V (mu E:E + lambda (tr E)^2 / 2).
+        let e = BoxElement::new([0.6, 0.4, 0.25]);
+        let strain = [
+            [1e-3, 2e-4, -3e-4],
+            [2e-4, -5e-4, 1e-4],
+            [-3e-4, 1e-4, 8e-4],
+        ];
+        let u = field(&e, |x| {
+            let mut v = [0.0; 3];
+            for (c, vc) in v.iter_mut().enumerate() {
+                *vc = (0..3).map(|d| strain[c][d] * x[d]).sum();
+            }
+            v
+        });
+        let (mu, lambda) = (5e6, 2e8);
+        let mut f = [0.0; 24];
+        e.force(mu, lambda, &u, &mut f);
+        let energy = 0.5 * dot24(&u, &f);
+        let ee: f64 = strain.iter().flatten().map(|s| s * s).sum();
+        let tr = strain[0][0] + strain[1][1] + strain[2][2];
+        let exact = e.volume * (mu * ee + 0.5 * lambda * tr * tr);
+        assert!((energy / exact - 1.0).abs() < 1e-12, "{energy} vs {exact}");
+        for i in 0..24 {
+            for j in 0..24 {
+                assert!((e.k_mu[i][j] - e.k_mu[j][i]).abs() < 1e-12 * e.k_mu[i][i]);
+            }
+        }
+    }
+
+    #[test]
+    fn vectorised_kernel_equals_the_portable_one() {
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
+        {
+            let e = BoxElement::new([0.6, 0.2, 0.45]);
+            let u: [f64; 24] = std::array::from_fn(|i| ((i * 13 % 7) as f64 - 3.0) * 1e-4);
+            let (mut a, mut b) = ([0.0; 24], [0.0; 24]);
+            e.force(4e6, 7e8, &u, &mut a);
+            // SAFETY: the features were detected above.
+            unsafe { e.force_avx2(4e6, 7e8, &u, &mut b) };
+            let scale = a.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+            for (x, y) in a.iter().zip(&b) {
+                assert!((x - y).abs() <= 1e-13 * scale, "{x} vs {y}");
+            }
+        }
+    }
+
+    #[test]
+    fn stable_frequency_is_bounded_by_the_p_wave_estimate() {
+        // Lumped-mass box: omega_max <= 2 c_p sqrt(1/dx^2 + 1/dy^2 + 1/dz^2) (eq. 6.6 with its
+        // 3D factor); a cube of side h has omega_max close to 2 sqrt 3 c_p / h.
+        let (mu, lambda, rho): (f64, f64, f64) = (10e6, 20e6, 2000.0);
+        let cp = ((lambda + 2.0 * mu) / rho).sqrt();
+        let h = 0.5;
+        let e = BoxElement::new([h, h, h]);
+        let w = e.max_eigenvalue(mu, lambda, rho).sqrt();
+        let bound = 2.0 * cp * (3.0 / (h * h)).sqrt();
+        assert!(
+            w <= bound * (1.0 + 1e-9) && w > 0.5 * bound,
+            "{w} vs {bound}"
+        );
+    }
+}

@@ -1,0 +1,13 @@
+//! The 3D finite-element method (thesis ch. 6): explicit time integration of a structured
+//! hexahedral model of the track and the layered ground.
+//!
+//! Built so far (the first steps of the design record in `docs/fem.md`):
+//! - [`grid`]: structured grids of boxes with independently graded axes;
+//! - [`hex8`]: the 8-node box element with selective reduced integration of the volumetric
+//!   term (no locking as nu -> 0.5) and lumped mass;
+//! - [`explicit`]: matrix-free central differences with Rayleigh damping as internal forces,
+//!   fixed / roller / Lysmer-absorbing faces and the stable step from the mesh.
+
+pub mod explicit;
+pub mod grid;
+pub mod hex8;
