@@ -322,6 +322,35 @@ impl Explicit {
         }
     }
 
+    /// Whether each DOF is constrained (3 per node).
+    pub fn constrained(&self) -> &[bool] {
+        &self.fixed
+    }
+
+    /// The diagonal of K (N/m), 3 per node, for preconditioning.
+    pub fn stiffness_diagonal(&self) -> Vec<f64> {
+        let g = &self.grid;
+        let [ex, ey, ez] = g.shape();
+        let mut d = vec![0.0; 3 * g.node_count()];
+        for k in 0..ez {
+            for j in 0..ey {
+                for i in 0..ex {
+                    let e = g.element(i, j, k);
+                    let shape = &self.shapes[self.element_shape[e] as usize];
+                    let (mu, lambda, _, _) = self.constants[self.element_material[e] as usize];
+                    for (a, n) in g.element_nodes(i, j, k).into_iter().enumerate() {
+                        for c in 0..3 {
+                            let r = 3 * a + c;
+                            d[3 * n + c] += mu * shape.k_mu[r][r]
+                                + lambda * shape.volume * shape.b[r] * shape.b[r];
+                        }
+                    }
+                }
+            }
+        }
+        d
+    }
+
     /// The stable step 2 / omega_max of the mesh (s), before the safety factor.
     pub fn stable_step(&self) -> f64 {
         self.stable

@@ -45,6 +45,52 @@ impl Axis {
         )
     }
 
+    /// Elements of size `size` (m) over [start, start + fine_length], then growing by
+    /// `stretch` (>= 1, the thesis' stretching factor 1.2) per element up to start + length;
+    /// the graded sizes are scaled so that the last node falls on the end.
+    pub fn graded(
+        start: f64,
+        fine_length: f64,
+        size: f64,
+        length: f64,
+        stretch: f64,
+    ) -> Result<Self, ParameterError> {
+        crate::error::positive("size", size)?;
+        crate::error::positive("length", length)?;
+        crate::error::non_negative("fine_length", fine_length)?;
+        if !(1.0..=3.0).contains(&stretch) {
+            return Err(ParameterError::new(
+                "stretch",
+                stretch,
+                "must be between 1 and 3 (the thesis grades by 1.2)",
+            ));
+        }
+        let fine = ((fine_length.min(length) / size).round() as usize).max(1);
+        let fine_end = (fine as f64 * size).min(length);
+        let mut nodes: Vec<f64> = (0..=fine)
+            .map(|i| start + fine_end * i as f64 / fine as f64)
+            .collect();
+        let rest = length - fine_end;
+        if rest > 1e-9 * length {
+            let mut sizes = Vec::new();
+            let (mut h, mut total) = (size, 0.0);
+            while total < rest {
+                h *= stretch;
+                sizes.push(h);
+                total += h;
+            }
+            let scale = rest / total;
+            let mut x = start + fine_end;
+            for h in sizes {
+                x += h * scale;
+                nodes.push(x);
+            }
+            let n = nodes.len();
+            nodes[n - 1] = start + length;
+        }
+        Self::new(nodes)
+    }
+
     /// Node coordinates.
     pub fn nodes(&self) -> &[f64] {
         &self.0
@@ -111,5 +157,26 @@ impl Grid {
             *n = self.node(i + (a & 1), j + ((a >> 1) & 1), k + ((a >> 2) & 1));
         }
         out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn graded_axis_is_fine_then_grows_and_ends_on_the_length() {
+        let a = Axis::graded(0.0, 2.0, 0.25, 12.0, 1.2).unwrap();
+        let n = a.nodes();
+        assert!((n[n.len() - 1] - 12.0).abs() < 1e-12);
+        assert!((n[8] - 2.0).abs() < 1e-12, "8 fine elements of 0.25 m");
+        for i in 0..8 {
+            assert!((a.size(i) - 0.25).abs() < 1e-12);
+        }
+        for i in 8..a.elements() - 1 {
+            assert!((a.size(i + 1) / a.size(i) - 1.2).abs() < 1e-9, "stretch 1.2");
+        }
+        assert!(Axis::graded(0.0, 1.0, 0.1, 5.0, 0.9).is_err());
+        assert!(Axis::new(vec![0.0, 1.0, 1.0]).is_err());
     }
 }

@@ -6,8 +6,10 @@
 //! - [`hex8`]: the 8-node box element with selective reduced integration of the volumetric
 //!   term (no locking as nu -> 0.5) and lumped mass;
 //! - [`explicit`]: matrix-free central differences with Rayleigh damping as internal forces,
-//!   fixed / roller / Lysmer-absorbing faces and the stable step from the mesh.
+//!   fixed / roller / Lysmer-absorbing faces and the stable step from the mesh;
+//! - [`statics`]: static solutions by preconditioned conjugate gradients on the same kernel.
 
 pub mod explicit;
 pub mod grid;
 pub mod hex8;
+pub mod statics;

@@ -1,0 +1,91 @@
+//! Static solutions of the finite-element model, K u = f, by the conjugate-gradient method
+//! with a Jacobi preconditioner on the matrix-free stiffness of [`super::explicit::Explicit`]
+//! (for static checks and, later, the gravity preload before a train arrives).
+
+use super::explicit::Explicit;
+use crate::error::ParameterError;
+
+/// A static solution.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StaticSolution {
+    /// Displacements (m), 3 per node.
+    pub displacement: Vec<f64>,
+    /// Conjugate-gradient iterations.
+    pub iterations: usize,
+    /// Final relative residual |f - K u| / |f|.
+    pub residual: f64,
+}
+
+/// Solves K u = `load` (N, 3 per node; constrained DOFs ignored) to the relative residual
+/// `tolerance`, at most `max_iterations`; an error when it does not converge (a model without
+/// enough supports is singular).
+pub fn solve_static(
+    model: &Explicit,
+    load: &[f64],
+    tolerance: f64,
+    max_iterations: usize,
+) -> Result<StaticSolution, ParameterError> {
+    let free = |v: &mut [f64]| {
+        for (x, &fixed) in v.iter_mut().zip(model.constrained()) {
+            if fixed {
+                *x = 0.0;
+            }
+        }
+    };
+    let diag = model.stiffness_diagonal();
+    let mut r = load.to_vec();
+    free(&mut r);
+    let norm_f = dot(&r, &r).sqrt();
+    let mut u = vec![0.0; load.len()];
+    if norm_f == 0.0 {
+        return Ok(StaticSolution {
+            displacement: u,
+            iterations: 0,
+            residual: 0.0,
+        });
+    }
+    let precondition = |r: &[f64]| -> Vec<f64> {
+        r.iter()
+            .zip(&diag)
+            .map(|(x, d)| if *d > 0.0 { x / d } else { 0.0 })
+            .collect()
+    };
+    let mut z = precondition(&r);
+    free(&mut z);
+    let mut p = z.clone();
+    let mut rz = dot(&r, &z);
+    for it in 1..=max_iterations {
+        let mut kp = model.stiffness_times(&p);
+        free(&mut kp);
+        let step = rz / dot(&p, &kp);
+        for i in 0..u.len() {
+            u[i] += step * p[i];
+            r[i] -= step * kp[i];
+        }
+        let residual = dot(&r, &r).sqrt() / norm_f;
+        if residual <= tolerance {
+            return Ok(StaticSolution {
+                displacement: u,
+                iterations: it,
+                residual,
+            });
+        }
+        z = precondition(&r);
+        free(&mut z);
+        let rz_new = dot(&r, &z);
+        let ratio = rz_new / rz;
+        rz = rz_new;
+        for (pi, zi) in p.iter_mut().zip(&z) {
+            *pi = zi + ratio * *pi;
+        }
+    }
+    Err(ParameterError::new(
+        "max_iterations",
+        max_iterations as f64,
+        "the static solution did not converge (is the model supported against rigid motion?)",
+    ))
+}
+
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
+}

@@ -1,0 +1,134 @@
+//! Static surface settlement of a layered block under a patch load: the finite-element model
+//! (matrix-free stiffness, conjugate gradients) against an independent solution of the same
+//! problem from the thin-layer method of the semi-analytical model.
+//!
+//! The block is a quarter model, 0 <= x <= L, 0 <= y <= L, two layers on a rigid bonded base,
+//! rollers on the four sides (each a symmetry plane), a uniform pressure q on the corner patch
+//! [0, a] x [0, a] (a 2a x 2a patch of the full, periodic problem). With rollers on the sides
+//! the exact solution is a double cosine series: the load
+//! p(x, y) = sum_mn P_mn cos(k_m x) cos(k_n y), k_m = m pi / L, gives the surface settlement
+//! u(x, y) = sum_mn U(k_mn) P_mn cos(k_m x) cos(k_n y), with U(k) the static surface compliance
+//! of the layered stratum on a rigid base at k = sqrt(k_m^2 + k_n^2) (thin-layer model, checked
+//! against the oedometer and the 1D rod in its own tests; U(0) = sum h / M).
+
+use critvel_core::methods::fem::explicit::{Explicit, Face, Faces, FemMaterial, Model};
+use critvel_core::methods::fem::grid::{Axis, Grid};
+use critvel_core::methods::fem::statics::solve_static;
+use critvel_core::physics::soil::thin_layer::{Base, ThinLayerSoil};
+use critvel_core::physics::soil::{Layer, Material, Profile};
+
+const L: f64 = 10.0;
+const A: f64 = 1.0;
+const Q: f64 = 100e3;
+
+#[test]
+fn layered_block_under_a_patch_matches_the_thin_layer_series() {
+    let top = Material::new(20e6, 0.3, 1900.0, 0.0).unwrap();
+    let bottom = Material::new(60e6, 0.35, 2000.0, 0.0).unwrap();
+    let (h1, h2) = (2.0, 3.0);
+
+    // Finite elements: 0.125 m under and around the patch, graded by 1.2 beyond.
+    let h = 0.125;
+    let plan = Axis::graded(0.0, 2.0, h, L, 1.2).unwrap();
+    let mut z_nodes: Vec<f64> = Axis::graded(0.0, 1.0, h, h1, 1.2).unwrap().nodes().to_vec();
+    let deep = Axis::graded(h1, 0.0, 0.2, h2, 1.2).unwrap();
+    z_nodes.extend(&deep.nodes()[1..]);
+    let grid = Grid {
+        x: plan.clone(),
+        y: plan.clone(),
+        z: Axis::new(z_nodes).unwrap(),
+    };
+    let [ex, ey, ez] = grid.shape();
+    let mut element_material = vec![0u16; grid.element_count()];
+    for k in 0..ez {
+        let mid = 0.5 * (grid.z.nodes()[k] + grid.z.nodes()[k + 1]);
+        if mid > h1 {
+            for j in 0..ey {
+                for i in 0..ex {
+                    element_material[grid.element(i, j, k)] = 1;
+                }
+            }
+        }
+    }
+    let model = Model {
+        grid: grid.clone(),
+        materials: vec![FemMaterial::undamped(top), FemMaterial::undamped(bottom)],
+        element_material,
+        faces: Faces {
+            x_min: Face::Roller,
+            x_max: Face::Roller,
+            y_min: Face::Roller,
+            y_max: Face::Roller,
+            z_min: Face::Free,
+            z_max: Face::Fixed,
+        },
+    };
+    let solver = Explicit::new(&model, 1.0).unwrap();
+    // Consistent nodal forces of the pressure: a quarter of q x area per face node.
+    let mut load = vec![0.0; 3 * grid.node_count()];
+    for j in 0..ey {
+        for i in 0..ex {
+            let (x1, y1) = (grid.x.nodes()[i + 1], grid.y.nodes()[j + 1]);
+            if x1 > A + 1e-9 || y1 > A + 1e-9 {
+                continue;
+            }
+            let area = grid.x.size(i) * grid.y.size(j);
+            for (di, dj) in [(0, 0), (1, 0), (0, 1), (1, 1)] {
+                load[3 * grid.node(i + di, j + dj, 0) + 2] += 0.25 * Q * area;
+            }
+        }
+    }
+    let sol = solve_static(&solver, &load, 1e-9, 20_000).unwrap();
+    let fe = |x: f64| {
+        let i = grid
+            .x
+            .nodes()
+            .iter()
+            .position(|&v| (v - x).abs() < 1e-9)
+            .unwrap();
+        sol.displacement[3 * grid.node(i, 0, 0) + 2]
+    };
+
+    // The series with the thin-layer stratum on a rigid base.
+    let profile = Profile::new(
+        vec![
+            Layer::new(h1, top).unwrap(),
+            Layer::new(h2, bottom).unwrap(),
+        ],
+        bottom,
+    );
+    let stratum = ThinLayerSoil::with_base(&profile, Base::Rigid, 16.0).unwrap();
+    let terms = 160;
+    let k = |m: usize| m as f64 * std::f64::consts::PI / L;
+    // Load coefficients per axis: c_0 = a / L, c_m = 2 sin(k_m a) / (k_m L).
+    let c = |m: usize| {
+        if m == 0 {
+            A / L
+        } else {
+            2.0 * (k(m) * A).sin() / (k(m) * L)
+        }
+    };
+    let series = |x: f64| {
+        let mut sum = 0.0;
+        for m in 0..terms {
+            for n in 0..terms {
+                let kk = (k(m).powi(2) + k(n).powi(2)).sqrt();
+                let u = stratum.surface_displacement(kk, 0.0).re;
+                sum += Q * c(m) * c(n) * u * (k(m) * x).cos();
+            }
+        }
+        sum
+    };
+    for x in [0.0, 0.5, 1.5, 2.0] {
+        let (a, b) = (fe(x), series(x));
+        eprintln!(
+            "x = {x} m: FE {a:.5e} m, thin-layer series {b:.5e} m ({:+.2} %)",
+            100.0 * (a / b - 1.0)
+        );
+        assert!((a / b - 1.0).abs() < 0.02, "x = {x}: {a} vs {b}");
+    }
+    eprintln!(
+        "CG iterations {}, residual {:.1e}",
+        sol.iterations, sol.residual
+    );
+}
