@@ -174,7 +174,10 @@ mod tests {
             assert!((a.size(i) - 0.25).abs() < 1e-12);
         }
         for i in 8..a.elements() - 1 {
-            assert!((a.size(i + 1) / a.size(i) - 1.2).abs() < 1e-9, "stretch 1.2");
+            assert!(
+                (a.size(i + 1) / a.size(i) - 1.2).abs() < 1e-9,
+                "stretch 1.2"
+            );
         }
         assert!(Axis::graded(0.0, 1.0, 0.1, 5.0, 0.9).is_err());
         assert!(Axis::new(vec![0.0, 1.0, 1.0]).is_err());

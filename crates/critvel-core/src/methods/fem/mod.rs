@@ -7,8 +7,11 @@
 //!   term (no locking as nu -> 0.5) and lumped mass;
 //! - [`explicit`]: matrix-free central differences with Rayleigh damping as internal forces,
 //!   fixed / roller / Lysmer-absorbing faces and the stable step from the mesh;
+//! - [`beam`]: the rail as an Euler-Bernoulli beam (Hermite elements, lumped mass) under moving
+//!   point loads, on a Winkler bed for the closed-form check;
 //! - [`statics`]: static solutions by preconditioned conjugate gradients on the same kernel.
 
+pub mod beam;
 pub mod explicit;
 pub mod grid;
 pub mod hex8;

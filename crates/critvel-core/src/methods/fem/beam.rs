@@ -1,0 +1,267 @@
+//! The rail of the 3D model: an Euler-Bernoulli beam along x (thesis §6.2: "up to 500 Hz the
+//! rail can be modelled as a Euler-Bernoulli beam") of equal elements, two DOFs per node
+//! (deflection w, downward positive, and rotation theta = dw/dx), Hermite cubic shape
+//! functions (eq. 6.13-6.16), HRZ-lumped mass (m h / 2 and m h^3 / 78 per node), integrated by
+//! central differences with its own step (the rail is much stiffer than the soil it rests on:
+//! the multi-rate scheme of the coupled model will subcycle it).
+//!
+//! Supports: a distributed Winkler bed of stiffness k and viscous damping c (N/m and N s/m per
+//! m), lumped to k h and c h per node, for the beam-on-elastic-foundation check; the coupled
+//! model will attach railpads to sleeper nodes instead. Moving point loads are distributed to
+//! the nodes of the element they stand on by the Hermite shape functions.
+
+use crate::error::{non_negative, positive, ParameterError};
+
+/// A rail beam on a Winkler bed.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RailBeam {
+    /// Element length (m).
+    h: f64,
+    /// Bending stiffness EI (N m2) and mass per length (kg/m).
+    ei: f64,
+    mass: f64,
+    /// Winkler bed per node (N/m, N s/m).
+    k_node: f64,
+    c_node: f64,
+    w: Vec<f64>,
+    th: Vec<f64>,
+    vw: Vec<f64>,
+    vth: Vec<f64>,
+    dt: f64,
+    stable: f64,
+    time: f64,
+}
+
+impl RailBeam {
+    /// A beam of `elements` elements of length `h` (m) starting at x = 0, bending stiffness
+    /// `ei` (N m2), `mass` (kg/m), on a bed `k` (N/m per m) with damping `c` (N s/m per m), time
+    /// step `safety` times the stable step.
+    pub fn new(
+        elements: usize,
+        h: f64,
+        ei: f64,
+        mass: f64,
+        k: f64,
+        c: f64,
+        safety: f64,
+    ) -> Result<Self, ParameterError> {
+        positive("element_length", h)?;
+        positive("rail_bending_stiffness", ei)?;
+        positive("rail_mass", mass)?;
+        non_negative("foundation_stiffness", k)?;
+        non_negative("viscous_damping", c)?;
+        if !(safety > 0.0 && safety <= 1.0) {
+            return Err(ParameterError::new(
+                "time_step_safety",
+                safety,
+                "must be in (0, 1]",
+            ));
+        }
+        if elements < 2 {
+            return Err(ParameterError::new(
+                "elements",
+                elements as f64,
+                "a beam needs at least two elements",
+            ));
+        }
+        let n = elements + 1;
+        let mut beam = Self {
+            h,
+            ei,
+            mass,
+            k_node: k * h,
+            c_node: c * h,
+            w: vec![0.0; n],
+            th: vec![0.0; n],
+            vw: vec![0.0; n],
+            vth: vec![0.0; n],
+            dt: 0.0,
+            stable: 0.0,
+            time: 0.0,
+        };
+        beam.stable = 2.0 / beam.max_frequency();
+        beam.dt = safety * beam.stable;
+        Ok(beam)
+    }
+
+    /// Lumped masses of an interior node: (translational kg, rotational kg m2).
+    fn nodal_mass(&self) -> (f64, f64) {
+        (self.mass * self.h, self.mass * self.h.powi(3) / 39.0)
+    }
+
+    /// Largest eigenfrequency (rad/s) of one element with its share of the bed, lumped mass
+    /// (m h / 2, m h^3 / 78 per node): an upper bound of the beam's (power iteration).
+    fn max_frequency(&self) -> f64 {
+        let (mw, mt) = (0.5 * self.mass * self.h, self.mass * self.h.powi(3) / 78.0);
+        let m = [mw, mt, mw, mt];
+        let k = self.element_stiffness();
+        let mut v = [1.0, -0.3, -1.0, 0.7];
+        let mut lambda = 0.0;
+        for _ in 0..1000 {
+            let mut y = [0.0; 4];
+            for r in 0..4 {
+                y[r] = (0..4).map(|c| k[r][c] * v[c]).sum::<f64>() / m[r];
+            }
+            y[0] += 0.5 * self.k_node / mw * v[0];
+            y[2] += 0.5 * self.k_node / mw * v[2];
+            let num: f64 = (0..4).map(|r| v[r] * y[r] * m[r]).sum();
+            let den: f64 = (0..4).map(|r| v[r] * v[r] * m[r]).sum();
+            let next = num / den;
+            let norm = y.iter().map(|x| x * x).sum::<f64>().sqrt();
+            v = y.map(|x| x / norm);
+            if (next - lambda).abs() <= 1e-12 * next {
+                return next.sqrt();
+            }
+            lambda = next;
+        }
+        lambda.sqrt()
+    }
+
+    /// The Euler-Bernoulli element stiffness (DOFs w1, theta1, w2, theta2).
+    fn element_stiffness(&self) -> [[f64; 4]; 4] {
+        let (l, e) = (self.h, self.ei / self.h.powi(3));
+        [
+            [12.0 * e, 6.0 * l * e, -12.0 * e, 6.0 * l * e],
+            [6.0 * l * e, 4.0 * l * l * e, -6.0 * l * e, 2.0 * l * l * e],
+            [-12.0 * e, -6.0 * l * e, 12.0 * e, -6.0 * l * e],
+            [6.0 * l * e, 2.0 * l * l * e, -6.0 * l * e, 4.0 * l * l * e],
+        ]
+    }
+
+    /// The stable step (s) and the step in use.
+    pub fn time_steps(&self) -> (f64, f64) {
+        (self.stable, self.dt)
+    }
+
+    /// Time reached (s).
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+
+    /// Length of the beam (m).
+    pub fn length(&self) -> f64 {
+        self.h * (self.w.len() - 1) as f64
+    }
+
+    /// Deflections at the nodes (m), node i at x = i h.
+    pub fn deflections(&self) -> &[f64] {
+        &self.w
+    }
+
+    /// One step under point loads `loads` (position m, force N, downward positive) at the
+    /// current time; loads off the beam are ignored.
+    pub fn step(&mut self, loads: &[(f64, f64)]) {
+        let n = self.w.len();
+        let mut fw = vec![0.0; n];
+        let mut ft = vec![0.0; n];
+        for &(x, p) in loads {
+            if !(0.0..self.length()).contains(&x) {
+                continue;
+            }
+            let e = ((x / self.h) as usize).min(n - 2);
+            let r = x / self.h - e as f64;
+            // Hermite shape functions, eq. 6.13-6.16.
+            let shape = [
+                1.0 - 3.0 * r * r + 2.0 * r.powi(3),
+                self.h * (r - 2.0 * r * r + r.powi(3)),
+                3.0 * r * r - 2.0 * r.powi(3),
+                self.h * (r.powi(3) - r * r),
+            ];
+            fw[e] += p * shape[0];
+            ft[e] += p * shape[1];
+            fw[e + 1] += p * shape[2];
+            ft[e + 1] += p * shape[3];
+        }
+        let k = self.element_stiffness();
+        for e in 0..n - 1 {
+            let u = [self.w[e], self.th[e], self.w[e + 1], self.th[e + 1]];
+            let f: [f64; 4] = std::array::from_fn(|r| (0..4).map(|c| k[r][c] * u[c]).sum());
+            fw[e] -= f[0];
+            ft[e] -= f[1];
+            fw[e + 1] -= f[2];
+            ft[e + 1] -= f[3];
+        }
+        let (mw, mt) = self.nodal_mass();
+        for i in 0..n {
+            // End nodes carry half an element.
+            let share = if i == 0 || i == n - 1 { 0.5 } else { 1.0 };
+            let f = fw[i] - share * (self.k_node * self.w[i] + self.c_node * self.vw[i]);
+            self.vw[i] += self.dt * f / (share * mw);
+            self.vth[i] += self.dt * ft[i] / (share * mt);
+            self.w[i] += self.dt * self.vw[i];
+            self.th[i] += self.dt * self.vth[i];
+        }
+        self.time += self.dt;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::analytical::{winkler_critical_speed, winkler_undamped_daf};
+
+    const EI: f64 = 12.9e6;
+    const MASS: f64 = 610.0;
+    const K: f64 = 40e6;
+
+    /// Peak deflection under a load P moving at `speed` over a 200 m beam on a Winkler bed
+    /// (2 % of the critical damping 2 sqrt(k m)), the load ramped in smoothly over 0.5 s from
+    /// x = 40 m; the peak is read between x = 110 and 150 m, where the response is steady (free
+    /// waves of the bed decay in 1 / (0.02 sqrt(k / m)) = 0.2 s).
+    fn moving_peak(speed: f64) -> f64 {
+        let c = 0.02 * 2.0 * (K * MASS).sqrt();
+        let mut beam = RailBeam::new(1000, 0.2, EI, MASS, K, c, 0.9).unwrap();
+        let p = 100e3;
+        let mut peak: f64 = 0.0;
+        loop {
+            let t = beam.time();
+            let x = 40.0 + speed * t;
+            if x > 150.0 {
+                break;
+            }
+            let r = (t / 0.5).min(1.0);
+            beam.step(&[(x, p * r * r * (3.0 - 2.0 * r))]);
+            if x > 110.0 {
+                let i = (x / 0.2).round() as usize;
+                let window = &beam.deflections()[i - 10..i + 10];
+                peak = window.iter().fold(peak, |a, &b| a.max(b));
+            }
+        }
+        peak
+    }
+
+    #[test]
+    fn moving_load_on_a_winkler_beam_matches_the_closed_forms() {
+        // Static: P / (8 EI beta^3), beta = (k / 4 EI)^(1/4); undamped DAF 1 / sqrt(1 - a^2)
+        // (2 % damping changes it by well under 1 % below a = 0.6).
+        let beta = (K / (4.0 * EI)).powf(0.25);
+        let exact = 100e3 / (8.0 * EI * beta.powi(3));
+        let c_cr = winkler_critical_speed(K, EI, MASS);
+        let slow = moving_peak(40.0);
+        let daf_slow = winkler_undamped_daf(40.0 / c_cr);
+        eprintln!("40 m/s: {slow:.5e} vs {:.5e}", exact * daf_slow);
+        assert!(
+            (slow / (exact * daf_slow) - 1.0).abs() < 0.005,
+            "{slow} vs {}",
+            exact * daf_slow
+        );
+        let fast = moving_peak(0.5 * c_cr);
+        let expected = exact * winkler_undamped_daf(0.5);
+        eprintln!("0.5 c_cr: {fast:.5e} vs {expected:.5e}");
+        assert!((fast / expected - 1.0).abs() < 0.01, "{fast} vs {expected}");
+    }
+
+    #[test]
+    fn stable_step_is_below_the_element_bound() {
+        let beam = RailBeam::new(10, 0.1, EI, MASS, K, 0.0, 1.0).unwrap();
+        let (stable, dt) = beam.time_steps();
+        // Rotational lumped inertia m h^3 / 78 with 4 EI / h: omega^2 ~ 312 EI / (m h^4).
+        let rough = 2.0 / (312.0 * EI / (MASS * 0.1_f64.powi(4))).sqrt();
+        assert!(
+            stable > 0.3 * rough && stable < 3.0 * rough,
+            "{stable} vs {rough}"
+        );
+        assert_eq!(stable, dt);
+        assert!(RailBeam::new(10, 0.1, EI, MASS, K, 0.0, 1.5).is_err());
+    }
+}
