@@ -148,12 +148,46 @@ impl RailBeam {
         &self.w
     }
 
+    /// Deflection velocities at the nodes (m/s, at the last half step).
+    pub fn velocities(&self) -> &[f64] {
+        &self.vw
+    }
+
+    /// Element length (m).
+    pub fn element_length(&self) -> f64 {
+        self.h
+    }
+
+    /// Sets the time step (s); an error above the stable step.
+    pub fn set_time_step(&mut self, dt: f64) -> Result<(), ParameterError> {
+        if !(dt > 0.0 && dt <= self.stable) {
+            return Err(ParameterError::new(
+                "rail_time_step",
+                dt,
+                format!(
+                    "must be > 0 and at most the rail's stable step {:.4e} s",
+                    self.stable
+                ),
+            ));
+        }
+        self.dt = dt;
+        Ok(())
+    }
+
     /// One step under point loads `loads` (position m, force N, downward positive) at the
     /// current time; loads off the beam are ignored.
     pub fn step(&mut self, loads: &[(f64, f64)]) {
+        self.step_with(loads, &[]);
+    }
+
+    /// One step under point loads and nodal forces `nodal` (node, force N, downward positive).
+    pub fn step_with(&mut self, loads: &[(f64, f64)], nodal: &[(usize, f64)]) {
         let n = self.w.len();
         let mut fw = vec![0.0; n];
         let mut ft = vec![0.0; n];
+        for &(i, f) in nodal {
+            fw[i] += f;
+        }
         for &(x, p) in loads {
             if !(0.0..self.length()).contains(&x) {
                 continue;

@@ -9,9 +9,11 @@
 //!   fixed / roller / Lysmer-absorbing faces and the stable step from the mesh;
 //! - [`beam`]: the rail as an Euler-Bernoulli beam (Hermite elements, lumped mass) under moving
 //!   point loads, on a Winkler bed for the closed-form check;
+//! - [`coupled`]: the rail on railpads on the hexahedral model, the rail subcycled (multi-rate);
 //! - [`statics`]: static solutions by preconditioned conjugate gradients on the same kernel.
 
 pub mod beam;
+pub mod coupled;
 pub mod explicit;
 pub mod grid;
 pub mod hex8;

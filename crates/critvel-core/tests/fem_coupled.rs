@@ -1,0 +1,89 @@
+//! Multi-rate stepping of the rail on railpads on a hexahedral soil block: subcycling the rail
+//! (m rail steps per soil step) gives the rail deflection of the single-rate scheme (m = 1,
+//! everything at the rail's step) within 1 % (SPEC §5, issue 5).
+
+use critvel_core::methods::fem::beam::RailBeam;
+use critvel_core::methods::fem::coupled::{CoupledTrack, Railpad};
+use critvel_core::methods::fem::explicit::{Explicit, Face, Faces, FemMaterial, Model};
+use critvel_core::methods::fem::grid::{Axis, Grid};
+use critvel_core::physics::soil::Material;
+
+const H: f64 = 0.3;
+
+fn build(substeps: Option<usize>) -> CoupledTrack {
+    let soil = Material::new(80e6, 0.3, 1900.0, 0.0).unwrap();
+    let grid = Grid {
+        x: Axis::uniform(0.0, 8.4, 28).unwrap(),
+        y: Axis::uniform(0.0, 2.4, 8).unwrap(),
+        z: Axis::uniform(0.0, 3.0, 10).unwrap(),
+    };
+    let n = grid.element_count();
+    let model = Model {
+        grid: grid.clone(),
+        materials: vec![FemMaterial::with_damping_ratio(soil, 0.02, 5.0, 20.0)],
+        element_material: vec![0; n],
+        faces: Faces {
+            x_min: Face::Absorbing,
+            x_max: Face::Absorbing,
+            y_min: Face::Roller,
+            y_max: Face::Absorbing,
+            z_min: Face::Free,
+            z_max: Face::Fixed,
+        },
+    };
+    let explicit = Explicit::new(&model, 0.9).unwrap();
+    // One rail (the half model): EI 6.45 MN m2, 60 kg/m, elements of the soil's 0.3 m, at
+    // y = 0.6 m; railpads every 0.6 m (half of 600 MN/m2 and 22.5 kN s/m2 over 0.6 m).
+    let rail = RailBeam::new(28, H, 6.45e6, 60.0, 0.0, 0.0, 0.9).unwrap();
+    let pads: Vec<Railpad> = (1..14)
+        .map(|p| Railpad {
+            rail_node: 2 * p,
+            soil_node: grid.node(2 * p, 2, 0),
+            stiffness: 300e6 * 0.6,
+            damping: 11.25e3 * 0.6,
+        })
+        .collect();
+    let m = substeps.unwrap_or_else(|| CoupledTrack::max_substeps(&explicit, &rail, &pads));
+    CoupledTrack::new(explicit, rail, pads, m).unwrap()
+}
+
+/// The rail deflection at x = 4.2 m while an 80 kN load, ramped in over 0.05 s, moves from
+/// 2.2 m to 6.2 m at 20 m/s: (times, deflections).
+fn history(track: &mut CoupledTrack) -> (Vec<f64>, Vec<f64>) {
+    let (mut t, mut w) = (Vec::new(), Vec::new());
+    while track.rail().time() < 0.2 {
+        track.step(|t| {
+            let ramp = (t / 0.05).min(1.0);
+            vec![(2.2 + 20.0 * t, 80e3 * ramp)]
+        });
+        t.push(track.rail().time());
+        w.push(track.rail().deflections()[14]);
+    }
+    (t, w)
+}
+
+#[test]
+fn subcycled_rail_equals_single_rate() {
+    let mut multi = build(None);
+    let mut single = build(Some(1));
+    let m = multi.substeps();
+    assert!(
+        m >= 10,
+        "the rail needs a much smaller step than the soil: {m}"
+    );
+    let (tm, wm) = history(&mut multi);
+    let (ts, ws) = history(&mut single);
+    let peak = ws.iter().fold(0.0_f64, |a, &b| a.max(b.abs()));
+    // Compare at the multi-rate times (each is a single-rate time too, to rounding).
+    let mut worst: f64 = 0.0;
+    for (t, w) in tm.iter().zip(&wm) {
+        let i = ts.partition_point(|&x| x < t - 1e-12).min(ts.len() - 1);
+        worst = worst.max((w - ws[i]).abs());
+    }
+    eprintln!(
+        "m = {m}: largest difference {:.3} % of the peak {peak:.3e} m",
+        100.0 * worst / peak
+    );
+    assert!(peak > 1e-4, "the rail deflects: {peak}");
+    assert!(worst < 0.01 * peak, "{worst} vs peak {peak}");
+}
