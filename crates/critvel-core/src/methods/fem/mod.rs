@@ -3,6 +3,8 @@
 //!
 //! Built so far (the first steps of the design record in `docs/fem.md`):
 //! - [`grid`]: structured grids of boxes with independently graded axes;
+//! - [`mesh`]: the half-model mesh generator from layers (graded with depth and width) and box
+//!   regions with their own material;
 //! - [`hex8`]: the 8-node box element with selective reduced integration of the volumetric
 //!   term (no locking as nu -> 0.5) and lumped mass;
 //! - [`explicit`]: matrix-free central differences with Rayleigh damping as internal forces,
@@ -17,4 +19,5 @@ pub mod coupled;
 pub mod explicit;
 pub mod grid;
 pub mod hex8;
+pub mod mesh;
 pub mod statics;

@@ -1,0 +1,336 @@
+//! The mesh generator of the half model (thesis §6.5.1): a structured grid built from the
+//! layers, no external mesher needed.
+//!
+//! - x (along the track): uniform elements of `x_element` over `length`;
+//! - y (across, 0 = symmetry plane under the track centre): uniform elements of `y_element`
+//!   over `fine_width` (the track), then growing by `stretch` to `width`; every face of a
+//!   region and every `y_breaks` coordinate (e.g. the rail) is a node;
+//! - z (depth): layer by layer, top first; in each layer the elements start at the size of the
+//!   element above (or the layer's own `element_size` at the top), grow by `stretch` and never
+//!   exceed the layer's `element_size` (0.2 m track, 0.6 m soil in the thesis), with every layer
+//!   interface on a node.
+//!
+//! Materials: each element takes its layer's material, or that of the region (a box with its
+//! own material: sleepers, columns, slabs, transitions) that contains its centre. Regions may
+//! not overlap and must lie inside the mesh; along x their faces should fall on the uniform
+//! element edges (a sleeper of 0.2 m on 0.2 m elements), across they are nodes.
+
+use super::grid::{Axis, Grid};
+use crate::error::{positive, ParameterError};
+
+/// One layer, top to bottom.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LayerMesh {
+    /// Thickness (m).
+    pub thickness: f64,
+    /// Largest element size in the layer (m).
+    pub element_size: f64,
+    /// Index of the layer's material.
+    pub material: u16,
+}
+
+/// A box region with its own material.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Region {
+    /// Name, for messages.
+    pub name: String,
+    /// Lower and upper corners (m): x along, y across, z depth.
+    pub min: [f64; 3],
+    pub max: [f64; 3],
+    /// Index of its material.
+    pub material: u16,
+}
+
+/// What to mesh.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MeshSpec {
+    /// Track length meshed (m) and element size along it (m).
+    pub length: f64,
+    pub x_element: f64,
+    /// Half width (m), the finely meshed part (m) and its element size (m).
+    pub width: f64,
+    pub fine_width: f64,
+    pub y_element: f64,
+    /// Coordinates across that must be nodes (m), e.g. the rail.
+    pub y_breaks: Vec<f64>,
+    /// Geometric growth of the element size with depth and width (the thesis: 1.2).
+    pub stretch: f64,
+    pub layers: Vec<LayerMesh>,
+    pub regions: Vec<Region>,
+}
+
+/// The grid and each element's material.
+pub fn build(spec: &MeshSpec) -> Result<(Grid, Vec<u16>), ParameterError> {
+    positive("length", spec.length)?;
+    positive("x_element", spec.x_element)?;
+    positive("width", spec.width)?;
+    positive("y_element", spec.y_element)?;
+    if spec.layers.is_empty() {
+        return Err(ParameterError::new(
+            "layers",
+            0.0,
+            "the mesh needs at least one layer",
+        ));
+    }
+    let nx = (spec.length / spec.x_element).round().max(1.0) as usize;
+    let x = Axis::uniform(0.0, spec.length, nx)?;
+    let y = across(spec)?;
+    let z = depth(spec)?;
+    let grid = Grid { x, y, z };
+    check_regions(spec, &grid)?;
+    let [ex, ey, ez] = grid.shape();
+    let mut material = vec![0u16; grid.element_count()];
+    // Layer of each z element, by its centre.
+    let tops: Vec<f64> = spec
+        .layers
+        .iter()
+        .scan(0.0, |d, l| {
+            let top = *d;
+            *d += l.thickness;
+            Some(top)
+        })
+        .collect();
+    for k in 0..ez {
+        let zc = 0.5 * (grid.z.nodes()[k] + grid.z.nodes()[k + 1]);
+        let layer = tops.partition_point(|&t| t <= zc).max(1) - 1;
+        for j in 0..ey {
+            let yc = 0.5 * (grid.y.nodes()[j] + grid.y.nodes()[j + 1]);
+            for i in 0..ex {
+                let xc = 0.5 * (grid.x.nodes()[i] + grid.x.nodes()[i + 1]);
+                let c = [xc, yc, zc];
+                let m = spec
+                    .regions
+                    .iter()
+                    .find(|r| (0..3).all(|a| c[a] > r.min[a] && c[a] < r.max[a]))
+                    .map_or(spec.layers[layer].material, |r| r.material);
+                material[grid.element(i, j, k)] = m;
+            }
+        }
+    }
+    Ok((grid, material))
+}
+
+/// The y axis: fine over [0, fine_width] with every break and region face a node, graded
+/// beyond.
+fn across(spec: &MeshSpec) -> Result<Axis, ParameterError> {
+    let fine = spec.fine_width.clamp(spec.y_element, spec.width);
+    let mut breaks: Vec<f64> = vec![0.0, fine];
+    breaks.extend(
+        spec.y_breaks
+            .iter()
+            .copied()
+            .filter(|&y| y > 0.0 && y < fine),
+    );
+    for r in &spec.regions {
+        breaks.extend(
+            [r.min[1], r.max[1]]
+                .into_iter()
+                .filter(|&y| y > 0.0 && y < fine),
+        );
+    }
+    breaks.sort_by(f64::total_cmp);
+    breaks.dedup_by(|a, b| (*a - *b).abs() < 1e-9);
+    let mut nodes = vec![0.0];
+    for w in breaks.windows(2) {
+        let n = ((w[1] - w[0]) / spec.y_element).ceil().max(1.0) as usize;
+        nodes.extend((1..=n).map(|i| w[0] + (w[1] - w[0]) * i as f64 / n as f64));
+    }
+    if spec.width > fine + 1e-9 {
+        let rest = Axis::graded(fine, 0.0, spec.y_element, spec.width - fine, spec.stretch)?;
+        nodes.extend(&rest.nodes()[1..]);
+    }
+    Axis::new(nodes)
+}
+
+/// The z axis, layer by layer (see the module docs).
+fn depth(spec: &MeshSpec) -> Result<Axis, ParameterError> {
+    if !(1.0..=3.0).contains(&spec.stretch) {
+        return Err(ParameterError::new(
+            "stretch",
+            spec.stretch,
+            "must be between 1 and 3 (the thesis grades by 1.2)",
+        ));
+    }
+    let mut nodes = vec![0.0];
+    let mut size: Option<f64> = None;
+    let mut top = 0.0;
+    for (i, l) in spec.layers.iter().enumerate() {
+        let loc = format!("layers[{}]", i + 1);
+        positive("thickness", l.thickness).map_err(|e| e.within(&loc))?;
+        positive("element_size", l.element_size).map_err(|e| e.within(&loc))?;
+        // Sizes growing from the one above, capped by the layer's.
+        let mut sizes = Vec::new();
+        let mut h = size.map_or(l.element_size, |s| (s * spec.stretch).min(l.element_size));
+        let mut total = 0.0;
+        while total < l.thickness - 1e-9 {
+            sizes.push(h);
+            total += h;
+            h = (h * spec.stretch).min(l.element_size);
+        }
+        // Fit the layer exactly: drop an overshooting last element when the others, stretched
+        // to fill the layer, stay within the layer's size; then scale.
+        if let Some(&last) = sizes.last() {
+            let rest = total - last;
+            let largest = sizes[..sizes.len() - 1]
+                .iter()
+                .fold(0.0_f64, |a, &b| a.max(b));
+            if rest > 0.0
+                && total - l.thickness > 0.5 * last
+                && largest * l.thickness / rest <= l.element_size * (1.0 + 1e-9)
+            {
+                sizes.pop();
+                total = rest;
+            }
+        }
+        let scale = l.thickness / total;
+        let mut z = top;
+        for s in &sizes {
+            z += s * scale;
+            nodes.push(z);
+        }
+        let n = nodes.len();
+        nodes[n - 1] = top + l.thickness;
+        top += l.thickness;
+        size = sizes.last().map(|s| s * scale);
+    }
+    Axis::new(nodes)
+}
+
+fn check_regions(spec: &MeshSpec, grid: &Grid) -> Result<(), ParameterError> {
+    let ends = [
+        grid.x.nodes()[grid.x.elements()],
+        grid.y.nodes()[grid.y.elements()],
+        grid.z.nodes()[grid.z.elements()],
+    ];
+    for (i, r) in spec.regions.iter().enumerate() {
+        for a in 0..3 {
+            let proper = r.min[a] < r.max[a] && r.min[a].is_finite() && r.max[a].is_finite();
+            if !proper || r.min[a] < -1e-9 || r.max[a] > ends[a] + 1e-9 {
+                return Err(ParameterError::new(
+                    "regions",
+                    i as f64 + 1.0,
+                    format!(
+                        "region \"{}\" must be a box inside the mesh (0..{:.2}, 0..{:.2}, 0..{:.2} m)",
+                        r.name, ends[0], ends[1], ends[2]
+                    ),
+                ));
+            }
+        }
+        for s in &spec.regions[..i] {
+            if (0..3).all(|a| r.min[a] < s.max[a] - 1e-9 && s.min[a] < r.max[a] - 1e-9) {
+                return Err(ParameterError::new(
+                    "regions",
+                    i as f64 + 1.0,
+                    format!("region \"{}\" overlaps region \"{}\"", r.name, s.name),
+                ));
+            }
+        }
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn ledsgard_like() -> MeshSpec {
+        MeshSpec {
+            length: 12.0,
+            x_element: 0.2,
+            width: 20.0,
+            fine_width: 2.5,
+            y_element: 0.2,
+            y_breaks: vec![0.75],
+            stretch: 1.2,
+            layers: vec![
+                LayerMesh {
+                    thickness: 0.4,
+                    element_size: 0.2,
+                    material: 0,
+                },
+                LayerMesh {
+                    thickness: 0.5,
+                    element_size: 0.2,
+                    material: 1,
+                },
+                LayerMesh {
+                    thickness: 1.0,
+                    element_size: 0.6,
+                    material: 2,
+                },
+                LayerMesh {
+                    thickness: 3.0,
+                    element_size: 0.6,
+                    material: 3,
+                },
+                LayerMesh {
+                    thickness: 10.1,
+                    element_size: 0.6,
+                    material: 4,
+                },
+            ],
+            regions: vec![Region {
+                name: "sleeper".into(),
+                min: [5.8, 0.0, 0.0],
+                max: [6.0, 1.25, 0.2],
+                material: 5,
+            }],
+        }
+    }
+
+    #[test]
+    fn layers_are_on_nodes_sizes_graded_and_materials_assigned() {
+        let spec = ledsgard_like();
+        let (g, m) = build(&spec).unwrap();
+        let z = g.z.nodes();
+        for depth in [0.0, 0.4, 0.9, 1.9, 4.9, 15.0] {
+            assert!(
+                z.iter().any(|&v| (v - depth).abs() < 1e-9),
+                "node at {depth} m"
+            );
+        }
+        for k in 0..g.z.elements() {
+            let zc = 0.5 * (z[k] + z[k + 1]);
+            let cap = if zc < 0.9 { 0.2 } else { 0.6 };
+            assert!(g.z.size(k) <= cap * 1.0001, "size {} at {zc}", g.z.size(k));
+            if k > 0 {
+                assert!(
+                    g.z.size(k) <= g.z.size(k - 1) * 1.2 * 1.05,
+                    "grading at {zc}"
+                );
+            }
+        }
+        assert!(
+            g.y.nodes().iter().any(|&v| (v - 0.75).abs() < 1e-9),
+            "rail node"
+        );
+        assert!((g.y.nodes()[g.y.elements()] - 20.0).abs() < 1e-9);
+        // The sleeper box and a soil element.
+        let sleeper = g.element(29, 0, 0);
+        assert_eq!(m[sleeper], 5);
+        assert_eq!(m[g.element(10, 0, 0)], 0);
+        let kz = z.iter().position(|&v| v > 3.0).unwrap();
+        assert_eq!(m[g.element(0, 0, kz)], 3, "organic clay at 3 m");
+    }
+
+    #[test]
+    fn overlapping_or_outside_regions_are_errors() {
+        let mut spec = ledsgard_like();
+        spec.regions.push(Region {
+            name: "column".into(),
+            min: [5.9, 1.0, 0.1],
+            max: [7.0, 2.0, 5.0],
+            material: 6,
+        });
+        let Err(e) = build(&spec) else {
+            panic!("overlapping regions must be an error")
+        };
+        assert!(e.requirement.contains("overlaps region \"sleeper\""), "{e}");
+        let mut spec = ledsgard_like();
+        spec.regions[0].max[2] = 40.0;
+        let Err(e) = build(&spec) else {
+            panic!("a region outside the mesh must be an error")
+        };
+        assert!(e.requirement.contains("inside the mesh"), "{e}");
+    }
+}
