@@ -12,6 +12,7 @@
 //! - [`beam`]: the rail as an Euler-Bernoulli beam (Hermite elements, lumped mass) under moving
 //!   point loads, on a Winkler bed for the closed-form check;
 //! - [`coupled`]: the rail on railpads on the hexahedral model, the rail subcycled (multi-rate);
+//! - [`vehicle`]: the quarter-car vehicle per wheel with Hertz contact and loss of contact;
 //! - [`statics`]: static solutions by preconditioned conjugate gradients on the same kernel.
 
 pub mod beam;
@@ -21,3 +22,4 @@ pub mod grid;
 pub mod hex8;
 pub mod mesh;
 pub mod statics;
+pub mod vehicle;
