@@ -6,9 +6,13 @@
 //!    at the start of the step), like any internal force of an explicit step;
 //! 2. the rail takes m substeps under the moving loads and the railpad forces
 //!    F = k_p (w_rail - u_soil) + c_p (v_rail - v_soil), with the soil's pad-node displacement
-//!    interpolated linearly over the soil step and its velocity the soil step's.
+//!    interpolated linearly over the soil step (at the start of each substep) and its velocity
+//!    the soil step's.
 //!
-//! m = 1 is the single-rate scheme; the tests show the multi-rate one equal to it within 1 %.
+//! m = 1 is exactly the single-rate central-difference scheme of the whole system; the tests
+//! show the multi-rate one equal to it within 1 % on a damped case. Not yet sound: without any
+//! damping the subcycled coupling (m > 1) gains energy and diverges (docs/fem.md), so it is not
+//! yet the remedy the 3D runs need.
 
 use super::beam::RailBeam;
 use super::explicit::Explicit;
@@ -151,7 +155,7 @@ impl CoupledTrack {
         let m = self.substeps;
         let mut nodal = Vec::with_capacity(self.pads.len());
         for s in 0..m {
-            let theta = (s + 1) as f64 / m as f64;
+            let theta = s as f64 / m as f64;
             nodal.clear();
             for (q, p) in self.pads.iter().enumerate() {
                 let soil_u = u0[q] + theta * (u1[q] - u0[q]);
