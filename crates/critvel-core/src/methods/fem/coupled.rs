@@ -1,18 +1,19 @@
 //! The rail on railpads on the hexahedral model, with multi-rate time stepping (SPEC §5): the
-//! rail ([`super::beam::RailBeam`]) needs a step about 10-30 times below the soil's, so it is
-//! subcycled: per soil step dt = m dt_rail,
+//! rail ([`super::beam::RailBeam`]) needs a step 10-30 times below the soil's, so the system is
+//! integrated by impulse multiple time stepping (r-RESPA, Tuckerman, Berne & Martyna 1992):
+//! the forces are split into slow ones (the soil's internal, damping and boundary forces) and
+//! fast ones (the rail's bending, the moving loads and the railpads, which act on the rail and
+//! on the soil's pad nodes). Per soil step dt = m dt_rail:
 //!
-//! 1. the soil advances one step under the railpad forces of the current state (rail and soil
-//!    at the start of the step), like any internal force of an explicit step;
-//! 2. the rail takes m substeps under the moving loads and the railpad forces
-//!    F = k_p (w_rail - u_soil) + c_p (v_rail - v_soil), with the soil's pad-node displacement
-//!    interpolated linearly over the soil step (at the start of each substep) and its velocity
-//!    the soil step's.
+//! 1. slow kick: the soil's velocities change by dt times its slow accelerations;
+//! 2. m fast substeps of dt_rail: the railpad forces F = k_p (w - u_p) + c_p (v_w - v_p) and the
+//!    rail's forces kick the rail and the pad nodes, which then drift;
+//! 3. the rest of the soil drifts by dt.
 //!
-//! m = 1 is exactly the single-rate central-difference scheme of the whole system; the tests
-//! show the multi-rate one equal to it within 1 % on a damped case. Not yet sound: without any
-//! damping the subcycled coupling (m > 1) gains energy and diverges (docs/fem.md), so it is not
-//! yet the remedy the 3D runs need.
+//! Each part is a leapfrog step and their composition is symplectic: without damping the
+//! energy does not drift (tested), and the soil's step is limited by the soil alone, the
+//! railpads being integrated with the rail's step. m = 1 is the single-rate central-difference
+//! scheme of the whole system.
 
 use super::beam::RailBeam;
 use super::explicit::Explicit;
@@ -67,13 +68,13 @@ impl CoupledTrack {
             }
         }
         let dt = substeps as f64 * rail.time_steps().1;
-        let limit = Self::soil_step_limit(&soil, &pads);
+        let limit = Self::soil_step_limit(&soil);
         if dt > limit {
             return Err(ParameterError::new(
                 "substeps",
                 substeps as f64,
                 format!(
-                    "{substeps} rail steps of {:.3e} s exceed the soil's stable step with the railpads, {limit:.3e} s: the run would be unstable",
+                    "{substeps} rail steps of {:.3e} s exceed the soil's stable step {limit:.3e} s: the run would be unstable",
                     rail.time_steps().1
                 ),
             ));
@@ -87,21 +88,15 @@ impl CoupledTrack {
         })
     }
 
-    /// The soil's stable step with the railpads: the soil sees each pad as a spring on its
-    /// node, so 2 / sqrt(omega_soil^2 + max k_p / m_node) (eq. 6.4).
-    pub fn soil_step_limit(soil: &Explicit, pads: &[Railpad]) -> f64 {
-        let omega = 2.0 / soil.stable_step();
-        let pad = pads
-            .iter()
-            .map(|p| p.stiffness / soil.masses()[p.soil_node])
-            .fold(0.0, f64::max);
-        2.0 / (omega * omega + pad).sqrt()
+    /// The soil's step limit: its own step (its stable step times its safety factor; the
+    /// railpads are integrated with the rail's step, not the soil's).
+    pub fn soil_step_limit(soil: &Explicit) -> f64 {
+        soil.time_step()
     }
 
-    /// The largest number of rail substeps per soil step that the soil's stable step with the
-    /// railpads allows.
-    pub fn max_substeps(soil: &Explicit, rail: &RailBeam, pads: &[Railpad]) -> usize {
-        ((Self::soil_step_limit(soil, pads) / rail.time_steps().1).floor() as usize).max(1)
+    /// The largest number of rail substeps per soil step that the soil's stable step allows.
+    pub fn max_substeps(soil: &Explicit, rail: &RailBeam) -> usize {
+        ((Self::soil_step_limit(soil) / rail.time_steps().1).floor() as usize).max(1)
     }
 
     /// Rail substeps per soil step.
@@ -121,50 +116,33 @@ impl CoupledTrack {
 
     /// One soil step with the moving point loads `loads(t)` (position m, force N) on the rail.
     pub fn step(&mut self, loads: impl Fn(f64) -> Vec<(f64, f64)>) {
-        let u0: Vec<f64> = self
-            .pads
-            .iter()
-            .map(|p| self.soil.displacements()[3 * p.soil_node + 2])
-            .collect();
-        let forces: Vec<f64> = self
-            .pads
-            .iter()
-            .zip(&u0)
-            .map(|(p, &u)| {
-                let v = self.soil.velocities()[3 * p.soil_node + 2];
-                p.stiffness * (self.rail.deflections()[p.rail_node] - u)
-                    + p.damping * (self.rail.velocities()[p.rail_node] - v)
-            })
-            .collect();
-        let pads = &self.pads;
-        self.soil.step(|_, f| {
-            for (p, &force) in pads.iter().zip(&forces) {
-                f[3 * p.soil_node + 2] += force;
-            }
-        });
-        let (u1, v): (Vec<f64>, Vec<f64>) = self
-            .pads
-            .iter()
-            .map(|p| {
-                (
-                    self.soil.displacements()[3 * p.soil_node + 2],
-                    self.soil.velocities()[3 * p.soil_node + 2],
-                )
-            })
-            .unzip();
+        self.soil.kick(|_, _| {});
         let m = self.substeps;
+        let dt = self.rail.time_steps().1;
+        let dofs: Vec<usize> = self.pads.iter().map(|p| 3 * p.soil_node + 2).collect();
+        let masses: Vec<f64> = self
+            .pads
+            .iter()
+            .map(|p| self.soil.masses()[p.soil_node])
+            .collect();
         let mut nodal = Vec::with_capacity(self.pads.len());
-        for s in 0..m {
-            let theta = s as f64 / m as f64;
+        for _ in 0..m {
             nodal.clear();
             for (q, p) in self.pads.iter().enumerate() {
-                let soil_u = u0[q] + theta * (u1[q] - u0[q]);
-                let f = p.stiffness * (self.rail.deflections()[p.rail_node] - soil_u)
-                    + p.damping * (self.rail.velocities()[p.rail_node] - v[q]);
+                let (u, v) = (
+                    self.soil.displacements()[dofs[q]],
+                    self.soil.velocities()[dofs[q]],
+                );
+                let f = p.stiffness * (self.rail.deflections()[p.rail_node] - u)
+                    + p.damping * (self.rail.velocities()[p.rail_node] - v);
                 nodal.push((p.rail_node, -f));
+                // Kick and drift of the pad node with the rail's step.
+                let dv = dt * f / masses[q];
+                self.soil.nudge(dofs[q], dv, dt * (v + dv));
             }
             let t = self.rail.time();
             self.rail.step_with(&loads(t), &nodal);
         }
+        self.soil.drift(&dofs);
     }
 }

@@ -19,7 +19,8 @@
 //!
 //! The stable step (eq. 6.4-6.5) is computed from the mesh: 2 / omega_max with omega_max the
 //! largest element eigenfrequency (an upper bound for the lumped-mass mesh), reduced for the
-//! stiffness damping at omega_max, times a safety factor.
+//! stiffness damping at omega_max and for the largest mass-proportional and dashpot damping
+//! rate of a node (eq. 6.5 with xi = r / (2 omega_max)), times a safety factor.
 
 use std::collections::HashMap;
 
@@ -235,6 +236,14 @@ impl Explicit {
             steps: 0,
         };
         solver.apply_faces(model);
+        // The mass-proportional damping and the boundary dashpots act on the velocity too:
+        // eq. 6.5 with their largest damping ratio at omega_max, r / (2 omega), r = c / m.
+        let rate = (0..solver.dashpot.len())
+            .map(|d| (solver.alpha_mass[d / 3] + solver.dashpot[d]) / solver.mass[d / 3])
+            .fold(0.0, f64::max);
+        let xi = 0.5 * rate * solver.stable / 2.0;
+        solver.stable *= (1.0 + xi * xi).sqrt() - xi;
+        solver.dt = safety * solver.stable;
         Ok(solver)
     }
 
@@ -520,8 +529,15 @@ impl Explicit {
     }
 
     /// One central-difference step with the external nodal forces that `load` adds into its
-    /// argument (N, 3 per node, zeroed before) at the current time.
+    /// argument (N, 3 per node, zeroed before) at the current time: a kick then a drift.
     pub fn step(&mut self, load: impl Fn(f64, &mut [f64])) {
+        self.kick(load);
+        self.drift(&[]);
+    }
+
+    /// The velocity half of a step: v += dt M^-1 (f_ext - K (u + beta v) - alpha M v - C_b v)
+    /// at the current displacements (constrained DOFs stay at rest).
+    pub fn kick(&mut self, load: impl Fn(f64, &mut [f64])) {
         let mut f = std::mem::take(&mut self.force);
         f.iter_mut().for_each(|x| *x = 0.0);
         load(self.time, &mut f);
@@ -531,25 +547,44 @@ impl Explicit {
         let dt = self.dt;
         f.par_chunks_mut(3)
             .zip(self.v.par_chunks_mut(3))
-            .zip(self.u.par_chunks_mut(3))
             .enumerate()
-            .for_each(|(n, ((fn_, vn), un))| {
+            .for_each(|(n, (fn_, vn))| {
                 let m = self.mass[n];
                 for c in 0..3 {
                     let d = 3 * n + c;
                     if self.fixed[d] {
                         vn[c] = 0.0;
-                        un[c] = 0.0;
                         continue;
                     }
                     let damping = self.alpha_mass[n] + self.dashpot[d];
-                    let a = (-fn_[c] - damping * vn[c]) / m;
-                    vn[c] += dt * a;
-                    un[c] += dt * vn[c];
+                    vn[c] += dt * (-fn_[c] - damping * vn[c]) / m;
                 }
             });
         self.force = f;
+    }
+
+    /// The displacement half of a step, u += dt v, for every DOF except `skip` (DOFs that the
+    /// caller moves itself, e.g. within substeps), and the clock.
+    pub fn drift(&mut self, skip: &[usize]) {
+        let dt = self.dt;
+        let kept: Vec<(usize, f64)> = skip.iter().map(|&d| (d, self.u[d])).collect();
+        self.u
+            .par_iter_mut()
+            .zip(self.v.par_iter())
+            .for_each(|(u, v)| *u += dt * v);
+        for (d, u) in kept {
+            self.u[d] = u;
+        }
         self.time += dt;
         self.steps += 1;
+    }
+
+    /// Moves DOF `d` by a velocity change `dv` and a displacement change `du` (the substeps of
+    /// a multi-rate coupling); constrained DOFs stay at rest.
+    pub fn nudge(&mut self, d: usize, dv: f64, du: f64) {
+        if !self.fixed[d] {
+            self.v[d] += dv;
+            self.u[d] += du;
+        }
     }
 }
