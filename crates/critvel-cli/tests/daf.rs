@@ -540,3 +540,22 @@ fn beam_on_a_soil_needs_a_contact_half_width() {
         &["daf.contact_half_width = 0", "> 0"],
     );
 }
+
+#[test]
+fn grid_too_large_or_undamped_bed_at_its_critical_speed() {
+    // An FFT grid beyond 2^22 points is refused, naming the key (no overflow, no abort).
+    expect_error(
+        &edit(
+            &winkler_x2000(),
+            "[daf]\n",
+            "[daf]\nmax_wavenumber = 1e300\n",
+        ),
+        &["max_wavenumber = 1000", "FFT points"],
+    );
+    // An undamped beam on a Winkler bed has no steady response at or above c_cr.
+    let c_cr = winkler_critical_speed();
+    expect_error(
+        &winkler_case(&[100.0, 1.2 * c_cr]),
+        &["daf.speeds[2]", "no steady response", "viscous_damping"],
+    );
+}

@@ -83,6 +83,14 @@ fn winkler_beam_daf_and_critical_speed_match_the_closed_forms() {
         .max_by(|&i, &j| daf[i].total_cmp(&daf[j]))
         .unwrap();
     assert_eq!(ratios[best], 1.0, "DAF {daf:?}");
+    // With damping the largest deflection lags behind the load (xi < 0): pins the direction
+    // of motion and the sign of omega = k1 c (the flipped sign would put it ahead).
+    for r in &curve.speeds {
+        let i = (0..r.xi.len())
+            .max_by(|&a, &b| r.displacement[a].total_cmp(&r.displacement[b]))
+            .unwrap();
+        assert!(r.xi[i] < 0.0, "{} m/s: peak at xi = {} m", r.speed, r.xi[i]);
+    }
 }
 
 #[test]

@@ -115,6 +115,7 @@ pub fn daf_case(case: &Case) -> Result<DafCase> {
             "critvel daf needs the ground: give [[soil.layers]] (the last one, without thickness, is the half-space) or a [foundation] table with kind = \"winkler\""
         ),
         (Some(f), None) => {
+            undamped_critical(f, &track.track, &speeds)?;
             if section.contact_half_width.is_some() {
                 bail!("daf.contact_half_width is the width of the strip on a soil; a Winkler bed has none");
             }
@@ -246,6 +247,30 @@ fn train(case: &Case) -> Result<(Train, String)> {
     }
 }
 
+/// A bare beam on an undamped Winkler bed has real poles at and above its critical speed
+/// sqrt(2 sqrt(k EI) / m): no steady response exists there, and the FFT would return numbers
+/// that depend on where its bins fall. Such speeds are errors.
+fn undamped_critical(f: &FoundationSection, track: &Track, speeds: &[f64]) -> Result<()> {
+    let (Track::Beam(b), Some(k)) = (track, f.stiffness) else {
+        return Ok(());
+    };
+    if f.viscous_damping.unwrap_or(0.0) > 0.0 || k.is_nan() || k <= 0.0 {
+        return Ok(());
+    }
+    let c_cr = critvel_core::analytical::winkler_critical_speed(
+        k + b.foundation_stiffness,
+        b.rail_bending_stiffness,
+        b.rail_mass,
+    );
+    if let Some((i, &v)) = speeds.iter().enumerate().find(|(_, &v)| v >= 0.999 * c_cr) {
+        bail!(
+            "daf.speeds[{}] = {v} m/s: an undamped beam on a Winkler bed has no steady response at or above its critical speed {c_cr:.2} m/s; give foundation.viscous_damping > 0 or lower speeds",
+            i + 1
+        );
+    }
+    Ok(())
+}
+
 fn winkler(f: &FoundationSection) -> Result<Foundation> {
     if f.kind != "winkler" {
         bail!(
@@ -334,21 +359,25 @@ fn plot_speeds(
     warnings: &mut Vec<String>,
 ) -> Result<Vec<f64>> {
     if let Some(list) = given {
+        let mut chosen = Vec::new();
         for (i, v) in list.iter().enumerate() {
-            if !speeds.iter().any(|s| (s - v).abs() < 1e-9) {
-                bail!(
+            // The listed speed itself, so that the plot finds its response exactly.
+            match speeds.iter().find(|s| (*s - v).abs() < 1e-9) {
+                Some(&s) => chosen.push(s),
+                None => bail!(
                     "daf.plot_speeds[{}] = {v} m/s is not one of daf.speeds",
                     i + 1
-                );
+                ),
             }
         }
-        if list.len() > 12 {
+        if chosen.len() > 12 {
             warnings.push(format!(
                 "daf.plot_speeds has {} speeds: only the first 12 are plotted",
-                list.len()
+                chosen.len()
             ));
         }
-        return Ok(list.iter().take(12).copied().collect());
+        chosen.truncate(12);
+        return Ok(chosen);
     }
     let mut sorted = speeds.to_vec();
     sorted.sort_by(f64::total_cmp);

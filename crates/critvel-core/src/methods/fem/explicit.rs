@@ -190,7 +190,9 @@ impl Explicit {
             for j in 0..ey {
                 for i in 0..ex {
                     let size = [g.x.size(i), g.y.size(j), g.z.size(k)];
-                    let key = size.map(f64::to_bits);
+                    // Sizes equal to 1e-9 m share a shape (axes computed as start + L i / n
+                    // differ in their last bits).
+                    let key = size.map(|s| (s * 1e9).round() as u64);
                     let s = *keys.entry(key).or_insert_with(|| {
                         shapes.push(BoxElement::new(size));
                         (shapes.len() - 1) as u32

@@ -18,6 +18,9 @@ use crate::physics::foundation::Foundation;
 use crate::physics::track::Track;
 use crate::physics::train::Train;
 
+/// The largest FFT grid (points): 2^22, 64 MB of complex numbers per speed.
+pub const MAX_POINTS: usize = 1 << 22;
+
 /// User overrides of the automatic grid.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct GridOverrides {
@@ -35,7 +38,8 @@ pub fn automatic_grid(
     overrides: GridOverrides,
 ) -> Result<WavenumberGrid, ParameterError> {
     let length = train.length().max(1.0);
-    let min_window = 2.0 * length + 100.0;
+    // The train, the lead and tail of the histories and a wake of 100 m must not wrap around.
+    let min_window = 2.0 * (length + super::LEAD) + 100.0;
     let window = match overrides.window_length {
         Some(w) => {
             crate::error::positive("window_length", w)?;
@@ -86,9 +90,17 @@ pub fn automatic_grid(
         }
     };
     let dk = 2.0 * std::f64::consts::PI / window;
-    let n = ((2.0 * k_max / dk).ceil() as usize)
-        .next_power_of_two()
-        .max(1024);
+    let bins = (2.0 * k_max / dk).ceil();
+    if !bins.is_finite() || bins > MAX_POINTS as f64 {
+        return Err(ParameterError::new(
+            "max_wavenumber",
+            k_max,
+            format!(
+                "with a {window:.0} m window this needs {bins:.3e} FFT points, more than {MAX_POINTS}: lower max_wavenumber or window_length (axles closer than a few cm also raise the automatic wavenumber)"
+            ),
+        ));
+    }
+    let n = (bins as usize).next_power_of_two().max(1024);
     Ok(WavenumberGrid { n, dk })
 }
 

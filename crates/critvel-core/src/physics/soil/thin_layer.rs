@@ -23,7 +23,7 @@
 //! Sublayer thickness (eq. 5.2 and its wavenumber counterpart): every layer is cut into equal
 //! sublayers no thicker than 2 pi / (D max(k, omega / c_s)), i.e. lambda_s / D for the shear
 //! wavelength and lambda / D for the wavelength of the load, D = `per_wavelength` (the thesis'
-//! Delta_gamma, 8 by default, 4-20 allowed). Quadratic elements at D = 8 err by about 1e-4.
+//! Delta_gamma, 8 by default, 4-20 allowed). Quadratic elements at D = 8 err by about 1e-3 (less away from surface-wave poles).
 //! Below the depth at which an evanescent wave (k > omega / c_s) has decayed by e^-25 the stack
 //! is closed by the half-space stiffness of the material there (its influence on the surface is
 //! below e^-50), so short waves cost a bounded number of sublayers.

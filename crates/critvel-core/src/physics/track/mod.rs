@@ -82,8 +82,9 @@ impl Track {
 
     /// Rail receptance H = u_rail / P (m/N per m of track, i.e. m^2/N) for a force
     /// P e^{i(omega t - k1 x)} per metre of track on the rail, at wavenumber `k1` (rad/m) and
-    /// angular frequency `omega` (rad/s, any sign; omega = -k1 c for a load moving at speed c,
-    /// thesis eq. 5.7). The ground under the track is the complex equivalent stiffness `ground`
+    /// angular frequency `omega` (rad/s, any sign; the moving-load solver evaluates it at
+    /// omega = k1 c for a load moving at speed c with its transform convention, see
+    /// `methods::moving_load`; the thesis' eq. 5.7 writes -k1 c with the opposite one). The ground under the track is the complex equivalent stiffness `ground`
     /// (N/m per m; k_eq of thesis eq. 4.3), added to the constant `foundation_stiffness`; a
     /// soil model supplies it with Im k_eq of the sign of omega.
     ///
