@@ -11,7 +11,10 @@ use critvel_core::physics::soil::Material;
 
 const H: f64 = 0.3;
 
-fn build(substeps: Option<usize>) -> CoupledTrack {
+/// The rail on railpads on a soil block. `damped`: 2 % Rayleigh damping, absorbing sides and
+/// damped pads; otherwise no damping anywhere and fixed sides. `substeps` None: the largest
+/// number the soil's step allows.
+fn build(damped: bool, substeps: Option<usize>) -> CoupledTrack {
     let soil = Material::new(80e6, 0.3, 1900.0, 0.0).unwrap();
     let grid = Grid {
         x: Axis::uniform(0.0, 8.4, 28).unwrap(),
@@ -19,15 +22,23 @@ fn build(substeps: Option<usize>) -> CoupledTrack {
         z: Axis::uniform(0.0, 3.0, 10).unwrap(),
     };
     let n = grid.element_count();
+    let (material, side) = if damped {
+        (
+            FemMaterial::with_damping_ratio(soil, 0.02, 5.0, 20.0),
+            Face::Absorbing,
+        )
+    } else {
+        (FemMaterial::undamped(soil), Face::Fixed)
+    };
     let model = Model {
         grid: grid.clone(),
-        materials: vec![FemMaterial::with_damping_ratio(soil, 0.02, 5.0, 20.0)],
+        materials: vec![material],
         element_material: vec![0; n],
         faces: Faces {
-            x_min: Face::Absorbing,
-            x_max: Face::Absorbing,
+            x_min: side,
+            x_max: side,
             y_min: Face::Roller,
-            y_max: Face::Absorbing,
+            y_max: side,
             z_min: Face::Free,
             z_max: Face::Fixed,
         },
@@ -41,7 +52,7 @@ fn build(substeps: Option<usize>) -> CoupledTrack {
             rail_node: 2 * p,
             soil_node: grid.node(2 * p, 2, 0),
             stiffness: 300e6 * 0.6,
-            damping: 11.25e3 * 0.6,
+            damping: if damped { 11.25e3 * 0.6 } else { 0.0 },
         })
         .collect();
     let m = substeps.unwrap_or_else(|| CoupledTrack::max_substeps(&explicit, &rail));
@@ -67,13 +78,13 @@ fn history(track: &mut CoupledTrack) -> (Vec<f64>, Vec<f64>) {
 fn subcycled_rail_equals_single_rate() {
     // The soil's step allows about 19 rail steps; the impulse splitting error grows linearly
     // with m (0.1 % at m = 2, 0.4 % at 5, 0.9 % at 10, 2.1 % at 19 on this case), so m = 5.
-    let largest = build(None).substeps();
-    let mut single = build(Some(1));
+    let largest = build(true, None).substeps();
+    let mut single = build(true, Some(1));
     assert!(
         largest >= 10,
         "the rail needs a much smaller step than the soil: {largest}"
     );
-    let mut multi = build(Some(5));
+    let mut multi = build(true, Some(5));
     let m = multi.substeps();
     let (tm, wm) = history(&mut multi);
     let (ts, ws) = history(&mut single);
@@ -94,42 +105,12 @@ fn subcycled_rail_equals_single_rate() {
 
 #[test]
 fn undamped_subcycled_coupling_stays_bounded() {
-    // No damping anywhere (soil, pads, boundaries fixed): the rail released from a 1 mm
-    // half-sine shape exchanges energy with the soil for 1 s; the impulse multi-rate scheme is
-    // symplectic, so the motion stays bounded (a lagged, non-symplectic coupling diverged to
-    // 1e37 within 0.2 s on this case).
-    let soil = Material::new(80e6, 0.3, 1900.0, 0.0).unwrap();
-    let grid = Grid {
-        x: Axis::uniform(0.0, 8.4, 28).unwrap(),
-        y: Axis::uniform(0.0, 2.4, 8).unwrap(),
-        z: Axis::uniform(0.0, 3.0, 10).unwrap(),
-    };
-    let n = grid.element_count();
-    let model = Model {
-        grid: grid.clone(),
-        materials: vec![FemMaterial::undamped(soil)],
-        element_material: vec![0; n],
-        faces: Faces {
-            x_min: Face::Fixed,
-            x_max: Face::Fixed,
-            y_min: Face::Roller,
-            y_max: Face::Fixed,
-            z_min: Face::Free,
-            z_max: Face::Fixed,
-        },
-    };
-    let explicit = Explicit::new(&model, 0.9).unwrap();
-    let rail = RailBeam::new(28, H, 6.45e6, 60.0, 0.0, 0.0, 0.9).unwrap();
-    let pads: Vec<Railpad> = (1..14)
-        .map(|p| Railpad {
-            rail_node: 2 * p,
-            soil_node: grid.node(2 * p, 2, 0),
-            stiffness: 300e6 * 0.6,
-            damping: 0.0,
-        })
-        .collect();
-    let m = CoupledTrack::max_substeps(&explicit, &rail);
-    let mut track = CoupledTrack::new(explicit, rail, pads, m).unwrap();
+    // No damping anywhere (soil, pads; fixed sides): a 20 kN load held on the rail for 0.05 s
+    // and released, then free vibration for 1 s; the impulse multi-rate scheme is symplectic,
+    // so the motion stays bounded (a lagged, non-symplectic coupling diverged to 1e37 within
+    // 0.2 s on this case).
+    let mut track = build(false, None);
+    let m = track.substeps();
     // A 20 kN point load held for 0.05 s, then released: free vibration afterwards.
     let mut peak: f64 = 0.0;
     let mut late: f64 = 0.0;

@@ -128,6 +128,22 @@ pub struct Explicit {
     stable: f64,
     time: f64,
     steps: u64,
+    /// The element rows (j, k) of each of the four colours (parity of j and k).
+    colour_rows: [Vec<(usize, usize)>; 4],
+    /// Whether the CPU has AVX2 and FMA (the vectorised element kernel).
+    avx2: bool,
+}
+
+/// Whether the vectorised element kernel can run on this CPU.
+fn avx2_available() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        false
+    }
 }
 
 /// Pointer for the race-free coloured scatter (see the module docs).
@@ -236,6 +252,17 @@ impl Explicit {
             stable,
             time: 0.0,
             steps: 0,
+            colour_rows: std::array::from_fn(|colour| {
+                (0..ez)
+                    .filter(|k| k % 2 == colour / 2)
+                    .flat_map(|k| {
+                        (0..ey)
+                            .filter(move |j| j % 2 == colour % 2)
+                            .map(move |j| (j, k))
+                    })
+                    .collect()
+            }),
+            avx2: avx2_available(),
         };
         solver.apply_faces(model);
         // The mass-proportional damping and the boundary dashpots act on the velocity too:
@@ -429,31 +456,21 @@ impl Explicit {
 
     /// Adds K (u + beta v) into `out` (beta per element's material; `v` None for beta = 0).
     fn internal_force(&self, u: &[f64], v: Option<&[f64]>, out: &mut [f64]) {
-        let g = &self.grid;
-        let [_, ey, ez] = g.shape();
+        // The scatter's safety rests on these lengths (3 per node).
+        assert_eq!(out.len(), self.u.len(), "force vector length");
+        assert_eq!(u.len(), self.u.len(), "displacement vector length");
+        if let Some(v) = v {
+            assert_eq!(v.len(), self.u.len(), "velocity vector length");
+        }
         let ptr = Shared(out.as_mut_ptr());
-        for colour in 0..4 {
-            let rows: Vec<(usize, usize)> = (0..ez)
-                .filter(|k| k % 2 == colour / 2)
-                .flat_map(|k| {
-                    (0..ey)
-                        .filter(move |j| j % 2 == colour % 2)
-                        .map(move |j| (j, k))
-                })
-                .collect();
-            #[cfg(target_arch = "x86_64")]
-            let fast = std::arch::is_x86_feature_detected!("avx2")
-                && std::arch::is_x86_feature_detected!("fma");
-            #[cfg(not(target_arch = "x86_64"))]
-            let fast = false;
+        for rows in &self.colour_rows {
             rows.par_iter().for_each(|&(j, k)| {
                 #[cfg(target_arch = "x86_64")]
-                if fast {
-                    // SAFETY: the features the kernel is compiled for were detected above.
+                if self.avx2 {
+                    // SAFETY: `avx2` is set only where AVX2 and FMA were detected.
                     unsafe { self.row_forces_avx2(j, k, u, v, ptr) };
                     return;
                 }
-                let _ = fast;
                 self.row_forces::<false>(j, k, u, v, ptr);
             });
         }
