@@ -43,14 +43,14 @@ fn build(damped: bool, substeps: Option<usize>) -> CoupledTrack {
             z_max: Face::Fixed,
         },
     };
-    let explicit = Explicit::new(&model, 0.9).unwrap();
+    let mut explicit = Explicit::new(&model, 0.9).unwrap();
     // One rail (the half model): EI 6.45 MN m2, 60 kg/m, elements of the soil's 0.3 m, at
     // y = 0.6 m; railpads every 0.6 m (half of 600 MN/m2 and 22.5 kN s/m2 over 0.6 m).
     let rail = RailBeam::new(28, H, 6.45e6, 60.0, 0.0, 0.0, 0.9).unwrap();
     let pads: Vec<Railpad> = (1..14)
         .map(|p| Railpad {
             rail_node: 2 * p,
-            soil_node: grid.node(2 * p, 2, 0),
+            body: explicit.add_rigid_body(vec![grid.node(2 * p, 2, 0)]).unwrap(),
             stiffness: 300e6 * 0.6,
             damping: if damped { 11.25e3 * 0.6 } else { 0.0 },
         })
@@ -64,9 +64,9 @@ fn build(damped: bool, substeps: Option<usize>) -> CoupledTrack {
 fn history(track: &mut CoupledTrack) -> (Vec<f64>, Vec<f64>) {
     let (mut t, mut w) = (Vec::new(), Vec::new());
     while track.rail().time() < 0.2 {
-        track.step(|t| {
+        track.step(|t, _, loads| {
             let ramp = (t / 0.05).min(1.0);
-            vec![(2.2 + 20.0 * t, 80e3 * ramp)]
+            loads.push((2.2 + 20.0 * t, 80e3 * ramp));
         });
         t.push(track.rail().time());
         w.push(track.rail().deflections()[14]);
@@ -115,11 +115,9 @@ fn undamped_subcycled_coupling_stays_bounded() {
     let mut peak: f64 = 0.0;
     let mut late: f64 = 0.0;
     while track.rail().time() < 1.0 {
-        track.step(|t| {
+        track.step(|t, _, loads| {
             if t < 0.05 {
-                vec![(4.2, 20e3)]
-            } else {
-                Vec::new()
+                loads.push((4.2, 20e3));
             }
         });
         let w = track

@@ -19,13 +19,14 @@ use super::beam::RailBeam;
 use super::explicit::Explicit;
 use crate::error::ParameterError;
 
-/// A railpad: a spring-dashpot between a rail node and a node of the hexahedral model.
+/// A railpad: a spring-dashpot between a rail node and a rigid body of the hexahedral model
+/// (a sleeper, or a single node).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Railpad {
     /// Rail node index.
     pub rail_node: usize,
-    /// Node of the hexahedral model (its z DOF).
-    pub soil_node: usize,
+    /// Rigid body of the hexahedral model ([`Explicit::add_rigid_body`]; its z motion).
+    pub body: usize,
     /// Stiffness (N/m) and damping (N s/m) of the pad.
     pub stiffness: f64,
     pub damping: f64,
@@ -37,6 +38,11 @@ pub struct CoupledTrack {
     rail: RailBeam,
     pads: Vec<Railpad>,
     substeps: usize,
+    /// The z DOFs of the pads' bodies' nodes: moved by the substeps, not by the soil's drift.
+    pad_dofs: Vec<usize>,
+    /// Scratch: the loads on the rail of one substep.
+    loads: Vec<(f64, f64)>,
+    nodal: Vec<(usize, f64)>,
 }
 
 impl CoupledTrack {
@@ -57,16 +63,22 @@ impl CoupledTrack {
             ));
         }
         let n_rail = rail.deflections().len();
-        let n_soil = soil.masses().len();
+        let n_bodies = soil.body_count();
+        let mut used = vec![false; n_bodies];
         for (i, p) in pads.iter().enumerate() {
-            if p.rail_node >= n_rail || p.soil_node >= n_soil {
+            if p.rail_node >= n_rail || p.body >= n_bodies || used[p.body] {
                 return Err(ParameterError::new(
                     "railpads",
                     i as f64 + 1.0,
-                    "a railpad connects a node that does not exist",
+                    "a railpad connects a node or body that does not exist or has a pad already",
                 ));
             }
+            used[p.body] = true;
         }
+        let pad_dofs = pads
+            .iter()
+            .flat_map(|p| soil.body_nodes(p.body).iter().map(|n| 3 * n + 2))
+            .collect();
         let dt = substeps as f64 * rail.time_steps().1;
         let limit = Self::soil_step_limit(&soil);
         if dt > limit {
@@ -85,6 +97,9 @@ impl CoupledTrack {
             rail,
             pads,
             substeps,
+            pad_dofs,
+            loads: Vec::new(),
+            nodal: Vec::new(),
         })
     }
 
@@ -114,35 +129,32 @@ impl CoupledTrack {
         &self.rail
     }
 
-    /// One soil step with the moving point loads `loads(t)` (position m, force N) on the rail.
-    pub fn step(&mut self, loads: impl Fn(f64) -> Vec<(f64, f64)>) {
+    /// The railpads.
+    pub fn pads(&self) -> &[Railpad] {
+        &self.pads
+    }
+
+    /// One soil step. Each rail substep, `loads(t, rail, out)` pushes the point loads on the
+    /// rail (position m, force N downward) at time t into `out` (cleared before): moving
+    /// constant loads, or the contact forces of vehicles that it steps over the rail.
+    pub fn step(&mut self, mut loads: impl FnMut(f64, &RailBeam, &mut Vec<(f64, f64)>)) {
         self.soil.kick(|_, _| {});
-        let m = self.substeps;
         let dt = self.rail.time_steps().1;
-        let dofs: Vec<usize> = self.pads.iter().map(|p| 3 * p.soil_node + 2).collect();
-        let masses: Vec<f64> = self
-            .pads
-            .iter()
-            .map(|p| self.soil.masses()[p.soil_node])
-            .collect();
-        let mut nodal = Vec::with_capacity(self.pads.len());
-        for _ in 0..m {
-            nodal.clear();
-            for (q, p) in self.pads.iter().enumerate() {
-                let (u, v) = (
-                    self.soil.displacements()[dofs[q]],
-                    self.soil.velocities()[dofs[q]],
-                );
+        for _ in 0..self.substeps {
+            self.nodal.clear();
+            for p in &self.pads {
+                let (u, v) = self.soil.body_motion(p.body, 2);
                 let f = p.stiffness * (self.rail.deflections()[p.rail_node] - u)
                     + p.damping * (self.rail.velocities()[p.rail_node] - v);
-                nodal.push((p.rail_node, -f));
-                // Kick and drift of the pad node with the rail's step.
-                let dv = dt * f / masses[q];
-                self.soil.nudge(dofs[q], dv, dt * (v + dv));
+                self.nodal.push((p.rail_node, -f));
+                // Kick and drift of the pad's body with the rail's step.
+                let dv = dt * f / self.soil.body_mass(p.body);
+                self.soil.nudge_body(p.body, 2, dv, dt * (v + dv));
             }
-            let t = self.rail.time();
-            self.rail.step_with(&loads(t), &nodal);
+            self.loads.clear();
+            loads(self.rail.time(), &self.rail, &mut self.loads);
+            self.rail.step_with(&self.loads, &self.nodal);
         }
-        self.soil.drift(&dofs);
+        self.soil.drift(&self.pad_dofs);
     }
 }

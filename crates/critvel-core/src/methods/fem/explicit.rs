@@ -40,6 +40,22 @@ pub struct FemMaterial {
     pub alpha: f64,
     /// Stiffness-proportional damping beta (s).
     pub beta: f64,
+    /// Which part of K the beta term damps.
+    pub stiffness_damping: StiffnessDamping,
+}
+
+/// The part of the stiffness that the beta term of the Rayleigh damping acts on.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum StiffnessDamping {
+    /// C = alpha M + beta K (eq. 6.7, the thesis).
+    Full,
+    /// C = alpha M + beta K_shear: the beta term damps the shear (deviatoric) energy only, not
+    /// the volumetric one. In a nearly incompressible soil (nu 0.49-0.498) the element's
+    /// highest frequency is a P-wave mode about c_p / c_s = 8-16 times above the shear modes,
+    /// and beta K damps it so heavily that the stable step (eq. 6.5) falls 5-10 times; this
+    /// variant keeps the shear damping of the thesis and leaves the P waves damped by alpha
+    /// only (see docs/fem.md).
+    Shear,
 }
 
 impl FemMaterial {
@@ -54,6 +70,7 @@ impl FemMaterial {
             elastic,
             alpha: 2.0 * xi * w1 * w2 / (w1 + w2),
             beta: 2.0 * xi / (w1 + w2),
+            stiffness_damping: StiffnessDamping::Full,
         }
     }
 
@@ -63,6 +80,7 @@ impl FemMaterial {
             elastic,
             alpha: 0.0,
             beta: 0.0,
+            stiffness_damping: StiffnessDamping::Full,
         }
     }
 }
@@ -110,8 +128,8 @@ pub struct Explicit {
     /// Distinct box shapes and the shape of each element.
     shapes: Vec<BoxElement>,
     element_shape: Vec<u32>,
-    /// Per material: (mu, lambda, alpha, beta).
-    constants: Vec<(f64, f64, f64, f64)>,
+    /// Per material: the constants of the element kernel.
+    constants: Vec<KernelConstants>,
     element_material: Vec<u16>,
     /// Lumped mass per node (kg).
     mass: Vec<f64>,
@@ -121,6 +139,12 @@ pub struct Explicit {
     dashpot: Vec<f64>,
     /// Constrained DOFs.
     fixed: Vec<bool>,
+    /// Rigid bodies (sleepers) and the body of each node (`NO_BODY` for none).
+    bodies: Vec<RigidBody>,
+    node_body: Vec<u32>,
+    /// Per (shape, material) pair: the element bound W >= omega_max^2 of M^-1 K (1/s^2) and
+    /// the damping rate R (1/s) of the stability condition (see `stable_step_of`).
+    pairs: Vec<(f64, f64)>,
     u: Vec<f64>,
     v: Vec<f64>,
     force: Vec<f64>,
@@ -132,6 +156,46 @@ pub struct Explicit {
     colour_rows: [Vec<(usize, usize)>; 4],
     /// Whether the CPU has AVX2 and FMA (the vectorised element kernel).
     avx2: bool,
+}
+
+/// Per material, what the element kernel needs: f = mu K_mu (u + beta v) + lambda V b b^T
+/// (u + beta v) - lambda_beta_off V b b^T v.
+#[derive(Debug, Clone, Copy)]
+struct KernelConstants {
+    mu: f64,
+    lambda: f64,
+    beta: f64,
+    /// lambda beta for `StiffnessDamping::Shear` (the volumetric damping taken out), else 0.
+    lambda_beta_off: f64,
+}
+
+/// A rigid body of nodes moving together in translation (a sleeper embedded in the ballast):
+/// its velocity changes by the sum of its nodes' forces over the sum of their masses.
+#[derive(Debug, Clone)]
+struct RigidBody {
+    nodes: Vec<usize>,
+    mass: f64,
+    /// Components constrained at one of its nodes (then for the whole body).
+    fixed: [bool; 3],
+}
+
+const NO_BODY: u32 = u32::MAX;
+
+/// The largest stable step for the condition M - dt/2 D - dt^2/4 K > 0 of central differences
+/// with the velocity damping D taken at the half step before, bounded element by element:
+/// dt^2/4 W + dt/2 (R + r) <= 1 for every (shape, material) pair (W >= omega_max^2 of the
+/// element, R its damping rate alpha + beta omega^2) and the boundary dashpots' largest rate
+/// r = c / m. For one mode this is eq. 6.5, dt = 2 / omega (sqrt(1 + xi^2) - xi) with
+/// xi = (R + r) / (2 omega).
+fn stable_step_of(pairs: &[(f64, f64)], dashpot_rate: f64) -> f64 {
+    pairs
+        .iter()
+        .map(|&(w2, rate)| {
+            let w = w2.sqrt();
+            let xi = (rate + dashpot_rate) / (2.0 * w);
+            2.0 / w * ((1.0 + xi * xi).sqrt() - xi)
+        })
+        .fold(f64::INFINITY, f64::min)
 }
 
 /// Whether the vectorised element kernel can run on this CPU.
@@ -186,12 +250,16 @@ impl Explicit {
             .materials
             .iter()
             .map(|m| {
-                (
-                    m.elastic.shear_modulus(),
-                    m.elastic.lame_lambda(),
-                    m.alpha,
-                    m.beta,
-                )
+                let lambda = m.elastic.lame_lambda();
+                KernelConstants {
+                    mu: m.elastic.shear_modulus(),
+                    lambda,
+                    beta: m.beta,
+                    lambda_beta_off: match m.stiffness_damping {
+                        StiffnessDamping::Full => 0.0,
+                        StiffnessDamping::Shear => lambda * m.beta,
+                    },
+                }
             })
             .collect();
         let [ex, ey, ez] = g.shape();
@@ -200,8 +268,8 @@ impl Explicit {
         let mut element_shape = vec![0; g.element_count()];
         let mut mass = vec![0.0; g.node_count()];
         let mut alpha_mass = vec![0.0; g.node_count()];
-        let mut omega_max: f64 = 0.0;
         let mut seen: HashMap<(u32, u16), ()> = HashMap::new();
+        let mut pairs = Vec::new();
         for k in 0..ez {
             for j in 0..ey {
                 for i in 0..ex {
@@ -223,18 +291,23 @@ impl Explicit {
                         alpha_mass[n] += m.alpha * node_mass;
                     }
                     if seen.insert((s, mat), ()).is_none() {
-                        let (mu, lambda, _, beta) = constants[mat as usize];
-                        let w = shapes[s as usize]
-                            .max_eigenvalue(mu, lambda, m.elastic.density)
-                            .sqrt();
-                        // Eq. 6.5 with the stiffness damping ratio xi = beta w / 2 at w.
-                        let xi = 0.5 * beta * w;
-                        omega_max = omega_max.max(w / ((1.0 + xi * xi).sqrt() - xi));
+                        let KernelConstants { mu, lambda, .. } = constants[mat as usize];
+                        let shape = &shapes[s as usize];
+                        let rho = m.elastic.density;
+                        let w2 = shape.max_eigenvalue(mu, lambda, rho);
+                        // The damping rate of the highest mode: alpha + beta omega^2 with
+                        // the part of K that beta damps (for the shear part alone, its own
+                        // largest eigenvalue bounds the Rayleigh quotient).
+                        let damped = match m.stiffness_damping {
+                            StiffnessDamping::Full => w2,
+                            StiffnessDamping::Shear => shape.max_eigenvalue(mu, 0.0, rho),
+                        };
+                        pairs.push((w2, m.alpha + m.beta * damped));
                     }
                 }
             }
         }
-        let stable = 2.0 / omega_max;
+        let stable = stable_step_of(&pairs, 0.0);
         let mut solver = Self {
             grid: g.clone(),
             shapes,
@@ -245,6 +318,9 @@ impl Explicit {
             alpha_mass,
             dashpot: vec![0.0; 3 * g.node_count()],
             fixed: vec![false; 3 * g.node_count()],
+            bodies: Vec::new(),
+            node_body: vec![NO_BODY; g.node_count()],
+            pairs,
             u: vec![0.0; 3 * g.node_count()],
             v: vec![0.0; 3 * g.node_count()],
             force: vec![0.0; 3 * g.node_count()],
@@ -265,15 +341,81 @@ impl Explicit {
             avx2: avx2_available(),
         };
         solver.apply_faces(model);
-        // The mass-proportional damping and the boundary dashpots act on the velocity too:
-        // eq. 6.5 with their largest damping ratio at omega_max, r / (2 omega), r = c / m.
+        // The boundary dashpots act on the velocity too (the alpha M part is in the pairs).
         let rate = (0..solver.dashpot.len())
-            .map(|d| (solver.alpha_mass[d / 3] + solver.dashpot[d]) / solver.mass[d / 3])
+            .map(|d| solver.dashpot[d] / solver.mass[d / 3])
             .fold(0.0, f64::max);
-        let xi = 0.5 * rate * solver.stable / 2.0;
-        solver.stable *= (1.0 + xi * xi).sqrt() - xi;
+        solver.stable = stable_step_of(&solver.pairs, rate);
         solver.dt = safety * solver.stable;
         Ok(solver)
+    }
+
+    /// Makes `nodes` one rigid body moving in translation (a sleeper: the nodes of its
+    /// elements), with the sum of their masses; returns its index. Constraining motion
+    /// lowers no bound of the stable step (Rayleigh quotients on a subspace), so the step is
+    /// unchanged. An error if a node does not exist, is already in a body or the list is empty.
+    pub fn add_rigid_body(&mut self, nodes: Vec<usize>) -> Result<usize, ParameterError> {
+        let index = self.bodies.len();
+        if nodes.is_empty() {
+            return Err(ParameterError::new(
+                "rigid body",
+                index as f64,
+                "has no nodes",
+            ));
+        }
+        let mut fixed = [false; 3];
+        for &n in &nodes {
+            if n >= self.mass.len() || self.node_body[n] != NO_BODY {
+                return Err(ParameterError::new(
+                    "rigid body",
+                    index as f64,
+                    format!("node {n} does not exist or is already in a body"),
+                ));
+            }
+            for (c, f) in fixed.iter_mut().enumerate() {
+                *f |= self.fixed[3 * n + c];
+            }
+        }
+        for &n in &nodes {
+            self.node_body[n] = index as u32;
+        }
+        let mass = nodes.iter().map(|&n| self.mass[n]).sum();
+        self.bodies.push(RigidBody { nodes, mass, fixed });
+        Ok(index)
+    }
+
+    /// The number of rigid bodies.
+    pub fn body_count(&self) -> usize {
+        self.bodies.len()
+    }
+
+    /// The nodes of rigid body `b`.
+    pub fn body_nodes(&self, b: usize) -> &[usize] {
+        &self.bodies[b].nodes
+    }
+
+    /// The mass of rigid body `b` (kg).
+    pub fn body_mass(&self, b: usize) -> f64 {
+        self.bodies[b].mass
+    }
+
+    /// Displacement and velocity of rigid body `b` in component `c`.
+    pub fn body_motion(&self, b: usize, c: usize) -> (f64, f64) {
+        let d = 3 * self.bodies[b].nodes[0] + c;
+        (self.u[d], self.v[d])
+    }
+
+    /// Moves rigid body `b` in component `c` by a velocity change `dv` and a displacement
+    /// change `du` (the substeps of a multi-rate coupling); a constrained component stays.
+    pub fn nudge_body(&mut self, b: usize, c: usize, dv: f64, du: f64) {
+        let body = &self.bodies[b];
+        if body.fixed[c] {
+            return;
+        }
+        for &n in &body.nodes {
+            self.v[3 * n + c] += dv;
+            self.u[3 * n + c] += du;
+        }
     }
 
     /// Constraints and dashpots of the faces.
@@ -358,6 +500,9 @@ impl Explicit {
             self.u[3 * n + c] = 0.0;
             self.v[3 * n + c] = 0.0;
         }
+        for body in &mut self.bodies {
+            body.fixed[c] = true;
+        }
     }
 
     /// Whether each DOF is constrained (3 per node).
@@ -375,7 +520,8 @@ impl Explicit {
                 for i in 0..ex {
                     let e = g.element(i, j, k);
                     let shape = &self.shapes[self.element_shape[e] as usize];
-                    let (mu, lambda, _, _) = self.constants[self.element_material[e] as usize];
+                    let KernelConstants { mu, lambda, .. } =
+                        self.constants[self.element_material[e] as usize];
                     for (a, n) in g.element_nodes(i, j, k).into_iter().enumerate() {
                         for c in 0..3 {
                             let r = 3 * a + c;
@@ -511,8 +657,15 @@ impl Explicit {
         for i in 0..g.shape()[0] {
             let e = first_element + i;
             let shape = &self.shapes[self.element_shape[e] as usize];
-            let (mu, lambda, _, beta) = self.constants[self.element_material[e] as usize];
+            let KernelConstants {
+                mu,
+                lambda,
+                beta,
+                lambda_beta_off,
+            } = self.constants[self.element_material[e] as usize];
             let base = first_node + i;
+            // b . v for the volumetric damping taken out (StiffnessDamping::Shear).
+            let mut bv = 0.0;
             for (a, off) in offsets.iter().enumerate() {
                 let d = 3 * (base + off);
                 let ua = &u[d..d + 3];
@@ -522,6 +675,7 @@ impl Explicit {
                         let va = &v[d..d + 3];
                         for c in 0..3 {
                             slot[c] = ua[c] + beta * va[c];
+                            bv += shape.b[3 * a + c] * va[c];
                         }
                     }
                     None => slot.copy_from_slice(ua),
@@ -536,6 +690,12 @@ impl Explicit {
             }
             #[cfg(not(target_arch = "x86_64"))]
             shape.force(mu, lambda, &ue, &mut fe);
+            if lambda_beta_off != 0.0 && v.is_some() {
+                let s = lambda_beta_off * shape.volume * bv;
+                for (f, b) in fe.iter_mut().zip(&shape.b) {
+                    *f -= s * b;
+                }
+            }
             for (a, off) in offsets.iter().enumerate() {
                 let d = 3 * (base + off);
                 for c in 0..3 {
@@ -568,6 +728,9 @@ impl Explicit {
             .zip(self.v.par_chunks_mut(3))
             .enumerate()
             .for_each(|(n, (fn_, vn))| {
+                if self.node_body[n] != NO_BODY {
+                    return;
+                }
                 let m = self.mass[n];
                 for c in 0..3 {
                     let d = 3 * n + c;
@@ -579,6 +742,27 @@ impl Explicit {
                     vn[c] += dt * (-fn_[c] - damping * vn[c]) / m;
                 }
             });
+        // Rigid bodies: the sum of their nodes' forces and dampers on the common velocity.
+        for body in &self.bodies {
+            let first = 3 * body.nodes[0];
+            for c in 0..3 {
+                if body.fixed[c] {
+                    for &n in &body.nodes {
+                        self.v[3 * n + c] = 0.0;
+                    }
+                    continue;
+                }
+                let (mut force, mut damping) = (0.0, 0.0);
+                for &n in &body.nodes {
+                    force += f[3 * n + c];
+                    damping += self.alpha_mass[n] + self.dashpot[3 * n + c];
+                }
+                let v = self.v[first + c] + dt * (-force - damping * self.v[first + c]) / body.mass;
+                for &n in &body.nodes {
+                    self.v[3 * n + c] = v;
+                }
+            }
+        }
         self.force = f;
     }
 
