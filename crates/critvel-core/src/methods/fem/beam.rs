@@ -158,6 +158,57 @@ impl RailBeam {
         self.h
     }
 
+    /// The element under `x` (clamped to the beam) and its Hermite shape functions there
+    /// (eq. 6.13-6.16) for (w, theta) of its first node and (w, theta) of its second.
+    fn hermite(&self, x: f64) -> (usize, [f64; 4]) {
+        let n = self.w.len();
+        let x = x.clamp(0.0, self.length());
+        let e = ((x / self.h) as usize).min(n - 2);
+        let r = x / self.h - e as f64;
+        let shape = [
+            1.0 - 3.0 * r * r + 2.0 * r.powi(3),
+            self.h * (r - 2.0 * r * r + r.powi(3)),
+            3.0 * r * r - 2.0 * r.powi(3),
+            self.h * (r.powi(3) - r * r),
+        ];
+        (e, shape)
+    }
+
+    /// Deflection (m, downward) and its rate (m/s) at `x` (m), interpolated by the shape
+    /// functions (clamped to the beam).
+    pub fn motion_at(&self, x: f64) -> (f64, f64) {
+        let (e, s) = self.hermite(x);
+        let w = s[0] * self.w[e] + s[1] * self.th[e] + s[2] * self.w[e + 1] + s[3] * self.th[e + 1];
+        let v = s[0] * self.vw[e]
+            + s[1] * self.vth[e]
+            + s[2] * self.vw[e + 1]
+            + s[3] * self.vth[e + 1];
+        (w, v)
+    }
+
+    /// Kinetic and strain energy (J) of the beam (lumped mass, the velocities at the last
+    /// half step).
+    pub fn energy(&self) -> (f64, f64) {
+        let n = self.w.len();
+        let (mw, mt) = self.nodal_mass();
+        let mut kinetic = 0.0;
+        for i in 0..n {
+            let share = if i == 0 || i == n - 1 { 0.5 } else { 1.0 };
+            kinetic += 0.5 * share * (mw * self.vw[i].powi(2) + mt * self.vth[i].powi(2));
+        }
+        let k = self.element_stiffness();
+        let mut strain = 0.0;
+        for e in 0..n - 1 {
+            let u = [self.w[e], self.th[e], self.w[e + 1], self.th[e + 1]];
+            for r in 0..4 {
+                for c in 0..4 {
+                    strain += 0.5 * u[r] * k[r][c] * u[c];
+                }
+            }
+        }
+        (kinetic, strain)
+    }
+
     /// Sets the time step (s); an error above the stable step.
     pub fn set_time_step(&mut self, dt: f64) -> Result<(), ParameterError> {
         if !(dt > 0.0 && dt <= self.stable) {
@@ -192,15 +243,7 @@ impl RailBeam {
             if !(0.0..self.length()).contains(&x) {
                 continue;
             }
-            let e = ((x / self.h) as usize).min(n - 2);
-            let r = x / self.h - e as f64;
-            // Hermite shape functions, eq. 6.13-6.16.
-            let shape = [
-                1.0 - 3.0 * r * r + 2.0 * r.powi(3),
-                self.h * (r - 2.0 * r * r + r.powi(3)),
-                3.0 * r * r - 2.0 * r.powi(3),
-                self.h * (r.powi(3) - r * r),
-            ];
+            let (e, shape) = self.hermite(x);
             fw[e] += p * shape[0];
             ft[e] += p * shape[1];
             fw[e + 1] += p * shape[2];

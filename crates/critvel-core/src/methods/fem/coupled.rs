@@ -129,6 +129,30 @@ impl CoupledTrack {
         &self.rail
     }
 
+    /// Kinetic and strain energy (J) of the soil, the rail and the railpads (the velocities
+    /// at the last half step).
+    pub fn energy(&self) -> (f64, f64) {
+        let soil = &self.soil;
+        let (u, v) = (soil.displacements(), soil.velocities());
+        let kinetic: f64 = v
+            .iter()
+            .enumerate()
+            .map(|(d, v)| 0.5 * soil.masses()[d / 3] * v * v)
+            .sum();
+        let ku = soil.stiffness_times(u);
+        let strain: f64 = 0.5 * u.iter().zip(&ku).map(|(a, b)| a * b).sum::<f64>();
+        let pads: f64 = self
+            .pads
+            .iter()
+            .map(|p| {
+                let d = self.rail.deflections()[p.rail_node] - soil.body_motion(p.body, 2).0;
+                0.5 * p.stiffness * d * d
+            })
+            .sum();
+        let (rail_kinetic, rail_strain) = self.rail.energy();
+        (kinetic + rail_kinetic, strain + rail_strain + pads)
+    }
+
     /// The railpads.
     pub fn pads(&self) -> &[Railpad] {
         &self.pads

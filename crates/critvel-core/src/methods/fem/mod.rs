@@ -21,5 +21,7 @@ pub mod explicit;
 pub mod grid;
 pub mod hex8;
 pub mod mesh;
+pub mod passage;
 pub mod statics;
+pub mod track_model;
 pub mod vehicle;

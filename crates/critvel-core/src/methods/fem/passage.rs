@@ -1,0 +1,287 @@
+//! A train passage over the coupled model ([`super::track_model`]): the wheel loads of one rail
+//! moving at constant speed (thesis §6.7: moving constant loads), each grown smoothly from
+//! zero as it enters the model and back to zero as it leaves (the lead-in: a load appearing
+//! at full size would start a spurious wave), receivers read every few steps, the rail's
+//! deflection envelope and the energy balance.
+
+use super::beam::RailBeam;
+use super::track_model::TrackModel;
+use crate::error::{non_negative, positive, ParameterError};
+
+/// The moving loads.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Passage {
+    /// Speed (m/s).
+    pub speed: f64,
+    /// Per wheel on this rail: (distance behind the front of the train, load N).
+    pub wheels: Vec<(f64, f64)>,
+    /// Position of the front of the train at t = 0 (m along the model; negative: it enters
+    /// later).
+    pub start: f64,
+    /// Length (m) over which a load grows from zero after entering the model at x = 0 and
+    /// falls back to zero before leaving it at its end.
+    pub ramp: f64,
+    /// Simulated time (s).
+    pub duration: f64,
+}
+
+/// The smooth step 3 s^2 - 2 s^3 clamped to [0, 1].
+fn smooth_step(s: f64) -> f64 {
+    let s = s.clamp(0.0, 1.0);
+    s * s * (3.0 - 2.0 * s)
+}
+
+impl Passage {
+    /// Checks the passage against a model of `length` (m): speed and duration > 0, loads
+    /// finite, the ramps inside the model, and a train longer than the model only with a
+    /// lead-in (without one its loads would appear and vanish at full size while others are
+    /// still on the track).
+    pub fn validate(&self, length: f64) -> Result<(), ParameterError> {
+        positive("speed", self.speed)?;
+        positive("duration", self.duration)?;
+        non_negative("lead_in", self.ramp)?;
+        if !self.start.is_finite() {
+            return Err(ParameterError::new(
+                "start",
+                self.start,
+                "must be a finite position (m)",
+            ));
+        }
+        if self.wheels.is_empty() {
+            return Err(ParameterError::new("axles", 0.0, "the train has no axles"));
+        }
+        for &(d, p) in &self.wheels {
+            non_negative("axle position", d)?;
+            positive("axle load", p)?;
+        }
+        if 2.0 * self.ramp >= length {
+            return Err(ParameterError::new(
+                "lead_in",
+                self.ramp,
+                format!("must be shorter than half the model ({length} m): the loads ramp in over it at the start and out at the end"),
+            ));
+        }
+        let train = self.wheels.iter().map(|w| w.0).fold(0.0, f64::max);
+        if self.ramp == 0.0 && train > length {
+            return Err(ParameterError::new(
+                "lead_in",
+                0.0,
+                format!(
+                    "the train ({train:.1} m between its first and last axle) is longer than the model ({length} m): give a lead-in (m) over which each load enters and leaves smoothly"
+                ),
+            ));
+        }
+        Ok(())
+    }
+
+    /// Pushes the loads (position m, force N) on a model of `length` at time `t` (s).
+    pub fn loads(&self, t: f64, length: f64, out: &mut Vec<(f64, f64)>) {
+        let front = self.start + self.speed * t;
+        for &(d, p) in &self.wheels {
+            let x = front - d;
+            if x < 0.0 || x > length {
+                continue;
+            }
+            let factor = if self.ramp > 0.0 {
+                smooth_step(x / self.ramp) * smooth_step((length - x) / self.ramp)
+            } else {
+                1.0
+            };
+            out.push((x, p * factor));
+        }
+    }
+}
+
+/// Where a history is read.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Receiver {
+    /// The rail at x (m).
+    Rail { x: f64 },
+    /// The sleeper (or the railpad's node without sleepers) nearest x (m).
+    Sleeper { x: f64 },
+    /// A point of the ground or the track bed: x along, y from the track centre (>= 0, the
+    /// half model), z depth (m, 0 at the top of the model).
+    Ground { x: f64, y: f64, z: f64 },
+}
+
+/// A receiver located in the model: what it reads the vertical displacement from.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Probe {
+    Rail(f64),
+    Body(usize),
+    /// The z DOFs of the 8 nodes of an element and their trilinear weights.
+    Nodes([(usize, f64); 8]),
+}
+
+/// Index of the interval of `nodes` holding `v` and the local coordinate in [0, 1], or None
+/// outside.
+fn locate_on(nodes: &[f64], v: f64) -> Option<(usize, f64)> {
+    let (first, last) = (nodes[0], nodes[nodes.len() - 1]);
+    if !(v >= first - 1e-9 && v <= last + 1e-9) {
+        return None;
+    }
+    let i = nodes.partition_point(|&n| n <= v).clamp(1, nodes.len() - 1) - 1;
+    let r = ((v - nodes[i]) / (nodes[i + 1] - nodes[i])).clamp(0.0, 1.0);
+    Some((i, r))
+}
+
+impl Receiver {
+    /// Locates the receiver; an error naming `name` if it lies outside the model.
+    pub fn locate(&self, model: &TrackModel, name: &str) -> Result<Probe, ParameterError> {
+        let soil = model.track.soil();
+        let g = soil.grid();
+        let length = model.track.rail().length();
+        let outside = |what: &str, v: f64, range: String| {
+            ParameterError::new(&format!("receivers.{name}.{what}"), v, format!("lies outside the model: {range}"))
+        };
+        match *self {
+            Receiver::Rail { x } => {
+                if !(0.0..=length).contains(&x) {
+                    return Err(outside("x", x, format!("the rail spans 0 to {length} m")));
+                }
+                Ok(Probe::Rail(x))
+            }
+            Receiver::Sleeper { x } => {
+                if !(0.0..=length).contains(&x) {
+                    return Err(outside("x", x, format!("the track spans 0 to {length} m")));
+                }
+                let n = model
+                    .pad_x
+                    .iter()
+                    .enumerate()
+                    .min_by(|a, b| (a.1 - x).abs().total_cmp(&(b.1 - x).abs()))
+                    .map_or(0, |(n, _)| n);
+                Ok(Probe::Body(model.track.pads()[n].body))
+            }
+            Receiver::Ground { x, y, z } => {
+                let axes = [(g.x.nodes(), x, "x"), (g.y.nodes(), y, "y"), (g.z.nodes(), z, "z")];
+                let mut at = [(0, 0.0); 3];
+                for (a, &(nodes, v, what)) in axes.iter().enumerate() {
+                    at[a] = locate_on(nodes, v).ok_or_else(|| {
+                        outside(
+                            what,
+                            v,
+                            format!("the mesh spans {} to {} m", nodes[0], nodes[nodes.len() - 1]),
+                        )
+                    })?;
+                }
+                let [(i, rx), (j, ry), (k, rz)] = at;
+                let nodes = g.element_nodes(i, j, k);
+                Ok(Probe::Nodes(std::array::from_fn(|a| {
+                    let w = |bit: usize, r: f64| if (a >> bit) & 1 == 1 { r } else { 1.0 - r };
+                    (3 * nodes[a] + 2, w(0, rx) * w(1, ry) * w(2, rz))
+                })))
+            }
+        }
+    }
+}
+
+impl Probe {
+    /// The vertical displacement (m, downward positive) now.
+    pub fn read(&self, model: &TrackModel) -> f64 {
+        match self {
+            Probe::Rail(x) => model.track.rail().motion_at(*x).0,
+            Probe::Body(b) => model.track.soil().body_motion(*b, 2).0,
+            Probe::Nodes(w) => {
+                let u = model.track.soil().displacements();
+                w.iter().map(|&(d, c)| c * u[d]).sum()
+            }
+        }
+    }
+}
+
+/// The energy balance of a run (J, the half model).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct EnergyBalance {
+    /// Work done by the moving loads.
+    pub work: f64,
+    /// Kinetic and strain energy stored at the end (soil, rail, railpads).
+    pub kinetic: f64,
+    pub strain: f64,
+}
+
+impl EnergyBalance {
+    /// The energy dissipated by damping and radiated through the absorbing boundaries: the
+    /// work minus what is stored.
+    pub fn dissipated(&self) -> f64 {
+        self.work - self.kinetic - self.strain
+    }
+}
+
+/// The result of a passage.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PassageResult {
+    /// Times (s) of the recorded samples and, per receiver, its displacements (m, downward).
+    pub times: Vec<f64>,
+    pub histories: Vec<Vec<f64>>,
+    /// Largest downward deflection of the rail and largest rise above rest (m, >= 0),
+    /// anywhere outside the lead-in zones, and where (m) they occurred.
+    pub max_downward: f64,
+    pub max_downward_x: f64,
+    pub max_upward: f64,
+    pub max_upward_x: f64,
+    /// Soil steps taken.
+    pub steps: u64,
+    pub energy: EnergyBalance,
+}
+
+/// Runs the passage, reading the probes every `record_every` soil steps (and at t = 0), and
+/// calling `observer(model, step)` after every step (snapshots, progress).
+pub fn run(
+    model: &mut TrackModel,
+    passage: &Passage,
+    probes: &[Probe],
+    record_every: usize,
+    mut observer: impl FnMut(&TrackModel, u64),
+) -> PassageResult {
+    let length = model.track.rail().length();
+    let dt = model.track.soil().time_step();
+    let steps = (passage.duration / dt).ceil() as u64;
+    let record_every = record_every.max(1) as u64;
+    let mut result = PassageResult {
+        times: vec![0.0],
+        histories: probes.iter().map(|p| vec![p.read(model)]).collect(),
+        max_downward: 0.0,
+        max_downward_x: 0.0,
+        max_upward: 0.0,
+        max_upward_x: 0.0,
+        steps,
+        energy: EnergyBalance::default(),
+    };
+    // The rail nodes outside the ramps.
+    let h = model.track.rail().element_length();
+    let zone = ((passage.ramp / h).ceil() as usize, ((length - passage.ramp) / h).floor() as usize);
+    let mut work = 0.0;
+    for step in 1..=steps {
+        model.track.step(|t, rail: &RailBeam, out| {
+            passage.loads(t, length, out);
+            let dt = rail.time_steps().1;
+            work += out.iter().map(|&(x, p)| p * rail.motion_at(x).1 * dt).sum::<f64>();
+        });
+        let w = model.track.rail().deflections();
+        for (i, &wi) in w.iter().enumerate().take(zone.1 + 1).skip(zone.0) {
+            if wi > result.max_downward {
+                result.max_downward = wi;
+                result.max_downward_x = i as f64 * h;
+            }
+            if -wi > result.max_upward {
+                result.max_upward = -wi;
+                result.max_upward_x = i as f64 * h;
+            }
+        }
+        if step % record_every == 0 {
+            result.times.push(model.track.soil().time().0);
+            for (p, hist) in probes.iter().zip(&mut result.histories) {
+                hist.push(p.read(model));
+            }
+        }
+        observer(model, step);
+    }
+    let (kinetic, strain) = model.track.energy();
+    result.energy = EnergyBalance {
+        work,
+        kinetic,
+        strain,
+    };
+    result
+}

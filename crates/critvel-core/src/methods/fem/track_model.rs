@@ -1,0 +1,313 @@
+//! The coupled half model of thesis §6.2 built from one description: the layered mesh
+//! ([`super::mesh`]), one rail ([`super::beam::RailBeam`], the half model carries one of the
+//! two) on railpads every sleeper spacing, the railpads on sleepers embedded in the ballast as
+//! rigid bodies (or, without sleepers, on single ballast-top nodes), fixed or absorbing base,
+//! Lysmer dashpots on the far side and both ends, a roller symmetry plane under the track
+//! centre, the rail subcycled in the soil's step ([`super::coupled`]).
+//!
+//! Sleepers: the elements whose centres lie in a sleeper's box (its width along x, its half
+//! length from the symmetry plane, its height from the top of the ballast) move as one rigid
+//! body in translation, with the sleeper's half mass spread over them (their material is the
+//! ballast's with the density that gives that mass). A concrete sleeper is two orders of
+//! magnitude stiffer than the ballast: as hexahedra it would force the whole mesh onto its
+//! step (SPEC §5); rigid, it adds no stiffness and lowers no step. Its bending and rotations
+//! are neglected.
+
+use super::beam::RailBeam;
+use super::coupled::{CoupledTrack, Railpad};
+use super::explicit::{Explicit, Face, Faces, FemMaterial, Model};
+use super::mesh::{self, MeshSpec, Region};
+use crate::error::{non_negative, positive, ParameterError};
+
+/// The rail of the half model (one rail).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RailSpec {
+    /// Bending stiffness of one rail (N m2) and its mass (kg/m).
+    pub bending_stiffness: f64,
+    pub mass: f64,
+    /// Rail element length (m); the railpad spacing must be a multiple of it.
+    pub element_length: f64,
+    /// Distance of the rail from the track centre (m), a node across.
+    pub y: f64,
+}
+
+/// The railpads (one per sleeper under the rail).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PadSpec {
+    /// Stiffness (N/m) and damping (N s/m) of one pad.
+    pub stiffness: f64,
+    pub damping: f64,
+    /// Sleeper spacing (m) and the position of the first pad (m from the model's start).
+    pub spacing: f64,
+    pub first: f64,
+}
+
+/// Sleepers embedded in the ballast, rigid.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SleeperSpec {
+    /// Width along the track (m), half length from the track centre (m), height (m).
+    pub width: f64,
+    pub half_length: f64,
+    pub height: f64,
+    /// Mass of a whole sleeper (kg): the half model carries half.
+    pub mass: f64,
+}
+
+/// Everything the coupled model needs.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TrackModelSpec {
+    /// The mesh (its `regions` hold the user's inclusions; the sleepers are added here).
+    pub mesh: MeshSpec,
+    /// The materials the mesh's layers and regions refer to.
+    pub materials: Vec<FemMaterial>,
+    /// The base: `Fixed` (the thesis) or `Absorbing`.
+    pub base: Face,
+    pub rail: RailSpec,
+    pub pads: PadSpec,
+    pub sleepers: Option<SleeperSpec>,
+    /// Safety factor on the stable steps, in (0, 1].
+    pub safety: f64,
+    /// Rail substeps per soil step (default: as many as the soil's step allows).
+    pub substeps: Option<usize>,
+    /// The soil's step given by hand (s); an error above the stable step.
+    pub time_step: Option<f64>,
+}
+
+/// The built model.
+pub struct TrackModel {
+    pub track: CoupledTrack,
+    /// x of each railpad (m), in the order of the pads.
+    pub pad_x: Vec<f64>,
+    /// Whether the pads rest on sleepers (else on single nodes).
+    pub sleepers: bool,
+    /// Number of hexahedra.
+    pub elements: usize,
+}
+
+/// Builds the model: mesh, materials, sleepers, rail, railpads and the time steps.
+pub fn build(spec: &TrackModelSpec) -> Result<TrackModel, ParameterError> {
+    let r = &spec.rail;
+    let p = &spec.pads;
+    positive("rail.element_length", r.element_length)?;
+    positive("railpad_spacing", p.spacing)?;
+    non_negative("first_sleeper", p.first)?;
+    positive("railpad_stiffness", p.stiffness)?;
+    non_negative("railpad_damping", p.damping)?;
+    let length = spec.mesh.length;
+    let on_grid = |x: f64, h: f64| ((x / h).round() * h - x).abs() < 1e-6 * h.max(1.0);
+    if !on_grid(p.spacing, r.element_length) || !on_grid(p.first, r.element_length) {
+        return Err(ParameterError::new(
+            "rail_element_length",
+            r.element_length,
+            format!(
+                "must divide the sleeper spacing {} m and the first sleeper's position {} m (a rail node at every railpad)",
+                p.spacing, p.first
+            ),
+        ));
+    }
+    let pad_x: Vec<f64> = (0..)
+        .map(|i| p.first + i as f64 * p.spacing)
+        .take_while(|&x| x <= length + 1e-9)
+        .collect();
+    if pad_x.len() < 2 {
+        return Err(ParameterError::new(
+            "length",
+            length,
+            "holds fewer than two sleepers",
+        ));
+    }
+    let mut mesh_spec = spec.mesh.clone();
+    mesh_spec.y_breaks.push(r.y);
+    let mut materials = spec.materials.clone();
+    let ballast = mesh_spec.layers[0].material as usize;
+    if let Some(s) = &spec.sleepers {
+        positive("sleepers.width", s.width)?;
+        positive("sleepers.half_length", s.half_length)?;
+        positive("sleepers.height", s.height)?;
+        positive("sleepers.mass", s.mass)?;
+        if s.half_length <= r.y {
+            return Err(ParameterError::new(
+                "sleepers.half_length",
+                s.half_length,
+                format!("must reach beyond the rail at {} m", r.y),
+            ));
+        }
+        // The sleepers' material: the ballast's constants, density set after meshing.
+        materials.push(materials[ballast]);
+        let material = (materials.len() - 1) as u16;
+        for (i, &x) in pad_x.iter().enumerate() {
+            mesh_spec.regions.push(Region {
+                name: format!("sleeper {}", i + 1),
+                min: [
+                    (x - 0.5 * s.width).max(0.0),
+                    0.0,
+                    0.0,
+                ],
+                max: [(x + 0.5 * s.width).min(length), s.half_length, s.height],
+                material,
+            });
+        }
+    }
+    let (grid, element_material) = mesh::build(&mesh_spec)?;
+    let [ex, ey, ez] = grid.shape();
+    // Elements of each sleeper (by region order) and the sleeper material's density.
+    let mut sleeper_elements: Vec<Vec<[usize; 3]>> = vec![Vec::new(); pad_x.len()];
+    if let Some(s) = &spec.sleepers {
+        let material = (materials.len() - 1) as u16;
+        for k in 0..ez {
+            for j in 0..ey {
+                for i in 0..ex {
+                    if element_material[grid.element(i, j, k)] != material {
+                        continue;
+                    }
+                    let xc = 0.5 * (grid.x.nodes()[i] + grid.x.nodes()[i + 1]);
+                    let n = pad_x
+                        .iter()
+                        .enumerate()
+                        .min_by(|a, b| (a.1 - xc).abs().total_cmp(&(b.1 - xc).abs()))
+                        .map(|(n, _)| n)
+                        .unwrap_or(0);
+                    sleeper_elements[n].push([i, j, k]);
+                }
+            }
+        }
+        let volume = |els: &Vec<[usize; 3]>| -> f64 {
+            els.iter()
+                .map(|&[i, j, k]| grid.x.size(i) * grid.y.size(j) * grid.z.size(k))
+                .sum()
+        };
+        let volumes: Vec<f64> = sleeper_elements.iter().map(volume).collect();
+        let smallest = volumes.iter().copied().fold(f64::INFINITY, f64::min);
+        let largest = volumes.iter().copied().fold(0.0, f64::max);
+        if smallest <= 0.0 {
+            return Err(ParameterError::new(
+                "sleepers.width",
+                s.width,
+                "a sleeper's box holds no element centre: make the sleeper wider or the elements along the track smaller",
+            ));
+        }
+        if largest > smallest * (1.0 + 1e-9) {
+            return Err(ParameterError::new(
+                "sleepers.width",
+                s.width,
+                "the sleepers take different numbers of elements: put the sleeper spacing and the first sleeper on the element grid along the track",
+            ));
+        }
+        let last = materials.len() - 1;
+        materials[last].elastic.density = 0.5 * s.mass / smallest;
+    }
+    let side = Face::Absorbing;
+    let model = Model {
+        grid: grid.clone(),
+        materials,
+        element_material,
+        faces: Faces {
+            x_min: side,
+            x_max: side,
+            y_min: Face::Roller,
+            y_max: side,
+            z_min: Face::Free,
+            z_max: spec.base,
+        },
+    };
+    let mut soil = Explicit::new(&model, spec.safety)?;
+    if let Some(dt) = spec.time_step {
+        soil.set_time_step(dt)?;
+    }
+    // The bodies under the pads: the sleepers' nodes, or the ballast-top node under the rail.
+    let j_rail = grid
+        .y
+        .nodes()
+        .iter()
+        .position(|&y| (y - r.y).abs() < 1e-9)
+        .ok_or_else(|| ParameterError::new("rail.y", r.y, "is not a node across the mesh"))?;
+    let mut bodies = Vec::with_capacity(pad_x.len());
+    for (n, &x) in pad_x.iter().enumerate() {
+        let nodes = if spec.sleepers.is_some() {
+            let mut nodes: Vec<usize> = sleeper_elements[n]
+                .iter()
+                .flat_map(|&[i, j, k]| grid.element_nodes(i, j, k))
+                .collect();
+            nodes.sort_unstable();
+            nodes.dedup();
+            nodes
+        } else {
+            let i = (x / grid.x.size(0)).round() as usize;
+            if (grid.x.nodes()[i.min(ex)] - x).abs() > 1e-6 {
+                return Err(ParameterError::new(
+                    "x_element",
+                    grid.x.size(0),
+                    format!("must divide the sleeper positions (a node under the railpad at {x} m)"),
+                ));
+            }
+            vec![grid.node(i, j_rail, 0)]
+        };
+        bodies.push(soil.add_rigid_body(nodes)?);
+    }
+    let rail_elements = (length / r.element_length).round() as usize;
+    if ((rail_elements as f64) * r.element_length - length).abs() > 1e-6 {
+        return Err(ParameterError::new(
+            "rail_element_length",
+            r.element_length,
+            format!("must divide the model length {length} m"),
+        ));
+    }
+    let mut rail = RailBeam::new(
+        rail_elements,
+        r.element_length,
+        r.bending_stiffness,
+        r.mass,
+        0.0,
+        0.0,
+        spec.safety,
+    )?;
+    let pads: Vec<Railpad> = pad_x
+        .iter()
+        .zip(&bodies)
+        .map(|(&x, &body)| Railpad {
+            rail_node: (x / r.element_length).round() as usize,
+            body,
+            stiffness: p.stiffness,
+            damping: p.damping,
+        })
+        .collect();
+    // The soil keeps its step; the rail takes the smallest number of equal substeps within
+    // its own stable step, unless the user fixed the number.
+    let soil_dt = soil.time_step();
+    let rail_dt = rail.time_steps().1;
+    let substeps = match spec.substeps {
+        Some(m) => {
+            if m == 0 {
+                return Err(ParameterError::new(
+                    "substeps",
+                    0.0,
+                    "the rail needs at least one step per soil step",
+                ));
+            }
+            let largest = (soil_dt / rail_dt).floor().max(1.0) as usize;
+            if m > largest {
+                return Err(ParameterError::new(
+                    "substeps",
+                    m as f64,
+                    format!(
+                        "at most {largest}: {m} rail steps of its stable {rail_dt:.3e} s exceed the soil's step {soil_dt:.3e} s"
+                    ),
+                ));
+            }
+            m
+        }
+        None => {
+            let m = (soil_dt / rail_dt).ceil() as usize;
+            // Within rounding below the soil's step, which `CoupledTrack` checks.
+            rail.set_time_step(soil_dt / m as f64 * (1.0 - 1e-12))?;
+            m
+        }
+    };
+    let track = CoupledTrack::new(soil, rail, pads, substeps)?;
+    Ok(TrackModel {
+        track,
+        pad_x,
+        sleepers: spec.sleepers.is_some(),
+        elements: grid.element_count(),
+    })
+}
