@@ -74,6 +74,25 @@ enum Command {
     /// largest settlement and uplift, the DAF curve, the dispersion-method critical speed of the
     /// same case for comparison), histories.png/svg and peaks.png/svg.
     Daf(CommonArgs),
+    /// Train passage over a 3D finite-element model of the track and the ground (thesis ch. 6).
+    ///
+    /// Builds the half model (symmetry plane under the track centre) from [fem]: structured
+    /// 8-node hexahedra over [[fem.layers]] (element sizes per layer, graded with depth and
+    /// width by [fem.mesh] stretch), box [[fem.regions]] with their own material or void, one
+    /// rail ([fem.rail], Euler-Bernoulli beam) on railpads ([fem.railpads]) on rigid sleepers
+    /// embedded in the ballast ([fem.sleepers]), a fixed or absorbing base and Lysmer dashpots
+    /// on the far side and ends. Runs the train of [train] (half of each axle load on the rail)
+    /// at [fem] speed with explicit central differences (matrix-free, all cores; the stable
+    /// step from the mesh, the rail subcycled), the loads growing over [fem] lead_in as they
+    /// enter. Checks that the mesh resolves the shear wavelengths at [fem] max_frequency and
+    /// stops with a message if the run becomes unstable. Writes receivers.csv (time and the
+    /// vertical displacement of each [[fem.receivers]], m, downward +), envelope.csv (the
+    /// rail's largest deflection and rise along the track), summary.json (max_downward,
+    /// max_upward, time_step, steps, element_updates_per_second, energy balance, memory),
+    /// rail_history.png/svg, surface_contour.png/svg (the ground-surface field at
+    /// [fem.output] contour_time, the Mach cone), and for ParaView surface.pvd with
+    /// surface/*.vtu every [fem.output] surface_every steps and volume_*.vtu at volume_times.
+    Fem(CommonArgs),
 }
 
 #[derive(Args)]
@@ -119,6 +138,11 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
         Command::Daf(args) => {
             let case = case::Case::load(&args.case)?;
             commands::daf::run(&args.case, &case, &out_dir(&args), args.json)?;
+            Ok(ExitCode::SUCCESS)
+        }
+        Command::Fem(args) => {
+            let case = case::Case::load(&args.case)?;
+            commands::fem::run(&args.case, &case, &out_dir(&args), args.json)?;
             Ok(ExitCode::SUCCESS)
         }
         Command::Screen(args) => {

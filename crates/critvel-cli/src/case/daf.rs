@@ -101,7 +101,7 @@ pub fn daf_case(case: &Case) -> Result<DafCase> {
         .ok_or_else(|| anyhow!("critvel daf needs a [daf] table with speeds = [...] (m/s)"))?;
     let speeds = speeds(&section.speeds)?;
     let track = case.require_single_track("daf")?.clone();
-    let train = train(case)?;
+    let train = train(case, "daf")?;
     let (train, train_label) = train;
     let per_wavelength = section
         .layers_per_wavelength
@@ -191,9 +191,9 @@ fn speeds(values: &[f64]) -> Result<Vec<f64>> {
 
 /// The train of `[train]`: `builtin = "x2000"` (optionally `coach_length`) or `axles`, and
 /// `reversed`.
-fn train(case: &Case) -> Result<(Train, String)> {
+pub fn train(case: &Case, command: &str) -> Result<(Train, String)> {
     let section = case.raw.train.as_ref().ok_or_else(|| {
-        anyhow!("critvel daf needs a [train] table: builtin = \"x2000\" or axles = [{{ position = 0.0, load = 100e3 }}, ...]")
+        anyhow!("critvel {command} needs a [train] table: builtin = \"x2000\" or axles = [{{ position = 0.0, load = 100e3 }}, ...]")
     })?;
     let (train, label) = match (&section.builtin, &section.axles) {
         (Some(_), Some(_)) => bail!("train: give either builtin or axles, not both"),

@@ -3,6 +3,7 @@
 //! key and the value. The keys are documented in `docs/case-files.md`.
 
 pub mod daf;
+pub mod fem;
 pub mod screen;
 
 use std::path::Path;
@@ -42,6 +43,8 @@ pub struct CaseFile {
     pub daf: Option<daf::DafSection>,
     /// A Winkler bed instead of the soil (`critvel daf`).
     pub foundation: Option<daf::FoundationSection>,
+    /// The 3D finite-element model (`critvel fem`).
+    pub fem: Option<fem::FemSection>,
 }
 
 #[derive(Debug, Clone, Deserialize, Serialize)]

@@ -1,6 +1,8 @@
 //! Output files: CSV tables, JSON summaries and plots.
 
+pub mod contour;
 pub mod plot;
+pub mod vtu;
 
 use std::fmt::Write as _;
 use std::path::Path;

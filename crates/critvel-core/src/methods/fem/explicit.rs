@@ -112,12 +112,16 @@ pub struct Faces {
     pub z_max: Face,
 }
 
+/// The element material of empty space (air beside an embankment): no stiffness, no mass;
+/// nodes touching only void elements are held at rest.
+pub const VOID: u16 = u16::MAX;
+
 /// The model: grid, one material per element, face conditions.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Model {
     pub grid: Grid,
     pub materials: Vec<FemMaterial>,
-    /// Index into `materials` of each element (in `Grid::element` order).
+    /// Index into `materials` of each element (in `Grid::element` order), or [`VOID`].
     pub element_material: Vec<u16>,
     pub faces: Faces,
 }
@@ -238,7 +242,7 @@ impl Explicit {
         if let Some(&m) = model
             .element_material
             .iter()
-            .find(|&&m| m as usize >= model.materials.len())
+            .find(|&&m| m != VOID && m as usize >= model.materials.len())
         {
             return Err(ParameterError::new(
                 "element_material",
@@ -246,7 +250,9 @@ impl Explicit {
                 "names a material that does not exist",
             ));
         }
-        let constants: Vec<_> = model
+        // The kernel's constants per material, then zeros for the void.
+        let void = model.materials.len() as u16;
+        let mut constants: Vec<_> = model
             .materials
             .iter()
             .map(|m| {
@@ -261,6 +267,17 @@ impl Explicit {
                     },
                 }
             })
+            .collect();
+        constants.push(KernelConstants {
+            mu: 0.0,
+            lambda: 0.0,
+            beta: 0.0,
+            lambda_beta_off: 0.0,
+        });
+        let element_material: Vec<u16> = model
+            .element_material
+            .iter()
+            .map(|&m| if m == VOID { void } else { m })
             .collect();
         let [ex, ey, ez] = g.shape();
         let mut keys: HashMap<[u64; 3], u32> = HashMap::new();
@@ -283,7 +300,10 @@ impl Explicit {
                     });
                     let e = g.element(i, j, k);
                     element_shape[e] = s;
-                    let mat = model.element_material[e];
+                    let mat = element_material[e];
+                    if mat == void {
+                        continue;
+                    }
                     let m = &model.materials[mat as usize];
                     let node_mass = m.elastic.density * shapes[s as usize].volume / 8.0;
                     for n in g.element_nodes(i, j, k) {
@@ -307,13 +327,20 @@ impl Explicit {
                 }
             }
         }
+        if pairs.is_empty() {
+            return Err(ParameterError::new(
+                "element_material",
+                0.0,
+                "every element is void: the model has no material",
+            ));
+        }
         let stable = stable_step_of(&pairs, 0.0);
         let mut solver = Self {
             grid: g.clone(),
             shapes,
             element_shape,
             constants,
-            element_material: model.element_material.clone(),
+            element_material,
             mass,
             alpha_mass,
             dashpot: vec![0.0; 3 * g.node_count()],
@@ -341,6 +368,13 @@ impl Explicit {
             avx2: avx2_available(),
         };
         solver.apply_faces(model);
+        // Nodes of void elements only: at rest (a unit mass keeps the arithmetic finite).
+        for n in 0..solver.mass.len() {
+            if solver.mass[n] == 0.0 {
+                solver.mass[n] = 1.0;
+                solver.fixed[3 * n..3 * n + 3].fill(true);
+            }
+        }
         // The boundary dashpots act on the velocity too (the alpha M part is in the pairs).
         let rate = (0..solver.dashpot.len())
             .map(|d| solver.dashpot[d] / solver.mass[d / 3])
@@ -474,7 +508,10 @@ impl Explicit {
                                 e[a1] = ep;
                                 e[a2] = eq;
                                 let mat = self.element_material[g.element(e[0], e[1], e[2])];
-                                let m = &model.materials[mat as usize].elastic;
+                                let Some(m) = model.materials.get(mat as usize) else {
+                                    continue; // void
+                                };
+                                let m = &m.elastic;
                                 let rho = m.density;
                                 for c in 0..3 {
                                     let speed = if c == axis {

@@ -46,14 +46,16 @@ impl Axis {
     }
 
     /// Elements of size `size` (m) over [start, start + fine_length], then growing by
-    /// `stretch` (>= 1, the thesis' stretching factor 1.2) per element up to start + length;
-    /// the graded sizes are scaled so that the last node falls on the end.
+    /// `stretch` (>= 1, the thesis' stretching factor 1.2) per element, never beyond
+    /// `max_size` (m; infinity for no cap), up to start + length; the graded sizes are scaled
+    /// so that the last node falls on the end.
     pub fn graded(
         start: f64,
         fine_length: f64,
         size: f64,
         length: f64,
         stretch: f64,
+        max_size: f64,
     ) -> Result<Self, ParameterError> {
         crate::error::positive("size", size)?;
         crate::error::positive("length", length)?;
@@ -75,7 +77,7 @@ impl Axis {
             let mut sizes = Vec::new();
             let (mut h, mut total) = (size, 0.0);
             while total < rest {
-                h *= stretch;
+                h = (h * stretch).min(max_size.max(size));
                 sizes.push(h);
                 total += h;
             }
@@ -166,7 +168,7 @@ mod tests {
 
     #[test]
     fn graded_axis_is_fine_then_grows_and_ends_on_the_length() {
-        let a = Axis::graded(0.0, 2.0, 0.25, 12.0, 1.2).unwrap();
+        let a = Axis::graded(0.0, 2.0, 0.25, 12.0, 1.2, f64::INFINITY).unwrap();
         let n = a.nodes();
         assert!((n[n.len() - 1] - 12.0).abs() < 1e-12);
         assert!((n[8] - 2.0).abs() < 1e-12, "8 fine elements of 0.25 m");
@@ -179,7 +181,7 @@ mod tests {
                 "stretch 1.2"
             );
         }
-        assert!(Axis::graded(0.0, 1.0, 0.1, 5.0, 0.9).is_err());
+        assert!(Axis::graded(0.0, 1.0, 0.1, 5.0, 0.9, f64::INFINITY).is_err());
         assert!(Axis::new(vec![0.0, 1.0, 1.0]).is_err());
     }
 }

@@ -51,6 +51,9 @@ pub struct MeshSpec {
     pub width: f64,
     pub fine_width: f64,
     pub y_element: f64,
+    /// Largest element size across (m) where the grading ends (the resolution of the far
+    /// field; infinity for none).
+    pub y_element_max: f64,
     /// Coordinates across that must be nodes (m), e.g. the rail.
     pub y_breaks: Vec<f64>,
     /// Geometric growth of the element size with depth and width (the thesis: 1.2).
@@ -136,7 +139,14 @@ fn across(spec: &MeshSpec) -> Result<Axis, ParameterError> {
         nodes.extend((1..=n).map(|i| w[0] + (w[1] - w[0]) * i as f64 / n as f64));
     }
     if spec.width > fine + 1e-9 {
-        let rest = Axis::graded(fine, 0.0, spec.y_element, spec.width - fine, spec.stretch)?;
+        let rest = Axis::graded(
+            fine,
+            0.0,
+            spec.y_element,
+            spec.width - fine,
+            spec.stretch,
+            spec.y_element_max,
+        )?;
         nodes.extend(&rest.nodes()[1..]);
     }
     Axis::new(nodes)
@@ -239,6 +249,7 @@ mod tests {
             x_element: 0.2,
             width: 20.0,
             fine_width: 2.5,
+            y_element_max: f64::INFINITY,
             y_element: 0.2,
             y_breaks: vec![0.75],
             stretch: 1.2,

@@ -220,20 +220,35 @@ pub struct PassageResult {
     pub max_downward_x: f64,
     pub max_upward: f64,
     pub max_upward_x: f64,
+    /// Per rail node (x = i h): the largest deflection and the largest rise (m).
+    pub envelope: Vec<(f64, f64)>,
     /// Soil steps taken.
     pub steps: u64,
     pub energy: EnergyBalance,
 }
 
+/// A run that became unstable (a numerical failure, not a result).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("the run became unstable at t = {time:.4} s (soil step {step}): the rail deflection reached {deflection:.3e} m; lower the safety factor or the time step")]
+pub struct Diverged {
+    pub time: f64,
+    pub step: u64,
+    pub deflection: f64,
+}
+
+/// A rail deflection (m) no train produces: beyond it the run is taken as unstable.
+const UNSTABLE: f64 = 1.0;
+
 /// Runs the passage, reading the probes every `record_every` soil steps (and at t = 0), and
-/// calling `observer(model, step)` after every step (snapshots, progress).
+/// calling `observer(model, step)` after every step (snapshots, progress). Stops with
+/// [`Diverged`] if the rail's deflection exceeds 1 m or is not finite.
 pub fn run(
     model: &mut TrackModel,
     passage: &Passage,
     probes: &[Probe],
     record_every: usize,
     mut observer: impl FnMut(&TrackModel, u64),
-) -> PassageResult {
+) -> Result<PassageResult, Diverged> {
     let length = model.track.rail().length();
     let dt = model.track.soil().time_step();
     let steps = (passage.duration / dt).ceil() as u64;
@@ -245,6 +260,7 @@ pub fn run(
         max_downward_x: 0.0,
         max_upward: 0.0,
         max_upward_x: 0.0,
+        envelope: vec![(0.0, 0.0); model.track.rail().deflections().len()],
         steps,
         energy: EnergyBalance::default(),
     };
@@ -259,6 +275,19 @@ pub fn run(
             work += out.iter().map(|&(x, p)| p * rail.motion_at(x).1 * dt).sum::<f64>();
         });
         let w = model.track.rail().deflections();
+        let mut largest: f64 = 0.0;
+        for (e, &wi) in result.envelope.iter_mut().zip(w) {
+            e.0 = e.0.max(wi);
+            e.1 = e.1.max(-wi);
+            largest = largest.max(wi.abs());
+        }
+        if !(largest < UNSTABLE) {
+            return Err(Diverged {
+                time: model.track.soil().time().0,
+                step,
+                deflection: largest,
+            });
+        }
         for (i, &wi) in w.iter().enumerate().take(zone.1 + 1).skip(zone.0) {
             if wi > result.max_downward {
                 result.max_downward = wi;
@@ -283,5 +312,5 @@ pub fn run(
         kinetic,
         strain,
     };
-    result
+    Ok(result)
 }

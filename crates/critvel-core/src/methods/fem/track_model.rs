@@ -82,6 +82,9 @@ pub struct TrackModel {
     pub sleepers: bool,
     /// Number of hexahedra.
     pub elements: usize,
+    /// Each element's material: an index into the spec's materials (then the sleepers'), or
+    /// [`super::explicit::VOID`].
+    pub element_material: Vec<u16>,
 }
 
 /// Builds the model: mesh, materials, sleepers, rail, railpads and the time steps.
@@ -183,7 +186,10 @@ pub fn build(spec: &TrackModelSpec) -> Result<TrackModel, ParameterError> {
             return Err(ParameterError::new(
                 "sleepers.width",
                 s.width,
-                "a sleeper's box holds no element centre: make the sleeper wider or the elements along the track smaller",
+                format!(
+                    "a sleeper's box holds no element centre: a sleeper takes the elements whose centres it contains, so put the sleepers (fem.railpads.first, spacing) on element centres of the {} m elements along the track, or make them wider",
+                    grid.x.size(0)
+                ),
             ));
         }
         if largest > smallest * (1.0 + 1e-9) {
@@ -200,7 +206,7 @@ pub fn build(spec: &TrackModelSpec) -> Result<TrackModel, ParameterError> {
     let model = Model {
         grid: grid.clone(),
         materials,
-        element_material,
+        element_material: element_material.clone(),
         faces: Faces {
             x_min: side,
             x_max: side,
@@ -309,5 +315,6 @@ pub fn build(spec: &TrackModelSpec) -> Result<TrackModel, ParameterError> {
         pad_x,
         sleepers: spec.sleepers.is_some(),
         elements: grid.element_count(),
+        element_material,
     })
 }

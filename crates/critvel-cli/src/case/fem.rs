@@ -1,0 +1,556 @@
+//! Case-file tables of `critvel fem` (the 3D finite-element method, thesis ch. 6): `[fem]`
+//! with its mesh, layers, regions, rail, railpads, sleepers, receivers and outputs, turned
+//! into the core's model description and passage. The keys are documented in
+//! `docs/case-files.md`.
+
+use anyhow::{anyhow, bail, Result};
+use critvel_core::methods::fem::explicit::{Face, FemMaterial, StiffnessDamping, VOID};
+use critvel_core::methods::fem::mesh::{LayerMesh, MeshSpec, Region};
+use critvel_core::methods::fem::passage::{Passage, Receiver};
+use critvel_core::methods::fem::track_model::{PadSpec, RailSpec, SleeperSpec, TrackModelSpec};
+use critvel_core::physics::soil::Material;
+use serde::{Deserialize, Serialize};
+
+use super::{daf::train, positive, Case};
+
+/// `[fem]`.
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct FemSection {
+    /// Train speed (m/s).
+    pub speed: f64,
+    /// Simulated time (s); default: until the last axle has left the model.
+    pub duration: Option<f64>,
+    /// Position of the front of the train at t = 0 (m along the model), default 0.
+    pub start: Option<f64>,
+    /// Length (m) over which each load grows after entering and falls before leaving, default
+    /// 5 m (at most a fifth of the model).
+    pub lead_in: Option<f64>,
+    /// Safety factor on the stable steps, (0, 1], default 0.9.
+    pub safety: Option<f64>,
+    /// Rail substeps per soil step (default: as few as the rail's stable step allows).
+    pub substeps: Option<usize>,
+    /// The soil's time step by hand (s); must not exceed the stable step.
+    pub time_step: Option<f64>,
+    /// "full" (C = alpha M + beta K, eq. 6.7, default) or "shear" (beta on the shear part).
+    pub stiffness_damping: Option<String>,
+    /// The two frequencies (Hz) of eq. 6.8-6.9 for layers given a `damping` ratio, default
+    /// [5, 20] (the thesis).
+    pub damping_frequencies: Option<Vec<f64>>,
+    /// "fixed" (the thesis, default) or "absorbing".
+    pub base: Option<String>,
+    /// Highest frequency (Hz) the mesh must resolve, default 10.
+    pub max_frequency: Option<f64>,
+    /// Elements per shear wavelength at `max_frequency`, default 6.
+    pub elements_per_wavelength: Option<f64>,
+    /// Receiver samples every this many soil steps, default 1.
+    pub record_every: Option<usize>,
+    pub mesh: MeshSection,
+    /// Meshed layers, top (the ballast) to the base.
+    pub layers: Vec<FemLayerEntry>,
+    /// Box regions with their own material or void.
+    pub regions: Option<Vec<RegionEntry>>,
+    pub rail: RailSection,
+    pub railpads: RailpadSection,
+    pub sleepers: Option<SleeperSection>,
+    pub receivers: Option<Vec<ReceiverEntry>>,
+    pub output: Option<OutputSection>,
+}
+
+/// `[fem.mesh]`.
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct MeshSection {
+    /// Model length along the track (m).
+    pub length: f64,
+    /// Half width from the track centre (m).
+    pub width: f64,
+    /// Element size along the track (m), all depths.
+    pub x_element: f64,
+    /// Element size across (m) over `fine_width`.
+    pub y_element: f64,
+    /// Width from the centre (m) meshed with `y_element`, default 3.
+    pub fine_width: Option<f64>,
+    /// Largest element across (m) in the graded far field, default the largest layer
+    /// `element_size`.
+    pub y_element_max: Option<f64>,
+    /// Geometric growth of the element size with depth and width, default 1.2.
+    pub stretch: Option<f64>,
+}
+
+/// A material: elastic constants and damping (a ratio, or Rayleigh alpha and beta).
+#[derive(Debug, Clone, Default, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct MaterialKeys {
+    pub youngs_modulus: Option<f64>,
+    pub poisson_ratio: Option<f64>,
+    pub density: Option<f64>,
+    /// Damping ratio at the `damping_frequencies` (eq. 6.8-6.9).
+    pub damping: Option<f64>,
+    /// Rayleigh coefficients (1/s, s) instead of `damping`.
+    pub rayleigh_alpha: Option<f64>,
+    pub rayleigh_beta: Option<f64>,
+}
+
+/// One `[[fem.layers]]` entry.
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct FemLayerEntry {
+    pub name: Option<String>,
+    /// m.
+    pub thickness: f64,
+    /// Largest element size in the layer (m).
+    pub element_size: f64,
+    #[serde(flatten)]
+    pub material: MaterialKeys,
+}
+
+/// One `[[fem.regions]]` entry: a box (m) with its own material, or `void = true`.
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct RegionEntry {
+    pub name: Option<String>,
+    /// Corners [x, y, z] (m).
+    pub min: [f64; 3],
+    pub max: [f64; 3],
+    /// Empty space (air beside an embankment).
+    pub void: Option<bool>,
+    #[serde(flatten)]
+    pub material: MaterialKeys,
+}
+
+/// `[fem.rail]`: one rail (the half model).
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct RailSection {
+    /// EI of one rail (N m2).
+    pub bending_stiffness: f64,
+    /// kg/m, one rail.
+    pub mass: f64,
+    /// Rail element length (m), default `mesh.x_element`.
+    pub element_length: Option<f64>,
+    /// Distance from the track centre (m), default 0.75.
+    pub y: Option<f64>,
+}
+
+/// `[fem.railpads]`.
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct RailpadSection {
+    /// N/m per pad.
+    pub stiffness: f64,
+    /// N s/m per pad, default 0.
+    pub damping: Option<f64>,
+    /// Sleeper spacing (m), default 0.6.
+    pub spacing: Option<f64>,
+    /// Position of the first pad (m), default half the spacing.
+    pub first: Option<f64>,
+}
+
+/// `[fem.sleepers]`.
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct SleeperSection {
+    /// Along the track (m).
+    pub width: f64,
+    /// From the track centre (m).
+    pub half_length: f64,
+    /// m, embedded from the top of the ballast.
+    pub height: f64,
+    /// kg, the whole sleeper.
+    pub mass: f64,
+}
+
+/// One `[[fem.receivers]]` entry.
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct ReceiverEntry {
+    pub name: String,
+    /// "rail", "sleeper" or "ground".
+    pub kind: String,
+    pub x: f64,
+    /// Ground only (m from the track centre, default 0).
+    pub y: Option<f64>,
+    /// Ground only (m below the top of the model, default 0).
+    pub z: Option<f64>,
+}
+
+/// `[fem.output]`.
+#[derive(Debug, Clone, Default, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct OutputSection {
+    /// A ground-surface VTU snapshot every this many soil steps (0 or absent: none).
+    pub surface_every: Option<usize>,
+    /// Times (s) of whole-volume VTU snapshots.
+    pub volume_times: Option<Vec<f64>>,
+    /// Time (s) of the ground-surface contour picture (the Mach cone); default: when the
+    /// front of the train reaches three quarters of the model (within the run).
+    pub contour_time: Option<f64>,
+}
+
+/// A validated `critvel fem` case.
+pub struct FemCase {
+    /// The case's title.
+    pub title: Option<String>,
+    pub spec: TrackModelSpec,
+    pub passage: Passage,
+    pub train_label: String,
+    /// Layer names (top first) for reports.
+    pub layer_names: Vec<String>,
+    pub receivers: Vec<(String, Receiver)>,
+    pub record_every: usize,
+    pub surface_every: usize,
+    pub volume_times: Vec<f64>,
+    pub contour_time: f64,
+    pub max_frequency: f64,
+    pub elements_per_wavelength: f64,
+}
+
+fn finite(key: &str, v: f64) -> Result<f64> {
+    if v.is_finite() {
+        Ok(v)
+    } else {
+        bail!("{key} = {v}: must be a finite number")
+    }
+}
+
+fn non_negative(key: &str, v: f64) -> Result<f64> {
+    if v.is_finite() && v >= 0.0 {
+        Ok(v)
+    } else {
+        bail!("{key} = {v}: must be a finite number >= 0")
+    }
+}
+
+/// The material of `keys` at `loc`.
+fn material(
+    loc: &str,
+    keys: &MaterialKeys,
+    frequencies: (f64, f64),
+    stiffness_damping: StiffnessDamping,
+) -> Result<FemMaterial> {
+    let req = |key: &str, v: Option<f64>| v.ok_or_else(|| anyhow!("{loc}.{key} is missing"));
+    let elastic = Material::new(
+        req("youngs_modulus", keys.youngs_modulus)?,
+        req("poisson_ratio", keys.poisson_ratio)?,
+        req("density", keys.density)?,
+        0.0,
+    )
+    .map_err(|e| anyhow!("{}", e.within(loc)))?;
+    let mut m = match (keys.damping, keys.rayleigh_alpha, keys.rayleigh_beta) {
+        (Some(_), Some(_), _) | (Some(_), _, Some(_)) => {
+            bail!("{loc}: give either damping (a ratio) or rayleigh_alpha and rayleigh_beta, not both")
+        }
+        (Some(xi), None, None) => {
+            if !(0.0..1.0).contains(&xi) {
+                bail!("{loc}.damping = {xi}: must be a ratio in [0, 1)");
+            }
+            FemMaterial::with_damping_ratio(elastic, xi, frequencies.0, frequencies.1)
+        }
+        (None, alpha, beta) => {
+            let mut m = FemMaterial::undamped(elastic);
+            m.alpha = non_negative(&format!("{loc}.rayleigh_alpha"), alpha.unwrap_or(0.0))?;
+            m.beta = non_negative(&format!("{loc}.rayleigh_beta"), beta.unwrap_or(0.0))?;
+            m
+        }
+    };
+    m.stiffness_damping = stiffness_damping;
+    Ok(m)
+}
+
+/// Builds the `critvel fem` case.
+pub fn fem_case(case: &Case) -> Result<FemCase> {
+    let f = case.raw.fem.as_ref().ok_or_else(|| {
+        anyhow!("critvel fem needs a [fem] table (speed, [fem.mesh], [[fem.layers]], [fem.rail], [fem.railpads]); see docs/case-files.md")
+    })?;
+    let speed = positive("fem.speed", f.speed)?;
+    let safety = f.safety.unwrap_or(0.9);
+    if !(safety > 0.0 && safety <= 1.0) {
+        bail!("fem.safety = {safety}: must be in (0, 1] (a factor on the stable time step)");
+    }
+    let stiffness_damping = match f.stiffness_damping.as_deref() {
+        None | Some("full") => StiffnessDamping::Full,
+        Some("shear") => StiffnessDamping::Shear,
+        Some(other) => bail!("fem.stiffness_damping = \"{other}\": must be \"full\" or \"shear\""),
+    };
+    let frequencies = match f.damping_frequencies.as_deref() {
+        None => (5.0, 20.0),
+        Some(&[a, b]) => {
+            positive("fem.damping_frequencies[1]", a)?;
+            positive("fem.damping_frequencies[2]", b)?;
+            if a >= b {
+                bail!("fem.damping_frequencies = [{a}, {b}]: give two increasing frequencies (Hz)");
+            }
+            (a, b)
+        }
+        Some(other) => bail!(
+            "fem.damping_frequencies has {} values: give two frequencies (Hz), e.g. [5.0, 20.0]",
+            other.len()
+        ),
+    };
+    let base = match f.base.as_deref() {
+        None | Some("fixed") => Face::Fixed,
+        Some("absorbing") => Face::Absorbing,
+        Some(other) => bail!("fem.base = \"{other}\": must be \"fixed\" or \"absorbing\""),
+    };
+    if let Some(dt) = f.time_step {
+        positive("fem.time_step", dt)?;
+    }
+    let max_frequency = positive("fem.max_frequency", f.max_frequency.unwrap_or(10.0))?;
+    let per_wavelength = positive(
+        "fem.elements_per_wavelength",
+        f.elements_per_wavelength.unwrap_or(6.0),
+    )?;
+    let record_every = f.record_every.unwrap_or(1);
+    if record_every == 0 {
+        bail!("fem.record_every = 0: must be at least 1 (soil steps between samples)");
+    }
+
+    // Layers and their materials.
+    if f.layers.is_empty() {
+        bail!("fem.layers is empty: give the meshed layers, top (ballast) to the base, each with thickness and element_size");
+    }
+    let mut materials = Vec::new();
+    let mut layers = Vec::new();
+    let mut layer_names = Vec::new();
+    for (i, l) in f.layers.iter().enumerate() {
+        let loc = format!("fem.layers[{}]", i + 1);
+        positive(&format!("{loc}.thickness"), l.thickness)?;
+        positive(&format!("{loc}.element_size"), l.element_size)?;
+        let m = material(&loc, &l.material, frequencies, stiffness_damping)?;
+        resolves(&loc, l, &m, f.mesh.x_element, max_frequency, per_wavelength)?;
+        materials.push(m);
+        layers.push(LayerMesh {
+            thickness: l.thickness,
+            element_size: l.element_size,
+            material: i as u16,
+        });
+        layer_names.push(l.name.clone().unwrap_or_else(|| format!("layer {}", i + 1)));
+    }
+    let mut regions = Vec::new();
+    for (i, r) in f.regions.iter().flatten().enumerate() {
+        let loc = format!("fem.regions[{}]", i + 1);
+        for a in 0..3 {
+            finite(&format!("{loc}.min[{}]", a + 1), r.min[a])?;
+            finite(&format!("{loc}.max[{}]", a + 1), r.max[a])?;
+        }
+        let index = if r.void.unwrap_or(false) {
+            let given = &r.material;
+            if given.youngs_modulus.is_some() || given.density.is_some() {
+                bail!("{loc}: a void region has no material keys");
+            }
+            VOID
+        } else {
+            materials.push(material(&loc, &r.material, frequencies, stiffness_damping)?);
+            (materials.len() - 1) as u16
+        };
+        regions.push(Region {
+            name: r.name.clone().unwrap_or_else(|| format!("region {}", i + 1)),
+            min: r.min,
+            max: r.max,
+            material: index,
+        });
+    }
+    let m = &f.mesh;
+    let largest = f.layers.iter().map(|l| l.element_size).fold(0.0, f64::max);
+    let mesh = MeshSpec {
+        length: positive("fem.mesh.length", m.length)?,
+        x_element: positive("fem.mesh.x_element", m.x_element)?,
+        width: positive("fem.mesh.width", m.width)?,
+        fine_width: positive("fem.mesh.fine_width", m.fine_width.unwrap_or(3.0))?,
+        y_element: positive("fem.mesh.y_element", m.y_element)?,
+        y_element_max: positive("fem.mesh.y_element_max", m.y_element_max.unwrap_or(largest))?,
+        y_breaks: Vec::new(),
+        stretch: m.stretch.unwrap_or(1.2),
+        layers,
+        regions,
+    };
+    if !(1.0..=3.0).contains(&mesh.stretch) {
+        bail!(
+            "fem.mesh.stretch = {}: must be between 1 and 3 (the thesis grades by 1.2)",
+            mesh.stretch
+        );
+    }
+
+    // Track.
+    let rail = RailSpec {
+        bending_stiffness: positive("fem.rail.bending_stiffness", f.rail.bending_stiffness)?,
+        mass: positive("fem.rail.mass", f.rail.mass)?,
+        element_length: positive(
+            "fem.rail.element_length",
+            f.rail.element_length.unwrap_or(mesh.x_element),
+        )?,
+        y: non_negative("fem.rail.y", f.rail.y.unwrap_or(0.75))?,
+    };
+    let spacing = positive("fem.railpads.spacing", f.railpads.spacing.unwrap_or(0.6))?;
+    let pads = PadSpec {
+        stiffness: positive("fem.railpads.stiffness", f.railpads.stiffness)?,
+        damping: non_negative("fem.railpads.damping", f.railpads.damping.unwrap_or(0.0))?,
+        spacing,
+        first: non_negative("fem.railpads.first", f.railpads.first.unwrap_or(0.5 * spacing))?,
+    };
+    let sleepers = match &f.sleepers {
+        None => None,
+        Some(s) => Some(SleeperSpec {
+            width: positive("fem.sleepers.width", s.width)?,
+            half_length: positive("fem.sleepers.half_length", s.half_length)?,
+            height: positive("fem.sleepers.height", s.height)?,
+            mass: positive("fem.sleepers.mass", s.mass)?,
+        }),
+    };
+
+    // The train: half of each axle load on the rail of the half model.
+    let (train, train_label) = train(case, "fem")?;
+    let wheels: Vec<(f64, f64)> = train
+        .axles()
+        .iter()
+        .map(|a| (a.position, 0.5 * a.load))
+        .collect();
+    let length = mesh.length;
+    let lead_in = non_negative("fem.lead_in", f.lead_in.unwrap_or(5.0_f64.min(0.2 * length)))?;
+    let start = finite("fem.start", f.start.unwrap_or(0.0))?;
+    let duration = match f.duration {
+        Some(d) => positive("fem.duration", d)?,
+        None => {
+            let leaves = length + train.length() - start;
+            if leaves <= 0.0 {
+                bail!("fem.start = {start}: the whole train starts beyond the model (length {length} m)");
+            }
+            leaves / speed
+        }
+    };
+    let passage = Passage {
+        speed,
+        wheels,
+        start,
+        ramp: lead_in,
+        duration,
+    };
+    passage
+        .validate(length)
+        .map_err(|e| anyhow!("{}", e.within("fem")))?;
+
+    // Receivers: default the rail, the sleeper and the ground beside the track at mid-length.
+    let entries = f.receivers.clone().unwrap_or_else(|| {
+        vec![
+            ReceiverEntry {
+                name: "rail".into(),
+                kind: "rail".into(),
+                x: 0.5 * length,
+                y: None,
+                z: None,
+            },
+            ReceiverEntry {
+                name: "sleeper".into(),
+                kind: "sleeper".into(),
+                x: 0.5 * length,
+                y: None,
+                z: None,
+            },
+        ]
+    });
+    let mut receivers = Vec::new();
+    for (i, r) in entries.iter().enumerate() {
+        let loc = format!("fem.receivers[{}]", i + 1);
+        if r.name.is_empty() || r.name.contains([',', '"', '\n']) {
+            bail!("{loc}.name = \"{}\": give a name without commas or quotes", r.name);
+        }
+        if receivers.iter().any(|(n, _)| n == &r.name) {
+            bail!("{loc}.name = \"{}\" is used twice", r.name);
+        }
+        let x = finite(&format!("{loc}.x"), r.x)?;
+        let receiver = match r.kind.as_str() {
+            "rail" | "sleeper" => {
+                if r.y.is_some() || r.z.is_some() {
+                    bail!("{loc}: y and z are for kind = \"ground\"; a {} receiver has only x", r.kind);
+                }
+                if r.kind == "rail" {
+                    Receiver::Rail { x }
+                } else {
+                    Receiver::Sleeper { x }
+                }
+            }
+            "ground" => Receiver::Ground {
+                x,
+                y: finite(&format!("{loc}.y"), r.y.unwrap_or(0.0))?,
+                z: finite(&format!("{loc}.z"), r.z.unwrap_or(0.0))?,
+            },
+            other => bail!("{loc}.kind = \"{other}\": must be \"rail\", \"sleeper\" or \"ground\""),
+        };
+        receivers.push((r.name.clone(), receiver));
+    }
+
+    let out = f.output.clone().unwrap_or_default();
+    let mut volume_times = out.volume_times.unwrap_or_default();
+    for (i, &t) in volume_times.iter().enumerate() {
+        if !(t.is_finite() && t >= 0.0 && t <= duration) {
+            bail!(
+                "fem.output.volume_times[{}] = {t}: must be within the run (0 to {duration:.3} s)",
+                i + 1
+            );
+        }
+    }
+    volume_times.sort_by(f64::total_cmp);
+    // Default picture: the front of the train at three quarters of the model, the cone of
+    // waves trailing behind the first axles.
+    let default_contour = ((0.75 * length - start) / speed).clamp(0.0, duration);
+    let contour_time = match out.contour_time {
+        Some(t) => {
+            if !(t.is_finite() && t >= 0.0 && t <= duration) {
+                bail!("fem.output.contour_time = {t}: must be within the run (0 to {duration:.3} s)");
+            }
+            t
+        }
+        None => default_contour,
+    };
+    Ok(FemCase {
+        title: case.raw.title.clone(),
+        spec: TrackModelSpec {
+            mesh,
+            materials,
+            base,
+            rail,
+            pads,
+            sleepers,
+            safety,
+            substeps: f.substeps,
+            time_step: f.time_step,
+        },
+        passage,
+        train_label,
+        layer_names,
+        receivers,
+        record_every,
+        surface_every: out.surface_every.unwrap_or(0),
+        volume_times,
+        contour_time,
+        max_frequency,
+        elements_per_wavelength: per_wavelength,
+    })
+}
+
+/// Checks that the layer's elements (its `element_size` with depth, `x_element` along the
+/// track) resolve the shear wavelength c_s / f_max with `per_wavelength` elements.
+fn resolves(
+    loc: &str,
+    layer: &FemLayerEntry,
+    m: &FemMaterial,
+    x_element: f64,
+    max_frequency: f64,
+    per_wavelength: f64,
+) -> Result<()> {
+    let allowed = m.elastic.shear_wave_speed() / (max_frequency * per_wavelength);
+    for (key, size) in [
+        (format!("{loc}.element_size"), layer.element_size),
+        ("fem.mesh.x_element".to_string(), x_element),
+    ] {
+        if size > allowed * (1.0 + 1e-9) {
+            bail!(
+                "{key} = {size} m cannot resolve {}: its shear wavelength at fem.max_frequency = {max_frequency} Hz is {:.3} m, which needs elements of at most {allowed:.3} m ({per_wavelength} per wavelength)",
+                layer.name.as_deref().unwrap_or(loc),
+                m.elastic.shear_wave_speed() / max_frequency
+            );
+        }
+    }
+    Ok(())
+}

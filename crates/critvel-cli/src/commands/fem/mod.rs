@@ -1,0 +1,120 @@
+//! `critvel fem`: the 3D finite-element model of the track and the ground under a passing
+//! train (thesis ch. 6): builds the mesh from the case file, runs the passage with explicit
+//! time integration and writes receivers.csv, envelope.csv, VTU snapshots ([`snapshots`]),
+//! the figures ([`figures`]) and summary.json ([`summary`]).
+
+mod figures;
+mod snapshots;
+mod summary;
+
+use std::fmt::Write as _;
+use std::path::Path;
+use std::time::Instant;
+
+use anyhow::{anyhow, Result};
+use critvel_core::methods::fem::passage::{self, PassageResult, Probe};
+use critvel_core::methods::fem::track_model::{self, TrackModel};
+
+use crate::case::fem::{fem_case, FemCase};
+use crate::case::Case;
+use crate::output::{emit_summary, write_file};
+use crate::progress::Progress;
+use snapshots::Snapshots;
+
+/// What the run measured besides the passage itself.
+pub(crate) struct RunStats {
+    /// Seconds: building the model, and the time loop alone.
+    pub setup: f64,
+    pub stepping: f64,
+    /// Peak resident memory of the process (bytes), where the OS reports it.
+    pub peak_memory: Option<u64>,
+}
+
+/// Runs the 3D model on `case`, writes the outputs into `out` and prints the report (or the
+/// JSON summary when `json` is set).
+pub fn run(case_path: &Path, case: &Case, out: &Path, json: bool) -> Result<()> {
+    let start = Instant::now();
+    let fem = fem_case(case)?;
+    let mut model =
+        track_model::build(&fem.spec).map_err(|e| anyhow!("{}", e.within("fem")))?;
+    let probes: Vec<Probe> = fem
+        .receivers
+        .iter()
+        .map(|(name, r)| r.locate(&model, name))
+        .collect::<Result<_, _>>()
+        .map_err(|e| anyhow!("{e}"))?;
+    std::fs::create_dir_all(out)
+        .map_err(|e| anyhow!("cannot create output folder {}: {e}", out.display()))?;
+    let mut snaps = Snapshots::new(&fem, &model, out)?;
+    let setup = start.elapsed().as_secs_f64();
+
+    let dt = model.track.soil().time_step();
+    let total = (fem.passage.duration / dt).ceil() as u64;
+    let progress = Progress::new(total, "fem");
+    let stepping = Instant::now();
+    let result = passage::run(
+        &mut model,
+        &fem.passage,
+        &probes,
+        fem.record_every,
+        |m, step| {
+            snaps.after_step(m, step);
+            if step % 16 == 0 {
+                progress.inc(16);
+            }
+        },
+    );
+    progress.finish();
+    let result = result.map_err(|e| anyhow!("{e}"))?;
+    let stepping = stepping.elapsed().as_secs_f64();
+    snaps.finish(&fem, &model)?;
+
+    write_file(&out.join("receivers.csv"), &receivers_csv(&fem, &result))?;
+    write_file(&out.join("envelope.csv"), &envelope_csv(&model, &result))?;
+    figures::rail_history(&fem, &result, out)?;
+    let stats = RunStats {
+        setup,
+        stepping,
+        peak_memory: peak_memory(),
+    };
+    let summary = summary::summary(case_path, case, &fem, &model, &result, &snaps, &stats);
+    emit_summary(out, &summary, json, || {
+        summary::report(case, &fem, &model, &result, &stats, out)
+    })?;
+    Ok(())
+}
+
+/// Wide format: time, then one column per receiver (vertical displacement, m, downward +).
+fn receivers_csv(fem: &FemCase, r: &PassageResult) -> String {
+    let mut s = String::from("time_s");
+    for (name, _) in &fem.receivers {
+        let _ = write!(s, ",{name}_m");
+    }
+    s.push('\n');
+    for (i, t) in r.times.iter().enumerate() {
+        let _ = write!(s, "{t:.6}");
+        for h in &r.histories {
+            let _ = write!(s, ",{:.6e}", h[i]);
+        }
+        s.push('\n');
+    }
+    s
+}
+
+/// The rail's envelope: per rail node, the largest deflection and rise (m).
+fn envelope_csv(model: &TrackModel, r: &PassageResult) -> String {
+    let h = model.track.rail().element_length();
+    let mut s = String::from("x_m,max_downward_m,max_upward_m\n");
+    for (i, (down, up)) in r.envelope.iter().enumerate() {
+        let _ = writeln!(s, "{:.4},{down:.6e},{up:.6e}", i as f64 * h);
+    }
+    s
+}
+
+/// The peak resident memory (VmHWM of /proc/self/status, Linux), bytes.
+fn peak_memory() -> Option<u64> {
+    let status = std::fs::read_to_string("/proc/self/status").ok()?;
+    let line = status.lines().find(|l| l.starts_with("VmHWM:"))?;
+    let kb: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kb * 1024)
+}

@@ -1,0 +1,176 @@
+//! `summary.json` and the text report of `critvel fem`.
+
+use std::fmt::Write as _;
+use std::path::Path;
+
+use critvel_core::methods::fem::passage::PassageResult;
+use critvel_core::methods::fem::track_model::TrackModel;
+use serde_json::{json, Value};
+
+use super::snapshots::Snapshots;
+use super::RunStats;
+use crate::case::fem::FemCase;
+use crate::case::Case;
+use crate::output::json_number;
+
+/// Soil element updates per second of the time loop.
+fn updates_per_second(model: &TrackModel, result: &PassageResult, stats: &RunStats) -> f64 {
+    model.elements as f64 * result.steps as f64 / stats.stepping.max(1e-9)
+}
+
+pub(super) fn summary(
+    case_path: &Path,
+    case: &Case,
+    fem: &FemCase,
+    model: &TrackModel,
+    result: &PassageResult,
+    snaps: &Snapshots,
+    stats: &RunStats,
+) -> Value {
+    let soil = model.track.soil();
+    let g = soil.grid();
+    let [ex, ey, ez] = g.shape();
+    let receivers: Vec<Value> = fem
+        .receivers
+        .iter()
+        .zip(&result.histories)
+        .map(|((name, r), h)| {
+            let down = h.iter().copied().fold(0.0, f64::max);
+            let up = h.iter().copied().fold(0.0_f64, |a, v| a.max(-v));
+            json!({
+                "name": name,
+                "location": format!("{r:?}"),
+                "max_downward": json_number(down),
+                "max_upward": json_number(up),
+            })
+        })
+        .collect();
+    let e = &result.energy;
+    let files = |list: &[(f64, String)]| -> Vec<Value> {
+        list.iter()
+            .map(|(t, f)| json!({ "time": t, "file": f }))
+            .collect()
+    };
+    json!({
+        "title": case.raw.title,
+        "case": case_path.display().to_string(),
+        "method": "3D finite elements, explicit (thesis ch. 6)",
+        "train": fem.train_label,
+        "speed": fem.passage.speed,
+        "max_downward": json_number(result.max_downward),
+        "max_downward_x": result.max_downward_x,
+        "max_upward": json_number(result.max_upward),
+        "max_upward_x": result.max_upward_x,
+        "time_step": soil.time_step(),
+        "stable_time_step": soil.stable_step(),
+        "rail_time_step": model.track.rail().time_steps().1,
+        "substeps": model.track.substeps(),
+        "steps": result.steps,
+        "duration": fem.passage.duration,
+        "elements": model.elements,
+        "mesh": { "elements_x": ex, "elements_y": ey, "elements_z": ez, "nodes": g.node_count() },
+        "sleepers": if model.sleepers { json!(model.pad_x.len()) } else { Value::Null },
+        "wall_time": stats.setup + stats.stepping,
+        "setup_time": stats.setup,
+        "stepping_time": stats.stepping,
+        "element_updates_per_second": updates_per_second(model, result, stats),
+        "threads": rayon::current_num_threads(),
+        "peak_memory_bytes": stats.peak_memory,
+        "energy": {
+            "work_by_loads": e.work,
+            "kinetic_at_end": e.kinetic,
+            "strain_at_end": e.strain,
+            "dissipated_and_radiated": e.dissipated(),
+        },
+        "receivers": receivers,
+        "surface_snapshots": files(&snaps.series),
+        "volume_snapshots": files(&snaps.volumes),
+        "contour_time": snaps.contour.as_ref().map(|c| c.time),
+        "mesh_resolution": {
+            "max_frequency": fem.max_frequency,
+            "elements_per_wavelength": fem.elements_per_wavelength,
+        },
+    })
+}
+
+pub(super) fn report(
+    case: &Case,
+    fem: &FemCase,
+    model: &TrackModel,
+    result: &PassageResult,
+    stats: &RunStats,
+    out: &Path,
+) -> String {
+    let soil = model.track.soil();
+    let g = soil.grid();
+    let [ex, ey, ez] = g.shape();
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "critvel fem: {}",
+        case.raw.title.as_deref().unwrap_or("3D finite-element run")
+    );
+    let _ = writeln!(
+        s,
+        "  train: {} at {:.2} m/s ({:.0} km/h), {:.3} s simulated",
+        fem.train_label,
+        fem.passage.speed,
+        3.6 * fem.passage.speed,
+        fem.passage.duration
+    );
+    let _ = writeln!(
+        s,
+        "  mesh: {ex} x {ey} x {ez} = {} hexahedra, {} nodes; layers: {}",
+        model.elements,
+        g.node_count(),
+        fem.layer_names.join(", ")
+    );
+    let _ = writeln!(
+        s,
+        "  time step: soil {:.3e} s (stable {:.3e} s), rail {:.3e} s x {} substeps; {} steps",
+        soil.time_step(),
+        soil.stable_step(),
+        model.track.rail().time_steps().1,
+        model.track.substeps(),
+        result.steps
+    );
+    let _ = writeln!(
+        s,
+        "  rail: largest deflection {:.3} mm at x = {:.1} m, largest rise {:.3} mm at x = {:.1} m",
+        result.max_downward * 1e3,
+        result.max_downward_x,
+        result.max_upward * 1e3,
+        result.max_upward_x
+    );
+    for ((name, _), h) in fem.receivers.iter().zip(&result.histories) {
+        let down = h.iter().copied().fold(0.0, f64::max);
+        let up = h.iter().copied().fold(0.0_f64, |a, v| a.max(-v));
+        let _ = writeln!(
+            s,
+            "  receiver {name}: down {:.3} mm, up {:.3} mm",
+            down * 1e3,
+            up * 1e3
+        );
+    }
+    let e = &result.energy;
+    let _ = writeln!(
+        s,
+        "  energy (half model): work by the loads {:.4e} J, stored at the end {:.4e} J, dissipated and radiated {:.4e} J",
+        e.work,
+        e.kinetic + e.strain,
+        e.dissipated()
+    );
+    let memory = stats
+        .peak_memory
+        .map_or(String::new(), |b| format!(", peak memory {:.0} MB", b as f64 / 1e6));
+    let _ = writeln!(
+        s,
+        "  wall time {:.1} s (set-up {:.1} s), {:.2e} element updates/s on {} threads{memory}",
+        stats.setup + stats.stepping,
+        stats.setup,
+        updates_per_second(model, result, stats),
+        rayon::current_num_threads()
+    );
+    let _ = writeln!(s, "  outputs in {}", out.display());
+    s
+}
