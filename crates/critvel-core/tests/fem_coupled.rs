@@ -50,7 +50,9 @@ fn build(damped: bool, substeps: Option<usize>) -> CoupledTrack {
     let pads: Vec<Railpad> = (1..14)
         .map(|p| Railpad {
             rail_node: 2 * p,
-            body: explicit.add_rigid_body(vec![grid.node(2 * p, 2, 0)]).unwrap(),
+            body: explicit
+                .add_rigid_body(vec![grid.node(2 * p, 2, 0)])
+                .unwrap(),
             stiffness: 300e6 * 0.6,
             damping: if damped { 11.25e3 * 0.6 } else { 0.0 },
         })

@@ -30,7 +30,10 @@ fn layered_block_under_a_patch_matches_the_thin_layer_series() {
     // Finite elements: 0.125 m under and around the patch, graded by 1.2 beyond.
     let h = 0.125;
     let plan = Axis::graded(0.0, 2.0, h, L, 1.2, f64::INFINITY).unwrap();
-    let mut z_nodes: Vec<f64> = Axis::graded(0.0, 1.0, h, h1, 1.2, f64::INFINITY).unwrap().nodes().to_vec();
+    let mut z_nodes: Vec<f64> = Axis::graded(0.0, 1.0, h, h1, 1.2, f64::INFINITY)
+        .unwrap()
+        .nodes()
+        .to_vec();
     let deep = Axis::graded(h1, 0.0, 0.2, h2, 1.2, f64::INFINITY).unwrap();
     z_nodes.extend(&deep.nodes()[1..]);
     let grid = Grid {

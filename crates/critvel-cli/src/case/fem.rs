@@ -345,7 +345,10 @@ pub fn fem_case(case: &Case) -> Result<FemCase> {
             (materials.len() - 1) as u16
         };
         regions.push(Region {
-            name: r.name.clone().unwrap_or_else(|| format!("region {}", i + 1)),
+            name: r
+                .name
+                .clone()
+                .unwrap_or_else(|| format!("region {}", i + 1)),
             min: r.min,
             max: r.max,
             material: index,
@@ -387,7 +390,10 @@ pub fn fem_case(case: &Case) -> Result<FemCase> {
         stiffness: positive("fem.railpads.stiffness", f.railpads.stiffness)?,
         damping: non_negative("fem.railpads.damping", f.railpads.damping.unwrap_or(0.0))?,
         spacing,
-        first: non_negative("fem.railpads.first", f.railpads.first.unwrap_or(0.5 * spacing))?,
+        first: non_negative(
+            "fem.railpads.first",
+            f.railpads.first.unwrap_or(0.5 * spacing),
+        )?,
     };
     let sleepers = match &f.sleepers {
         None => None,
@@ -407,7 +413,10 @@ pub fn fem_case(case: &Case) -> Result<FemCase> {
         .map(|a| (a.position, 0.5 * a.load))
         .collect();
     let length = mesh.length;
-    let lead_in = non_negative("fem.lead_in", f.lead_in.unwrap_or(5.0_f64.min(0.2 * length)))?;
+    let lead_in = non_negative(
+        "fem.lead_in",
+        f.lead_in.unwrap_or(5.0_f64.min(0.2 * length)),
+    )?;
     let start = finite("fem.start", f.start.unwrap_or(0.0))?;
     let duration = match f.duration {
         Some(d) => positive("fem.duration", d)?,
@@ -453,7 +462,10 @@ pub fn fem_case(case: &Case) -> Result<FemCase> {
     for (i, r) in entries.iter().enumerate() {
         let loc = format!("fem.receivers[{}]", i + 1);
         if r.name.is_empty() || r.name.contains([',', '"', '\n']) {
-            bail!("{loc}.name = \"{}\": give a name without commas or quotes", r.name);
+            bail!(
+                "{loc}.name = \"{}\": give a name without commas or quotes",
+                r.name
+            );
         }
         if receivers.iter().any(|(n, _)| n == &r.name) {
             bail!("{loc}.name = \"{}\" is used twice", r.name);
@@ -462,7 +474,10 @@ pub fn fem_case(case: &Case) -> Result<FemCase> {
         let receiver = match r.kind.as_str() {
             "rail" | "sleeper" => {
                 if r.y.is_some() || r.z.is_some() {
-                    bail!("{loc}: y and z are for kind = \"ground\"; a {} receiver has only x", r.kind);
+                    bail!(
+                        "{loc}: y and z are for kind = \"ground\"; a {} receiver has only x",
+                        r.kind
+                    );
                 }
                 if r.kind == "rail" {
                     Receiver::Rail { x }
@@ -497,7 +512,9 @@ pub fn fem_case(case: &Case) -> Result<FemCase> {
     let contour_time = match out.contour_time {
         Some(t) => {
             if !(t.is_finite() && t >= 0.0 && t <= duration) {
-                bail!("fem.output.contour_time = {t}: must be within the run (0 to {duration:.3} s)");
+                bail!(
+                    "fem.output.contour_time = {t}: must be within the run (0 to {duration:.3} s)"
+                );
             }
             t
         }

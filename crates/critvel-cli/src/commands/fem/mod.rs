@@ -35,8 +35,7 @@ pub(crate) struct RunStats {
 pub fn run(case_path: &Path, case: &Case, out: &Path, json: bool) -> Result<()> {
     let start = Instant::now();
     let fem = fem_case(case)?;
-    let mut model =
-        track_model::build(&fem.spec).map_err(|e| anyhow!("{}", e.within("fem")))?;
+    let mut model = track_model::build(&fem.spec).map_err(|e| anyhow!("{}", e.within("fem")))?;
     let probes: Vec<Probe> = fem
         .receivers
         .iter()
@@ -59,7 +58,7 @@ pub fn run(case_path: &Path, case: &Case, out: &Path, json: bool) -> Result<()> 
         fem.record_every,
         |m, step| {
             snaps.after_step(m, step);
-            if step % 16 == 0 {
+            if step.is_multiple_of(16) {
                 progress.inc(16);
             }
         },

@@ -90,7 +90,7 @@ impl Snapshots {
         let soil = model.track.soil();
         let (time, dt) = (soil.time().0, soil.time_step());
         let due = |t: f64| time >= t - 0.5 * dt;
-        if self.surface_every > 0 && step % self.surface_every == 0 {
+        if self.surface_every > 0 && step.is_multiple_of(self.surface_every) {
             let name = format!("surface/surface_{:06}.vtu", self.series.len());
             match self.write_surface(model, &self.out.join(&name)) {
                 Ok(()) => self.series.push((time, name)),
@@ -215,9 +215,7 @@ pub(super) fn fem_title(fem: &FemCase) -> String {
 fn write_volume(model: &TrackModel, path: &Path) -> Result<()> {
     let soil = model.track.soil();
     let g = soil.grid();
-    let flip = |w: &[f64]| -> Vec<f64> {
-        w.chunks(3).flat_map(|c| [c[0], c[1], -c[2]]).collect()
-    };
+    let flip = |w: &[f64]| -> Vec<f64> { w.chunks(3).flat_map(|c| [c[0], c[1], -c[2]]).collect() };
     let (u, v) = (flip(soil.displacements()), flip(soil.velocities()));
     let material: Vec<f64> = model
         .element_material

@@ -160,9 +160,9 @@ pub(super) fn report(
         e.kinetic + e.strain,
         e.dissipated()
     );
-    let memory = stats
-        .peak_memory
-        .map_or(String::new(), |b| format!(", peak memory {:.0} MB", b as f64 / 1e6));
+    let memory = stats.peak_memory.map_or(String::new(), |b| {
+        format!(", peak memory {:.0} MB", b as f64 / 1e6)
+    });
     let _ = writeln!(
         s,
         "  wall time {:.1} s (set-up {:.1} s), {:.2e} element updates/s on {} threads{memory}",

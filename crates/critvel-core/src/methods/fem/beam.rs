@@ -30,6 +30,9 @@ pub struct RailBeam {
     dt: f64,
     stable: f64,
     time: f64,
+    /// Scratch: nodal forces (w, theta) of a step.
+    fw: Vec<f64>,
+    ft: Vec<f64>,
 }
 
 impl RailBeam {
@@ -78,6 +81,8 @@ impl RailBeam {
             dt: 0.0,
             stable: 0.0,
             time: 0.0,
+            fw: vec![0.0; n],
+            ft: vec![0.0; n],
         };
         beam.stable = 2.0 / beam.max_frequency();
         beam.dt = safety * beam.stable;
@@ -179,10 +184,8 @@ impl RailBeam {
     pub fn motion_at(&self, x: f64) -> (f64, f64) {
         let (e, s) = self.hermite(x);
         let w = s[0] * self.w[e] + s[1] * self.th[e] + s[2] * self.w[e + 1] + s[3] * self.th[e + 1];
-        let v = s[0] * self.vw[e]
-            + s[1] * self.vth[e]
-            + s[2] * self.vw[e + 1]
-            + s[3] * self.vth[e + 1];
+        let v =
+            s[0] * self.vw[e] + s[1] * self.vth[e] + s[2] * self.vw[e + 1] + s[3] * self.vth[e + 1];
         (w, v)
     }
 
@@ -234,8 +237,10 @@ impl RailBeam {
     /// One step under point loads and nodal forces `nodal` (node, force N, downward positive).
     pub fn step_with(&mut self, loads: &[(f64, f64)], nodal: &[(usize, f64)]) {
         let n = self.w.len();
-        let mut fw = vec![0.0; n];
-        let mut ft = vec![0.0; n];
+        let mut fw = std::mem::take(&mut self.fw);
+        let mut ft = std::mem::take(&mut self.ft);
+        fw.fill(0.0);
+        ft.fill(0.0);
         for &(i, f) in nodal {
             fw[i] += f;
         }
@@ -269,6 +274,8 @@ impl RailBeam {
             self.th[i] += self.dt * self.vth[i];
         }
         self.time += self.dt;
+        self.fw = fw;
+        self.ft = ft;
     }
 }
 

@@ -40,9 +40,11 @@ pub struct CoupledTrack {
     substeps: usize,
     /// The z DOFs of the pads' bodies' nodes: moved by the substeps, not by the soil's drift.
     pad_dofs: Vec<usize>,
-    /// Scratch: the loads on the rail of one substep.
+    /// Scratch: the loads on the rail of one substep, the pads' forces on it, the pads'
+    /// bodies' (u, v, free) through the substeps.
     loads: Vec<(f64, f64)>,
     nodal: Vec<(usize, f64)>,
+    bodies: Vec<(f64, f64, bool)>,
 }
 
 impl CoupledTrack {
@@ -100,6 +102,7 @@ impl CoupledTrack {
             pad_dofs,
             loads: Vec::new(),
             nodal: Vec::new(),
+            bodies: Vec::new(),
         })
     }
 
@@ -164,20 +167,33 @@ impl CoupledTrack {
     pub fn step(&mut self, mut loads: impl FnMut(f64, &RailBeam, &mut Vec<(f64, f64)>)) {
         self.soil.kick(|_, _| {});
         let dt = self.rail.time_steps().1;
+        // The pads' bodies move as scalars through the substeps (z motion, whether the body
+        // may move), written to their nodes once at the end.
+        self.bodies.clear();
+        for p in &self.pads {
+            let (u, v) = self.soil.body_motion(p.body, 2);
+            let free = !self.soil.body_fixed(p.body, 2);
+            self.bodies.push((u, v, free));
+        }
         for _ in 0..self.substeps {
             self.nodal.clear();
-            for p in &self.pads {
-                let (u, v) = self.soil.body_motion(p.body, 2);
-                let f = p.stiffness * (self.rail.deflections()[p.rail_node] - u)
-                    + p.damping * (self.rail.velocities()[p.rail_node] - v);
+            for (p, (u, v, free)) in self.pads.iter().zip(&mut self.bodies) {
+                let f = p.stiffness * (self.rail.deflections()[p.rail_node] - *u)
+                    + p.damping * (self.rail.velocities()[p.rail_node] - *v);
                 self.nodal.push((p.rail_node, -f));
                 // Kick and drift of the pad's body with the rail's step.
-                let dv = dt * f / self.soil.body_mass(p.body);
-                self.soil.nudge_body(p.body, 2, dv, dt * (v + dv));
+                if *free {
+                    *v += dt * f / self.soil.body_mass(p.body);
+                    *u += dt * *v;
+                }
             }
             self.loads.clear();
             loads(self.rail.time(), &self.rail, &mut self.loads);
             self.rail.step_with(&self.loads, &self.nodal);
+        }
+        for (p, &(u, v, _)) in self.pads.iter().zip(&self.bodies) {
+            let (u0, v0) = self.soil.body_motion(p.body, 2);
+            self.soil.nudge_body(p.body, 2, v - v0, u - u0);
         }
         self.soil.drift(&self.pad_dofs);
     }

@@ -2,25 +2,27 @@
 //! eq. 6.1-6.3) with a lumped mass, matrix-free element kernels and Rayleigh damping applied
 //! as internal forces (SPEC §5, §8).
 //!
-//! One step, with v the velocity at the half step before:
+//! One step, with v- and v+ the velocities at the half steps before and after:
 //!
 //! ```text
-//! a   = M^-1 (f_ext - K (u + beta v) - alpha M v - C_b v)
-//! v  += dt a        (v at the half step after)
-//! u  += dt v
+//! M (v+ - v-) / dt = f_ext - K (u + beta v-) - D (v+ + v-) / 2,   D = alpha M + C_b
+//! u += dt v+
 //! ```
 //!
-//! K (u + beta v) is the internal force of C = alpha M + beta K (eq. 6.7) with the beta K part
+//! K (u + beta v-) is the internal force of C = alpha M + beta K (eq. 6.7) with the beta K part
 //! on the velocity, so it is not lost to row-sum lumping (SPEC §8); C_b are the boundary
-//! dashpots. K is never assembled: every element applies its shape's matrix
+//! dashpots. The diagonal damping D is taken at the mean of the two half-step velocities
+//! (the centred velocity of the classical central-difference scheme): still explicit, second
+//! order, and it does not shorten the stable step, whereas taken at v- the Lysmer dashpots of
+//! a nearly incompressible clay (rate 2 c_p / dx) cut the step by a quarter. K is never assembled: every element applies its shape's matrix
 //! ([`super::hex8::BoxElement`], shared by all elements of the same size) to its 24
 //! displacements. Rows of elements along x are processed in parallel in four colours (by the
 //! parity of j and k), so no two rows of a colour share a node and the scatter has no race.
 //!
 //! The stable step (eq. 6.4-6.5) is computed from the mesh: 2 / omega_max with omega_max the
 //! largest element eigenfrequency (an upper bound for the lumped-mass mesh), reduced for the
-//! stiffness damping at omega_max and for the largest mass-proportional and dashpot damping
-//! rate of a node (eq. 6.5 with xi = r / (2 omega_max)), times a safety factor.
+//! stiffness damping at omega_max (eq. 6.5, xi = beta omega_max / 2 for the part of K that
+//! beta damps), times a safety factor.
 
 use std::collections::HashMap;
 
@@ -146,9 +148,6 @@ pub struct Explicit {
     /// Rigid bodies (sleepers) and the body of each node (`NO_BODY` for none).
     bodies: Vec<RigidBody>,
     node_body: Vec<u32>,
-    /// Per (shape, material) pair: the element bound W >= omega_max^2 of M^-1 K (1/s^2) and
-    /// the damping rate R (1/s) of the stability condition (see `stable_step_of`).
-    pairs: Vec<(f64, f64)>,
     u: Vec<f64>,
     v: Vec<f64>,
     force: Vec<f64>,
@@ -185,18 +184,18 @@ struct RigidBody {
 
 const NO_BODY: u32 = u32::MAX;
 
-/// The largest stable step for the condition M - dt/2 D - dt^2/4 K > 0 of central differences
-/// with the velocity damping D taken at the half step before, bounded element by element:
-/// dt^2/4 W + dt/2 (R + r) <= 1 for every (shape, material) pair (W >= omega_max^2 of the
-/// element, R its damping rate alpha + beta omega^2) and the boundary dashpots' largest rate
-/// r = c / m. For one mode this is eq. 6.5, dt = 2 / omega (sqrt(1 + xi^2) - xi) with
-/// xi = (R + r) / (2 omega).
-fn stable_step_of(pairs: &[(f64, f64)], dashpot_rate: f64) -> f64 {
+/// The largest stable step for the condition M - dt/2 C_beta - dt^2/4 K > 0 of central
+/// differences with the stiffness damping C_beta taken at the half step before (the centred
+/// diagonal damping adds no condition), bounded element by element:
+/// dt^2/4 W + dt/2 R <= 1 for every (shape, material) pair (W >= omega_max^2 of the element, R
+/// its stiffness damping rate beta omega^2). For one mode this is eq. 6.5,
+/// dt = 2 / omega (sqrt(1 + xi^2) - xi) with xi = R / (2 omega).
+fn stable_step_of(pairs: &[(f64, f64)]) -> f64 {
     pairs
         .iter()
         .map(|&(w2, rate)| {
             let w = w2.sqrt();
-            let xi = (rate + dashpot_rate) / (2.0 * w);
+            let xi = rate / (2.0 * w);
             2.0 / w * ((1.0 + xi * xi).sqrt() - xi)
         })
         .fold(f64::INFINITY, f64::min)
@@ -315,14 +314,14 @@ impl Explicit {
                         let shape = &shapes[s as usize];
                         let rho = m.elastic.density;
                         let w2 = shape.max_eigenvalue(mu, lambda, rho);
-                        // The damping rate of the highest mode: alpha + beta omega^2 with
+                        // The stiffness damping rate of the highest mode, beta omega^2, with
                         // the part of K that beta damps (for the shear part alone, its own
                         // largest eigenvalue bounds the Rayleigh quotient).
                         let damped = match m.stiffness_damping {
                             StiffnessDamping::Full => w2,
                             StiffnessDamping::Shear => shape.max_eigenvalue(mu, 0.0, rho),
                         };
-                        pairs.push((w2, m.alpha + m.beta * damped));
+                        pairs.push((w2, m.beta * damped));
                     }
                 }
             }
@@ -334,7 +333,7 @@ impl Explicit {
                 "every element is void: the model has no material",
             ));
         }
-        let stable = stable_step_of(&pairs, 0.0);
+        let stable = stable_step_of(&pairs);
         let mut solver = Self {
             grid: g.clone(),
             shapes,
@@ -347,7 +346,6 @@ impl Explicit {
             fixed: vec![false; 3 * g.node_count()],
             bodies: Vec::new(),
             node_body: vec![NO_BODY; g.node_count()],
-            pairs,
             u: vec![0.0; 3 * g.node_count()],
             v: vec![0.0; 3 * g.node_count()],
             force: vec![0.0; 3 * g.node_count()],
@@ -375,11 +373,6 @@ impl Explicit {
                 solver.fixed[3 * n..3 * n + 3].fill(true);
             }
         }
-        // The boundary dashpots act on the velocity too (the alpha M part is in the pairs).
-        let rate = (0..solver.dashpot.len())
-            .map(|d| solver.dashpot[d] / solver.mass[d / 3])
-            .fold(0.0, f64::max);
-        solver.stable = stable_step_of(&solver.pairs, rate);
         solver.dt = safety * solver.stable;
         Ok(solver)
     }
@@ -426,6 +419,11 @@ impl Explicit {
     /// The nodes of rigid body `b`.
     pub fn body_nodes(&self, b: usize) -> &[usize] {
         &self.bodies[b].nodes
+    }
+
+    /// Whether component `c` of rigid body `b` is constrained.
+    pub fn body_fixed(&self, b: usize, c: usize) -> bool {
+        self.bodies[b].fixed[c]
     }
 
     /// The mass of rigid body `b` (kg).
@@ -701,8 +699,6 @@ impl Explicit {
                 lambda_beta_off,
             } = self.constants[self.element_material[e] as usize];
             let base = first_node + i;
-            // b . v for the volumetric damping taken out (StiffnessDamping::Shear).
-            let mut bv = 0.0;
             for (a, off) in offsets.iter().enumerate() {
                 let d = 3 * (base + off);
                 let ua = &u[d..d + 3];
@@ -712,7 +708,6 @@ impl Explicit {
                         let va = &v[d..d + 3];
                         for c in 0..3 {
                             slot[c] = ua[c] + beta * va[c];
-                            bv += shape.b[3 * a + c] * va[c];
                         }
                     }
                     None => slot.copy_from_slice(ua),
@@ -727,7 +722,15 @@ impl Explicit {
             }
             #[cfg(not(target_arch = "x86_64"))]
             shape.force(mu, lambda, &ue, &mut fe);
-            if lambda_beta_off != 0.0 && v.is_some() {
+            if let (true, Some(v)) = (lambda_beta_off != 0.0, v) {
+                // The volumetric damping taken out (StiffnessDamping::Shear): b . v.
+                let mut bv = 0.0;
+                for (a, off) in offsets.iter().enumerate() {
+                    let d = 3 * (base + off);
+                    for c in 0..3 {
+                        bv += shape.b[3 * a + c] * v[d + c];
+                    }
+                }
                 let s = lambda_beta_off * shape.volume * bv;
                 for (f, b) in fe.iter_mut().zip(&shape.b) {
                     *f -= s * b;
@@ -751,8 +754,8 @@ impl Explicit {
         self.drift(&[]);
     }
 
-    /// The velocity half of a step: v += dt M^-1 (f_ext - K (u + beta v) - alpha M v - C_b v)
-    /// at the current displacements (constrained DOFs stay at rest).
+    /// The velocity half of a step: M (v+ - v-) / dt = f_ext - K (u + beta v-) - D (v+ + v-) / 2
+    /// at the current displacements, D = alpha M + C_b (constrained DOFs stay at rest).
     pub fn kick(&mut self, load: impl Fn(f64, &mut [f64])) {
         let mut f = std::mem::take(&mut self.force);
         f.iter_mut().for_each(|x| *x = 0.0);
@@ -776,7 +779,9 @@ impl Explicit {
                         continue;
                     }
                     let damping = self.alpha_mass[n] + self.dashpot[d];
-                    vn[c] += dt * (-fn_[c] - damping * vn[c]) / m;
+                    // Centred damping: (m + dt c / 2) v+ = (m - dt c / 2) v- + dt f.
+                    let h = 0.5 * dt * damping;
+                    vn[c] = ((m - h) * vn[c] - dt * fn_[c]) / (m + h);
                 }
             });
         // Rigid bodies: the sum of their nodes' forces and dampers on the common velocity.
@@ -794,7 +799,8 @@ impl Explicit {
                     force += f[3 * n + c];
                     damping += self.alpha_mass[n] + self.dashpot[3 * n + c];
                 }
-                let v = self.v[first + c] + dt * (-force - damping * self.v[first + c]) / body.mass;
+                let h = 0.5 * dt * damping;
+                let v = ((body.mass - h) * self.v[first + c] - dt * force) / (body.mass + h);
                 for &n in &body.nodes {
                     self.v[3 * n + c] = v;
                 }

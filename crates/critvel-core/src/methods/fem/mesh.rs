@@ -135,7 +135,8 @@ fn across(spec: &MeshSpec) -> Result<Axis, ParameterError> {
     breaks.dedup_by(|a, b| (*a - *b).abs() < 1e-9);
     let mut nodes = vec![0.0];
     for w in breaks.windows(2) {
-        let n = ((w[1] - w[0]) / spec.y_element).ceil().max(1.0) as usize;
+        // (A tolerance: 2.1 - 1.7 = 0.4000000000000001 must not take three 0.2 m elements.)
+        let n = ((w[1] - w[0]) / spec.y_element - 1e-9).ceil().max(1.0) as usize;
         nodes.extend((1..=n).map(|i| w[0] + (w[1] - w[0]) * i as f64 / n as f64));
     }
     if spec.width > fine + 1e-9 {

@@ -132,7 +132,11 @@ impl Receiver {
         let g = soil.grid();
         let length = model.track.rail().length();
         let outside = |what: &str, v: f64, range: String| {
-            ParameterError::new(&format!("receivers.{name}.{what}"), v, format!("lies outside the model: {range}"))
+            ParameterError::new(
+                &format!("receivers.{name}.{what}"),
+                v,
+                format!("lies outside the model: {range}"),
+            )
         };
         match *self {
             Receiver::Rail { x } => {
@@ -154,14 +158,22 @@ impl Receiver {
                 Ok(Probe::Body(model.track.pads()[n].body))
             }
             Receiver::Ground { x, y, z } => {
-                let axes = [(g.x.nodes(), x, "x"), (g.y.nodes(), y, "y"), (g.z.nodes(), z, "z")];
+                let axes = [
+                    (g.x.nodes(), x, "x"),
+                    (g.y.nodes(), y, "y"),
+                    (g.z.nodes(), z, "z"),
+                ];
                 let mut at = [(0, 0.0); 3];
                 for (a, &(nodes, v, what)) in axes.iter().enumerate() {
                     at[a] = locate_on(nodes, v).ok_or_else(|| {
                         outside(
                             what,
                             v,
-                            format!("the mesh spans {} to {} m", nodes[0], nodes[nodes.len() - 1]),
+                            format!(
+                                "the mesh spans {} to {} m",
+                                nodes[0],
+                                nodes[nodes.len() - 1]
+                            ),
                         )
                     })?;
                 }
@@ -214,8 +226,9 @@ pub struct PassageResult {
     /// Times (s) of the recorded samples and, per receiver, its displacements (m, downward).
     pub times: Vec<f64>,
     pub histories: Vec<Vec<f64>>,
-    /// Largest downward deflection of the rail and largest rise above rest (m, >= 0),
-    /// anywhere outside the lead-in zones, and where (m) they occurred.
+    /// Largest downward deflection of the rail and largest rise above rest (m, >= 0) over the
+    /// middle half of the model (and outside the lead-in zones), away from the ends where the
+    /// loads enter and the absorbing boundaries stand, and where (m) they occurred.
     pub max_downward: f64,
     pub max_downward_x: f64,
     pub max_upward: f64,
@@ -264,15 +277,21 @@ pub fn run(
         steps,
         energy: EnergyBalance::default(),
     };
-    // The rail nodes outside the ramps.
+    // The rail nodes of the middle half, outside the ramps.
     let h = model.track.rail().element_length();
-    let zone = ((passage.ramp / h).ceil() as usize, ((length - passage.ramp) / h).floor() as usize);
+    let zone = (
+        ((0.25 * length).max(passage.ramp) / h).ceil() as usize,
+        ((0.75 * length).min(length - passage.ramp) / h).floor() as usize,
+    );
     let mut work = 0.0;
     for step in 1..=steps {
         model.track.step(|t, rail: &RailBeam, out| {
             passage.loads(t, length, out);
             let dt = rail.time_steps().1;
-            work += out.iter().map(|&(x, p)| p * rail.motion_at(x).1 * dt).sum::<f64>();
+            work += out
+                .iter()
+                .map(|&(x, p)| p * rail.motion_at(x).1 * dt)
+                .sum::<f64>();
         });
         let w = model.track.rail().deflections();
         let mut largest: f64 = 0.0;
@@ -281,7 +300,7 @@ pub fn run(
             e.1 = e.1.max(-wi);
             largest = largest.max(wi.abs());
         }
-        if !(largest < UNSTABLE) {
+        if largest.is_nan() || largest >= UNSTABLE {
             return Err(Diverged {
                 time: model.track.soil().time().0,
                 step,
@@ -298,7 +317,7 @@ pub fn run(
                 result.max_upward_x = i as f64 * h;
             }
         }
-        if step % record_every == 0 {
+        if step.is_multiple_of(record_every) {
             result.times.push(model.track.soil().time().0);
             for (p, hist) in probes.iter().zip(&mut result.histories) {
                 hist.push(p.read(model));

@@ -141,11 +141,7 @@ pub fn build(spec: &TrackModelSpec) -> Result<TrackModel, ParameterError> {
         for (i, &x) in pad_x.iter().enumerate() {
             mesh_spec.regions.push(Region {
                 name: format!("sleeper {}", i + 1),
-                min: [
-                    (x - 0.5 * s.width).max(0.0),
-                    0.0,
-                    0.0,
-                ],
+                min: [(x - 0.5 * s.width).max(0.0), 0.0, 0.0],
                 max: [(x + 0.5 * s.width).min(length), s.half_length, s.height],
                 material,
             });
@@ -243,7 +239,9 @@ pub fn build(spec: &TrackModelSpec) -> Result<TrackModel, ParameterError> {
                 return Err(ParameterError::new(
                     "x_element",
                     grid.x.size(0),
-                    format!("must divide the sleeper positions (a node under the railpad at {x} m)"),
+                    format!(
+                        "must divide the sleeper positions (a node under the railpad at {x} m)"
+                    ),
                 ));
             }
             vec![grid.node(i, j_rail, 0)]
