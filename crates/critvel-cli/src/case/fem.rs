@@ -8,6 +8,7 @@ use critvel_core::methods::fem::explicit::{Face, FemMaterial, StiffnessDamping, 
 use critvel_core::methods::fem::mesh::{LayerMesh, MeshSpec, Region};
 use critvel_core::methods::fem::passage::{Passage, Receiver};
 use critvel_core::methods::fem::track_model::{PadSpec, RailSpec, SleeperSpec, TrackModelSpec};
+use critvel_core::methods::fem::vehicle::{QuarterCar, GRAVITY};
 use critvel_core::physics::soil::Material;
 use serde::{Deserialize, Serialize};
 
@@ -53,6 +54,8 @@ pub struct FemSection {
     pub rail: RailSection,
     pub railpads: RailpadSection,
     pub sleepers: Option<SleeperSection>,
+    /// Quarter-car vehicles per wheel instead of moving constant loads.
+    pub vehicles: Option<VehicleSection>,
     pub receivers: Option<Vec<ReceiverEntry>>,
     pub output: Option<OutputSection>,
 }
@@ -160,6 +163,39 @@ pub struct SleeperSection {
     /// kg, the whole sleeper.
     pub mass: f64,
 }
+
+/// `[fem.vehicles]`: a quarter car per wheel (eq. 6.17), its body mass the rest of the
+/// wheel's load from `[train]`. A preset gives documented approximations; the other keys
+/// override them (all per wheel).
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct VehicleSection {
+    /// "x2000" or "alfa-pendular".
+    pub preset: Option<String>,
+    /// kg: a quarter of a bogie frame (m_b / 4).
+    pub bogie_mass: Option<f64>,
+    /// kg: half a wheelset (the unsprung mass of one wheel).
+    pub wheel_mass: Option<f64>,
+    /// N/m and N s/m between the wheel and the bogie.
+    pub primary_stiffness: Option<f64>,
+    pub primary_damping: Option<f64>,
+    /// N/m and N s/m between the bogie and the car body.
+    pub secondary_stiffness: Option<f64>,
+    pub secondary_damping: Option<f64>,
+    /// Hertz constant K_H (N/m^1.5) of F = K_H d^1.5 (eq. 6.18), default 1e9.
+    pub hertz: Option<f64>,
+}
+
+/// The presets of `[fem.vehicles]`: (bogie mass, wheel mass, primary k, c, secondary k, c),
+/// per wheel. Alfa-Pendular: bogie 4.8 t / 4 and wheelset 1.7 t / 2 from thesis Table 6.3
+/// (mid values of its ranges); X2000: bogie about 5 t and wheelset about 1.5 t (public data,
+/// approximate). The suspensions of both are typical of passenger stock (primary about
+/// 1 MN/m and 10 kN s/m, secondary about 0.2 MN/m and 20 kN s/m per wheel) and are
+/// approximations: the thesis does not give them.
+const VEHICLE_PRESETS: [(&str, [f64; 6]); 2] = [
+    ("x2000", [1250.0, 750.0, 1.0e6, 1.0e4, 2.0e5, 2.0e4]),
+    ("alfa-pendular", [1200.0, 850.0, 1.0e6, 1.0e4, 2.0e5, 2.0e4]),
+];
 
 /// One `[[fem.receivers]]` entry.
 #[derive(Debug, Clone, Deserialize, Serialize)]
@@ -412,6 +448,10 @@ pub fn fem_case(case: &Case) -> Result<FemCase> {
         .iter()
         .map(|a| (a.position, 0.5 * a.load))
         .collect();
+    let vehicles = match &f.vehicles {
+        None => Vec::new(),
+        Some(v) => vehicles(v, &wheels)?,
+    };
     let length = mesh.length;
     let lead_in = non_negative(
         "fem.lead_in",
@@ -434,6 +474,7 @@ pub fn fem_case(case: &Case) -> Result<FemCase> {
         start,
         ramp: lead_in,
         duration,
+        vehicles,
     };
     passage
         .validate(length)
@@ -544,6 +585,71 @@ pub fn fem_case(case: &Case) -> Result<FemCase> {
         max_frequency,
         elements_per_wavelength: per_wavelength,
     })
+}
+
+/// One quarter car per wheel from `[fem.vehicles]`, each with the wheel's load as its weight.
+fn vehicles(v: &VehicleSection, wheels: &[(f64, f64)]) -> Result<Vec<QuarterCar>> {
+    let preset = match v.preset.as_deref() {
+        None => None,
+        Some(name) => Some(
+            VEHICLE_PRESETS
+                .iter()
+                .find(|(n, _)| *n == name)
+                .map(|(_, p)| *p)
+                .ok_or_else(|| {
+                    anyhow!(
+                        "fem.vehicles.preset = \"{name}\": must be \"x2000\" or \"alfa-pendular\""
+                    )
+                })?,
+        ),
+    };
+    let keys = [
+        ("bogie_mass", v.bogie_mass),
+        ("wheel_mass", v.wheel_mass),
+        ("primary_stiffness", v.primary_stiffness),
+        ("primary_damping", v.primary_damping),
+        ("secondary_stiffness", v.secondary_stiffness),
+        ("secondary_damping", v.secondary_damping),
+    ];
+    let mut values = [0.0; 6];
+    for (i, (key, given)) in keys.iter().enumerate() {
+        values[i] = match (given, preset) {
+            (Some(x), _) => *x,
+            (None, Some(p)) => p[i],
+            (None, None) => bail!(
+                "fem.vehicles.{key} is missing: give it, or a preset (\"x2000\" or \"alfa-pendular\")"
+            ),
+        };
+    }
+    let [bogie, wheel, kp, cp, ks, cs] = values;
+    let hertz = v.hertz.unwrap_or(1e9);
+    wheels
+        .iter()
+        .enumerate()
+        .map(|(i, &(_, load))| {
+            let body = load / GRAVITY - bogie - wheel;
+            if !(body > 0.0) {
+                bail!(
+                    "fem.vehicles: wheel {} carries {load:.0} N, less than the weight of its bogie and wheel masses ({:.0} N): lower bogie_mass or wheel_mass",
+                    i + 1,
+                    (bogie + wheel) * GRAVITY
+                );
+            }
+            let q = QuarterCar {
+                body_mass: body,
+                bogie_mass: bogie,
+                wheel_mass: wheel,
+                secondary_stiffness: ks,
+                secondary_damping: cs,
+                primary_stiffness: kp,
+                primary_damping: cp,
+                hertz,
+            };
+            q.validate()
+                .map_err(|e| anyhow!("{}", e.within("fem.vehicles")))?;
+            Ok(q)
+        })
+        .collect()
 }
 
 /// Checks that the layer's elements (its `element_size` with depth, `x_element` along the

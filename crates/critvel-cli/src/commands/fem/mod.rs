@@ -36,6 +36,9 @@ pub fn run(case_path: &Path, case: &Case, out: &Path, json: bool) -> Result<()> 
     let start = Instant::now();
     let fem = fem_case(case)?;
     let mut model = track_model::build(&fem.spec).map_err(|e| anyhow!("{}", e.within("fem")))?;
+    fem.passage
+        .check_step(model.track.rail().time_steps().1)
+        .map_err(|e| anyhow!("{}", e.within("fem")))?;
     let probes: Vec<Probe> = fem
         .receivers
         .iter()

@@ -82,6 +82,15 @@ pub(super) fn summary(
             "strain_at_end": e.strain,
             "dissipated_and_radiated": e.dissipated(),
         },
+        "vehicles": match result.contact {
+            None => json!("moving constant loads"),
+            Some((lo, hi)) => json!({
+                "model": "quarter car per wheel with Hertz contact (eq. 6.17-6.18)",
+                "contact_force_min": lo,
+                "contact_force_max": hi,
+                "loss_of_contact": lo <= 0.0,
+            }),
+        },
         "receivers": receivers,
         "surface_snapshots": files(&snaps.series),
         "volume_snapshots": files(&snaps.volumes),
@@ -150,6 +159,19 @@ pub(super) fn report(
             "  receiver {name}: down {:.3} mm, up {:.3} mm",
             down * 1e3,
             up * 1e3
+        );
+    }
+    if let Some((lo, hi)) = result.contact {
+        let _ = writeln!(
+            s,
+            "  quarter cars: contact force {:.1} to {:.1} kN on the model{}",
+            lo / 1e3,
+            hi / 1e3,
+            if lo <= 0.0 {
+                " (a wheel lost contact)"
+            } else {
+                ""
+            }
         );
     }
     let e = &result.energy;

@@ -1,11 +1,18 @@
-//! A train passage over the coupled model ([`super::track_model`]): the wheel loads of one rail
-//! moving at constant speed (thesis §6.7: moving constant loads), each grown smoothly from
-//! zero as it enters the model and back to zero as it leaves (the lead-in: a load appearing
+//! A train passage over the coupled model ([`super::track_model`]): the wheels of one rail
+//! moving at constant speed, as constant loads (thesis §6.7) or as quarter-car vehicles with
+//! Hertz contact and loss of contact ([`super::vehicle`], eq. 6.17-6.18), each handed over
+//! smoothly to the model as it enters and back as it leaves (the lead-in: a load appearing
 //! at full size would start a spurious wave), receivers read every few steps, the rail's
 //! deflection envelope and the energy balance.
+//!
+//! The hand-over of a quarter car: outside the model its wheel rides a rigid rail at rest,
+//! in static equilibrium; over the lead-in it sees s w (s the smooth ramp factor from 0 to 1,
+//! w the model's rail under it) and puts s F on the model's rail, the rest of its contact
+//! force F staying on the rigid rail.
 
 use super::beam::RailBeam;
 use super::track_model::TrackModel;
+use super::vehicle::{QuarterCar, QuarterCarState};
 use crate::error::{non_negative, positive, ParameterError};
 
 /// The moving loads.
@@ -23,6 +30,9 @@ pub struct Passage {
     pub ramp: f64,
     /// Simulated time (s).
     pub duration: f64,
+    /// One quarter car per wheel (in the order of `wheels`, each with the wheel's load as its
+    /// static load), or empty for moving constant loads.
+    pub vehicles: Vec<QuarterCar>,
 }
 
 /// The smooth step 3 s^2 - 2 s^3 clamped to [0, 1].
@@ -62,6 +72,24 @@ impl Passage {
             ));
         }
         let train = self.wheels.iter().map(|w| w.0).fold(0.0, f64::max);
+        if !self.vehicles.is_empty() && self.vehicles.len() != self.wheels.len() {
+            return Err(ParameterError::new(
+                "vehicles",
+                self.vehicles.len() as f64,
+                format!("needs one quarter car per wheel ({})", self.wheels.len()),
+            ));
+        }
+        for (i, (q, &(_, p))) in self.vehicles.iter().zip(&self.wheels).enumerate() {
+            q.validate()
+                .map_err(|e| e.within(&format!("vehicle {}", i + 1)))?;
+            if (q.static_load() / p - 1.0).abs() > 1e-6 {
+                return Err(ParameterError::new(
+                    "vehicle static load",
+                    q.static_load(),
+                    format!("must equal the wheel load {p} N of wheel {}", i + 1),
+                ));
+            }
+        }
         if self.ramp == 0.0 && train > length {
             return Err(ParameterError::new(
                 "lead_in",
@@ -74,20 +102,48 @@ impl Passage {
         Ok(())
     }
 
-    /// Pushes the loads (position m, force N) on a model of `length` at time `t` (s).
-    pub fn loads(&self, t: f64, length: f64, out: &mut Vec<(f64, f64)>) {
+    /// Checks that the quarter cars are stable with the rail's step `dt` (s).
+    pub fn check_step(&self, dt: f64) -> Result<(), ParameterError> {
+        match self
+            .vehicles
+            .iter()
+            .map(QuarterCar::stable_step)
+            .reduce(f64::min)
+        {
+            Some(limit) if dt > limit => Err(ParameterError::new(
+                "vehicles",
+                limit,
+                format!("the quarter cars' stable step is below the rail's step {dt:.3e} s: soften the Hertz or suspension springs or shorten the rail elements"),
+            )),
+            _ => Ok(()),
+        }
+    }
+
+    /// The share (0 to 1) of a wheel at `x` that the model of `length` carries: 0 off the
+    /// model, growing smoothly over the lead-in at both ends.
+    pub fn share(&self, x: f64, length: f64) -> f64 {
+        if !(0.0..=length).contains(&x) {
+            0.0
+        } else if self.ramp > 0.0 {
+            smooth_step(x / self.ramp) * smooth_step((length - x) / self.ramp)
+        } else {
+            1.0
+        }
+    }
+
+    /// The wheel positions (m) at time `t` (s).
+    pub fn positions(&self, t: f64) -> impl Iterator<Item = f64> + '_ {
         let front = self.start + self.speed * t;
-        for &(d, p) in &self.wheels {
-            let x = front - d;
-            if x < 0.0 || x > length {
-                continue;
+        self.wheels.iter().map(move |&(d, _)| front - d)
+    }
+
+    /// Pushes the constant loads (position m, force N) on a model of `length` at time `t` (s).
+    pub fn loads(&self, t: f64, length: f64, out: &mut Vec<(f64, f64)>) {
+        for (x, &(_, p)) in self.positions(t).zip(&self.wheels) {
+            let share = self.share(x, length);
+            if share > 0.0 {
+                out.push((x, p * share));
             }
-            let factor = if self.ramp > 0.0 {
-                smooth_step(x / self.ramp) * smooth_step((length - x) / self.ramp)
-            } else {
-                1.0
-            };
-            out.push((x, p * factor));
         }
     }
 }
@@ -238,6 +294,9 @@ pub struct PassageResult {
     /// Soil steps taken.
     pub steps: u64,
     pub energy: EnergyBalance,
+    /// With quarter cars: the smallest and largest contact force (N) of a wheel fully on the
+    /// model (0: the wheel lost contact).
+    pub contact: Option<(f64, f64)>,
 }
 
 /// A run that became unstable (a numerical failure, not a result).
@@ -276,6 +335,7 @@ pub fn run(
         envelope: vec![(0.0, 0.0); model.track.rail().deflections().len()],
         steps,
         energy: EnergyBalance::default(),
+        contact: None,
     };
     // The rail nodes of the middle half, outside the ramps.
     let h = model.track.rail().element_length();
@@ -284,10 +344,35 @@ pub fn run(
         ((0.75 * length).min(length - passage.ramp) / h).floor() as usize,
     );
     let mut work = 0.0;
+    let mut states: Vec<QuarterCarState> = passage
+        .vehicles
+        .iter()
+        .map(|q| q.at_rest(0.0, 0.0))
+        .collect();
+    let mut contact = (f64::INFINITY, 0.0_f64);
     for step in 1..=steps {
         model.track.step(|t, rail: &RailBeam, out| {
-            passage.loads(t, length, out);
             let dt = rail.time_steps().1;
+            if passage.vehicles.is_empty() {
+                passage.loads(t, length, out);
+            } else {
+                for ((x, q), state) in passage.positions(t).zip(&passage.vehicles).zip(&mut states)
+                {
+                    let share = passage.share(x, length);
+                    let under = if share > 0.0 {
+                        rail.motion_at(x).0
+                    } else {
+                        0.0
+                    };
+                    let force = q.step(state, share * under, 0.0, dt);
+                    if share > 0.0 {
+                        out.push((x, share * force));
+                    }
+                    if share == 1.0 {
+                        contact = (contact.0.min(force), contact.1.max(force));
+                    }
+                }
+            }
             work += out
                 .iter()
                 .map(|&(x, p)| p * rail.motion_at(x).1 * dt)
@@ -331,5 +416,8 @@ pub fn run(
         kinetic,
         strain,
     };
+    if !passage.vehicles.is_empty() && contact.0.is_finite() {
+        result.contact = Some(contact);
+    }
     Ok(result)
 }

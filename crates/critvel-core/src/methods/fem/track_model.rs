@@ -92,15 +92,15 @@ pub fn build(spec: &TrackModelSpec) -> Result<TrackModel, ParameterError> {
     let r = &spec.rail;
     let p = &spec.pads;
     positive("rail.element_length", r.element_length)?;
-    positive("railpad_spacing", p.spacing)?;
-    non_negative("first_sleeper", p.first)?;
-    positive("railpad_stiffness", p.stiffness)?;
-    non_negative("railpad_damping", p.damping)?;
+    positive("railpads.spacing", p.spacing)?;
+    non_negative("railpads.first", p.first)?;
+    positive("railpads.stiffness", p.stiffness)?;
+    non_negative("railpads.damping", p.damping)?;
     let length = spec.mesh.length;
     let on_grid = |x: f64, h: f64| ((x / h).round() * h - x).abs() < 1e-6 * h.max(1.0);
     if !on_grid(p.spacing, r.element_length) || !on_grid(p.first, r.element_length) {
         return Err(ParameterError::new(
-            "rail_element_length",
+            "rail.element_length",
             r.element_length,
             format!(
                 "must divide the sleeper spacing {} m and the first sleeper's position {} m (a rail node at every railpad)",
@@ -114,7 +114,7 @@ pub fn build(spec: &TrackModelSpec) -> Result<TrackModel, ParameterError> {
         .collect();
     if pad_x.len() < 2 {
         return Err(ParameterError::new(
-            "length",
+            "mesh.length",
             length,
             "holds fewer than two sleepers",
         ));
@@ -237,7 +237,7 @@ pub fn build(spec: &TrackModelSpec) -> Result<TrackModel, ParameterError> {
             let i = (x / grid.x.size(0)).round() as usize;
             if (grid.x.nodes()[i.min(ex)] - x).abs() > 1e-6 {
                 return Err(ParameterError::new(
-                    "x_element",
+                    "mesh.x_element",
                     grid.x.size(0),
                     format!(
                         "must divide the sleeper positions (a node under the railpad at {x} m)"
@@ -251,7 +251,7 @@ pub fn build(spec: &TrackModelSpec) -> Result<TrackModel, ParameterError> {
     let rail_elements = (length / r.element_length).round() as usize;
     if ((rail_elements as f64) * r.element_length - length).abs() > 1e-6 {
         return Err(ParameterError::new(
-            "rail_element_length",
+            "rail.element_length",
             r.element_length,
             format!("must divide the model length {length} m"),
         ));

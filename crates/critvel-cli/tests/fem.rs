@@ -1,0 +1,517 @@
+//! `critvel fem`: the output contract and the physics on a small, fast 3D case (about a
+//! second), and bad input (exit code 1, no panic, a message naming the key and the value).
+
+mod common;
+
+use std::path::{Path, PathBuf};
+use std::process::Output;
+
+use common::*;
+use serde_json::Value;
+
+/// examples/fem-quick.toml scaled down to run in about a second: 12 m of track, 6 m of half
+/// width, soil 4.6 m deep, one bogie (two 180 kN axles) at 40 m/s for 0.15 s. Receivers are
+/// sampled every 4 steps, the ground surface written every 50 steps and the volume at 0.1 s.
+/// One layer's density is a TOML integer: the layer tables are read through a flattened
+/// material table, which must still take integers for floats.
+const SMALL: &str = r#"title = "small fem test"
+
+[train]
+axles = [{ position = 0.0, load = 180e3 }, { position = 2.7, load = 180e3 }]
+
+[fem]
+speed = 40.0
+duration = 0.15
+lead_in = 2.0
+stiffness_damping = "shear"
+record_every = 4
+
+[fem.mesh]
+length = 12.0
+width = 6.0
+x_element = 0.3
+y_element = 0.25
+fine_width = 2.0
+stretch = 1.2
+
+[[fem.layers]]
+name = "ballast"
+thickness = 0.6
+element_size = 0.3
+youngs_modulus = 130e6
+poisson_ratio = 0.3
+density = 1800
+
+[[fem.layers]]
+name = "soft clay"
+thickness = 2.0
+element_size = 0.6
+youngs_modulus = 20e6
+poisson_ratio = 0.45
+density = 1600.0
+damping = 0.04
+
+[[fem.layers]]
+name = "stiff clay"
+thickness = 2.0
+element_size = 1.0
+youngs_modulus = 80e6
+poisson_ratio = 0.45
+density = 1900.0
+damping = 0.04
+
+[fem.rail]
+bending_stiffness = 6.45e6
+mass = 60.0
+element_length = 0.15
+y = 0.75
+
+[fem.railpads]
+stiffness = 150e6
+damping = 20e3
+spacing = 0.6
+first = 0.45
+
+[fem.sleepers]
+width = 0.3
+half_length = 1.25
+height = 0.3
+mass = 250.0
+
+[[fem.receivers]]
+name = "rail"
+kind = "rail"
+x = 6.0
+
+[[fem.receivers]]
+name = "sleeper"
+kind = "sleeper"
+x = 6.0
+
+[[fem.receivers]]
+name = "ground_5m"
+kind = "ground"
+x = 6.0
+y = 5.0
+
+[fem.output]
+surface_every = 50
+volume_times = [0.1]
+"#;
+
+const DURATION: f64 = 0.15;
+const RECORD_EVERY: u64 = 4;
+const SURFACE_EVERY: u64 = 50;
+const VOLUME_TIME: f64 = 0.1;
+const LENGTH: f64 = 12.0;
+const RAIL_ELEMENT: f64 = 0.15;
+
+/// `text` with `from` replaced by `to`; `from` must occur (a test must not pass on an
+/// unchanged case).
+fn edit(text: &str, from: &str, to: &str) -> String {
+    assert!(text.contains(from), "{from:?} is not in the case:\n{text}");
+    text.replacen(from, to, 1)
+}
+
+/// Writes `case` to `dir/case.toml` and runs `critvel fem` on it into `dir/out`.
+fn fem_run(dir: &Path, case: &str, json: bool) -> (PathBuf, Output) {
+    let path = dir.join("case.toml");
+    std::fs::write(&path, case).unwrap();
+    let out = dir.join("out");
+    let mut args = vec![
+        "fem",
+        path.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ];
+    if json {
+        args.push("--json");
+    }
+    let o = critvel(&args);
+    (out, o)
+}
+
+fn number(v: &Value, key: &str) -> f64 {
+    v[key]
+        .as_f64()
+        .unwrap_or_else(|| panic!("{key} is not a number: {}", v[key]))
+}
+
+/// The rows of a CSV file as numbers, after checking its header.
+fn csv_rows(path: &Path, header: &str) -> Vec<Vec<f64>> {
+    let text = std::fs::read_to_string(path).unwrap();
+    let mut lines = text.lines();
+    assert_eq!(lines.next(), Some(header), "{}", path.display());
+    lines
+        .map(|l| {
+            l.split(',')
+                .map(|c| {
+                    c.parse()
+                        .unwrap_or_else(|e| panic!("{}: {c:?} in {l:?}: {e}", path.display()))
+                })
+                .collect()
+        })
+        .collect()
+}
+
+fn close(a: f64, b: f64, rel: f64) -> bool {
+    (a - b).abs() <= rel * b.abs()
+}
+
+#[test]
+fn small_case_outputs_and_physics() {
+    let (out, o) = fem_run(&scratch("fem-small"), SMALL, true);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(!stderr(&o).contains("panicked"), "{}", stderr(&o));
+    // --json: stdout is the summary JSON and nothing else.
+    let text = stdout(&o);
+    let v: Value = serde_json::from_str(&text)
+        .unwrap_or_else(|e| panic!("stdout is not only JSON ({e}): {text}"));
+    assert!(v.is_object(), "{text}");
+
+    for file in [
+        "receivers.csv",
+        "envelope.csv",
+        "summary.json",
+        "rail_history.png",
+        "rail_history.svg",
+        "surface_contour.png",
+        "surface_contour.svg",
+        "surface.pvd",
+        "volume_001.vtu",
+    ] {
+        let path = out.join(file);
+        assert!(path.is_file(), "{file} missing");
+        assert!(
+            std::fs::metadata(&path).unwrap().len() > 0,
+            "{file} is empty"
+        );
+    }
+    assert!(!out.join("volume_002.vtu").exists(), "one volume time only");
+    // summary.json on disk is what --json printed.
+    let disk: Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(disk, v);
+
+    // Time stepping: a stable step, enough steps to cover the duration and no more.
+    let dt = number(&v, "time_step");
+    let stable = number(&v, "stable_time_step");
+    assert!(dt > 0.0 && dt.is_finite(), "time_step {dt}");
+    assert!(
+        dt <= stable,
+        "time_step {dt} above the stable step {stable}"
+    );
+    let steps = v["steps"].as_u64().expect("steps is an integer");
+    assert!(
+        steps as f64 * dt >= DURATION * (1.0 - 1e-12),
+        "{steps} x {dt}"
+    );
+    assert!(((steps - 1) as f64) * dt < DURATION, "{steps} x {dt}");
+    assert!(number(&v, "element_updates_per_second") > 0.0);
+
+    let down = number(&v, "max_downward");
+    let up = number(&v, "max_upward");
+    assert!(down > 0.0 && down.is_finite(), "max_downward {down}");
+    assert!(up >= 0.0 && up.is_finite(), "max_upward {up}");
+    // Two 180 kN axles on a ballasted track on soft clay: millimetres, not metres.
+    assert!(down > 1e-4 && down < 1e-2, "max_downward {down} m");
+
+    // Energy: the loads do work; what is not stored at the end was dissipated or radiated.
+    let e = &v["energy"];
+    let work = number(e, "work_by_loads");
+    let kinetic = number(e, "kinetic_at_end");
+    let strain = number(e, "strain_at_end");
+    let lost = number(e, "dissipated_and_radiated");
+    assert!(work > 0.0 && work.is_finite(), "work {work}");
+    assert!(kinetic >= 0.0 && strain >= 0.0, "{e}");
+    assert!(lost >= -1e-6 * work, "dissipated {lost} < 0 of work {work}");
+    assert!(close(kinetic + strain + lost, work, 1e-9), "{e}");
+
+    // receivers.csv: a sample at t = 0 and every RECORD_EVERY steps.
+    let rows = csv_rows(
+        &out.join("receivers.csv"),
+        "time_s,rail_m,sleeper_m,ground_5m_m",
+    );
+    assert_eq!(rows.len() as u64, steps / RECORD_EVERY + 1);
+    assert!(rows.iter().all(|r| r.len() == 4), "ragged receivers.csv");
+    assert_eq!(rows[0], vec![0.0; 4], "the model starts at rest");
+    for (n, r) in rows.iter().enumerate() {
+        let t = n as f64 * RECORD_EVERY as f64 * dt;
+        assert!((r[0] - t).abs() < 2e-6, "row {n}: time {} vs {t}", r[0]);
+        assert!(r.iter().all(|c| c.is_finite()), "row {n}: {r:?}");
+    }
+
+    // summary.json receivers: in the case's order, peaks as in receivers.csv.
+    let receivers = v["receivers"].as_array().expect("receivers is a list");
+    let names: Vec<&str> = receivers
+        .iter()
+        .map(|r| r["name"].as_str().unwrap())
+        .collect();
+    assert_eq!(names, ["rail", "sleeper", "ground_5m"]);
+    let peak = |i: usize| -> (f64, f64) {
+        let r = &receivers[i];
+        let (d, u) = (number(r, "max_downward"), number(r, "max_upward"));
+        let col_d = rows.iter().map(|row| row[i + 1]).fold(0.0, f64::max);
+        let col_u = rows.iter().map(|row| -row[i + 1]).fold(0.0, f64::max);
+        assert!(close(d, col_d, 1e-5), "{}: {d} vs csv {col_d}", names[i]);
+        assert!(close(u, col_u, 1e-5), "{}: {u} vs csv {col_u}", names[i]);
+        (d, u)
+    };
+    let (rail, _) = peak(0);
+    let (sleeper, _) = peak(1);
+    let (ground_down, ground_up) = peak(2);
+
+    // The rail sits on the railpad spring above the sleeper: it deflects more than the
+    // sleeper, but not several times more with 150 MN/m pads on a soft subgrade.
+    assert!(sleeper > 0.0, "sleeper peak {sleeper}");
+    assert!(
+        rail > sleeper && rail < 3.0 * sleeper,
+        "rail peak {rail} m vs sleeper peak {sleeper} m"
+    );
+    // The rail's peak at mid-length is within the rail's envelope.
+    assert!(
+        rail <= down * (1.0 + 1e-5),
+        "rail receiver {rail} > max_downward {down}"
+    );
+    // The ground 5 m from the track centre moves much less than the rail.
+    let ground = ground_down.max(ground_up);
+    assert!(
+        ground < 0.3 * rail,
+        "ground at 5 m moves {ground} m, the rail {rail} m"
+    );
+
+    // envelope.csv: every rail node, its largest deflection at least max_downward.
+    let envelope = csv_rows(&out.join("envelope.csv"), "x_m,max_downward_m,max_upward_m");
+    let nodes = (LENGTH / RAIL_ELEMENT).round() as usize + 1;
+    assert_eq!(envelope.len(), nodes);
+    for (i, r) in envelope.iter().enumerate() {
+        assert!((r[0] - i as f64 * RAIL_ELEMENT).abs() < 1e-3, "{r:?}");
+        assert!(r[1] >= 0.0 && r[2] >= 0.0, "{r:?}");
+    }
+    let env_max = envelope.iter().map(|r| r[1]).fold(0.0, f64::max);
+    assert!(env_max >= down * (1.0 - 1e-5), "{env_max} vs {down}");
+    let x = number(&v, "max_downward_x");
+    let at = envelope
+        .iter()
+        .find(|r| (r[0] - x).abs() < 1e-3)
+        .unwrap_or_else(|| panic!("max_downward_x {x} is not a rail node"));
+    assert!(close(at[1], down, 1e-5), "{at:?} vs {down}");
+
+    // The surface series: steps 0, 50, 100, ... each a file, all in surface.pvd.
+    let series = v["surface_snapshots"].as_array().expect("a list");
+    assert_eq!(series.len() as u64, steps / SURFACE_EVERY + 1);
+    let pvd = std::fs::read_to_string(out.join("surface.pvd")).unwrap();
+    for (n, s) in series.iter().enumerate() {
+        let file = s["file"].as_str().unwrap();
+        let t = number(s, "time");
+        assert!(
+            (t - (n as u64 * SURFACE_EVERY) as f64 * dt).abs() < 1e-9,
+            "{s}"
+        );
+        assert!(out.join(file).is_file(), "{file} missing");
+        assert!(pvd.contains(file), "{file} not in surface.pvd");
+    }
+    let vtus = std::fs::read_dir(out.join("surface")).unwrap().count();
+    assert_eq!(vtus, series.len(), "files in surface/");
+
+    // The volume snapshot: at the step nearest 0.1 s.
+    let volumes = v["volume_snapshots"].as_array().expect("a list");
+    assert_eq!(volumes.len(), 1, "{volumes:?}");
+    assert_eq!(volumes[0]["file"], "volume_001.vtu");
+    let t = number(&volumes[0], "time");
+    assert!((t - VOLUME_TIME).abs() <= 0.5 * dt + 1e-12, "volume at {t}");
+    // Binary appended data after an XML header.
+    let vtu =
+        String::from_utf8_lossy(&std::fs::read(out.join("volume_001.vtu")).unwrap()).into_owned();
+    assert!(vtu.contains("VTKFile") && vtu.contains("displacement"));
+}
+
+// ---------------------------------------------------------------------------------------------
+// Bad input.
+
+/// `case_text` fails with exit code 1, no panic, nothing on stdout and every needle in the
+/// message, and writes no summary.
+fn expect_error(case_text: &str, needles: &[&str]) {
+    let dir = scratch(&format!("fem-bad-{:x}", fxhash(case_text)));
+    let (out, o) = fem_run(&dir, case_text, false);
+    assert_input_error(&o, needles);
+    assert!(!out.join("summary.json").exists());
+}
+
+#[test]
+fn element_size_too_coarse_for_the_shear_wavelength() {
+    expect_error(
+        &edit(SMALL, "element_size = 0.6", "element_size = 2.0"),
+        &[
+            "fem.layers[2].element_size = 2",
+            "soft clay",
+            "max_frequency",
+        ],
+    );
+}
+
+#[test]
+fn time_step_above_the_stable_step() {
+    expect_error(
+        &edit(
+            SMALL,
+            "duration = 0.15\n",
+            "duration = 0.15\ntime_step = 1.0\n",
+        ),
+        &["time_step = 1", "stable step"],
+    );
+}
+
+#[test]
+fn receiver_outside_the_mesh() {
+    expect_error(
+        &edit(SMALL, "x = 6.0\ny = 5.0", "x = 1000.0\ny = 5.0"),
+        &["receivers.ground_5m.x = 1000", "outside"],
+    );
+    expect_error(
+        &edit(
+            SMALL,
+            "kind = \"rail\"\nx = 6.0",
+            "kind = \"rail\"\nx = -1.0",
+        ),
+        &["receivers.rail.x = -1", "outside"],
+    );
+}
+
+#[test]
+fn overlapping_regions() {
+    let regions = "[[fem.regions]]\nname = \"left bank\"\nmin = [0.0, 3.0, 0.0]\n\
+        max = [6.0, 6.0, 0.6]\nvoid = true\n\n\
+        [[fem.regions]]\nname = \"right bank\"\nmin = [4.5, 3.0, 0.0]\n\
+        max = [12.0, 6.0, 0.6]\nyoungs_modulus = 50e6\npoisson_ratio = 0.3\n\
+        density = 1800.0\n\n[fem.rail]";
+    expect_error(
+        &edit(SMALL, "[fem.rail]", regions),
+        &["regions", "\"right bank\" overlaps region \"left bank\""],
+    );
+}
+
+#[test]
+fn train_longer_than_the_track_without_a_lead_in() {
+    let long = edit(
+        SMALL,
+        "{ position = 2.7, load = 180e3 }]",
+        "{ position = 2.7, load = 180e3 }, { position = 17.7, load = 180e3 }]",
+    );
+    expect_error(
+        &edit(&long, "lead_in = 2.0", "lead_in = 0.0"),
+        &["lead_in = 0", "longer than the model"],
+    );
+}
+
+#[test]
+fn bad_layer_materials() {
+    expect_error(
+        &edit(SMALL, "youngs_modulus = 20e6", "youngs_modulus = -20e6"),
+        &["fem.layers[2]", "youngs_modulus = -20000000"],
+    );
+    expect_error(
+        &edit(SMALL, "poisson_ratio = 0.45", "poisson_ratio = 0.5"),
+        &["fem.layers[2]", "poisson_ratio = 0.5"],
+    );
+    expect_error(
+        &edit(SMALL, "thickness = 2.0", "thickness = 0.0"),
+        &["fem.layers[2].thickness = 0"],
+    );
+}
+
+#[test]
+fn nan_speed() {
+    expect_error(
+        &edit(SMALL, "speed = 40.0", "speed = nan"),
+        &["fem.speed = NaN"],
+    );
+}
+
+#[test]
+fn unknown_key_in_fem() {
+    expect_error(
+        &edit(SMALL, "speed = 40.0\n", "speed = 40.0\nsped = 3\n"),
+        &["unknown field `sped`", "sped = 3"],
+    );
+}
+
+/// The layer and region tables flatten the material keys into themselves (serde's
+/// `flatten` with `deny_unknown_fields`): an unknown or misspelt key must still be rejected.
+#[test]
+fn unknown_key_in_a_layer_or_a_region() {
+    expect_error(
+        &edit(
+            SMALL,
+            "name = \"soft clay\"\n",
+            "name = \"soft clay\"\ncolour = \"red\"\n",
+        ),
+        &["unknown field `colour`"],
+    );
+    expect_error(
+        &edit(
+            SMALL,
+            "youngs_modulus = 20e6",
+            "youngs_modulos = 20e6\nyoungs_modulus = 20e6",
+        ),
+        &["unknown field `youngs_modulos`"],
+    );
+    let region = "[[fem.regions]]\nname = \"bank\"\nmin = [0.0, 3.0, 0.0]\n\
+        max = [12.0, 6.0, 0.6]\nyoungs_modulus = 50e6\npoisson_ratio = 0.3\n\
+        density = 1800.0\ncolour = 1\n\n[fem.rail]";
+    expect_error(
+        &edit(SMALL, "[fem.rail]", region),
+        &["unknown field `colour`"],
+    );
+}
+
+#[test]
+fn no_layers() {
+    let start = SMALL.find("[[fem.layers]]").unwrap();
+    let end = SMALL.find("[fem.rail]").unwrap();
+    let without = format!("{}{}", &SMALL[..start], &SMALL[end..]);
+    expect_error(&without, &["missing field `layers`"]);
+    expect_error(
+        &edit(&without, "[fem.mesh]", "layers = []\n\n[fem.mesh]"),
+        &["fem.layers is empty"],
+    );
+}
+
+#[test]
+fn missing_train() {
+    expect_error(
+        &edit(
+            SMALL,
+            "[train]\naxles = [{ position = 0.0, load = 180e3 }, { position = 2.7, load = 180e3 }]\n",
+            "",
+        ),
+        &["[train]"],
+    );
+}
+
+#[test]
+fn sleepers_holding_no_element_centre() {
+    // Sleepers 0.2 m wide centred on the nodes at 0.6, 1.2, ... m hold none of the centres
+    // of the 0.3 m elements (0.45, 0.75, ... m).
+    let case = edit(SMALL, "first = 0.45", "first = 0.6");
+    expect_error(
+        &edit(&case, "width = 0.3", "width = 0.2"),
+        &["sleepers.width = 0.2", "no element centre"],
+    );
+}
+
+#[test]
+fn unknown_stiffness_damping_or_base() {
+    expect_error(
+        &edit(
+            SMALL,
+            "stiffness_damping = \"shear\"",
+            "stiffness_damping = \"foo\"",
+        ),
+        &["fem.stiffness_damping = \"foo\"", "\"full\" or \"shear\""],
+    );
+    expect_error(
+        &edit(SMALL, "stiffness_damping = \"shear\"", "base = \"foo\""),
+        &["fem.base = \"foo\"", "\"fixed\" or \"absorbing\""],
+    );
+}

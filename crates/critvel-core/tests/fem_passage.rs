@@ -1,0 +1,173 @@
+//! A train passage over the coupled 3D model: quarter-car vehicles (eq. 6.17-6.18) at a low
+//! speed on a smooth rail load the track like their static wheel loads (the suspension is
+//! hardly excited), and the passage's checks (a train longer than the model without a
+//! lead-in, a receiver outside the mesh) are errors.
+
+use critvel_core::methods::fem::explicit::{Face, FemMaterial};
+use critvel_core::methods::fem::mesh::{LayerMesh, MeshSpec};
+use critvel_core::methods::fem::passage::{self, Passage, Receiver};
+use critvel_core::methods::fem::track_model::{
+    self, PadSpec, RailSpec, SleeperSpec, TrackModelSpec,
+};
+use critvel_core::methods::fem::vehicle::{QuarterCar, GRAVITY};
+use critvel_core::physics::soil::Material;
+
+const LENGTH: f64 = 12.0;
+
+fn spec() -> TrackModelSpec {
+    let ballast = Material::new(130e6, 0.3, 1800.0, 0.0).unwrap();
+    let soil = Material::new(40e6, 0.4, 1800.0, 0.0).unwrap();
+    TrackModelSpec {
+        mesh: MeshSpec {
+            length: LENGTH,
+            x_element: 0.3,
+            width: 5.0,
+            fine_width: 2.0,
+            y_element: 0.25,
+            y_element_max: 1.0,
+            y_breaks: Vec::new(),
+            stretch: 1.2,
+            layers: vec![
+                LayerMesh {
+                    thickness: 0.4,
+                    element_size: 0.2,
+                    material: 0,
+                },
+                LayerMesh {
+                    thickness: 3.0,
+                    element_size: 0.6,
+                    material: 1,
+                },
+            ],
+            regions: Vec::new(),
+        },
+        materials: vec![
+            FemMaterial::with_damping_ratio(ballast, 0.03, 5.0, 20.0),
+            FemMaterial::with_damping_ratio(soil, 0.03, 5.0, 20.0),
+        ],
+        base: Face::Fixed,
+        rail: RailSpec {
+            bending_stiffness: 6.45e6,
+            mass: 60.0,
+            element_length: 0.15,
+            y: 0.75,
+        },
+        pads: PadSpec {
+            stiffness: 150e6,
+            damping: 20e3,
+            spacing: 0.6,
+            first: 0.45,
+        },
+        sleepers: Some(SleeperSpec {
+            width: 0.3,
+            half_length: 1.25,
+            height: 0.2,
+            mass: 250.0,
+        }),
+        safety: 0.9,
+        substeps: None,
+        time_step: None,
+    }
+}
+
+/// A quarter car of a passenger coach carrying `load` (N) on its wheel.
+fn car(load: f64) -> QuarterCar {
+    let (bogie, wheel) = (1200.0, 850.0);
+    QuarterCar {
+        body_mass: load / GRAVITY - bogie - wheel,
+        bogie_mass: bogie,
+        wheel_mass: wheel,
+        secondary_stiffness: 2e5,
+        secondary_damping: 2e4,
+        primary_stiffness: 1e6,
+        primary_damping: 1e4,
+        hertz: 1e9,
+    }
+}
+
+/// Two wheels 2.5 m apart, 80 kN each, at 10 m/s, entering over a 3 m lead-in; the rail's
+/// peak deflection and its smallest contact force.
+fn passage(vehicles: bool) -> (f64, Option<(f64, f64)>) {
+    let mut model = track_model::build(&spec()).unwrap();
+    let load = 80e3;
+    let wheels = vec![(0.0, load), (2.5, load)];
+    let p = Passage {
+        speed: 10.0,
+        vehicles: if vehicles {
+            wheels.iter().map(|w| car(w.1)).collect()
+        } else {
+            Vec::new()
+        },
+        wheels,
+        start: 0.0,
+        ramp: 3.0,
+        duration: 0.9,
+    };
+    p.validate(LENGTH).unwrap();
+    p.check_step(model.track.rail().time_steps().1).unwrap();
+    let probe = Receiver::Rail { x: 6.0 }.locate(&model, "rail").unwrap();
+    let r = passage::run(&mut model, &p, &[probe], 1, |_, _| {}).unwrap();
+    let peak = r.histories[0].iter().copied().fold(0.0, f64::max);
+    (peak, r.contact)
+}
+
+#[test]
+fn slow_quarter_cars_load_the_track_like_their_static_wheel_loads() {
+    let (constant, none) = passage(false);
+    let (cars, contact) = passage(true);
+    assert!(none.is_none());
+    let (lo, hi) = contact.expect("the wheels reach the model");
+    eprintln!(
+        "rail peak: constant loads {:.4} mm, quarter cars {:.4} mm; contact force {:.1}-{:.1} kN",
+        constant * 1e3,
+        cars * 1e3,
+        lo / 1e3,
+        hi / 1e3
+    );
+    assert!(constant > 1e-4, "the rail deflects: {constant}");
+    // The smooth hand-over and a smooth rail leave the suspension nearly at rest: the
+    // contact force stays within 5 % of the 80 kN wheel load, the rail within 2 %.
+    assert!(lo > 0.95 * 80e3 && hi < 1.05 * 80e3, "{lo} {hi}");
+    assert!((cars / constant - 1.0).abs() < 0.02, "{cars} vs {constant}");
+}
+
+#[test]
+fn a_long_train_needs_a_lead_in_and_receivers_must_lie_in_the_mesh() {
+    let p = Passage {
+        speed: 10.0,
+        wheels: vec![(0.0, 80e3), (30.0, 80e3)],
+        start: 0.0,
+        ramp: 0.0,
+        duration: 1.0,
+        vehicles: Vec::new(),
+    };
+    let Err(e) = p.validate(LENGTH) else {
+        panic!("a 30 m train on a 12 m model without a lead-in must be refused")
+    };
+    assert!(e.name.contains("lead_in"), "{e}");
+    let model = track_model::build(&spec()).unwrap();
+    for (r, key) in [
+        (Receiver::Rail { x: 20.0 }, "x"),
+        (
+            Receiver::Ground {
+                x: 6.0,
+                y: 9.0,
+                z: 0.0,
+            },
+            "y",
+        ),
+        (
+            Receiver::Ground {
+                x: 6.0,
+                y: 0.0,
+                z: 5.0,
+            },
+            "z",
+        ),
+    ] {
+        let Err(e) = r.locate(&model, "probe") else {
+            panic!("{r:?} lies outside the mesh")
+        };
+        assert!(e.name.ends_with(&format!("probe.{key}")), "{e}");
+    }
+}
