@@ -628,7 +628,7 @@ fn vehicles(v: &VehicleSection, wheels: &[(f64, f64)]) -> Result<Vec<QuarterCar>
         .enumerate()
         .map(|(i, &(_, load))| {
             let body = load / GRAVITY - bogie - wheel;
-            if !(body > 0.0) {
+            if body.is_nan() || body <= 0.0 {
                 bail!(
                     "fem.vehicles: wheel {} carries {load:.0} N, less than the weight of its bogie and wheel masses ({:.0} N): lower bogie_mass or wheel_mass",
                     i + 1,
