@@ -20,7 +20,7 @@ use super::{daf::train, positive, Case};
 pub struct FemSection {
     /// Train speed (m/s).
     pub speed: f64,
-    /// Simulated time (s); default: until the last axle has left the model.
+    /// Simulated time (s); default: until the end of the train has left the model.
     pub duration: Option<f64>,
     /// Position of the front of the train at t = 0 (m along the model), default 0.
     pub start: Option<f64>,
@@ -331,6 +331,9 @@ pub fn fem_case(case: &Case) -> Result<FemCase> {
     };
     if let Some(dt) = f.time_step {
         positive("fem.time_step", dt)?;
+        if f.substeps.is_some() {
+            bail!("fem.time_step = {dt}: give either time_step (the soil's step) or substeps (the soil's step in rail steps), not both");
+        }
     }
     let max_frequency = positive("fem.max_frequency", f.max_frequency.unwrap_or(10.0))?;
     let per_wavelength = positive(
@@ -346,6 +349,9 @@ pub fn fem_case(case: &Case) -> Result<FemCase> {
     if f.layers.is_empty() {
         bail!("fem.layers is empty: give the meshed layers, top (ballast) to the base, each with thickness and element_size");
     }
+    // The far field across is meshed up to this size (default: the largest layer's).
+    let largest = f.layers.iter().map(|l| l.element_size).fold(0.0, f64::max);
+    let y_element_max = f.mesh.y_element_max.unwrap_or(largest);
     let mut materials = Vec::new();
     let mut layers = Vec::new();
     let mut layer_names = Vec::new();
@@ -354,7 +360,14 @@ pub fn fem_case(case: &Case) -> Result<FemCase> {
         positive(&format!("{loc}.thickness"), l.thickness)?;
         positive(&format!("{loc}.element_size"), l.element_size)?;
         let m = material(&loc, &l.material, frequencies, stiffness_damping)?;
-        resolves(&loc, l, &m, f.mesh.x_element, max_frequency, per_wavelength)?;
+        let name = l.name.clone().unwrap_or_else(|| loc.clone());
+        let mut sizes = vec![
+            (format!("{loc}.element_size"), l.element_size),
+            ("fem.mesh.x_element".to_string(), f.mesh.x_element),
+            ("fem.mesh.y_element".to_string(), f.mesh.y_element),
+        ];
+        sizes.push(("fem.mesh.y_element_max".to_string(), y_element_max));
+        resolves(&name, &m, &sizes, max_frequency, per_wavelength)?;
         materials.push(m);
         layers.push(LayerMesh {
             thickness: l.thickness,
@@ -371,13 +384,28 @@ pub fn fem_case(case: &Case) -> Result<FemCase> {
             finite(&format!("{loc}.max[{}]", a + 1), r.max[a])?;
         }
         let index = if r.void.unwrap_or(false) {
-            let given = &r.material;
-            if given.youngs_modulus.is_some() || given.density.is_some() {
-                bail!("{loc}: a void region has no material keys");
+            let g = &r.material;
+            let keys = [
+                g.youngs_modulus,
+                g.poisson_ratio,
+                g.density,
+                g.damping,
+                g.rayleigh_alpha,
+                g.rayleigh_beta,
+            ];
+            if keys.iter().any(Option::is_some) {
+                bail!("{loc}: a void region has no material keys (youngs_modulus, poisson_ratio, density, damping, rayleigh_alpha, rayleigh_beta)");
             }
             VOID
         } else {
-            materials.push(material(&loc, &r.material, frequencies, stiffness_damping)?);
+            let m = material(&loc, &r.material, frequencies, stiffness_damping)?;
+            let name = r.name.clone().unwrap_or_else(|| loc.clone());
+            let sizes = [
+                ("fem.mesh.x_element".to_string(), f.mesh.x_element),
+                ("fem.mesh.y_element".to_string(), f.mesh.y_element),
+            ];
+            resolves(&name, &m, &sizes, max_frequency, per_wavelength)?;
+            materials.push(m);
             (materials.len() - 1) as u16
         };
         regions.push(Region {
@@ -391,14 +419,13 @@ pub fn fem_case(case: &Case) -> Result<FemCase> {
         });
     }
     let m = &f.mesh;
-    let largest = f.layers.iter().map(|l| l.element_size).fold(0.0, f64::max);
     let mesh = MeshSpec {
         length: positive("fem.mesh.length", m.length)?,
         x_element: positive("fem.mesh.x_element", m.x_element)?,
         width: positive("fem.mesh.width", m.width)?,
         fine_width: positive("fem.mesh.fine_width", m.fine_width.unwrap_or(3.0))?,
         y_element: positive("fem.mesh.y_element", m.y_element)?,
-        y_element_max: positive("fem.mesh.y_element_max", m.y_element_max.unwrap_or(largest))?,
+        y_element_max: positive("fem.mesh.y_element_max", y_element_max)?,
         y_breaks: Vec::new(),
         stretch: m.stretch.unwrap_or(1.2),
         layers,
@@ -480,7 +507,7 @@ pub fn fem_case(case: &Case) -> Result<FemCase> {
         .validate(length)
         .map_err(|e| anyhow!("{}", e.within("fem")))?;
 
-    // Receivers: default the rail, the sleeper and the ground beside the track at mid-length.
+    // Receivers: by default the rail and the sleeper at mid-length.
     let entries = f.receivers.clone().unwrap_or_else(|| {
         vec![
             ReceiverEntry {
@@ -652,26 +679,21 @@ fn vehicles(v: &VehicleSection, wheels: &[(f64, f64)]) -> Result<Vec<QuarterCar>
         .collect()
 }
 
-/// Checks that the layer's elements (its `element_size` with depth, `x_element` along the
-/// track) resolve the shear wavelength c_s / f_max with `per_wavelength` elements.
+/// Checks that element sizes `sizes` (key, m) resolve the shear wavelength c_s / f_max of
+/// material `m` (of the layer or region `name`) with `per_wavelength` elements.
 fn resolves(
-    loc: &str,
-    layer: &FemLayerEntry,
+    name: &str,
     m: &FemMaterial,
-    x_element: f64,
+    sizes: &[(String, f64)],
     max_frequency: f64,
     per_wavelength: f64,
 ) -> Result<()> {
-    let allowed = m.elastic.shear_wave_speed() / (max_frequency * per_wavelength);
-    for (key, size) in [
-        (format!("{loc}.element_size"), layer.element_size),
-        ("fem.mesh.x_element".to_string(), x_element),
-    ] {
-        if size > allowed * (1.0 + 1e-9) {
+    let wavelength = m.elastic.shear_wave_speed() / max_frequency;
+    let allowed = wavelength / per_wavelength;
+    for (key, size) in sizes {
+        if *size > allowed * (1.0 + 1e-9) {
             bail!(
-                "{key} = {size} m cannot resolve {}: its shear wavelength at fem.max_frequency = {max_frequency} Hz is {:.3} m, which needs elements of at most {allowed:.3} m ({per_wavelength} per wavelength)",
-                layer.name.as_deref().unwrap_or(loc),
-                m.elastic.shear_wave_speed() / max_frequency
+                "{key} = {size} m cannot resolve {name}: its shear wavelength at fem.max_frequency = {max_frequency} Hz is {wavelength:.3} m, which needs elements of at most {allowed:.3} m ({per_wavelength} per wavelength)"
             );
         }
     }

@@ -67,7 +67,7 @@ pub struct TrackModelSpec {
     pub sleepers: Option<SleeperSpec>,
     /// Safety factor on the stable steps, in (0, 1].
     pub safety: f64,
-    /// Rail substeps per soil step (default: as many as the soil's step allows).
+    /// Rail substeps per soil step (default: the fewest within the rail's stable step).
     pub substeps: Option<usize>,
     /// The soil's step given by hand (s); an error above the stable step.
     pub time_step: Option<f64>,
@@ -135,8 +135,22 @@ pub fn build(spec: &TrackModelSpec) -> Result<TrackModel, ParameterError> {
                 format!("must reach beyond the rail at {} m", r.y),
             ));
         }
-        // The sleepers' material: the ballast's constants, density set after meshing.
-        materials.push(materials[ballast]);
+        if s.height > mesh_spec.layers[0].thickness + 1e-9 {
+            return Err(ParameterError::new(
+                "sleepers.height",
+                s.height,
+                format!(
+                    "must not exceed the top layer (the ballast, {} m): the sleepers are embedded in it",
+                    mesh_spec.layers[0].thickness
+                ),
+            ));
+        }
+        // The sleepers' material: every node of its elements is in a rigid body, so their
+        // stiffness never acts; a millionth of the ballast's keeps them out of the stable
+        // step. The density (set after meshing) gives the sleeper's mass.
+        let mut sleeper = materials[ballast];
+        sleeper.elastic.youngs_modulus *= 1e-6;
+        materials.push(sleeper);
         let material = (materials.len() - 1) as u16;
         for (i, &x) in pad_x.iter().enumerate() {
             mesh_spec.regions.push(Region {
@@ -222,7 +236,13 @@ pub fn build(spec: &TrackModelSpec) -> Result<TrackModel, ParameterError> {
         .nodes()
         .iter()
         .position(|&y| (y - r.y).abs() < 1e-9)
-        .ok_or_else(|| ParameterError::new("rail.y", r.y, "is not a node across the mesh"))?;
+        .ok_or_else(|| {
+            ParameterError::new(
+                "rail.y",
+                r.y,
+                "is not a node across the mesh: the rail must lie within mesh.fine_width",
+            )
+        })?;
     let mut bodies = Vec::with_capacity(pad_x.len());
     for (n, &x) in pad_x.iter().enumerate() {
         let nodes = if spec.sleepers.is_some() {
@@ -248,14 +268,9 @@ pub fn build(spec: &TrackModelSpec) -> Result<TrackModel, ParameterError> {
         };
         bodies.push(soil.add_rigid_body(nodes)?);
     }
-    let rail_elements = (length / r.element_length).round() as usize;
-    if ((rail_elements as f64) * r.element_length - length).abs() > 1e-6 {
-        return Err(ParameterError::new(
-            "rail.element_length",
-            r.element_length,
-            format!("must divide the model length {length} m"),
-        ));
-    }
+    // The rail spans whole elements from x = 0, ending at most one element before the end
+    // (where the loads have left through the lead-in).
+    let rail_elements = (length / r.element_length + 1e-9).floor() as usize;
     let mut rail = RailBeam::new(
         rail_elements,
         r.element_length,
