@@ -171,3 +171,47 @@ fn a_long_train_needs_a_lead_in_and_receivers_must_lie_in_the_mesh() {
         assert!(e.name.ends_with(&format!("probe.{key}")), "{e}");
     }
 }
+
+#[test]
+fn void_beside_the_ballast_stays_at_rest_and_the_track_still_deflects() {
+    use critvel_core::methods::fem::explicit::VOID;
+    use critvel_core::methods::fem::mesh::Region;
+    let mut s = spec();
+    s.mesh.regions.push(Region {
+        name: "air".into(),
+        min: [0.0, 1.5, 0.0],
+        max: [LENGTH, 5.0, 0.4],
+        material: VOID,
+    });
+    let mut model = track_model::build(&s).unwrap();
+    let p = Passage {
+        speed: 10.0,
+        wheels: vec![(0.0, 80e3)],
+        start: 3.5,
+        ramp: 3.0,
+        duration: 0.1,
+        vehicles: Vec::new(),
+    };
+    let probe = Receiver::Rail { x: 4.5 }.locate(&model, "rail").unwrap();
+    let r = passage::run(&mut model, &p, &[probe], 1, |_, _| {}).unwrap();
+    assert!(r.histories[0].iter().any(|&w| w > 1e-5));
+    // Nodes above the ground beside the ballast (y > 1.5 m, z < 0.4 m) touch void only.
+    let soil = model.track.soil();
+    let g = soil.grid();
+    let (x, y, z) = (g.x.nodes(), g.y.nodes(), g.z.nodes());
+    let mut checked = 0;
+    for k in 0..z.len() {
+        for j in 0..y.len() {
+            for i in 0..x.len() {
+                if y[j] > 1.5 + 1e-9 && z[k] < 0.4 - 1e-9 {
+                    let n = g.node(i, j, k);
+                    assert!(soil.displacements()[3 * n..3 * n + 3]
+                        .iter()
+                        .all(|&u| u == 0.0));
+                    checked += 1;
+                }
+            }
+        }
+    }
+    assert!(checked > 100, "{checked}");
+}

@@ -339,7 +339,7 @@ impl Explicit {
             shapes,
             element_shape,
             constants,
-            element_material,
+            element_material: element_material.clone(),
             mass,
             alpha_mass,
             dashpot: vec![0.0; 3 * g.node_count()],
@@ -353,6 +353,7 @@ impl Explicit {
             stable,
             time: 0.0,
             steps: 0,
+            // Rows of void elements only carry no force and are left out.
             colour_rows: std::array::from_fn(|colour| {
                 (0..ez)
                     .filter(|k| k % 2 == colour / 2)
@@ -360,6 +361,12 @@ impl Explicit {
                         (0..ey)
                             .filter(move |j| j % 2 == colour % 2)
                             .map(move |j| (j, k))
+                    })
+                    .filter(|&(j, k)| {
+                        let first = g.element(0, j, k);
+                        element_material[first..first + ex]
+                            .iter()
+                            .any(|&m| m != void)
                     })
                     .collect()
             }),
