@@ -8,7 +8,6 @@ use anyhow::Result;
 use critvel_core::methods::fem::passage::{PassageResult, Receiver};
 use plotters::style::RGBColor;
 
-use super::snapshots::fem_title;
 use crate::case::fem::FemCase;
 use crate::output::plot::{Curve, LineChart};
 
@@ -38,13 +37,12 @@ pub(super) fn rail_history(fem: &FemCase, result: &PassageResult, out: &Path) ->
         let pad = 0.08 * ((hi - lo) * 1e3).max(1e-6);
         charts.push(LineChart {
             title: format!(
-                "{}: {what}, {:.1} m/s ({:.0} km/h)",
-                fem_title(fem),
+                "{what} receivers, {:.1} m/s ({:.0} km/h)",
                 fem.passage.speed,
                 3.6 * fem.passage.speed
             ),
             x_label: "time (s)".into(),
-            y_label: "vertical displacement (mm, down +)".into(),
+            y_label: "displacement (mm, down +)".into(),
             x_range: (0.0, result.times.last().copied().unwrap_or(1.0).max(1e-6)),
             y_range: (lo * 1e3 - pad, hi * 1e3 + pad),
             curves: chosen

@@ -206,7 +206,7 @@ impl Snapshots {
 }
 
 /// A short title for figures: the case title or "critvel fem".
-pub(super) fn fem_title(fem: &FemCase) -> String {
+fn fem_title(fem: &FemCase) -> String {
     fem.title.clone().unwrap_or_else(|| "critvel fem".into())
 }
 
