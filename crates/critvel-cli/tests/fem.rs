@@ -515,3 +515,36 @@ fn unknown_stiffness_damping_or_base() {
         &["fem.base = \"foo\"", "\"fixed\" or \"absorbing\""],
     );
 }
+
+#[test]
+fn gravity_preload_writes_the_self_weight_state() {
+    // The small case with `gravity = true` and quarter cars: the self-weight state is solved
+    // and written (gravity.vtu) and the rail settles under it by a plausible amount (the exact
+    // check of the self-weight solution is the oedometer column of the core's fem_static
+    // tests).
+    let case = edit(
+        SMALL,
+        "record_every = 4",
+        "record_every = 4\ngravity = true",
+    );
+    let case = edit(
+        &case,
+        "[fem.mesh]",
+        "[fem.vehicles]\npreset = \"alfa-pendular\"\n\n[fem.mesh]",
+    );
+    let (out, o) = fem_run(&scratch("fem-gravity"), &case, true);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let v: Value = serde_json::from_str(&stdout(&o)).unwrap();
+    assert!(out.join("gravity.vtu").is_file());
+    let g = &v["self_weight"];
+    let settlement = number(g, "rail_settlement_mean");
+    assert!(
+        settlement > 1e-4 && settlement < 0.1,
+        "rail settlement under self-weight {settlement}"
+    );
+    assert!(number(g, "iterations") > 0.0 && number(g, "residual") < 1e-6);
+    // Quarter cars: contact forces reported, no loss of contact on a smooth rail.
+    let veh = &v["vehicles"];
+    assert_eq!(veh["loss_of_contact"], Value::Bool(false), "{veh}");
+    assert!(number(veh, "contact_force_min") > 0.5 * 90e3, "{veh}");
+}

@@ -135,3 +135,66 @@ fn layered_block_under_a_patch_matches_the_thin_layer_series() {
         sol.iterations, sol.residual
     );
 }
+
+#[test]
+fn self_weight_of_a_confined_column_with_a_rigid_plate_matches_the_oedometer() {
+    // A 1 m x 1 m column, 6 m deep, rollers on the four sides (laterally confined), fixed
+    // base, the top nodes one rigid plate carrying 10 kN more: the settlement of the top is
+    // rho g H^2 / (2 M) + q H / M with M = lambda + 2 mu the constrained modulus.
+    use critvel_core::methods::fem::vehicle::GRAVITY;
+    let soil = Material::new(30e6, 0.45, 1800.0, 0.0).unwrap();
+    let (h, width) = (6.0, 1.0);
+    let grid = Grid {
+        x: Axis::uniform(0.0, width, 2).unwrap(),
+        y: Axis::uniform(0.0, width, 2).unwrap(),
+        z: Axis::uniform(0.0, h, 12).unwrap(),
+    };
+    let n = grid.element_count();
+    let model = Model {
+        grid: grid.clone(),
+        materials: vec![FemMaterial::undamped(soil)],
+        element_material: vec![0; n],
+        faces: Faces {
+            x_min: Face::Roller,
+            x_max: Face::Roller,
+            y_min: Face::Roller,
+            y_max: Face::Roller,
+            z_min: Face::Free,
+            z_max: Face::Fixed,
+        },
+    };
+    let mut explicit = Explicit::new(&model, 0.9).unwrap();
+    let top: Vec<usize> = (0..3)
+        .flat_map(|j| (0..3).map(move |i| (i, j)))
+        .map(|(i, j)| grid.node(i, j, 0))
+        .collect();
+    let plate = explicit.add_rigid_body(top.clone()).unwrap();
+    let extra = 10e3;
+    let mut load: Vec<f64> = explicit
+        .masses()
+        .iter()
+        .flat_map(|&m| [0.0, 0.0, m * GRAVITY])
+        .collect();
+    load[3 * explicit.body_nodes(plate)[0] + 2] += extra;
+    let s = solve_static(&explicit, &load, 1e-10, 10_000).unwrap();
+    let m = soil.lame_lambda() + 2.0 * soil.shear_modulus();
+    let exact = soil.density * GRAVITY * h * h / (2.0 * m) + extra / (width * width) * h / m;
+    let corners: Vec<f64> = top.iter().map(|&n| s.displacement[3 * n + 2]).collect();
+    eprintln!(
+        "top settlement {:.6e} m (all plate nodes equal: {}), oedometer {exact:.6e} m, {} iterations",
+        corners[0],
+        corners.iter().all(|&u| u == corners[0]),
+        s.iterations
+    );
+    assert!(
+        corners.iter().all(|&u| u == corners[0]),
+        "the plate is rigid"
+    );
+    // Linear elements are exact for the linear part; the quadratic self-weight part is
+    // nodally exact in 1D too.
+    assert!(
+        (corners[0] / exact - 1.0).abs() < 1e-6,
+        "{} vs {exact}",
+        corners[0]
+    );
+}

@@ -46,6 +46,8 @@ pub struct FemSection {
     pub elements_per_wavelength: Option<f64>,
     /// Receiver samples every this many soil steps, default 1.
     pub record_every: Option<usize>,
+    /// Also compute the static state under self-weight (gravity preload), default false.
+    pub gravity: Option<bool>,
     pub mesh: MeshSection,
     /// Meshed layers, top (the ballast) to the base.
     pub layers: Vec<FemLayerEntry>,
@@ -240,6 +242,7 @@ pub struct FemCase {
     pub contour_time: f64,
     pub max_frequency: f64,
     pub elements_per_wavelength: f64,
+    pub gravity: bool,
 }
 
 fn finite(key: &str, v: f64) -> Result<f64> {
@@ -611,6 +614,7 @@ pub fn fem_case(case: &Case) -> Result<FemCase> {
         contour_time,
         max_frequency,
         elements_per_wavelength: per_wavelength,
+        gravity: f.gravity.unwrap_or(false),
     })
 }
 

@@ -47,6 +47,19 @@ pub fn run(case_path: &Path, case: &Case, out: &Path, json: bool) -> Result<()> 
         .map_err(|e| anyhow!("{e}"))?;
     std::fs::create_dir_all(out)
         .map_err(|e| anyhow!("cannot create output folder {}: {e}", out.display()))?;
+    let gravity = if fem.gravity {
+        let s = track_model::self_weight(&model, 1e-8)
+            .map_err(|e| anyhow!("the self-weight state: {e}"))?;
+        snapshots::write_volume(
+            &model,
+            s.displacement.as_slice(),
+            None,
+            &out.join("gravity.vtu"),
+        )?;
+        Some(s)
+    } else {
+        None
+    };
     let mut snaps = Snapshots::new(&fem, &model, out)?;
     let setup = start.elapsed().as_secs_f64();
 
@@ -79,9 +92,11 @@ pub fn run(case_path: &Path, case: &Case, out: &Path, json: bool) -> Result<()> 
         stepping,
         peak_memory: peak_memory(),
     };
-    let summary = summary::summary(case_path, case, &fem, &model, &result, &snaps, &stats);
+    let summary = summary::summary(
+        case_path, case, &fem, &model, &result, &snaps, &stats, &gravity,
+    );
     emit_summary(out, &summary, json, || {
-        summary::report(case, &fem, &model, &result, &stats, out)
+        summary::report(case, &fem, &model, &result, &stats, &gravity, out)
     })?;
     Ok(())
 }

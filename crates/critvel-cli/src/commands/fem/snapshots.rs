@@ -101,7 +101,9 @@ impl Snapshots {
             && due(self.volume_times[self.volumes.len()])
         {
             let name = format!("volume_{:03}.vtu", self.volumes.len() + 1);
-            match write_volume(model, &self.out.join(&name)) {
+            let soil = model.track.soil();
+            let path = self.out.join(&name);
+            match write_volume(model, soil.displacements(), Some(soil.velocities()), &path) {
                 Ok(()) => self.volumes.push((time, name)),
                 Err(e) => {
                     self.error = Some(e);
@@ -210,35 +212,41 @@ fn fem_title(fem: &FemCase) -> String {
     fem.title.clone().unwrap_or_else(|| "critvel fem".into())
 }
 
-/// The whole model: displacements and velocities (VTK frame, z up) on the nodes, each
-/// element's material (-1 for void) on the cells.
-fn write_volume(model: &TrackModel, path: &Path) -> Result<()> {
-    let soil = model.track.soil();
-    let g = soil.grid();
+/// The whole model: displacements `u` (and velocities `v`) in VTK's frame (z up) on the
+/// nodes, each element's material (-1 for void) on the cells.
+pub(super) fn write_volume(
+    model: &TrackModel,
+    u: &[f64],
+    v: Option<&[f64]>,
+    path: &Path,
+) -> Result<()> {
+    let g = model.track.soil().grid();
     let flip = |w: &[f64]| -> Vec<f64> { w.chunks(3).flat_map(|c| [c[0], c[1], -c[2]]).collect() };
-    let (u, v) = (flip(soil.displacements()), flip(soil.velocities()));
+    let u = flip(u);
+    let v = v.map(flip);
     let material: Vec<f64> = model
         .element_material
         .iter()
         .map(|&m| if m == VOID { -1.0 } else { m as f64 })
         .collect();
+    let mut points = vec![Field {
+        name: "displacement",
+        components: 3,
+        values: &u,
+    }];
+    if let Some(v) = &v {
+        points.push(Field {
+            name: "velocity",
+            components: 3,
+            values: v,
+        });
+    }
     vtu::write_volume(
         path,
         g.x.nodes(),
         g.y.nodes(),
         g.z.nodes(),
-        &[
-            Field {
-                name: "displacement",
-                components: 3,
-                values: &u,
-            },
-            Field {
-                name: "velocity",
-                components: 3,
-                values: &v,
-            },
-        ],
+        &points,
         &[Field {
             name: "material",
             components: 1,

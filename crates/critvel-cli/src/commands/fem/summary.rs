@@ -4,7 +4,7 @@ use std::fmt::Write as _;
 use std::path::Path;
 
 use critvel_core::methods::fem::passage::PassageResult;
-use critvel_core::methods::fem::track_model::TrackModel;
+use critvel_core::methods::fem::track_model::{SelfWeight, TrackModel};
 use serde_json::{json, Value};
 
 use super::snapshots::Snapshots;
@@ -12,6 +12,10 @@ use super::RunStats;
 use crate::case::fem::FemCase;
 use crate::case::Case;
 use crate::output::json_number;
+
+fn mean(v: &[f64]) -> f64 {
+    v.iter().sum::<f64>() / v.len().max(1) as f64
+}
 
 /// Soil element updates per second of the time loop.
 fn updates_per_second(model: &TrackModel, result: &PassageResult, stats: &RunStats) -> f64 {
@@ -26,6 +30,7 @@ pub(super) fn summary(
     result: &PassageResult,
     snaps: &Snapshots,
     stats: &RunStats,
+    gravity: &Option<SelfWeight>,
 ) -> Value {
     let soil = model.track.soil();
     let g = soil.grid();
@@ -91,6 +96,13 @@ pub(super) fn summary(
                 "loss_of_contact": lo <= 0.0,
             }),
         },
+        "self_weight": gravity.as_ref().map(|s| json!({
+            "file": "gravity.vtu",
+            "rail_settlement_mean": mean(&s.rail),
+            "largest_settlement": s.displacement.iter().skip(2).step_by(3).copied().fold(0.0, f64::max),
+            "iterations": s.iterations,
+            "residual": s.residual,
+        })),
         "receivers": receivers,
         "surface_snapshots": files(&snaps.series),
         "volume_snapshots": files(&snaps.volumes),
@@ -108,6 +120,7 @@ pub(super) fn report(
     model: &TrackModel,
     result: &PassageResult,
     stats: &RunStats,
+    gravity: &Option<SelfWeight>,
     out: &Path,
 ) -> String {
     let soil = model.track.soil();
@@ -172,6 +185,14 @@ pub(super) fn report(
             } else {
                 ""
             }
+        );
+    }
+    if let Some(g) = gravity {
+        let _ = writeln!(
+            s,
+            "  self-weight (gravity.vtu): rail settles {:.3} mm on average ({} CG iterations); the train's displacements above are relative to it",
+            mean(&g.rail) * 1e3,
+            g.iterations
         );
     }
     let e = &result.energy;

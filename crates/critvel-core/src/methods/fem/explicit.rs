@@ -428,6 +428,35 @@ impl Explicit {
         &self.bodies[b].nodes
     }
 
+    /// A field (3 per node) onto the rigid bodies' coordinates: per body and component the
+    /// sum over its nodes at its first node, zero at the others (and zero where the body's
+    /// component is constrained). With [`Self::expand_bodies`] it gives the stiffness of the
+    /// constrained system, E^T K E.
+    pub fn reduce_bodies(&self, v: &mut [f64]) {
+        for body in &self.bodies {
+            for c in 0..3 {
+                let mut sum = 0.0;
+                for &n in &body.nodes {
+                    sum += v[3 * n + c];
+                    v[3 * n + c] = 0.0;
+                }
+                v[3 * body.nodes[0] + c] = if body.fixed[c] { 0.0 } else { sum };
+            }
+        }
+    }
+
+    /// The bodies' coordinates (at their first nodes) copied to all their nodes.
+    pub fn expand_bodies(&self, v: &mut [f64]) {
+        for body in &self.bodies {
+            for c in 0..3 {
+                let value = v[3 * body.nodes[0] + c];
+                for &n in &body.nodes {
+                    v[3 * n + c] = value;
+                }
+            }
+        }
+    }
+
     /// Whether component `c` of rigid body `b` is constrained.
     pub fn body_fixed(&self, b: usize, c: usize) -> bool {
         self.bodies[b].fixed[c]

@@ -1,6 +1,7 @@
 //! Static solutions of the finite-element model, K u = f, by the conjugate-gradient method
 //! with a Jacobi preconditioner on the matrix-free stiffness of [`super::explicit::Explicit`]
-//! (for static checks and, later, the gravity preload before a train arrives).
+//! (static checks and the self-weight state). Rigid bodies (sleepers) are honoured: the
+//! iteration runs on the constrained system E^T K E, E copying a body's motion to its nodes.
 
 use super::explicit::Explicit;
 use crate::error::ParameterError;
@@ -16,7 +17,8 @@ pub struct StaticSolution {
     pub residual: f64,
 }
 
-/// Solves K u = `load` (N, 3 per node; constrained DOFs ignored) to the relative residual
+/// Solves K u = `load` (N, 3 per node; constrained DOFs ignored; a rigid body takes the sum of
+/// its nodes' loads) to the relative residual
 /// `tolerance`, at most `max_iterations`; an error when it does not converge (a model without
 /// enough supports is singular).
 pub fn solve_static(
@@ -25,14 +27,17 @@ pub fn solve_static(
     tolerance: f64,
     max_iterations: usize,
 ) -> Result<StaticSolution, ParameterError> {
+    // Onto the free coordinates: constrained DOFs zero, each body's sum at its first node.
     let free = |v: &mut [f64]| {
         for (x, &fixed) in v.iter_mut().zip(model.constrained()) {
             if fixed {
                 *x = 0.0;
             }
         }
+        model.reduce_bodies(v);
     };
-    let diag = model.stiffness_diagonal();
+    let mut diag = model.stiffness_diagonal();
+    free(&mut diag);
     let mut r = load.to_vec();
     free(&mut r);
     let norm_f = dot(&r, &r).sqrt();
@@ -54,8 +59,11 @@ pub fn solve_static(
     free(&mut z);
     let mut p = z.clone();
     let mut rz = dot(&r, &z);
+    let mut full = vec![0.0; load.len()];
     for it in 1..=max_iterations {
-        let mut kp = model.stiffness_times(&p);
+        full.copy_from_slice(&p);
+        model.expand_bodies(&mut full);
+        let mut kp = model.stiffness_times(&full);
         free(&mut kp);
         let step = rz / dot(&p, &kp);
         for i in 0..u.len() {
@@ -64,6 +72,7 @@ pub fn solve_static(
         }
         let residual = dot(&r, &r).sqrt() / norm_f;
         if residual <= tolerance {
+            model.expand_bodies(&mut u);
             return Ok(StaticSolution {
                 displacement: u,
                 iterations: it,

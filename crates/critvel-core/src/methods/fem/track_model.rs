@@ -17,6 +17,8 @@ use super::beam::RailBeam;
 use super::coupled::{CoupledTrack, Railpad};
 use super::explicit::{Explicit, Face, Faces, FemMaterial, Model};
 use super::mesh::{self, MeshSpec, Region};
+use super::statics::solve_static;
+use super::vehicle::GRAVITY;
 use crate::error::{non_negative, positive, ParameterError};
 
 /// The rail of the half model (one rail).
@@ -85,6 +87,51 @@ pub struct TrackModel {
     /// Each element's material: an index into the spec's materials (then the sleepers'), or
     /// [`super::explicit::VOID`].
     pub element_material: Vec<u16>,
+    /// Rail mass (kg/m) and railpad stiffness (N/m), for the self-weight state.
+    pub rail_mass: f64,
+    pub pad_stiffness: f64,
+}
+
+/// The static state under self-weight (the gravity preload).
+#[derive(Debug, Clone, PartialEq)]
+pub struct SelfWeight {
+    /// Soil displacements (m, 3 per node, z downward).
+    pub displacement: Vec<f64>,
+    /// The rail's settlement at each railpad (m): its sleeper's plus the pad's compression
+    /// under the rail's weight.
+    pub rail: Vec<f64>,
+    pub iterations: usize,
+    pub residual: f64,
+}
+
+/// The static equilibrium of the model under its own weight (soil, sleepers, the rail's
+/// weight shared equally by the railpads), by conjugate gradients on the constrained system
+/// ([`super::statics::solve_static`]) to the relative residual `tolerance`. The model is
+/// linear: a train's response does not depend on this state and the dynamic run starts from
+/// rest; the total displacement is this plus the train's.
+pub fn self_weight(model: &TrackModel, tolerance: f64) -> Result<SelfWeight, ParameterError> {
+    let soil = model.track.soil();
+    let mut load: Vec<f64> = soil
+        .masses()
+        .iter()
+        .flat_map(|&m| [0.0, 0.0, m * GRAVITY])
+        .collect();
+    let pads = model.track.pads();
+    let per_pad = model.rail_mass * GRAVITY * model.track.rail().length() / pads.len() as f64;
+    for p in pads {
+        load[3 * soil.body_nodes(p.body)[0] + 2] += per_pad;
+    }
+    let s = solve_static(soil, &load, tolerance, 100_000)?;
+    let rail = pads
+        .iter()
+        .map(|p| s.displacement[3 * soil.body_nodes(p.body)[0] + 2] + per_pad / model.pad_stiffness)
+        .collect();
+    Ok(SelfWeight {
+        displacement: s.displacement,
+        rail,
+        iterations: s.iterations,
+        residual: s.residual,
+    })
 }
 
 /// Builds the model: mesh, materials, sleepers, rail, railpads and the time steps.
@@ -329,5 +376,7 @@ pub fn build(spec: &TrackModelSpec) -> Result<TrackModel, ParameterError> {
         sleepers: spec.sleepers.is_some(),
         elements: grid.element_count(),
         element_material,
+        rail_mass: r.mass,
+        pad_stiffness: p.stiffness,
     })
 }
