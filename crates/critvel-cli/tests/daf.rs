@@ -110,33 +110,6 @@ fn daf_json(name: &str, case: &str) -> (PathBuf, Value) {
     (out, v)
 }
 
-fn number(v: &Value, key: &str) -> f64 {
-    v[key]
-        .as_f64()
-        .unwrap_or_else(|| panic!("{key} is not a number: {}", v[key]))
-}
-
-/// The rows of a CSV file as numbers, after checking its header.
-fn csv_rows(path: &Path, header: &str) -> Vec<Vec<f64>> {
-    let text = std::fs::read_to_string(path).unwrap();
-    let mut lines = text.lines();
-    assert_eq!(lines.next(), Some(header), "{}", path.display());
-    lines
-        .map(|l| {
-            l.split(',')
-                .map(|c| {
-                    c.parse()
-                        .unwrap_or_else(|e| panic!("{}: {c:?} in {l:?}: {e}", path.display()))
-                })
-                .collect()
-        })
-        .collect()
-}
-
-fn close(a: f64, b: f64, rel: f64) -> bool {
-    (a - b).abs() <= rel * b.abs()
-}
-
 #[test]
 fn winkler_outputs_follow_the_contract() {
     let c_half = 0.5 * winkler_critical_speed();

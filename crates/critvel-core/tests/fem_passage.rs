@@ -198,12 +198,12 @@ fn void_beside_the_ballast_stays_at_rest_and_the_track_still_deflects() {
     // Nodes above the ground beside the ballast (y > 1.5 m, z < 0.4 m) touch void only.
     let soil = model.track.soil();
     let g = soil.grid();
-    let (x, y, z) = (g.x.nodes(), g.y.nodes(), g.z.nodes());
+    let (nx, y, z) = (g.x.nodes().len(), g.y.nodes(), g.z.nodes());
     let mut checked = 0;
-    for k in 0..z.len() {
-        for j in 0..y.len() {
-            for i in 0..x.len() {
-                if y[j] > 1.5 + 1e-9 && z[k] < 0.4 - 1e-9 {
+    for (k, &zk) in z.iter().enumerate() {
+        for (j, &yj) in y.iter().enumerate() {
+            if yj > 1.5 + 1e-9 && zk < 0.4 - 1e-9 {
+                for i in 0..nx {
                     let n = g.node(i, j, k);
                     assert!(soil.displacements()[3 * n..3 * n + 3]
                         .iter()

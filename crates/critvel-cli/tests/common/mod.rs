@@ -56,3 +56,32 @@ pub fn assert_input_error(o: &Output, needles: &[&str]) {
     }
     assert!(stdout(o).is_empty(), "{}", stdout(o));
 }
+
+/// A number field of a JSON object (panics naming the key otherwise).
+pub fn number(v: &serde_json::Value, key: &str) -> f64 {
+    v[key]
+        .as_f64()
+        .unwrap_or_else(|| panic!("{key} is not a number: {}", v[key]))
+}
+
+/// The rows of a CSV file as numbers, after checking its header.
+pub fn csv_rows(path: &Path, header: &str) -> Vec<Vec<f64>> {
+    let text = std::fs::read_to_string(path).unwrap();
+    let mut lines = text.lines();
+    assert_eq!(lines.next(), Some(header), "{}", path.display());
+    lines
+        .map(|l| {
+            l.split(',')
+                .map(|c| {
+                    c.parse()
+                        .unwrap_or_else(|e| panic!("{}: {c:?} in {l:?}: {e}", path.display()))
+                })
+                .collect()
+        })
+        .collect()
+}
+
+/// Whether `a` is within `rel` of `b` (relative).
+pub fn close(a: f64, b: f64, rel: f64) -> bool {
+    (a - b).abs() <= rel * b.abs()
+}

@@ -13,13 +13,22 @@ use std::time::Instant;
 
 use anyhow::{anyhow, Result};
 use critvel_core::methods::fem::passage::{self, PassageResult, Probe};
-use critvel_core::methods::fem::track_model::{self, TrackModel};
+use critvel_core::methods::fem::track_model::{self, SelfWeight, TrackModel};
 
 use crate::case::fem::{fem_case, FemCase};
 use crate::case::Case;
 use crate::output::{emit_summary, write_file};
 use crate::progress::Progress;
 use snapshots::Snapshots;
+
+/// Everything a summary reports on.
+pub(crate) struct Run<'a> {
+    pub fem: &'a FemCase,
+    pub model: &'a TrackModel,
+    pub result: &'a PassageResult,
+    pub stats: &'a RunStats,
+    pub gravity: &'a Option<SelfWeight>,
+}
 
 /// What the run measured besides the passage itself.
 pub(crate) struct RunStats {
@@ -92,12 +101,15 @@ pub fn run(case_path: &Path, case: &Case, out: &Path, json: bool) -> Result<()> 
         stepping,
         peak_memory: peak_memory(),
     };
-    let summary = summary::summary(
-        case_path, case, &fem, &model, &result, &snaps, &stats, &gravity,
-    );
-    emit_summary(out, &summary, json, || {
-        summary::report(case, &fem, &model, &result, &stats, &gravity, out)
-    })?;
+    let run = Run {
+        fem: &fem,
+        model: &model,
+        result: &result,
+        stats: &stats,
+        gravity: &gravity,
+    };
+    let summary = summary::summary(case_path, case, &run, &snaps);
+    emit_summary(out, &summary, json, || summary::report(case, &run, out))?;
     Ok(())
 }
 

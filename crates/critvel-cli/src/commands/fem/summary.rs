@@ -4,12 +4,11 @@ use std::fmt::Write as _;
 use std::path::Path;
 
 use critvel_core::methods::fem::passage::PassageResult;
-use critvel_core::methods::fem::track_model::{SelfWeight, TrackModel};
+use critvel_core::methods::fem::track_model::TrackModel;
 use serde_json::{json, Value};
 
 use super::snapshots::Snapshots;
-use super::RunStats;
-use crate::case::fem::FemCase;
+use super::{Run, RunStats};
 use crate::case::Case;
 use crate::output::json_number;
 
@@ -22,16 +21,14 @@ fn updates_per_second(model: &TrackModel, result: &PassageResult, stats: &RunSta
     model.elements as f64 * result.steps as f64 / stats.stepping.max(1e-9)
 }
 
-pub(super) fn summary(
-    case_path: &Path,
-    case: &Case,
-    fem: &FemCase,
-    model: &TrackModel,
-    result: &PassageResult,
-    snaps: &Snapshots,
-    stats: &RunStats,
-    gravity: &Option<SelfWeight>,
-) -> Value {
+pub(super) fn summary(case_path: &Path, case: &Case, run: &Run, snaps: &Snapshots) -> Value {
+    let Run {
+        fem,
+        model,
+        result,
+        stats,
+        gravity,
+    } = run;
     let soil = model.track.soil();
     let g = soil.grid();
     let [ex, ey, ez] = g.shape();
@@ -114,15 +111,14 @@ pub(super) fn summary(
     })
 }
 
-pub(super) fn report(
-    case: &Case,
-    fem: &FemCase,
-    model: &TrackModel,
-    result: &PassageResult,
-    stats: &RunStats,
-    gravity: &Option<SelfWeight>,
-    out: &Path,
-) -> String {
+pub(super) fn report(case: &Case, run: &Run, out: &Path) -> String {
+    let Run {
+        fem,
+        model,
+        result,
+        stats,
+        gravity,
+    } = run;
     let soil = model.track.soil();
     let g = soil.grid();
     let [ex, ey, ez] = g.shape();
