@@ -165,7 +165,8 @@ impl CoupledTrack {
     /// rail (position m, force N downward) at time t into `out` (cleared before): moving
     /// constant loads, or the contact forces of vehicles that it steps over the rail.
     pub fn step(&mut self, mut loads: impl FnMut(f64, &RailBeam, &mut Vec<(f64, f64)>)) {
-        self.soil.kick(|_, _| {});
+        // The slow kick of everything and the drift of all but the pads' bodies, fused.
+        self.soil.step_holding(|_, _| {}, &self.pad_dofs);
         let dt = self.rail.time_steps().1;
         // The pads' bodies move as scalars through the substeps (z motion, whether the body
         // may move), written to their nodes once at the end.
@@ -195,6 +196,5 @@ impl CoupledTrack {
             let (u0, v0) = self.soil.body_motion(p.body, 2);
             self.soil.nudge_body(p.body, 2, v - v0, u - u0);
         }
-        self.soil.drift(&self.pad_dofs);
     }
 }

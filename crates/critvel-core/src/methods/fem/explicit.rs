@@ -151,6 +151,11 @@ pub struct Explicit {
     u: Vec<f64>,
     v: Vec<f64>,
     force: Vec<f64>,
+    /// Velocity update coefficients per DOF (`refresh_update`).
+    keep: Vec<f64>,
+    gain: Vec<f64>,
+    /// Scratch: the bodies' new velocities in a step.
+    body_velocities: Vec<[f64; 3]>,
     dt: f64,
     stable: f64,
     time: f64,
@@ -349,6 +354,9 @@ impl Explicit {
             u: vec![0.0; 3 * g.node_count()],
             v: vec![0.0; 3 * g.node_count()],
             force: vec![0.0; 3 * g.node_count()],
+            keep: vec![0.0; 3 * g.node_count()],
+            gain: vec![0.0; 3 * g.node_count()],
+            body_velocities: Vec::new(),
             dt: safety * stable,
             stable,
             time: 0.0,
@@ -381,6 +389,7 @@ impl Explicit {
             }
         }
         solver.dt = safety * solver.stable;
+        solver.refresh_update();
         Ok(solver)
     }
 
@@ -415,6 +424,7 @@ impl Explicit {
         }
         let mass = nodes.iter().map(|&n| self.mass[n]).sum();
         self.bodies.push(RigidBody { nodes, mass, fixed });
+        self.refresh_update();
         Ok(index)
     }
 
@@ -574,6 +584,7 @@ impl Explicit {
         for body in &mut self.bodies {
             body.fixed[c] = true;
         }
+        self.refresh_update();
     }
 
     /// Whether each DOF is constrained (3 per node).
@@ -629,6 +640,7 @@ impl Explicit {
             ));
         }
         self.dt = dt;
+        self.refresh_update();
         Ok(())
     }
 
@@ -784,15 +796,16 @@ impl Explicit {
     }
 
     /// One central-difference step with the external nodal forces that `load` adds into its
-    /// argument (N, 3 per node, zeroed before) at the current time: a kick then a drift.
+    /// argument (N, 3 per node, zeroed before) at the current time.
     pub fn step(&mut self, load: impl Fn(f64, &mut [f64])) {
-        self.kick(load);
-        self.drift(&[]);
+        self.step_holding(load, &[]);
     }
 
-    /// The velocity half of a step: M (v+ - v-) / dt = f_ext - K (u + beta v-) - D (v+ + v-) / 2
-    /// at the current displacements, D = alpha M + C_b (constrained DOFs stay at rest).
-    pub fn kick(&mut self, load: impl Fn(f64, &mut [f64])) {
+    /// One step, M (v+ - v-) / dt = f_ext - K (u + beta v-) - D (v+ + v-) / 2 at the current
+    /// displacements (D = alpha M + C_b; constrained DOFs stay at rest) and u += dt v+, except
+    /// that the DOFs `hold` keep their displacement (DOFs the caller moves itself within
+    /// substeps, after this velocity kick); the clock advances by dt.
+    pub fn step_holding(&mut self, load: impl Fn(f64, &mut [f64]), hold: &[usize]) {
         let mut f = std::mem::take(&mut self.force);
         f.iter_mut().for_each(|x| *x = 0.0);
         load(self.time, &mut f);
@@ -800,35 +813,15 @@ impl Explicit {
         f.iter_mut().for_each(|x| *x = -*x);
         self.internal_force(&self.u, Some(&self.v), &mut f);
         let dt = self.dt;
-        f.par_chunks_mut(3)
-            .zip(self.v.par_chunks_mut(3))
-            .enumerate()
-            .for_each(|(n, (fn_, vn))| {
-                if self.node_body[n] != NO_BODY {
-                    return;
-                }
-                let m = self.mass[n];
-                for c in 0..3 {
-                    let d = 3 * n + c;
-                    if self.fixed[d] {
-                        vn[c] = 0.0;
-                        continue;
-                    }
-                    let damping = self.alpha_mass[n] + self.dashpot[d];
-                    // Centred damping: (m + dt c / 2) v+ = (m - dt c / 2) v- + dt f.
-                    let h = 0.5 * dt * damping;
-                    vn[c] = ((m - h) * vn[c] - dt * fn_[c]) / (m + h);
-                }
-            });
-        // Rigid bodies: the sum of their nodes' forces and dampers on the common velocity.
+        // Rigid bodies first (from the velocities before the step): the sum of their nodes'
+        // forces and dampers on the common velocity.
+        let mut bodies = std::mem::take(&mut self.body_velocities);
+        bodies.clear();
         for body in &self.bodies {
             let first = 3 * body.nodes[0];
-            for c in 0..3 {
+            bodies.push(std::array::from_fn(|c| {
                 if body.fixed[c] {
-                    for &n in &body.nodes {
-                        self.v[3 * n + c] = 0.0;
-                    }
-                    continue;
+                    return 0.0;
                 }
                 let (mut force, mut damping) = (0.0, 0.0);
                 for &n in &body.nodes {
@@ -836,37 +829,56 @@ impl Explicit {
                     damping += self.alpha_mass[n] + self.dashpot[3 * n + c];
                 }
                 let h = 0.5 * dt * damping;
-                let v = ((body.mass - h) * self.v[first + c] - dt * force) / (body.mass + h);
-                for &n in &body.nodes {
-                    self.v[3 * n + c] = v;
+                ((body.mass - h) * self.v[first + c] - dt * force) / (body.mass + h)
+            }));
+        }
+        // Every other DOF (centred damping, coefficients of `refresh_update`: zero for
+        // constrained DOFs and body nodes), then the drift.
+        let held: Vec<(usize, f64)> = hold.iter().map(|&d| (d, self.u[d])).collect();
+        self.u
+            .par_chunks_mut(3)
+            .zip(self.v.par_chunks_mut(3))
+            .zip(f.par_chunks(3))
+            .zip(self.keep.par_chunks(3).zip(self.gain.par_chunks(3)))
+            .for_each(|(((u, v), f), (keep, gain))| {
+                for c in 0..3 {
+                    v[c] = keep[c] * v[c] - gain[c] * f[c];
+                    u[c] += dt * v[c];
+                }
+            });
+        for (body, v) in self.bodies.iter().zip(&bodies) {
+            for &n in &body.nodes {
+                for c in 0..3 {
+                    self.v[3 * n + c] = v[c];
+                    self.u[3 * n + c] += dt * v[c];
                 }
             }
         }
-        self.force = f;
-    }
-
-    /// The displacement half of a step, u += dt v, for every DOF except `skip` (DOFs that the
-    /// caller moves itself, e.g. within substeps), and the clock.
-    pub fn drift(&mut self, skip: &[usize]) {
-        let dt = self.dt;
-        let kept: Vec<(usize, f64)> = skip.iter().map(|&d| (d, self.u[d])).collect();
-        self.u
-            .par_iter_mut()
-            .zip(self.v.par_iter())
-            .for_each(|(u, v)| *u += dt * v);
-        for (d, u) in kept {
+        for (d, u) in held {
             self.u[d] = u;
         }
+        self.body_velocities = bodies;
+        self.force = f;
         self.time += dt;
         self.steps += 1;
     }
 
-    /// Moves DOF `d` by a velocity change `dv` and a displacement change `du` (the substeps of
-    /// a multi-rate coupling); constrained DOFs stay at rest.
-    pub fn nudge(&mut self, d: usize, dv: f64, du: f64) {
-        if !self.fixed[d] {
-            self.v[d] += dv;
-            self.u[d] += du;
+    /// The velocity update coefficients per DOF for the current step: v+ = keep v- - gain f
+    /// with keep = (m - h) / (m + h), gain = dt / (m + h), h = dt c / 2 (centred damping); zero
+    /// for constrained DOFs and nodes of rigid bodies (updated as bodies).
+    fn refresh_update(&mut self) {
+        let dt = self.dt;
+        for d in 0..self.fixed.len() {
+            let n = d / 3;
+            if self.fixed[d] || self.node_body[n] != NO_BODY {
+                self.keep[d] = 0.0;
+                self.gain[d] = 0.0;
+            } else {
+                let m = self.mass[n];
+                let h = 0.5 * dt * (self.alpha_mass[n] + self.dashpot[d]);
+                self.keep[d] = (m - h) / (m + h);
+                self.gain[d] = dt / (m + h);
+            }
         }
     }
 }
