@@ -848,9 +848,9 @@ impl Explicit {
             });
         for (body, v) in self.bodies.iter().zip(&bodies) {
             for &n in &body.nodes {
-                for c in 0..3 {
-                    self.v[3 * n + c] = v[c];
-                    self.u[3 * n + c] += dt * v[c];
+                for (c, &vc) in v.iter().enumerate() {
+                    self.v[3 * n + c] = vc;
+                    self.u[3 * n + c] += dt * vc;
                 }
             }
         }
