@@ -75,29 +75,9 @@ fn winkler_x2000() -> String {
     )
 }
 
-/// `text` with `from` replaced by `to`; `from` must occur (a test must not pass on an
-/// unchanged case).
-fn edit(text: &str, from: &str, to: &str) -> String {
-    assert!(text.contains(from), "{from:?} is not in the case:\n{text}");
-    text.replacen(from, to, 1)
-}
-
 /// Writes `case` to `dir/case.toml` and runs `critvel daf` on it into `dir/out`.
 fn daf_run(dir: &Path, case: &str, json: bool) -> (PathBuf, Output) {
-    let path = dir.join("case.toml");
-    std::fs::write(&path, case).unwrap();
-    let out = dir.join("out");
-    let mut args = vec![
-        "daf",
-        path.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-    ];
-    if json {
-        args.push("--json");
-    }
-    let o = critvel(&args);
-    (out, o)
+    run_case("daf", dir, case, json)
 }
 
 /// Runs `case` with `--json`: exit code 0 and stdout only the summary JSON.

@@ -106,29 +106,9 @@ const VOLUME_TIME: f64 = 0.1;
 const LENGTH: f64 = 12.0;
 const RAIL_ELEMENT: f64 = 0.15;
 
-/// `text` with `from` replaced by `to`; `from` must occur (a test must not pass on an
-/// unchanged case).
-fn edit(text: &str, from: &str, to: &str) -> String {
-    assert!(text.contains(from), "{from:?} is not in the case:\n{text}");
-    text.replacen(from, to, 1)
-}
-
 /// Writes `case` to `dir/case.toml` and runs `critvel fem` on it into `dir/out`.
 fn fem_run(dir: &Path, case: &str, json: bool) -> (PathBuf, Output) {
-    let path = dir.join("case.toml");
-    std::fs::write(&path, case).unwrap();
-    let out = dir.join("out");
-    let mut args = vec![
-        "fem",
-        path.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-    ];
-    if json {
-        args.push("--json");
-    }
-    let o = critvel(&args);
-    (out, o)
+    run_case("fem", dir, case, json)
 }
 
 #[test]

@@ -85,3 +85,28 @@ pub fn csv_rows(path: &Path, header: &str) -> Vec<Vec<f64>> {
 pub fn close(a: f64, b: f64, rel: f64) -> bool {
     (a - b).abs() <= rel * b.abs()
 }
+
+/// `text` with `from` replaced by `to`; `from` must occur (a test must not pass on an
+/// unchanged case).
+pub fn edit(text: &str, from: &str, to: &str) -> String {
+    assert!(text.contains(from), "{from:?} is not in the case:\n{text}");
+    text.replacen(from, to, 1)
+}
+
+/// Writes `case` to `dir/case.toml` and runs `critvel <command>` on it into `dir/out`.
+pub fn run_case(command: &str, dir: &Path, case: &str, json: bool) -> (PathBuf, Output) {
+    let path = dir.join("case.toml");
+    std::fs::write(&path, case).unwrap();
+    let out = dir.join("out");
+    let mut args = vec![
+        command,
+        path.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ];
+    if json {
+        args.push("--json");
+    }
+    let o = critvel(&args);
+    (out, o)
+}

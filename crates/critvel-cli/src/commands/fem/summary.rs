@@ -12,6 +12,12 @@ use super::{Run, RunStats};
 use crate::case::Case;
 use crate::output::json_number;
 
+/// The largest downward value and the largest rise of a history (m, >= 0).
+fn peaks(h: &[f64]) -> (f64, f64) {
+    h.iter()
+        .fold((0.0_f64, 0.0_f64), |(d, u), &v| (d.max(v), u.max(-v)))
+}
+
 fn mean(v: &[f64]) -> f64 {
     v.iter().sum::<f64>() / v.len().max(1) as f64
 }
@@ -37,8 +43,7 @@ pub(super) fn summary(case_path: &Path, case: &Case, run: &Run, snaps: &Snapshot
         .iter()
         .zip(&result.histories)
         .map(|((name, r), h)| {
-            let down = h.iter().copied().fold(0.0, f64::max);
-            let up = h.iter().copied().fold(0.0_f64, |a, v| a.max(-v));
+            let (down, up) = peaks(h);
             json!({
                 "name": name,
                 "location": format!("{r:?}"),
@@ -161,8 +166,7 @@ pub(super) fn report(case: &Case, run: &Run, out: &Path) -> String {
         result.max_upward_x
     );
     for ((name, _), h) in fem.receivers.iter().zip(&result.histories) {
-        let down = h.iter().copied().fold(0.0, f64::max);
-        let up = h.iter().copied().fold(0.0_f64, |a, v| a.max(-v));
+        let (down, up) = peaks(h);
         let _ = writeln!(
             s,
             "  receiver {name}: down {:.3} mm, up {:.3} mm",
