@@ -501,3 +501,11 @@ fn gravity_preload_writes_the_self_weight_state() {
     assert_eq!(veh["loss_of_contact"], Value::Bool(false), "{veh}");
     assert!(number(veh, "contact_force_min") > 0.5 * 90e3, "{veh}");
 }
+
+#[test]
+fn element_size_along_the_track_must_divide_the_length() {
+    expect_error(
+        &edit(SMALL, "x_element = 0.3", "x_element = 0.35"),
+        &["fem.mesh.x_element = 0.35", "whole elements"],
+    );
+}

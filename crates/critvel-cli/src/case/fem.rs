@@ -434,6 +434,14 @@ pub fn fem_case(case: &Case) -> Result<FemCase> {
         layers,
         regions,
     };
+    let along = mesh.length / mesh.x_element;
+    if (along - along.round()).abs() > 1e-6 * along.max(1.0) {
+        bail!(
+            "fem.mesh.x_element = {}: must divide fem.mesh.length = {} m into whole elements ({along:.3} here)",
+            mesh.x_element,
+            mesh.length
+        );
+    }
     if !(1.0..=3.0).contains(&mesh.stretch) {
         bail!(
             "fem.mesh.stretch = {}: must be between 1 and 3 (the thesis grades by 1.2)",

@@ -53,7 +53,7 @@ pub fn run(case_path: &Path, case: &Case, out: &Path, json: bool) -> Result<()> 
         .iter()
         .map(|(name, r)| r.locate(&model, name))
         .collect::<Result<_, _>>()
-        .map_err(|e| anyhow!("{e}"))?;
+        .map_err(|e| anyhow!("{}", e.within("fem")))?;
     std::fs::create_dir_all(out)
         .map_err(|e| anyhow!("cannot create output folder {}: {e}", out.display()))?;
     let gravity = if fem.gravity {
