@@ -509,3 +509,46 @@ fn element_size_along_the_track_must_divide_the_length() {
         &["fem.mesh.x_element = 0.35", "whole elements"],
     );
 }
+
+/// Every shipped `critvel fem` example builds its model and takes its first steps (the runs
+/// themselves take seconds to minutes: docs/performance.md).
+#[test]
+fn every_fem_example_builds_and_starts() {
+    let dir = repo_root().join("examples");
+    let mut checked = 0;
+    for entry in std::fs::read_dir(&dir).unwrap() {
+        let path = entry.unwrap().path();
+        let text = std::fs::read_to_string(&path).unwrap_or_default();
+        if path.extension().is_none_or(|e| e != "toml") || !text.contains("\n[fem]") {
+            continue;
+        }
+        // A few steps: no duration, snapshot or contour time of the full run.
+        let short: String = text
+            .lines()
+            .filter(|l| {
+                !["duration", "volume_times", "contour_time"]
+                    .iter()
+                    .any(|k| l.starts_with(k))
+            })
+            .map(|l| {
+                if l == "[fem]" {
+                    "[fem]\nduration = 0.001\n".to_string()
+                } else {
+                    format!("{l}\n")
+                }
+            })
+            .collect();
+        let name = path.file_stem().unwrap().to_string_lossy().into_owned();
+        let (out, o) = fem_run(&scratch(&format!("fem-example-{name}")), &short, true);
+        assert_eq!(o.status.code(), Some(0), "{name}: {}", stderr(&o));
+        let v: Value = serde_json::from_str(&stdout(&o)).unwrap();
+        assert!(number(&v, "steps") >= 1.0, "{name}");
+        assert!(
+            number(&v, "time_step") <= number(&v, "stable_time_step"),
+            "{name}"
+        );
+        assert!(out.join("summary.json").is_file());
+        checked += 1;
+    }
+    assert!(checked >= 5, "{checked} fem examples found");
+}

@@ -67,6 +67,7 @@ fn spec() -> TrackModelSpec {
         safety: 0.9,
         substeps: None,
         time_step: None,
+        wheel_stiffness: 0.0,
     }
 }
 
@@ -88,8 +89,12 @@ fn car(load: f64) -> QuarterCar {
 /// Two wheels 2.5 m apart, 80 kN each, at 10 m/s, entering over a 3 m lead-in; the rail's
 /// peak deflection and its smallest contact force.
 fn passage(vehicles: bool) -> (f64, Option<(f64, f64)>) {
-    let mut model = track_model::build(&spec()).unwrap();
     let load = 80e3;
+    let mut s = spec();
+    if vehicles {
+        s.wheel_stiffness = car(load).contact_stiffness();
+    }
+    let mut model = track_model::build(&s).unwrap();
     let wheels = vec![(0.0, load), (2.5, load)];
     let p = Passage {
         speed: 10.0,

@@ -449,25 +449,36 @@ pub fn fem_case(case: &Case) -> Result<FemCase> {
         );
     }
 
-    // Track.
+    // Track. The first pad: half a spacing in, on an element centre when sleepers take the
+    // elements whose centres they hold.
+    let spacing = positive("fem.railpads.spacing", f.railpads.spacing.unwrap_or(0.6))?;
+    let x = mesh.x_element;
+    let first = match (f.railpads.first, &f.sleepers) {
+        (Some(v), _) => v,
+        (None, None) => 0.5 * spacing,
+        (None, Some(_)) => (((0.5 * spacing / x) - 0.5).round().max(0.0) + 0.5) * x,
+    };
+    let pads = PadSpec {
+        stiffness: positive("fem.railpads.stiffness", f.railpads.stiffness)?,
+        damping: non_negative("fem.railpads.damping", f.railpads.damping.unwrap_or(0.0))?,
+        spacing,
+        first: non_negative("fem.railpads.first", first)?,
+    };
+    // The rail's elements: the mesh's, or half of them where they miss a pad position.
+    let divides = |h: f64, v: f64| ((v / h).round() * h - v).abs() < 1e-9 * v.max(1.0);
+    let rail_element = if divides(x, spacing) && divides(x, pads.first) {
+        x
+    } else {
+        0.5 * x
+    };
     let rail = RailSpec {
         bending_stiffness: positive("fem.rail.bending_stiffness", f.rail.bending_stiffness)?,
         mass: positive("fem.rail.mass", f.rail.mass)?,
         element_length: positive(
             "fem.rail.element_length",
-            f.rail.element_length.unwrap_or(mesh.x_element),
+            f.rail.element_length.unwrap_or(rail_element),
         )?,
         y: non_negative("fem.rail.y", f.rail.y.unwrap_or(0.75))?,
-    };
-    let spacing = positive("fem.railpads.spacing", f.railpads.spacing.unwrap_or(0.6))?;
-    let pads = PadSpec {
-        stiffness: positive("fem.railpads.stiffness", f.railpads.stiffness)?,
-        damping: non_negative("fem.railpads.damping", f.railpads.damping.unwrap_or(0.0))?,
-        spacing,
-        first: non_negative(
-            "fem.railpads.first",
-            f.railpads.first.unwrap_or(0.5 * spacing),
-        )?,
     };
     let sleepers = match &f.sleepers {
         None => None,
@@ -611,6 +622,11 @@ pub fn fem_case(case: &Case) -> Result<FemCase> {
             safety,
             substeps: f.substeps,
             time_step: f.time_step,
+            wheel_stiffness: passage
+                .vehicles
+                .iter()
+                .map(QuarterCar::contact_stiffness)
+                .fold(0.0, f64::max),
         },
         passage,
         train_label,

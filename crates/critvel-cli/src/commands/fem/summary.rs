@@ -89,14 +89,17 @@ pub(super) fn summary(case_path: &Path, case: &Case, run: &Run, snaps: &Snapshot
             "strain_at_end": e.strain,
             "dissipated_and_radiated": e.dissipated(),
         },
-        "vehicles": match result.contact {
-            None => json!("moving constant loads"),
-            Some((lo, hi)) => json!({
+        "vehicles": if fem.passage.vehicles.is_empty() {
+            json!("moving constant loads")
+        } else {
+            // No contact range when no wheel got wholly onto the model within the run.
+            let (lo, hi) = result.contact.map_or((Value::Null, Value::Null), |(lo, hi)| (json!(lo), json!(hi)));
+            json!({
                 "model": "quarter car per wheel with Hertz contact (eq. 6.17-6.18)",
                 "contact_force_min": lo,
                 "contact_force_max": hi,
-                "loss_of_contact": lo <= 0.0,
-            }),
+                "loss_of_contact": result.contact.map(|(lo, _)| lo <= 0.0),
+            })
         },
         "self_weight": gravity.as_ref().map(|s| json!({
             "file": "gravity.vtu",

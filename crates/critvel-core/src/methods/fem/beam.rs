@@ -3,11 +3,12 @@
 //! (deflection w, downward positive, and rotation theta = dw/dx), Hermite cubic shape
 //! functions (eq. 6.13-6.16), HRZ-lumped mass (m h / 2 and m h^3 / 78 per node), integrated by
 //! central differences with its own step (the rail is much stiffer than the soil it rests on:
-//! the multi-rate scheme of the coupled model will subcycle it).
+//! the multi-rate scheme of the coupled model subcycles it).
 //!
 //! Supports: a distributed Winkler bed of stiffness k and viscous damping c (N/m and N s/m per
 //! m), lumped to k h and c h per node, for the beam-on-elastic-foundation check; the coupled
-//! model will attach railpads to sleeper nodes instead. Moving point loads are distributed to
+//! model attaches railpads to sleepers instead (their springs enter the stable step through
+//! [`RailBeam::support_nodes`]). Moving point loads are distributed to
 //! the nodes of the element they stand on by the Hermite shape functions.
 
 use crate::error::{non_negative, positive, ParameterError};
@@ -87,6 +88,18 @@ impl RailBeam {
         beam.stable = 2.0 / beam.max_frequency();
         beam.dt = safety * beam.stable;
         Ok(beam)
+    }
+
+    /// Lowers the stable step for springs `stiffness` (N/m) and dashpots `damping` (N s/m) at
+    /// some nodes (railpads, a wheel's linearised Hertz contact), on the lagged velocity: the
+    /// element bound W = omega_beam^2 + k / (m h) with the damping rate c / (m h) in eq. 6.5;
+    /// the step becomes `safety` times it.
+    pub fn support_nodes(&mut self, stiffness: f64, damping: f64, safety: f64) {
+        let w2 = self.max_frequency().powi(2) + stiffness / (self.mass * self.h);
+        let w = w2.sqrt();
+        let xi = damping / (self.mass * self.h) / (2.0 * w);
+        self.stable = 2.0 / w * ((1.0 + xi * xi).sqrt() - xi);
+        self.dt = safety * self.stable;
     }
 
     /// Lumped masses of an interior node: (translational kg, rotational kg m2).
@@ -190,7 +203,7 @@ impl RailBeam {
     }
 
     /// Kinetic and strain energy (J) of the beam (lumped mass, the velocities at the last
-    /// half step).
+    /// half step; the Winkler bed's energy is not included).
     pub fn energy(&self) -> (f64, f64) {
         let n = self.w.len();
         let (mw, mt) = self.nodal_mass();

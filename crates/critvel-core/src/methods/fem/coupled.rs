@@ -1,19 +1,21 @@
 //! The rail on railpads on the hexahedral model, with multi-rate time stepping (SPEC §5): the
-//! rail ([`super::beam::RailBeam`]) needs a step 10-30 times below the soil's, so the system is
+//! rail ([`super::beam::RailBeam`]) needs a step 10-70 times below the soil's, so the system is
 //! integrated by impulse multiple time stepping (r-RESPA, Tuckerman, Berne & Martyna 1992):
 //! the forces are split into slow ones (the soil's internal, damping and boundary forces) and
 //! fast ones (the rail's bending, the moving loads and the railpads, which act on the rail and
-//! on the soil's pad nodes). Per soil step dt = m dt_rail:
+//! on the pads' bodies). Per soil step dt = m dt_rail:
 //!
-//! 1. slow kick: the soil's velocities change by dt times its slow accelerations;
+//! 1. slow kick of every soil DOF by dt times its slow accelerations, and the drift of all but
+//!    the pads' bodies (one fused pass, [`Explicit::step_holding`]);
 //! 2. m fast substeps of dt_rail: the railpad forces F = k_p (w - u_p) + c_p (v_w - v_p) and the
-//!    rail's forces kick the rail and the pad nodes, which then drift;
-//! 3. the rest of the soil drifts by dt.
+//!    rail's forces kick the rail and the pads' bodies, which then drift.
 //!
 //! Each part is a leapfrog step and their composition is symplectic: without damping the
 //! energy does not drift (tested), and the soil's step is limited by the soil alone, the
-//! railpads being integrated with the rail's step. m = 1 is the single-rate central-difference
-//! scheme of the whole system.
+//! railpads being integrated with the rail's step. With m = 1 it is the single-rate scheme up
+//! to the time level of the pads' damping (the pad dashpot reads the body's velocity after
+//! the slow kick). A pad on a light body (no sleepers: one node) is a fast oscillator
+//! sqrt(k_p / m); the impulse scheme needs the soil's step well below its half period.
 
 use super::beam::RailBeam;
 use super::explicit::Explicit;
@@ -106,8 +108,8 @@ impl CoupledTrack {
         })
     }
 
-    /// The soil's step limit: its own step (its stable step times its safety factor; the
-    /// railpads are integrated with the rail's step, not the soil's).
+    /// The soil's step limit: its current step (the railpads are integrated with the rail's
+    /// step, not the soil's).
     pub fn soil_step_limit(soil: &Explicit) -> f64 {
         soil.time_step()
     }

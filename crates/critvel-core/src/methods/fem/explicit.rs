@@ -617,7 +617,8 @@ impl Explicit {
         d
     }
 
-    /// The stable step 2 / omega_max of the mesh (s), before the safety factor.
+    /// The stable step of the mesh (s; eq. 6.5 with the stiffness damping), before the safety
+    /// factor.
     pub fn stable_step(&self) -> f64 {
         self.stable
     }

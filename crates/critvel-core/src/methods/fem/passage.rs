@@ -50,11 +50,11 @@ impl Passage {
         positive("speed", self.speed)?;
         positive("duration", self.duration)?;
         non_negative("lead_in", self.ramp)?;
-        if !self.start.is_finite() {
+        if !(self.start.is_finite() && self.start <= 0.0) {
             return Err(ParameterError::new(
                 "start",
                 self.start,
-                "must be a finite position (m)",
+                "must be a finite position <= 0 (m): the run starts from rest, and a wheel already on the model would be applied at once",
             ));
         }
         if self.wheels.is_empty() {
@@ -380,12 +380,14 @@ pub fn run(
         });
         let w = model.track.rail().deflections();
         let mut largest: f64 = 0.0;
+        let mut finite = true;
         for (e, &wi) in result.envelope.iter_mut().zip(w) {
             e.0 = e.0.max(wi);
             e.1 = e.1.max(-wi);
             largest = largest.max(wi.abs());
+            finite &= wi.is_finite();
         }
-        if largest.is_nan() || largest >= UNSTABLE {
+        if !finite || largest >= UNSTABLE {
             return Err(Diverged {
                 time: model.track.soil().time().0,
                 step,

@@ -73,6 +73,9 @@ pub struct TrackModelSpec {
     pub substeps: Option<usize>,
     /// The soil's step given by hand (s); an error above the stable step.
     pub time_step: Option<f64>,
+    /// The stiffest wheel contact on the rail (N/m, linearised Hertz; 0 for constant loads),
+    /// for the rail's stable step.
+    pub wheel_stiffness: f64,
 }
 
 /// The built model.
@@ -313,7 +316,15 @@ pub fn build(spec: &TrackModelSpec) -> Result<TrackModel, ParameterError> {
             }
             vec![grid.node(i, j_rail, 0)]
         };
-        bodies.push(soil.add_rigid_body(nodes)?);
+        let body = soil.add_rigid_body(nodes).map_err(|e| match &spec.sleepers {
+            Some(s) => ParameterError::new(
+                "sleepers.width",
+                s.width,
+                "the sleepers touch (neighbours share nodes): make them narrower than the spacing by at least one element",
+            ),
+            None => e,
+        })?;
+        bodies.push(body);
     }
     // The rail spans whole elements from x = 0, ending at most one element before the end
     // (where the loads have left through the lead-in).
@@ -327,6 +338,8 @@ pub fn build(spec: &TrackModelSpec) -> Result<TrackModel, ParameterError> {
         0.0,
         spec.safety,
     )?;
+    // The railpads (and a wheel standing on a pad's node) stiffen the rail's nodes.
+    rail.support_nodes(p.stiffness + spec.wheel_stiffness, p.damping, spec.safety);
     let pads: Vec<Railpad> = pad_x
         .iter()
         .zip(&bodies)

@@ -87,9 +87,7 @@ impl QuarterCar {
     /// Hertz spring linearised at the static load (k = 3 P / (2 d0), eq. 6.12), bounded by the
     /// largest of each mass's summed springs.
     pub fn stable_step(&self) -> f64 {
-        let load = self.static_load();
-        let d0 = (load / self.hertz).powf(2.0 / 3.0);
-        let k_hertz = 1.5 * load / d0;
+        let k_hertz = self.contact_stiffness();
         let (kc, kb) = (self.secondary_stiffness, self.primary_stiffness);
         // Gershgorin bound of M^-1 K (twice the diagonal).
         let w2 = [
@@ -100,6 +98,13 @@ impl QuarterCar {
         .into_iter()
         .fold(0.0, f64::max);
         2.0 / w2.sqrt()
+    }
+
+    /// The Hertz spring linearised at the static load (N/m): 3 P / (2 d0), d0 = (P / K_H)^(2/3).
+    pub fn contact_stiffness(&self) -> f64 {
+        let load = self.static_load();
+        let d0 = (load / self.hertz).powf(2.0 / 3.0);
+        1.5 * load / d0
     }
 
     /// One central-difference step of `dt` (s) over the rail at `rail` (m, its displacement
