@@ -46,6 +46,7 @@ fn spec() -> TrackModelSpec {
             FemMaterial::with_damping_ratio(soil, 0.03, 5.0, 20.0),
         ],
         base: Face::Fixed,
+        sides: Face::Absorbing,
         rail: RailSpec {
             bending_stiffness: 6.45e6,
             mass: 60.0,
@@ -219,4 +220,43 @@ fn void_beside_the_ballast_stays_at_rest_and_the_track_still_deflects() {
         }
     }
     assert!(checked > 100, "{checked}");
+}
+
+#[test]
+fn without_damping_or_absorbing_faces_the_work_of_the_loads_is_stored() {
+    // Undamped materials and pads, fixed ends, far side and base: a closed system, so the
+    // work of the moving loads (sum of P v dt over the rail substeps) must equal the kinetic
+    // and strain energy at the end.
+    let mut s = spec();
+    for m in &mut s.materials {
+        m.alpha = 0.0;
+        m.beta = 0.0;
+    }
+    s.pads.damping = 0.0;
+    s.sides = Face::Fixed;
+    let mut model = track_model::build(&s).unwrap();
+    let p = Passage {
+        speed: 10.0,
+        wheels: vec![(0.0, 80e3), (2.5, 80e3)],
+        start: 0.0,
+        ramp: 3.0,
+        duration: 0.6,
+        vehicles: Vec::new(),
+    };
+    let r = passage::run(&mut model, &p, &[], 10, |_, _| {}).unwrap();
+    let e = r.energy;
+    let stored = e.kinetic + e.strain;
+    eprintln!(
+        "work {:.6e} J, stored {stored:.6e} J (kinetic {:.3e}, strain {:.3e}): {:.3e}",
+        e.work,
+        e.kinetic,
+        e.strain,
+        e.dissipated() / e.work
+    );
+    assert!(e.work > 1.0, "the loads do work: {}", e.work);
+    assert!(
+        (e.dissipated() / e.work).abs() < 0.01,
+        "{} vs {stored}",
+        e.work
+    );
 }

@@ -40,6 +40,8 @@ pub struct FemSection {
     pub damping_frequencies: Option<Vec<f64>>,
     /// "fixed" (the thesis, default) or "absorbing".
     pub base: Option<String>,
+    /// The ends and the far side: "absorbing" (Lysmer dashpots, default) or "fixed".
+    pub sides: Option<String>,
     /// Highest frequency (Hz) the mesh must resolve, default 10.
     pub max_frequency: Option<f64>,
     /// Elements per shear wavelength at `max_frequency`, default 6.
@@ -332,6 +334,11 @@ pub fn fem_case(case: &Case) -> Result<FemCase> {
         Some("absorbing") => Face::Absorbing,
         Some(other) => bail!("fem.base = \"{other}\": must be \"fixed\" or \"absorbing\""),
     };
+    let sides = match f.sides.as_deref() {
+        None | Some("absorbing") => Face::Absorbing,
+        Some("fixed") => Face::Fixed,
+        Some(other) => bail!("fem.sides = \"{other}\": must be \"absorbing\" or \"fixed\""),
+    };
     if let Some(dt) = f.time_step {
         positive("fem.time_step", dt)?;
         if f.substeps.is_some() {
@@ -616,6 +623,7 @@ pub fn fem_case(case: &Case) -> Result<FemCase> {
             mesh,
             materials,
             base,
+            sides,
             rail,
             pads,
             sleepers,

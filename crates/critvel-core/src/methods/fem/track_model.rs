@@ -64,6 +64,9 @@ pub struct TrackModelSpec {
     pub materials: Vec<FemMaterial>,
     /// The base: `Fixed` (the thesis) or `Absorbing`.
     pub base: Face,
+    /// Both ends and the far side: `Absorbing` (Lysmer dashpots) or `Fixed` (with a mesh
+    /// graded far enough that its reflections arrive late, or a closed check).
+    pub sides: Face,
     pub rail: RailSpec,
     pub pads: PadSpec,
     pub sleepers: Option<SleeperSpec>,
@@ -262,7 +265,7 @@ pub fn build(spec: &TrackModelSpec) -> Result<TrackModel, ParameterError> {
         let last = materials.len() - 1;
         materials[last].elastic.density = 0.5 * s.mass / smallest;
     }
-    let side = Face::Absorbing;
+    let side = spec.sides;
     let model = Model {
         grid: grid.clone(),
         materials,
