@@ -423,8 +423,12 @@ impl Explicit {
             self.node_body[n] = index as u32;
         }
         let mass = nodes.iter().map(|&n| self.mass[n]).sum();
+        // The body's nodes are updated as the body (see `refresh_update`).
+        for &n in &nodes {
+            self.keep[3 * n..3 * n + 3].fill(0.0);
+            self.gain[3 * n..3 * n + 3].fill(0.0);
+        }
         self.bodies.push(RigidBody { nodes, mass, fixed });
-        self.refresh_update();
         Ok(index)
     }
 

@@ -203,6 +203,9 @@ pub fn build(spec: &TrackModelSpec) -> Result<TrackModel, ParameterError> {
         // step. The density (set after meshing) gives the sleeper's mass.
         let mut sleeper = materials[ballast];
         sleeper.elastic.youngs_modulus *= 1e-6;
+        // A concrete sleeper does not carry the ballast's damping.
+        sleeper.alpha = 0.0;
+        sleeper.beta = 0.0;
         materials.push(sleeper);
         let material = (materials.len() - 1) as u16;
         for (i, &x) in pad_x.iter().enumerate() {
