@@ -36,7 +36,7 @@ fn benches(c: &mut Criterion) {
     let mut solver = Explicit::new(&model, 0.9).unwrap();
     let load_node = solver.grid().node(30, 0, 0);
     let mut group = c.benchmark_group("fem");
-    let element = BoxElement::new([0.6, 0.6, 0.6]);
+    let element = BoxElement::new([0.6, 0.6, 0.6], 200.0);
     let ue: [f64; 24] = std::array::from_fn(|i| 1e-3 * (i as f64).sin());
     let mut fe = [0.0; 24];
     #[cfg(target_arch = "x86_64")]
@@ -44,14 +44,14 @@ fn benches(c: &mut Criterion) {
         group.bench_function("box_element_force_avx2", |b| {
             b.iter(|| {
                 // SAFETY: the features were detected above.
-                unsafe { element.force_avx2(5e6, 1e9, black_box(&ue), &mut fe) };
+                unsafe { element.force_avx2(5e6, black_box(&ue), &mut fe) };
                 black_box(fe[3])
             })
         });
     }
     group.bench_function("box_element_force", |b| {
         b.iter(|| {
-            element.force(black_box(5e6), black_box(1e9), black_box(&ue), &mut fe);
+            element.force(black_box(5e6), black_box(&ue), &mut fe);
             black_box(fe[3])
         })
     });

@@ -14,8 +14,9 @@
 //! dashpots. The diagonal damping D is taken at the mean of the two half-step velocities
 //! (the centred velocity of the classical central-difference scheme): still explicit, second
 //! order, and it does not shorten the stable step, whereas taken at v- the Lysmer dashpots of
-//! a nearly incompressible clay (rate 2 c_p / dx) cut the step by a quarter. K is never assembled: every element applies its shape's matrix
-//! ([`super::hex8::BoxElement`], shared by all elements of the same size) to its 24
+//! a nearly incompressible clay (rate 2 c_p / dx) cut the step by a quarter. K is never
+//! assembled: every element applies its shape's matrix ([`super::hex8::BoxElement`], shared by
+//! all elements of the same size and Poisson's ratio, scaled by their mu) to its 24
 //! displacements. Rows of elements along x are processed in parallel in four colours (by the
 //! parity of j and k), so no two rows of a colour share a node and the scatter has no race.
 //!
@@ -131,7 +132,7 @@ pub struct Model {
 /// The explicit solver state.
 pub struct Explicit {
     grid: Grid,
-    /// Distinct box shapes and the shape of each element.
+    /// Distinct element matrices (box size and Poisson's ratio) and the one of each element.
     shapes: Vec<BoxElement>,
     element_shape: Vec<u32>,
     /// Per material: the constants of the element kernel.
@@ -166,12 +167,13 @@ pub struct Explicit {
     avx2: bool,
 }
 
-/// Per material, what the element kernel needs: f = mu K_mu (u + beta v) + lambda V b b^T
-/// (u + beta v) - lambda_beta_off V b b^T v.
+/// Per material, what the element kernel needs: f = mu k (u + beta v) - lambda_beta_off V b
+/// b^T v.
 #[derive(Debug, Clone, Copy)]
 struct KernelConstants {
     mu: f64,
-    lambda: f64,
+    /// lambda / mu, which selects the element matrix.
+    lambda_over_mu: f64,
     beta: f64,
     /// lambda beta for `StiffnessDamping::Shear` (the volumetric damping taken out), else 0.
     lambda_beta_off: f64,
@@ -261,9 +263,10 @@ impl Explicit {
             .iter()
             .map(|m| {
                 let lambda = m.elastic.lame_lambda();
+                let mu = m.elastic.shear_modulus();
                 KernelConstants {
-                    mu: m.elastic.shear_modulus(),
-                    lambda,
+                    mu,
+                    lambda_over_mu: lambda / mu,
                     beta: m.beta,
                     lambda_beta_off: match m.stiffness_damping {
                         StiffnessDamping::Full => 0.0,
@@ -274,7 +277,7 @@ impl Explicit {
             .collect();
         constants.push(KernelConstants {
             mu: 0.0,
-            lambda: 0.0,
+            lambda_over_mu: 0.0,
             beta: 0.0,
             lambda_beta_off: 0.0,
         });
@@ -284,7 +287,7 @@ impl Explicit {
             .map(|&m| if m == VOID { void } else { m })
             .collect();
         let [ex, ey, ez] = g.shape();
-        let mut keys: HashMap<[u64; 3], u32> = HashMap::new();
+        let mut keys: HashMap<([u64; 3], u64), u32> = HashMap::new();
         let mut shapes = Vec::new();
         let mut element_shape = vec![0; g.element_count()];
         let mut mass = vec![0.0; g.node_count()];
@@ -297,14 +300,15 @@ impl Explicit {
                     let size = [g.x.size(i), g.y.size(j), g.z.size(k)];
                     // Sizes equal to 1e-9 m share a shape (axes computed as start + L i / n
                     // differ in their last bits).
-                    let key = size.map(|s| (s * 1e9).round() as u64);
+                    let e = g.element(i, j, k);
+                    let mat = element_material[e];
+                    let ratio = constants[mat as usize].lambda_over_mu;
+                    let key = (size.map(|s| (s * 1e9).round() as u64), ratio.to_bits());
                     let s = *keys.entry(key).or_insert_with(|| {
-                        shapes.push(BoxElement::new(size));
+                        shapes.push(BoxElement::new(size, ratio));
                         (shapes.len() - 1) as u32
                     });
-                    let e = g.element(i, j, k);
                     element_shape[e] = s;
-                    let mat = element_material[e];
                     if mat == void {
                         continue;
                     }
@@ -315,16 +319,18 @@ impl Explicit {
                         alpha_mass[n] += m.alpha * node_mass;
                     }
                     if seen.insert((s, mat), ()).is_none() {
-                        let KernelConstants { mu, lambda, .. } = constants[mat as usize];
+                        let mu = constants[mat as usize].mu;
                         let shape = &shapes[s as usize];
                         let rho = m.elastic.density;
-                        let w2 = shape.max_eigenvalue(mu, lambda, rho);
+                        let w2 = shape.max_eigenvalue(mu, 0.0, rho);
                         // The stiffness damping rate of the highest mode, beta omega^2, with
                         // the part of K that beta damps (for the shear part alone, its own
                         // largest eigenvalue bounds the Rayleigh quotient).
                         let damped = match m.stiffness_damping {
                             StiffnessDamping::Full => w2,
-                            StiffnessDamping::Shear => shape.max_eigenvalue(mu, 0.0, rho),
+                            StiffnessDamping::Shear => {
+                                shape.max_eigenvalue(mu, m.elastic.lame_lambda(), rho)
+                            }
                         };
                         pairs.push((w2, m.beta * damped));
                     }
@@ -606,13 +612,10 @@ impl Explicit {
                 for i in 0..ex {
                     let e = g.element(i, j, k);
                     let shape = &self.shapes[self.element_shape[e] as usize];
-                    let KernelConstants { mu, lambda, .. } =
-                        self.constants[self.element_material[e] as usize];
+                    let mu = self.constants[self.element_material[e] as usize].mu;
                     for (a, n) in g.element_nodes(i, j, k).into_iter().enumerate() {
                         for c in 0..3 {
-                            let r = 3 * a + c;
-                            d[3 * n + c] += mu * shape.k_mu[r][r]
-                                + lambda * shape.volume * shape.b[r] * shape.b[r];
+                            d[3 * n + c] += mu * shape.k[3 * a + c][3 * a + c];
                         }
                     }
                 }
@@ -747,9 +750,9 @@ impl Explicit {
             let shape = &self.shapes[self.element_shape[e] as usize];
             let KernelConstants {
                 mu,
-                lambda,
                 beta,
                 lambda_beta_off,
+                ..
             } = self.constants[self.element_material[e] as usize];
             let base = first_node + i;
             for (a, off) in offsets.iter().enumerate() {
@@ -769,12 +772,12 @@ impl Explicit {
             #[cfg(target_arch = "x86_64")]
             if AVX2 {
                 // SAFETY: AVX2 is only true in `row_forces_avx2`, called after detection.
-                unsafe { shape.force_avx2(mu, lambda, &ue, &mut fe) };
+                unsafe { shape.force_avx2(mu, &ue, &mut fe) };
             } else {
-                shape.force(mu, lambda, &ue, &mut fe);
+                shape.force(mu, &ue, &mut fe);
             }
             #[cfg(not(target_arch = "x86_64"))]
-            shape.force(mu, lambda, &ue, &mut fe);
+            shape.force(mu, &ue, &mut fe);
             if let (true, Some(v)) = (lambda_beta_off != 0.0, v) {
                 // The volumetric damping taken out (StiffnessDamping::Shear): b . v.
                 let mut bv = 0.0;

@@ -1,25 +1,40 @@
 //! The 8-node hexahedron of the structured mesh (thesis §6.5.1: "8-noded brick elements"), for
 //! axis-aligned boxes dx x dy x dz: trilinear shape functions, lumped mass, and a stiffness
-//! split K_e = mu K_mu + lambda V b b^T.
+//! K_e = mu k(lambda / mu) free of both kinds of locking.
 //!
-//! - K_mu integrates the shear energy mu (grad u : grad u + grad u : grad u^T) exactly (2x2x2
-//!   Gauss points), so it carries every non-rigid deformation mode;
-//! - the volumetric energy lambda (div u)^2 is integrated at the centre (selective reduced
-//!   integration, Hughes 1980): b is the element's mean divergence operator, so the
-//!   lambda-part has rank one and the element does not lock as nu -> 0.5 (Ledsgård's clays:
-//!   nu = 0.498, lambda / mu = 250). On a box the centre value is the mean (B-bar).
+//! - **Shear locking** (a fully integrated trilinear brick cannot bend: a thin stiff layer, the
+//!   ballast, the embankment or a slab two elements thick, comes out 12-50 % too stiff in
+//!   bending): nine incompatible modes (Wilson et al. 1973; on a box Taylor et al.'s 1976
+//!   correction is not needed) phi_d = 1 - xi_d^2 for each displacement component, condensed
+//!   out element by element. They let the element bend without parasitic shear.
+//! - **Volumetric locking** (Ledsgård's clays: nu = 0.498, lambda / mu = 250): the volumetric
+//!   energy lambda (div u)^2 is taken on the divergence projected onto {1, xi, eta, zeta}
+//!   (exact 2x2x2 Gauss integration otherwise): its constant and linear parts, the bilinear
+//!   ones dropped. With the incompatible modes absorbing the linear parts, only the mean
+//!   dilatation b . u stays stiff: k - (lambda / mu) V b b^T has eigenvalues of the shear
+//!   scale, so the element neither locks nor stiffens the step, and the beta damping of the
+//!   shear part alone (`StiffnessDamping::Shear`) is the rank-one correction it was. Keeping the
+//!   linear parts matters: dropping them (mean dilatation only, B-bar) with the modes makes
+//!   bending up to 2x too soft as nu -> 0.5.
+//!
+//! The shear energy mu (grad u : grad u + grad u : grad u^T) is integrated exactly (2x2x2
+//! Gauss points). The condensed matrix depends on the box and on lambda / mu (so on nu) and
+//! is shared by all elements of the same size and Poisson's ratio, scaled by their mu.
+//! Checks: rigid-body motions, uniform strain (patch test), symmetry here; a cantilever in
+//! bending against Timoshenko's closed form and a nearly incompressible layered block against
+//! the thin-layer series in tests/fem_static.rs.
 //!
 //! Node order: a = ix + 2 iy + 4 iz with ix, iy, iz in {0, 1} the low/high side on each axis;
 //! DOF 3a + c for the component c (x, y, z).
 
-/// The matrices of one box shape (mu and lambda factored out).
+/// The condensed stiffness of one box shape and Poisson's ratio (mu factored out).
 #[derive(Debug, Clone, PartialEq)]
 pub struct BoxElement {
     /// Element size (m) along x, y, z.
     pub size: [f64; 3],
-    /// Shear stiffness per unit shear modulus (m), 24 x 24, row-major.
-    pub k_mu: Box<[[f64; 24]; 24]>,
-    /// Mean divergence operator (1/m): div u = b . u_e.
+    /// Stiffness per unit shear modulus (m), 24 x 24, row-major, symmetric.
+    pub k: Box<[[f64; 24]; 24]>,
+    /// Mean divergence operator (1/m): the element's mean div u = b . u_e.
     pub b: [f64; 24],
     /// Volume (m3).
     pub volume: f64,
@@ -34,18 +49,24 @@ fn side(a: usize, axis: usize) -> f64 {
     }
 }
 
+/// Element DOFs with the incompatible modes: 8 nodes and 3 modes, 3 components each.
+const ALL: usize = 33;
+
 impl BoxElement {
-    /// The element matrices of a dx x dy x dz box (m, > 0).
-    pub fn new(size: [f64; 3]) -> Self {
+    /// The element of a dx x dy x dz box (m, > 0) of a material with lambda / mu =
+    /// `lambda_over_mu` (= 2 nu / (1 - 2 nu), >= 0).
+    pub fn new(size: [f64; 3], lambda_over_mu: f64) -> Self {
         let volume = size[0] * size[1] * size[2];
-        // Gradients of the shape functions at the 2x2x2 Gauss points (natural coordinates
-        // +-1/sqrt 3), each point of weight volume / 8.
+        // At the 2x2x2 Gauss points (natural coordinates +-1/sqrt 3, weight volume / 8): the
+        // gradients of the 8 shape functions and of the 3 incompatible modes.
         let g = 1.0 / 3.0_f64.sqrt();
-        let mut k_mu = Box::new([[0.0; 24]; 24]);
+        let mut k = Box::new([[0.0; ALL]; ALL]);
+        // Projections of div u onto 1, xi/g, eta/g, zeta/g (orthonormal at the points).
+        let mut div = [[0.0; ALL]; 4];
         for p in 0..8 {
             let xi = [side(p, 0) * g, side(p, 1) * g, side(p, 2) * g];
-            let mut grad = [[0.0; 3]; 8];
-            for (a, ga) in grad.iter_mut().enumerate() {
+            let mut grad = [[0.0; 3]; 11];
+            for (a, ga) in grad.iter_mut().take(8).enumerate() {
                 let s = [side(a, 0), side(a, 1), side(a, 2)];
                 let f = [
                     0.5 * (1.0 + s[0] * xi[0]),
@@ -57,42 +78,54 @@ impl BoxElement {
                 ga[1] = s[1] / size[1] * f[0] * f[2];
                 ga[2] = s[2] / size[2] * f[0] * f[1];
             }
+            for d in 0..3 {
+                // d(1 - xi_d^2)/dx_d = -2 xi_d (2 / size_d).
+                grad[8 + d][d] = -4.0 * xi[d] / size[d];
+            }
             let w = volume / 8.0;
-            for a in 0..8 {
-                for b in 0..8 {
+            for a in 0..11 {
+                for b in 0..11 {
                     let dot: f64 = (0..3).map(|e| grad[a][e] * grad[b][e]).sum();
                     for c in 0..3 {
                         for d in 0..3 {
                             let diag = if c == d { dot } else { 0.0 };
-                            k_mu[3 * a + c][3 * b + d] += w * (diag + grad[a][d] * grad[b][c]);
+                            k[3 * a + c][3 * b + d] += w * (diag + grad[a][d] * grad[b][c]);
                         }
+                    }
+                }
+                for c in 0..3 {
+                    let dv = grad[a][c] / 8.0;
+                    div[0][3 * a + c] += dv;
+                    for q in 0..3 {
+                        div[1 + q][3 * a + c] += side(p, q) * dv;
                     }
                 }
             }
         }
-        let mut b = [0.0; 24];
-        for a in 0..8 {
-            for c in 0..3 {
-                b[3 * a + c] = side(a, c) / (4.0 * size[c]);
+        for d in &div {
+            for i in 0..ALL {
+                for j in 0..ALL {
+                    k[i][j] += lambda_over_mu * volume * d[i] * d[j];
+                }
             }
         }
+        let mut b = [0.0; 24];
+        b.copy_from_slice(&div[0][..24]);
         Self {
             size,
-            k_mu,
+            k: condense(&k),
             b,
             volume,
         }
     }
-
-    /// Internal force f = (mu K_mu + lambda V b b^T) u of the element's displacement `u`.
+    /// Internal force f = mu k u of the element's displacement `u`.
     ///
-    /// The hot loop of the explicit solver. K_mu is symmetric, so f is accumulated as the sum of
+    /// The hot loop of the explicit solver. k is symmetric, so f is accumulated as the sum of
     /// its rows scaled by the entries of u: 24 axpys on six 4-wide lanes, which vectorise.
     #[inline(always)]
-    pub fn force(&self, mu: f64, lambda: f64, u: &[f64; 24], f: &mut [f64; 24]) {
-        let dil = lambda * self.volume * dot24(&self.b, u);
+    pub fn force(&self, mu: f64, u: &[f64; 24], f: &mut [f64; 24]) {
         let mut acc = [[0.0; 4]; 6];
-        for (row, &uc) in self.k_mu.iter().zip(u) {
+        for (row, &uc) in self.k.iter().zip(u) {
             for (q, lane) in acc.iter_mut().enumerate() {
                 for (l, a) in lane.iter_mut().enumerate() {
                     *a += row[4 * q + l] * uc;
@@ -100,7 +133,7 @@ impl BoxElement {
             }
         }
         for (r, fr) in f.iter_mut().enumerate() {
-            *fr = mu * acc[r / 4][r % 4] + dil * self.b[r];
+            *fr = mu * acc[r / 4][r % 4];
         }
     }
 
@@ -111,34 +144,40 @@ impl BoxElement {
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2,fma")]
     #[inline]
-    pub unsafe fn force_avx2(&self, mu: f64, lambda: f64, u: &[f64; 24], f: &mut [f64; 24]) {
+    pub unsafe fn force_avx2(&self, mu: f64, u: &[f64; 24], f: &mut [f64; 24]) {
         use std::arch::x86_64::{
-            _mm256_fmadd_pd, _mm256_loadu_pd, _mm256_set1_pd, _mm256_setzero_pd, _mm256_storeu_pd,
+            _mm256_fmadd_pd, _mm256_loadu_pd, _mm256_mul_pd, _mm256_set1_pd, _mm256_setzero_pd,
+            _mm256_storeu_pd,
         };
-        let dil = lambda * self.volume * dot24(&self.b, u);
         let mut acc = [_mm256_setzero_pd(); 6];
-        for (row, &uc) in self.k_mu.iter().zip(u) {
+        for (row, &uc) in self.k.iter().zip(u) {
             let s = _mm256_set1_pd(uc);
             for (q, a) in acc.iter_mut().enumerate() {
                 // SAFETY: 4 q + 3 < 24 = row.len().
                 *a = _mm256_fmadd_pd(unsafe { _mm256_loadu_pd(row.as_ptr().add(4 * q)) }, s, *a);
             }
         }
-        let mut sum = [0.0; 24];
+        let scale = _mm256_set1_pd(mu);
         for (q, a) in acc.iter().enumerate() {
-            // SAFETY: 4 q + 3 < 24 = sum.len().
-            unsafe { _mm256_storeu_pd(sum.as_mut_ptr().add(4 * q), *a) };
-        }
-        for ((fr, a), b) in f.iter_mut().zip(sum).zip(&self.b) {
-            *fr = mu * a + dil * b;
+            // SAFETY: 4 q + 3 < 24 = f.len().
+            unsafe { _mm256_storeu_pd(f.as_mut_ptr().add(4 * q), _mm256_mul_pd(*a, scale)) };
         }
     }
 
-    /// Largest eigenvalue omega_max^2 of M^-1 K for the lumped mass rho V / 8 per node
-    /// (power iteration; an upper bound of the whole mesh's is the largest element's, so the
-    /// stable step of eq. 6.4 is 2 / omega_max).
-    pub fn max_eigenvalue(&self, mu: f64, lambda: f64, rho: f64) -> f64 {
+    /// Largest eigenvalue omega_max^2 of M^-1 (mu k - lambda_off V b b^T) for the lumped mass
+    /// rho V / 8 per node (power iteration). With `lambda_off` = 0 the element's own (an upper
+    /// bound of the whole mesh's is the largest element's, so the stable step of eq. 6.4 is
+    /// 2 / omega_max); with `lambda_off` = lambda the shear part that
+    /// `StiffnessDamping::Shear` damps.
+    pub fn max_eigenvalue(&self, mu: f64, lambda_off: f64, rho: f64) -> f64 {
         let m = rho * self.volume / 8.0;
+        let apply = |v: &[f64; 24], f: &mut [f64; 24]| {
+            self.force(mu, v, f);
+            let s = lambda_off * self.volume * dot24(&self.b, v);
+            for (fr, br) in f.iter_mut().zip(&self.b) {
+                *fr -= s * br;
+            }
+        };
         // Start away from the rigid-body modes: an alternating pattern.
         let mut v = [0.0; 24];
         for (i, x) in v.iter_mut().enumerate() {
@@ -146,8 +185,8 @@ impl BoxElement {
         }
         let mut lambda_max = 0.0;
         let mut f = [0.0; 24];
-        for _ in 0..500 {
-            self.force(mu, lambda, &v, &mut f);
+        for _ in 0..2000 {
+            apply(&v, &mut f);
             let norm = dot24(&f, &f).sqrt() / m;
             if norm == 0.0 {
                 return 0.0;
@@ -163,6 +202,36 @@ impl BoxElement {
         }
         lambda_max
     }
+}
+
+/// Static condensation of the incompatible modes (DOFs 24..33) out of the 33 x 33 `k`:
+/// k_cc - k_ci k_ii^-1 k_ic (Cholesky of the positive definite 9 x 9 k_ii), symmetrised.
+fn condense(k: &[[f64; ALL]; ALL]) -> Box<[[f64; 24]; 24]> {
+    const I: usize = ALL - 24;
+    // Cholesky k_ii = L L^T.
+    let mut l = [[0.0; I]; I];
+    for i in 0..I {
+        for j in 0..=i {
+            let s = k[24 + i][24 + j] - (0..j).map(|m| l[i][m] * l[j][m]).sum::<f64>();
+            l[i][j] = if i == j { s.sqrt() } else { s / l[j][j] };
+        }
+    }
+    // Y = L^-1 k_ic (9 x 24); then k_ci k_ii^-1 k_ic = Y^T Y.
+    let mut y = [[0.0; 24]; I];
+    for c in 0..24 {
+        for i in 0..I {
+            let s = k[24 + i][c] - (0..i).map(|m| l[i][m] * y[m][c]).sum::<f64>();
+            y[i][c] = s / l[i][i];
+        }
+    }
+    let mut out = Box::new([[0.0; 24]; 24]);
+    for i in 0..24 {
+        for j in 0..24 {
+            let yy: f64 = (0..I).map(|m| y[m][i] * y[m][j]).sum();
+            out[i][j] = 0.5 * (k[i][j] + k[j][i]) - yy;
+        }
+    }
+    out
 }
 
 #[inline(always)]
@@ -199,7 +268,7 @@ mod tests {
 
     #[test]
     fn rigid_body_motions_cost_no_force() {
-        let e = BoxElement::new([0.6, 0.4, 0.25]);
+        let e = BoxElement::new([0.6, 0.4, 0.25], 250.0);
         let motions: [fn([f64; 3]) -> [f64; 3]; 6] = [
             |_| [1.0, 0.0, 0.0],
             |_| [0.0, 1.0, 0.0],
@@ -210,7 +279,7 @@ mod tests {
         ];
         let mut f = [0.0; 24];
         for m in motions {
-            e.force(3e6, 1e9, &field(&e, m), &mut f);
+            e.force(3e6, &field(&e, m), &mut f);
             let norm = f.iter().map(|v| v * v).sum::<f64>().sqrt();
             assert!(norm < 1e-6, "{norm}");
         }
@@ -219,7 +288,8 @@ mod tests {
     #[test]
     fn uniform_strain_energy_is_exact_and_the_matrix_symmetric() {
         // u = E x with a symmetric E: energy V (mu E:E + lambda (tr E)^2 / 2).
-        let e = BoxElement::new([0.6, 0.4, 0.25]);
+        let (mu, lambda) = (5e6, 2e8);
+        let e = BoxElement::new([0.6, 0.4, 0.25], lambda / mu);
         let strain = [
             [1e-3, 2e-4, -3e-4],
             [2e-4, -5e-4, 1e-4],
@@ -232,9 +302,8 @@ mod tests {
             }
             v
         });
-        let (mu, lambda) = (5e6, 2e8);
         let mut f = [0.0; 24];
-        e.force(mu, lambda, &u, &mut f);
+        e.force(mu, &u, &mut f);
         let energy = 0.5 * dot24(&u, &f);
         let ee: f64 = strain.iter().flatten().map(|s| s * s).sum();
         let tr = strain[0][0] + strain[1][1] + strain[2][2];
@@ -242,7 +311,7 @@ mod tests {
         assert!((energy / exact - 1.0).abs() < 1e-12, "{energy} vs {exact}");
         for i in 0..24 {
             for j in 0..24 {
-                assert!((e.k_mu[i][j] - e.k_mu[j][i]).abs() < 1e-12 * e.k_mu[i][i]);
+                assert!((e.k[i][j] - e.k[j][i]).abs() < 1e-12 * e.k[i][i]);
             }
         }
     }
@@ -252,12 +321,12 @@ mod tests {
         #[cfg(target_arch = "x86_64")]
         if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
         {
-            let e = BoxElement::new([0.6, 0.2, 0.45]);
+            let e = BoxElement::new([0.6, 0.2, 0.45], 175.0);
             let u: [f64; 24] = std::array::from_fn(|i| ((i * 13 % 7) as f64 - 3.0) * 1e-4);
             let (mut a, mut b) = ([0.0; 24], [0.0; 24]);
-            e.force(4e6, 7e8, &u, &mut a);
+            e.force(4e6, &u, &mut a);
             // SAFETY: the features were detected above.
-            unsafe { e.force_avx2(4e6, 7e8, &u, &mut b) };
+            unsafe { e.force_avx2(4e6, &u, &mut b) };
             let scale = a.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
             for (x, y) in a.iter().zip(&b) {
                 assert!((x - y).abs() <= 1e-13 * scale, "{x} vs {y}");
@@ -272,12 +341,34 @@ mod tests {
         let (mu, lambda, rho): (f64, f64, f64) = (10e6, 20e6, 2000.0);
         let cp = ((lambda + 2.0 * mu) / rho).sqrt();
         let h = 0.5;
-        let e = BoxElement::new([h, h, h]);
-        let w = e.max_eigenvalue(mu, lambda, rho).sqrt();
+        let e = BoxElement::new([h, h, h], lambda / mu);
+        let w = e.max_eigenvalue(mu, 0.0, rho).sqrt();
         let bound = 2.0 * cp * (3.0 / (h * h)).sqrt();
         assert!(
             w <= bound * (1.0 + 1e-9) && w > 0.5 * bound,
             "{w} vs {bound}"
         );
+    }
+
+    #[test]
+    fn only_the_mean_dilatation_is_stiff_at_nu_0_498() {
+        // lambda / mu = 250: with the mean dilatation taken out, the element is as soft as one
+        // with lambda = 0 (no other volumetric constraint, so no locking and no shorter step
+        // for the shear damping); the full element's top mode is the mean dilatation.
+        for size in [[0.3, 0.25, 0.2], [0.6, 0.6, 0.6], [0.3, 1.2, 0.5]] {
+            let (mu, rho) = (2e6, 1250.0);
+            let stiff = BoxElement::new(size, 250.0);
+            let shear_only = BoxElement::new(size, 0.0);
+            let rest = stiff.max_eigenvalue(mu, 250.0 * mu, rho);
+            let reference = shear_only.max_eigenvalue(mu, 0.0, rho);
+            assert!(rest <= 1.05 * reference, "{size:?}: {rest} vs {reference}");
+            let full = stiff.max_eigenvalue(mu, 0.0, rho);
+            let b2 = dot24(&stiff.b, &stiff.b);
+            let dilatation = 250.0 * mu * stiff.volume * b2 / (rho * stiff.volume / 8.0);
+            assert!(
+                full >= dilatation && full <= dilatation + 1.05 * reference,
+                "{size:?}: {full} vs {dilatation}"
+            );
+        }
     }
 }

@@ -5,8 +5,8 @@
 //! - [`grid`]: structured grids of boxes with independently graded axes;
 //! - [`mesh`]: the half-model mesh generator from layers (graded with depth and width) and box
 //!   regions with their own material;
-//! - [`hex8`]: the 8-node box element with selective reduced integration of the volumetric
-//!   term (no locking as nu -> 0.5) and lumped mass;
+//! - [`hex8`]: the 8-node box element with incompatible modes and a projected volumetric
+//!   term (no shear locking in bending, no volumetric locking as nu -> 0.5) and lumped mass;
 //! - [`explicit`]: matrix-free central differences with Rayleigh damping as internal forces,
 //!   fixed / roller / Lysmer-absorbing faces and the stable step from the mesh;
 //! - [`beam`]: the rail as an Euler-Bernoulli beam (Hermite elements, lumped mass) under moving
