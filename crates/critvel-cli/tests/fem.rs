@@ -552,3 +552,68 @@ fn every_fem_example_builds_and_starts() {
     }
     assert!(checked >= 5, "{checked} fem examples found");
 }
+
+#[test]
+fn flexible_sleepers_run_and_load_the_ground_more_softly() {
+    // The same small case with flexible sleepers (the semi-analytical model's uniform strip,
+    // no stiffness, resting on the ballast top) instead of rigid ones bonded in the ballast:
+    // the run works, the sleeper receiver reads the footprint's mean, and the track is softer
+    // (a bonded rigid inclusion spreads the load; docs/validation.md measures 15-30 % on the
+    // Ledsgård ground).
+    let flexible = edit(
+        SMALL,
+        "[fem.sleepers]\nwidth = 0.3\nhalf_length = 1.25\nheight = 0.3\n",
+        "[fem.sleepers]\nkind = \"flexible\"\nwidth = 0.3\nhalf_length = 1.25\n",
+    );
+    let peak = |case: &str, name: &str| {
+        let (_, o) = fem_run(&scratch(name), case, true);
+        assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+        let v: Value = serde_json::from_str(&stdout(&o)).unwrap();
+        let receivers = v["receivers"].as_array().unwrap().clone();
+        let get = |r: &str| {
+            receivers
+                .iter()
+                .find(|x| x["name"] == r)
+                .map(|x| number(x, "max_downward"))
+                .unwrap()
+        };
+        (get("rail"), get("sleeper"))
+    };
+    let (rail_rigid, sleeper_rigid) = peak(SMALL, "fem-sleepers-embedded");
+    let (rail_flex, sleeper_flex) = peak(&flexible, "fem-sleepers-flexible");
+    eprintln!(
+        "rail {rail_rigid:.4e} / {rail_flex:.4e} m, sleeper {sleeper_rigid:.4e} / {sleeper_flex:.4e} m (embedded / flexible)"
+    );
+    assert!(
+        sleeper_flex > 0.0 && sleeper_flex < rail_flex,
+        "{sleeper_flex} {rail_flex}"
+    );
+    assert!(rail_flex > 1.05 * rail_rigid, "{rail_flex} vs {rail_rigid}");
+}
+
+#[test]
+fn sleeper_kind_and_height_are_checked() {
+    expect_error(
+        &edit(
+            SMALL,
+            "[fem.sleepers]\n",
+            "[fem.sleepers]\nkind = \"soft\"\n",
+        ),
+        &[
+            "fem.sleepers.kind = \"soft\"",
+            "\"embedded\" or \"flexible\"",
+        ],
+    );
+    expect_error(
+        &edit(
+            SMALL,
+            "[fem.sleepers]\n",
+            "[fem.sleepers]\nkind = \"flexible\"\n",
+        ),
+        &["fem.sleepers.height = 0.3", "flexible sleepers"],
+    );
+    expect_error(
+        &edit(SMALL, "height = 0.3\n", ""),
+        &["fem.sleepers.height is missing"],
+    );
+}

@@ -4,17 +4,32 @@
 //! damping.
 
 use critvel_core::methods::fem::beam::RailBeam;
-use critvel_core::methods::fem::coupled::{CoupledTrack, Railpad};
+use critvel_core::methods::fem::coupled::{CoupledTrack, PadSupport, Railpad};
 use critvel_core::methods::fem::explicit::{Explicit, Face, Faces, FemMaterial, Model};
 use critvel_core::methods::fem::grid::{Axis, Grid};
 use critvel_core::physics::soil::Material;
 
 const H: f64 = 0.3;
 
+/// What the pads rest on in `build`.
+#[derive(Clone, Copy)]
+enum Support {
+    /// A rigid body of the ballast-top node under the rail.
+    Node,
+    /// The same node as a footprint of weight 1.
+    NodeFootprint,
+    /// A footprint of the node and its neighbour across the track, weights 0.7 / 0.3.
+    TwoNodes,
+}
+
 /// The rail on railpads on a soil block. `damped`: 2 % Rayleigh damping, absorbing sides and
 /// damped pads; otherwise no damping anywhere and fixed sides. `substeps` None: the largest
 /// number the soil's step allows.
 fn build(damped: bool, substeps: Option<usize>) -> CoupledTrack {
+    build_on(damped, substeps, Support::Node)
+}
+
+fn build_on(damped: bool, substeps: Option<usize>, support: Support) -> CoupledTrack {
     let soil = Material::new(80e6, 0.3, 1900.0, 0.0).unwrap();
     let grid = Grid {
         x: Axis::uniform(0.0, 8.4, 28).unwrap(),
@@ -50,9 +65,20 @@ fn build(damped: bool, substeps: Option<usize>) -> CoupledTrack {
     let pads: Vec<Railpad> = (1..14)
         .map(|p| Railpad {
             rail_node: 2 * p,
-            body: explicit
-                .add_rigid_body(vec![grid.node(2 * p, 2, 0)])
-                .unwrap(),
+            support: match support {
+                Support::Node => PadSupport::Body(
+                    explicit
+                        .add_rigid_body(vec![grid.node(2 * p, 2, 0)])
+                        .unwrap(),
+                ),
+                Support::NodeFootprint => {
+                    PadSupport::Footprint(vec![(grid.node(2 * p, 2, 0), 1.0)])
+                }
+                Support::TwoNodes => PadSupport::Footprint(vec![
+                    (grid.node(2 * p, 2, 0), 0.7),
+                    (grid.node(2 * p, 3, 0), 0.3),
+                ]),
+            },
             stiffness: 300e6 * 0.6,
             damping: if damped { 11.25e3 * 0.6 } else { 0.0 },
         })
@@ -141,4 +167,51 @@ fn undamped_subcycled_coupling_stays_bounded() {
         late.is_finite() && late < 2.0 * peak,
         "grows: {late} vs {peak}"
     );
+}
+
+#[test]
+fn a_one_node_footprint_moves_as_the_one_node_body() {
+    // A flexible sleeper's footprint (force shared by weights, mean displacement read) with a
+    // single node of weight 1 is the rigid body of that node: the same rail history to
+    // rounding, subcycled (m = 5) and damped.
+    let mut body = build_on(true, Some(5), Support::Node);
+    let mut footprint = build_on(true, Some(5), Support::NodeFootprint);
+    let (_, wb) = history(&mut body);
+    let (_, wf) = history(&mut footprint);
+    let peak = wb.iter().fold(0.0_f64, |a, &b| a.max(b.abs()));
+    let worst = wb
+        .iter()
+        .zip(&wf)
+        .fold(0.0_f64, |a, (x, y)| a.max((x - y).abs()));
+    assert!(peak > 1e-4, "the rail deflects: {peak}");
+    assert!(worst <= 1e-10 * peak, "{worst} vs peak {peak}");
+}
+
+#[test]
+fn two_node_footprints_keep_the_energy_through_the_substeps() {
+    // Undamped, fixed sides, two-node footprints (weights 0.7 / 0.3) subcycled as much as the
+    // soil's step allows (m = 38): a load held and released, then free vibration. The energy
+    // of rail, pads and soil read at the half-step velocities oscillates (by 6-9 % here, as
+    // much with the one-node bodies), but its mean does not drift: the mean over the last
+    // 0.1 s equals the mean over the first 0.1 s after the release within 1 %.
+    let mut track = build_on(false, None, Support::TwoNodes);
+    let (mut early, mut late) = ((0.0, 0), (0.0, 0));
+    while track.rail().time() < 0.6 {
+        track.step(|t, _, loads| {
+            if t < 0.05 {
+                loads.push((4.2, 20e3));
+            }
+        });
+        let t = track.rail().time();
+        let (k, s) = track.energy();
+        if t > 0.06 && t <= 0.16 {
+            early = (early.0 + k + s, early.1 + 1);
+        } else if t > 0.5 {
+            late = (late.0 + k + s, late.1 + 1);
+        }
+    }
+    let (e0, e1) = (early.0 / early.1 as f64, late.0 / late.1 as f64);
+    eprintln!("mean energy {e0:.4e} J after the release, {e1:.4e} J at the end");
+    assert!(e0 > 0.0);
+    assert!((e1 / e0 - 1.0).abs() < 0.01, "{e1} vs {e0}");
 }

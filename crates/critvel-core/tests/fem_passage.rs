@@ -7,7 +7,7 @@ use critvel_core::methods::fem::explicit::{Face, FemMaterial};
 use critvel_core::methods::fem::mesh::{LayerMesh, MeshSpec};
 use critvel_core::methods::fem::passage::{self, Passage, Receiver};
 use critvel_core::methods::fem::track_model::{
-    self, PadSpec, RailSpec, SleeperSpec, TrackModelSpec,
+    self, PadSpec, RailSpec, SleeperKind, SleeperSpec, TrackModelSpec,
 };
 use critvel_core::methods::fem::vehicle::{QuarterCar, GRAVITY};
 use critvel_core::physics::soil::Material;
@@ -60,6 +60,7 @@ fn spec() -> TrackModelSpec {
             first: 0.45,
         },
         sleepers: Some(SleeperSpec {
+            kind: SleeperKind::Embedded,
             width: 0.3,
             half_length: 1.25,
             height: 0.2,
@@ -226,8 +227,15 @@ fn void_beside_the_ballast_stays_at_rest_and_the_track_still_deflects() {
 fn without_damping_or_absorbing_faces_the_work_of_the_loads_is_stored() {
     // Undamped materials and pads, fixed ends, far side and base: a closed system, so the
     // work of the moving loads (sum of P v dt over the rail substeps) must equal the kinetic
-    // and strain energy at the end.
+    // and strain energy at the end; with embedded (rigid) and with flexible sleepers.
+    for kind in [SleeperKind::Embedded, SleeperKind::Flexible] {
+        closed_passage_stores_the_work(kind);
+    }
+}
+
+fn closed_passage_stores_the_work(kind: SleeperKind) {
     let mut s = spec();
+    s.sleepers.as_mut().unwrap().kind = kind;
     for m in &mut s.materials {
         m.alpha = 0.0;
         m.beta = 0.0;
@@ -247,7 +255,7 @@ fn without_damping_or_absorbing_faces_the_work_of_the_loads_is_stored() {
     let e = r.energy;
     let stored = e.kinetic + e.strain;
     eprintln!(
-        "work {:.6e} J, stored {stored:.6e} J (kinetic {:.3e}, strain {:.3e}): {:.3e}",
+        "{kind:?}: work {:.6e} J, stored {stored:.6e} J (kinetic {:.3e}, strain {:.3e}): {:.3e}",
         e.work,
         e.kinetic,
         e.strain,

@@ -7,7 +7,9 @@ use anyhow::{anyhow, bail, Result};
 use critvel_core::methods::fem::explicit::{Face, FemMaterial, StiffnessDamping, VOID};
 use critvel_core::methods::fem::mesh::{LayerMesh, MeshSpec, Region};
 use critvel_core::methods::fem::passage::{Passage, Receiver};
-use critvel_core::methods::fem::track_model::{PadSpec, RailSpec, SleeperSpec, TrackModelSpec};
+use critvel_core::methods::fem::track_model::{
+    PadSpec, RailSpec, SleeperKind, SleeperSpec, TrackModelSpec,
+};
 use critvel_core::methods::fem::vehicle::{QuarterCar, GRAVITY};
 use critvel_core::physics::soil::Material;
 use serde::{Deserialize, Serialize};
@@ -158,12 +160,15 @@ pub struct RailpadSection {
 #[derive(Debug, Clone, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct SleeperSection {
+    /// "embedded" (rigid bodies in the ballast, the default) or "flexible" (a massive
+    /// footprint on the ballast top, the semi-analytical model's assumption).
+    pub kind: Option<String>,
     /// Along the track (m).
     pub width: f64,
     /// From the track centre (m).
     pub half_length: f64,
-    /// m, embedded from the top of the ballast.
-    pub height: f64,
+    /// m, embedded from the top of the ballast (embedded sleepers only).
+    pub height: Option<f64>,
     /// kg, the whole sleeper.
     pub mass: f64,
 }
@@ -489,12 +494,32 @@ pub fn fem_case(case: &Case) -> Result<FemCase> {
     };
     let sleepers = match &f.sleepers {
         None => None,
-        Some(s) => Some(SleeperSpec {
-            width: positive("fem.sleepers.width", s.width)?,
-            half_length: positive("fem.sleepers.half_length", s.half_length)?,
-            height: positive("fem.sleepers.height", s.height)?,
-            mass: positive("fem.sleepers.mass", s.mass)?,
-        }),
+        Some(s) => {
+            let kind = match s.kind.as_deref() {
+                None | Some("embedded") => SleeperKind::Embedded,
+                Some("flexible") => SleeperKind::Flexible,
+                Some(other) => {
+                    bail!("fem.sleepers.kind = \"{other}\": must be \"embedded\" or \"flexible\"")
+                }
+            };
+            let height = match (kind, s.height) {
+                (SleeperKind::Embedded, Some(h)) => positive("fem.sleepers.height", h)?,
+                (SleeperKind::Embedded, None) => bail!(
+                    "fem.sleepers.height is missing: give the depth (m) to which the sleepers are embedded in the ballast"
+                ),
+                (SleeperKind::Flexible, Some(h)) => bail!(
+                    "fem.sleepers.height = {h}: flexible sleepers rest on the ballast top and have no height (leave the key out)"
+                ),
+                (SleeperKind::Flexible, None) => 0.0,
+            };
+            Some(SleeperSpec {
+                kind,
+                width: positive("fem.sleepers.width", s.width)?,
+                half_length: positive("fem.sleepers.half_length", s.half_length)?,
+                height,
+                mass: positive("fem.sleepers.mass", s.mass)?,
+            })
+        }
     };
 
     // The train: half of each axle load on the rail of the half model.

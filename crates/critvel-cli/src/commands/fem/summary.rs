@@ -4,7 +4,7 @@ use std::fmt::Write as _;
 use std::path::Path;
 
 use critvel_core::methods::fem::passage::PassageResult;
-use critvel_core::methods::fem::track_model::TrackModel;
+use critvel_core::methods::fem::track_model::{SleeperKind, TrackModel};
 use serde_json::{json, Value};
 
 use super::snapshots::Snapshots;
@@ -76,7 +76,12 @@ pub(super) fn summary(case_path: &Path, case: &Case, run: &Run, snaps: &Snapshot
         "duration": fem.passage.duration,
         "elements": model.elements,
         "mesh": { "elements_x": ex, "elements_y": ey, "elements_z": ez, "nodes": g.node_count() },
-        "sleepers": if model.sleepers { json!(model.pad_x.len()) } else { Value::Null },
+        "sleepers": if model.sleepers.is_some() { json!(model.pad_x.len()) } else { Value::Null },
+        "sleeper_kind": match model.sleepers {
+            Some(SleeperKind::Embedded) => json!("embedded"),
+            Some(SleeperKind::Flexible) => json!("flexible"),
+            None => Value::Null,
+        },
         "wall_time": stats.setup + stats.stepping,
         "setup_time": stats.setup,
         "stepping_time": stats.stepping,

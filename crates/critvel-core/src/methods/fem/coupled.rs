@@ -16,19 +16,50 @@
 //! to the time level of the pads' damping (the pad dashpot reads the body's velocity after
 //! the slow kick). A pad on a light body (no sleepers: one node) is a fast oscillator
 //! sqrt(k_p / m); the impulse scheme needs the soil's step well below its half period.
+//!
+//! A pad rests on a rigid body (an embedded sleeper) or on a **footprint**: nodes with weights
+//! w_i (sum 1) that share its force, F w_i each, and whose weighted mean displacement
+//! u = sum w_i u_i it reads (a flexible sleeper: the uniform load and averaged displacement of
+//! the semi-analytical model's strip, thesis eq. 4.3). Through the substeps the mean moves as
+//! a scalar of mass 1 / sum (w_i^2 / m_i); the nodes then take their shares of the impulses,
+//! w_i J / m_i in velocity and w_i dt sum J_s / m_i in displacement, which moves their mean
+//! exactly as the scalar moved (constrained nodes stay at rest, their share going into the
+//! constraint).
 
 use super::beam::RailBeam;
 use super::explicit::Explicit;
 use crate::error::ParameterError;
 
-/// A railpad: a spring-dashpot between a rail node and a rigid body of the hexahedral model
-/// (a sleeper, or a single node).
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// What a railpad rests on.
+#[derive(Debug, Clone, PartialEq)]
+pub enum PadSupport {
+    /// A rigid body of the hexahedral model ([`Explicit::add_rigid_body`]; its z motion): an
+    /// embedded sleeper, or a single node.
+    Body(usize),
+    /// Nodes and weights (sum 1) sharing the pad's force and averaged for its displacement: a
+    /// flexible sleeper on the ballast.
+    Footprint(Vec<(usize, f64)>),
+}
+
+impl PadSupport {
+    /// The z DOFs (3 n + 2) and weights through which a force acts on the support and its
+    /// mean displacement is read: a body's first node (its nodes move together, its force is
+    /// their sum) or the footprint's nodes.
+    pub fn dofs(&self, soil: &Explicit) -> Vec<(usize, f64)> {
+        match self {
+            PadSupport::Body(b) => vec![(3 * soil.body_nodes(*b)[0] + 2, 1.0)],
+            PadSupport::Footprint(nodes) => nodes.iter().map(|&(n, w)| (3 * n + 2, w)).collect(),
+        }
+    }
+}
+
+/// A railpad: a spring-dashpot between a rail node and its support in the hexahedral model.
+#[derive(Debug, Clone, PartialEq)]
 pub struct Railpad {
     /// Rail node index.
     pub rail_node: usize,
-    /// Rigid body of the hexahedral model ([`Explicit::add_rigid_body`]; its z motion).
-    pub body: usize,
+    /// What it rests on.
+    pub support: PadSupport,
     /// Stiffness (N/m) and damping (N s/m) of the pad.
     pub stiffness: f64,
     pub damping: f64,
@@ -40,13 +71,26 @@ pub struct CoupledTrack {
     rail: RailBeam,
     pads: Vec<Railpad>,
     substeps: usize,
-    /// The z DOFs of the pads' bodies' nodes: moved by the substeps, not by the soil's drift.
+    /// The z DOFs of the pads' supports' nodes: moved by the substeps, not by the soil's drift.
     pad_dofs: Vec<usize>,
     /// Scratch: the loads on the rail of one substep, the pads' forces on it, the pads'
-    /// bodies' (u, v, free) through the substeps.
+    /// supports through the substeps.
     loads: Vec<(f64, f64)>,
     nodal: Vec<(usize, f64)>,
-    bodies: Vec<(f64, f64, bool)>,
+    supports: Vec<Scalar>,
+}
+
+/// A pad's support moving as a scalar through the substeps: mean z displacement and velocity,
+/// mass, whether it may move, and the impulse J (N s) and the sum of the impulses after each
+/// substep.
+#[derive(Debug, Clone, Copy)]
+struct Scalar {
+    u: f64,
+    v: f64,
+    mass: f64,
+    free: bool,
+    impulse: f64,
+    impulse_sum: f64,
 }
 
 impl CoupledTrack {
@@ -67,22 +111,48 @@ impl CoupledTrack {
             ));
         }
         let n_rail = rail.deflections().len();
-        let n_bodies = soil.body_count();
-        let mut used = vec![false; n_bodies];
+        let mut used_body = vec![false; soil.body_count()];
+        let mut used_node = vec![false; soil.masses().len()];
+        let mut pad_dofs = Vec::new();
         for (i, p) in pads.iter().enumerate() {
-            if p.rail_node >= n_rail || p.body >= n_bodies || used[p.body] {
-                return Err(ParameterError::new(
+            let bad = |why: &str| {
+                Err(ParameterError::new(
                     "railpads",
                     i as f64 + 1.0,
-                    "a railpad connects a node or body that does not exist or has a pad already",
-                ));
+                    format!("railpad {}: {why}", i + 1),
+                ))
+            };
+            if p.rail_node >= n_rail {
+                return bad("its rail node does not exist");
             }
-            used[p.body] = true;
+            match &p.support {
+                PadSupport::Body(b) => {
+                    if *b >= used_body.len() || used_body[*b] {
+                        return bad("its body does not exist or has a pad already");
+                    }
+                    used_body[*b] = true;
+                    pad_dofs.extend(soil.body_nodes(*b).iter().map(|n| 3 * n + 2));
+                }
+                PadSupport::Footprint(nodes) => {
+                    let total: f64 = nodes.iter().map(|&(_, w)| w).sum();
+                    if nodes.is_empty() || (total - 1.0).abs() > 1e-9 {
+                        return bad("a footprint needs nodes whose weights sum to 1");
+                    }
+                    for &(n, w) in nodes {
+                        if n >= used_node.len()
+                            || used_node[n]
+                            || w.is_nan()
+                            || w <= 0.0
+                            || soil.node_in_body(n)
+                        {
+                            return bad("a footprint node does not exist, is shared with another footprint or in a rigid body, or has a weight <= 0");
+                        }
+                        used_node[n] = true;
+                        pad_dofs.push(3 * n + 2);
+                    }
+                }
+            }
         }
-        let pad_dofs = pads
-            .iter()
-            .flat_map(|p| soil.body_nodes(p.body).iter().map(|n| 3 * n + 2))
-            .collect();
         let dt = substeps as f64 * rail.time_steps().1;
         let limit = Self::soil_step_limit(&soil);
         if dt > limit {
@@ -104,8 +174,47 @@ impl CoupledTrack {
             pad_dofs,
             loads: Vec::new(),
             nodal: Vec::new(),
-            bodies: Vec::new(),
+            supports: Vec::new(),
         })
+    }
+
+    /// The mean z displacement and velocity (m, m/s) of pad `p`'s support, its mass for the
+    /// substeps (kg) and whether it may move.
+    fn support_state(&self, p: &Railpad) -> Scalar {
+        let soil = &self.soil;
+        let (u, v, mass, free) = match &p.support {
+            PadSupport::Body(b) => {
+                let (u, v) = soil.body_motion(*b, 2);
+                (u, v, soil.body_mass(*b), !soil.body_fixed(*b, 2))
+            }
+            PadSupport::Footprint(nodes) => {
+                // Constrained nodes (a fixed end) stay at rest and pass their share on.
+                let (mut u, mut v, mut compliance) = (0.0, 0.0, 0.0);
+                for &(n, w) in nodes {
+                    let d = 3 * n + 2;
+                    u += w * soil.displacements()[d];
+                    v += w * soil.velocities()[d];
+                    if !soil.constrained()[d] {
+                        compliance += w * w / soil.masses()[n];
+                    }
+                }
+                let free = compliance > 0.0;
+                (u, v, if free { 1.0 / compliance } else { 0.0 }, free)
+            }
+        };
+        Scalar {
+            u,
+            v,
+            mass,
+            free,
+            impulse: 0.0,
+            impulse_sum: 0.0,
+        }
+    }
+
+    /// The mean z displacement (m) of pad `p`'s support.
+    pub fn support_displacement(&self, p: &Railpad) -> f64 {
+        self.support_state(p).u
     }
 
     /// The soil's step limit: its current step (the railpads are integrated with the rail's
@@ -150,7 +259,7 @@ impl CoupledTrack {
             .pads
             .iter()
             .map(|p| {
-                let d = self.rail.deflections()[p.rail_node] - soil.body_motion(p.body, 2).0;
+                let d = self.rail.deflections()[p.rail_node] - self.support_displacement(p);
                 0.5 * p.stiffness * d * d
             })
             .sum();
@@ -170,33 +279,46 @@ impl CoupledTrack {
         // The slow kick of everything and the drift of all but the pads' bodies, fused.
         self.soil.step_holding(|_, _| {}, &self.pad_dofs);
         let dt = self.rail.time_steps().1;
-        // The pads' bodies move as scalars through the substeps (z motion, whether the body
-        // may move), written to their nodes once at the end.
-        self.bodies.clear();
-        for p in &self.pads {
-            let (u, v) = self.soil.body_motion(p.body, 2);
-            let free = !self.soil.body_fixed(p.body, 2);
-            self.bodies.push((u, v, free));
-        }
+        // The pads' supports move as scalars through the substeps (mean z motion), written to
+        // their nodes once at the end.
+        let supports: Vec<Scalar> = self.pads.iter().map(|p| self.support_state(p)).collect();
+        self.supports = supports;
         for _ in 0..self.substeps {
             self.nodal.clear();
-            for (p, (u, v, free)) in self.pads.iter().zip(&mut self.bodies) {
-                let f = p.stiffness * (self.rail.deflections()[p.rail_node] - *u)
-                    + p.damping * (self.rail.velocities()[p.rail_node] - *v);
+            for (p, s) in self.pads.iter().zip(&mut self.supports) {
+                let f = p.stiffness * (self.rail.deflections()[p.rail_node] - s.u)
+                    + p.damping * (self.rail.velocities()[p.rail_node] - s.v);
                 self.nodal.push((p.rail_node, -f));
-                // Kick and drift of the pad's body with the rail's step.
-                if *free {
-                    *v += dt * f / self.soil.body_mass(p.body);
-                    *u += dt * *v;
+                // Kick and drift of the pad's support with the rail's step.
+                if s.free {
+                    s.impulse += dt * f;
+                    s.impulse_sum += s.impulse;
+                    s.v += dt * f / s.mass;
+                    s.u += dt * s.v;
                 }
             }
             self.loads.clear();
             loads(self.rail.time(), &self.rail, &mut self.loads);
             self.rail.step_with(&self.loads, &self.nodal);
         }
-        for (p, &(u, v, _)) in self.pads.iter().zip(&self.bodies) {
-            let (u0, v0) = self.soil.body_motion(p.body, 2);
-            self.soil.nudge_body(p.body, 2, v - v0, u - u0);
+        let soil_dt = dt * self.substeps as f64;
+        for (p, s) in self.pads.iter().zip(&self.supports) {
+            match &p.support {
+                PadSupport::Body(b) => {
+                    let (u0, v0) = self.soil.body_motion(*b, 2);
+                    self.soil.nudge_body(*b, 2, s.v - v0, s.u - u0);
+                }
+                PadSupport::Footprint(nodes) => {
+                    // Held from the soil's drift: each node drifts by its own velocity and
+                    // takes its share of the impulses.
+                    for &(n, w) in nodes {
+                        let d = 3 * n + 2;
+                        let share = w / self.soil.masses()[n];
+                        let du = soil_dt * self.soil.velocities()[d] + share * dt * s.impulse_sum;
+                        self.soil.nudge_dof(d, share * s.impulse, du);
+                    }
+                }
+            }
         }
     }
 }

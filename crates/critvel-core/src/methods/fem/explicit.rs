@@ -487,6 +487,11 @@ impl Explicit {
         self.bodies[b].mass
     }
 
+    /// Whether node `n` belongs to a rigid body.
+    pub fn node_in_body(&self, n: usize) -> bool {
+        self.node_body[n] != NO_BODY
+    }
+
     /// Displacement and velocity of rigid body `b` in component `c`.
     pub fn body_motion(&self, b: usize, c: usize) -> (f64, f64) {
         let d = 3 * self.bodies[b].nodes[0] + c;
@@ -503,6 +508,35 @@ impl Explicit {
         for &n in &body.nodes {
             self.v[3 * n + c] += dv;
             self.u[3 * n + c] += du;
+        }
+    }
+
+    /// Adds a point mass `kg` (> 0) at node `n` (a flexible sleeper's share of its mass),
+    /// undamped. An error if the node does not exist or is in a rigid body (whose mass was
+    /// summed when it was made).
+    pub fn add_nodal_mass(&mut self, n: usize, kg: f64) -> Result<(), ParameterError> {
+        if n >= self.mass.len() || self.node_body[n] != NO_BODY || !(kg > 0.0 && kg.is_finite()) {
+            return Err(ParameterError::new(
+                "nodal_mass",
+                kg,
+                format!(
+                    "needs a positive mass on an existing node outside rigid bodies (node {n})"
+                ),
+            ));
+        }
+        self.mass[n] += kg;
+        for d in 3 * n..3 * n + 3 {
+            self.update_coefficients(d);
+        }
+        Ok(())
+    }
+
+    /// Moves DOF `d` (3 per node) by a velocity change `dv` and a displacement change `du`
+    /// (the substeps of a multi-rate coupling); a constrained DOF stays.
+    pub fn nudge_dof(&mut self, d: usize, dv: f64, du: f64) {
+        if !self.fixed[d] {
+            self.v[d] += dv;
+            self.u[d] += du;
         }
     }
 
@@ -875,18 +909,22 @@ impl Explicit {
     /// with keep = (m - h) / (m + h), gain = dt / (m + h), h = dt c / 2 (centred damping); zero
     /// for constrained DOFs and nodes of rigid bodies (updated as bodies).
     fn refresh_update(&mut self) {
-        let dt = self.dt;
         for d in 0..self.fixed.len() {
-            let n = d / 3;
-            if self.fixed[d] || self.node_body[n] != NO_BODY {
-                self.keep[d] = 0.0;
-                self.gain[d] = 0.0;
-            } else {
-                let m = self.mass[n];
-                let h = 0.5 * dt * (self.alpha_mass[n] + self.dashpot[d]);
-                self.keep[d] = (m - h) / (m + h);
-                self.gain[d] = dt / (m + h);
-            }
+            self.update_coefficients(d);
+        }
+    }
+
+    /// The velocity update coefficients of DOF `d` (see `refresh_update`).
+    fn update_coefficients(&mut self, d: usize) {
+        let n = d / 3;
+        if self.fixed[d] || self.node_body[n] != NO_BODY {
+            self.keep[d] = 0.0;
+            self.gain[d] = 0.0;
+        } else {
+            let m = self.mass[n];
+            let h = 0.5 * self.dt * (self.alpha_mass[n] + self.dashpot[d]);
+            self.keep[d] = (m - h) / (m + h);
+            self.gain[d] = self.dt / (m + h);
         }
     }
 }

@@ -164,7 +164,8 @@ pub enum Receiver {
 #[derive(Debug, Clone, PartialEq)]
 pub enum Probe {
     Rail(f64),
-    Body(usize),
+    /// The support (sleeper) of railpad n: its mean z displacement.
+    Pad(usize),
     /// The z DOFs of the 8 nodes of an element and their trilinear weights.
     Nodes([(usize, f64); 8]),
 }
@@ -211,7 +212,7 @@ impl Receiver {
                     .enumerate()
                     .min_by(|a, b| (a.1 - x).abs().total_cmp(&(b.1 - x).abs()))
                     .map_or(0, |(n, _)| n);
-                Ok(Probe::Body(model.track.pads()[n].body))
+                Ok(Probe::Pad(n))
             }
             Receiver::Ground { x, y, z } => {
                 let axes = [
@@ -249,7 +250,7 @@ impl Probe {
     pub fn read(&self, model: &TrackModel) -> f64 {
         match self {
             Probe::Rail(x) => model.track.rail().motion_at(*x).0,
-            Probe::Body(b) => model.track.soil().body_motion(*b, 2).0,
+            Probe::Pad(n) => model.track.support_displacement(&model.track.pads()[*n]),
             Probe::Nodes(w) => {
                 let u = model.track.soil().displacements();
                 w.iter().map(|&(d, c)| c * u[d]).sum()

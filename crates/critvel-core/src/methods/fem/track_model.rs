@@ -14,8 +14,9 @@
 //! are neglected.
 
 use super::beam::RailBeam;
-use super::coupled::{CoupledTrack, Railpad};
+use super::coupled::{CoupledTrack, PadSupport, Railpad};
 use super::explicit::{Explicit, Face, Faces, FemMaterial, Model};
+use super::grid::Grid;
 use super::mesh::{self, MeshSpec, Region};
 use super::statics::solve_static;
 use super::vehicle::GRAVITY;
@@ -44,9 +45,22 @@ pub struct PadSpec {
     pub first: f64,
 }
 
-/// Sleepers embedded in the ballast, rigid.
+/// How the sleepers are modelled.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SleeperKind {
+    /// Rigid bodies embedded in the top of the ballast (the thesis' 3D model, §6.5): the
+    /// elements in the sleeper's box, bonded to the ballast around them.
+    Embedded,
+    /// A massive footprint on the ballast top with no stiffness: the pad's force spread
+    /// uniformly over the sleeper's area and its displacement averaged there, the
+    /// assumption of the semi-analytical model (eq. 4.3); for comparisons with it.
+    Flexible,
+}
+
+/// The sleepers.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SleeperSpec {
+    pub kind: SleeperKind,
     /// Width along the track (m), half length from the track centre (m), height (m).
     pub width: f64,
     pub half_length: f64,
@@ -86,8 +100,8 @@ pub struct TrackModel {
     pub track: CoupledTrack,
     /// x of each railpad (m), in the order of the pads.
     pub pad_x: Vec<f64>,
-    /// Whether the pads rest on sleepers (else on single nodes).
-    pub sleepers: bool,
+    /// The kind of sleepers the pads rest on (None: single nodes).
+    pub sleepers: Option<SleeperKind>,
     /// Number of hexahedra.
     pub elements: usize,
     /// Each element's material: an index into the spec's materials (then the sleepers'), or
@@ -125,12 +139,22 @@ pub fn self_weight(model: &TrackModel, tolerance: f64) -> Result<SelfWeight, Par
     let pads = model.track.pads();
     let per_pad = model.rail_mass * GRAVITY * model.track.rail().length() / pads.len() as f64;
     for p in pads {
-        load[3 * soil.body_nodes(p.body)[0] + 2] += per_pad;
+        for (d, w) in p.support.dofs(soil) {
+            load[d] += w * per_pad;
+        }
     }
     let s = solve_static(soil, &load, tolerance, 100_000)?;
     let rail = pads
         .iter()
-        .map(|p| s.displacement[3 * soil.body_nodes(p.body)[0] + 2] + per_pad / model.pad_stiffness)
+        .map(|p| {
+            let support: f64 = p
+                .support
+                .dofs(soil)
+                .iter()
+                .map(|&(d, w)| w * s.displacement[d])
+                .sum();
+            support + per_pad / model.pad_stiffness
+        })
         .collect();
     Ok(SelfWeight {
         displacement: s.displacement,
@@ -138,6 +162,50 @@ pub fn self_weight(model: &TrackModel, tolerance: f64) -> Result<SelfWeight, Par
         iterations: s.iterations,
         residual: s.residual,
     })
+}
+
+/// The ballast-top nodes under a flexible sleeper at `x` and their weights, the shares of the
+/// sleeper's area [x - w/2, x + w/2] x [0, half_length] that each node's tributary rectangle
+/// covers (sum 1).
+fn footprint(grid: &Grid, x: f64, s: &SleeperSpec) -> Result<Vec<(usize, f64)>, ParameterError> {
+    // The length of [lo, hi] that each node's tributary interval covers, per axis.
+    let shares = |nodes: &[f64], lo: f64, hi: f64| -> Vec<(usize, f64)> {
+        (0..nodes.len())
+            .filter_map(|i| {
+                let left = if i == 0 {
+                    nodes[0]
+                } else {
+                    0.5 * (nodes[i - 1] + nodes[i])
+                };
+                let right = if i + 1 == nodes.len() {
+                    nodes[i]
+                } else {
+                    0.5 * (nodes[i] + nodes[i + 1])
+                };
+                let covered = right.min(hi) - left.max(lo);
+                (covered > 1e-9).then_some((i, covered))
+            })
+            .collect()
+    };
+    let along = shares(grid.x.nodes(), x - 0.5 * s.width, x + 0.5 * s.width);
+    let across = shares(grid.y.nodes(), 0.0, s.half_length);
+    let total: f64 =
+        along.iter().map(|a| a.1).sum::<f64>() * across.iter().map(|a| a.1).sum::<f64>();
+    if along.is_empty() || across.is_empty() || total <= 0.0 {
+        return Err(ParameterError::new(
+            "sleepers.width",
+            s.width,
+            format!("a flexible sleeper at {x} m covers no ballast-top node"),
+        ));
+    }
+    Ok(along
+        .iter()
+        .flat_map(|&(i, a)| {
+            across
+                .iter()
+                .map(move |&(j, b)| (grid.node(i, j, 0), a * b / total))
+        })
+        .collect())
 }
 
 /// Builds the model: mesh, materials, sleepers, rail, railpads and the time steps.
@@ -176,10 +244,10 @@ pub fn build(spec: &TrackModelSpec) -> Result<TrackModel, ParameterError> {
     mesh_spec.y_breaks.push(r.y);
     let mut materials = spec.materials.clone();
     let ballast = mesh_spec.layers[0].material as usize;
+    let embedded = spec.sleepers.filter(|s| s.kind == SleeperKind::Embedded);
     if let Some(s) = &spec.sleepers {
         positive("sleepers.width", s.width)?;
         positive("sleepers.half_length", s.half_length)?;
-        positive("sleepers.height", s.height)?;
         positive("sleepers.mass", s.mass)?;
         if s.half_length <= r.y {
             return Err(ParameterError::new(
@@ -188,6 +256,9 @@ pub fn build(spec: &TrackModelSpec) -> Result<TrackModel, ParameterError> {
                 format!("must reach beyond the rail at {} m", r.y),
             ));
         }
+    }
+    if let Some(s) = &embedded {
+        positive("sleepers.height", s.height)?;
         if s.height > mesh_spec.layers[0].thickness + 1e-9 {
             return Err(ParameterError::new(
                 "sleepers.height",
@@ -221,7 +292,7 @@ pub fn build(spec: &TrackModelSpec) -> Result<TrackModel, ParameterError> {
     let [ex, ey, ez] = grid.shape();
     // Elements of each sleeper (by region order) and the sleeper material's density.
     let mut sleeper_elements: Vec<Vec<[usize; 3]>> = vec![Vec::new(); pad_x.len()];
-    if let Some(s) = &spec.sleepers {
+    if let Some(s) = &embedded {
         let material = (materials.len() - 1) as u16;
         for k in 0..ez {
             for j in 0..ey {
@@ -299,8 +370,21 @@ pub fn build(spec: &TrackModelSpec) -> Result<TrackModel, ParameterError> {
                 "is not a node across the mesh: the rail must lie within mesh.fine_width",
             )
         })?;
-    let mut bodies = Vec::with_capacity(pad_x.len());
+    // What the pads rest on: the embedded sleepers' nodes (rigid bodies), a flexible
+    // sleeper's footprint on the ballast top, or the ballast-top node under the rail.
+    let mut supports = Vec::with_capacity(pad_x.len());
     for (n, &x) in pad_x.iter().enumerate() {
+        match &spec.sleepers {
+            Some(s) if s.kind == SleeperKind::Flexible => {
+                let footprint = footprint(&grid, x, s)?;
+                for &(node, w) in &footprint {
+                    soil.add_nodal_mass(node, 0.5 * s.mass * w)?;
+                }
+                supports.push(PadSupport::Footprint(footprint));
+                continue;
+            }
+            _ => {}
+        }
         let nodes = if spec.sleepers.is_some() {
             let mut nodes: Vec<usize> = sleeper_elements[n]
                 .iter()
@@ -330,7 +414,7 @@ pub fn build(spec: &TrackModelSpec) -> Result<TrackModel, ParameterError> {
             ),
             None => e,
         })?;
-        bodies.push(body);
+        supports.push(PadSupport::Body(body));
     }
     // The rail spans whole elements from x = 0, ending at most one element before the end
     // (where the loads have left through the lead-in).
@@ -348,10 +432,10 @@ pub fn build(spec: &TrackModelSpec) -> Result<TrackModel, ParameterError> {
     rail.support_nodes(p.stiffness + spec.wheel_stiffness, p.damping, spec.safety);
     let pads: Vec<Railpad> = pad_x
         .iter()
-        .zip(&bodies)
-        .map(|(&x, &body)| Railpad {
+        .zip(supports)
+        .map(|(&x, support)| Railpad {
             rail_node: (x / r.element_length).round() as usize,
-            body,
+            support,
             stiffness: p.stiffness,
             damping: p.damping,
         })
@@ -388,11 +472,18 @@ pub fn build(spec: &TrackModelSpec) -> Result<TrackModel, ParameterError> {
             m
         }
     };
-    let track = CoupledTrack::new(soil, rail, pads, substeps)?;
+    let track = CoupledTrack::new(soil, rail, pads, substeps).map_err(|e| match &spec.sleepers {
+        Some(s) if s.kind == SleeperKind::Flexible && e.name == "railpads" => ParameterError::new(
+            "sleepers.width",
+            s.width,
+            "flexible sleepers' footprints share ballast-top nodes: make them narrower than the spacing by at least one element",
+        ),
+        _ => e,
+    })?;
     Ok(TrackModel {
         track,
         pad_x,
-        sleepers: spec.sleepers.is_some(),
+        sleepers: spec.sleepers.map(|s| s.kind),
         elements: grid.element_count(),
         element_material,
         rail_mass: r.mass,
