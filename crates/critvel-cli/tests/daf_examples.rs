@@ -400,3 +400,16 @@ fn winkler_beam_peaks_at_the_closed_form_critical_speed() {
         "Winkler max downward",
     );
 }
+
+#[test]
+fn crosscheck_cases_give_the_numbers_docs_validation_compares_with_fem() {
+    // docs/validation.md: the X2000 power car at 19 m/s; `critvel fem` on the same files gives
+    // 3.769 mm (one track model, -2.7 %) and 3.105 mm (each method's own, -29 %).
+    for (name, want) in [
+        ("ledsgard-crosscheck", 3.875),
+        ("ledsgard-crosscheck-embedded", 4.378),
+    ] {
+        let d = run(name);
+        near(d.at(19.0).max_downward, want * MM, DISP, name);
+    }
+}

@@ -616,4 +616,18 @@ fn sleeper_kind_and_height_are_checked() {
         &edit(SMALL, "height = 0.3\n", ""),
         &["fem.sleepers.height is missing"],
     );
+    // A flexible sleeper centred on x = 0 would hang over the model's end.
+    let flexible = edit(
+        &edit(
+            SMALL,
+            "[fem.sleepers]\n",
+            "[fem.sleepers]\nkind = \"flexible\"\n",
+        ),
+        "height = 0.3\n",
+        "",
+    );
+    expect_error(
+        &edit(&flexible, "first = 0.45", "first = 0.0"),
+        &["railpads.first = 0", "crosses the model's end"],
+    );
 }

@@ -218,15 +218,24 @@ fn nearly_incompressible_ledsgard_ground_under_a_sleeper_patch_does_not_lock() {
 
 #[test]
 fn cantilever_two_elements_thick_bends_as_timoshenko_predicts() {
-    // A stiff layer in bending (ballast, embankment, slab) is two to four elements thick: a
+    // A stiff layer in bending (ballast, embankment, slab) is one to four elements thick: a
     // cantilever 3 m long, 0.4 m deep, in plane strain (rollers on both y faces), clamped at
     // x = 0, a shear load P at the free end. Timoshenko: P L^3 / (3 E' I) + P L / (k G A),
-    // E' = E / (1 - nu^2), k = 5/6. A fully integrated brick (or the B-bar one) is 12-50 %
-    // too stiff here (parasitic shear, worse as the elements get longer than thick); with
-    // the incompatible modes 1-2 % (the clamped root also restrains the Poisson
-    // contraction, which Timoshenko's formula ignores).
+    // E' = E / (1 - nu^2), k = 5/6. The B-bar brick is 12-50 % too stiff at length /
+    // thickness 1.5-3 (parasitic shear) and 33 % too soft as one long thin element (20 x 1);
+    // with the incompatible modes 0.3-2 % (the clamped root also restrains the Poisson
+    // contraction, which Timoshenko's formula ignores). Nearly incompressible (nu 0.4999) two
+    // elements thick it stays 7.7 % stiff (2.5 % with 16 through the thickness): the limit
+    // there is 10 %.
     let (l, d, p) = (3.0, 0.4, 1e3);
-    for (nu, nx, nz) in [(0.3, 10, 2), (0.3, 10, 4), (0.3, 5, 1), (0.2, 15, 2)] {
+    for (nu, nx, nz, limit) in [
+        (0.3, 10, 2, 0.03),
+        (0.3, 10, 4, 0.03),
+        (0.3, 5, 1, 0.03),
+        (0.3, 20, 1, 0.03),
+        (0.2, 15, 2, 0.03),
+        (0.4999, 10, 2, 0.10),
+    ] {
         let material = Material::new(30e9, nu, 2400.0, 0.0).unwrap();
         let grid = Grid {
             x: Axis::uniform(0.0, l, nx).unwrap(),
@@ -273,7 +282,7 @@ fn cantilever_two_elements_thick_bends_as_timoshenko_predicts() {
             100.0 * (fe / exact - 1.0)
         );
         assert!(
-            (fe / exact - 1.0).abs() < 0.03,
+            (fe / exact - 1.0).abs() < limit,
             "{nu} {nx} {nz}: {fe} vs {exact}"
         );
     }

@@ -139,13 +139,18 @@ impl CoupledTrack {
                         return bad("a footprint needs nodes whose weights sum to 1");
                     }
                     for &(n, w) in nodes {
-                        if n >= used_node.len()
-                            || used_node[n]
-                            || w.is_nan()
-                            || w <= 0.0
-                            || soil.node_in_body(n)
-                        {
-                            return bad("a footprint node does not exist, is shared with another footprint or in a rigid body, or has a weight <= 0");
+                        if n < used_node.len() && used_node[n] {
+                            return Err(ParameterError::new(
+                                "railpads.footprint",
+                                i as f64 + 1.0,
+                                format!(
+                                    "railpad {}: its footprint shares a node with another",
+                                    i + 1
+                                ),
+                            ));
+                        }
+                        if n >= used_node.len() || w.is_nan() || w <= 0.0 || soil.node_in_body(n) {
+                            return bad("a footprint node does not exist or is in a rigid body, or has a weight <= 0");
                         }
                         used_node[n] = true;
                         pad_dofs.push(3 * n + 2);
@@ -281,7 +286,9 @@ impl CoupledTrack {
         let dt = self.rail.time_steps().1;
         // The pads' supports move as scalars through the substeps (mean z motion), written to
         // their nodes once at the end.
-        let supports: Vec<Scalar> = self.pads.iter().map(|p| self.support_state(p)).collect();
+        let mut supports = std::mem::take(&mut self.supports);
+        supports.clear();
+        supports.extend(self.pads.iter().map(|p| self.support_state(p)));
         self.supports = supports;
         for _ in 0..self.substeps {
             self.nodal.clear();

@@ -52,9 +52,11 @@ pub struct FemMaterial {
 pub enum StiffnessDamping {
     /// C = alpha M + beta K (eq. 6.7, the thesis).
     Full,
-    /// C = alpha M + beta K_shear: the beta term damps the shear (deviatoric) energy only, not
-    /// the volumetric one. In a nearly incompressible soil (nu 0.49-0.498) the element's
-    /// highest frequency is a P-wave mode about c_p / c_s = 8-16 times above the shear modes,
+    /// C = alpha M + beta (K - lambda V b b^T): the beta term damps everything but the
+    /// element's mean dilatation (its stiff volumetric mode; the other volumetric parts are
+    /// relieved by the incompatible modes and have the shear scale). In a nearly
+    /// incompressible soil (nu 0.49-0.498) the element's highest frequency is a P-wave mode
+    /// about c_p / c_s = 8-16 times above the shear modes,
     /// and beta K damps it so heavily that the stable step (eq. 6.5) falls 5-10 times; this
     /// variant keeps the shear damping of the thesis and leaves the P waves damped by alpha
     /// only (see docs/fem.md).
@@ -303,7 +305,11 @@ impl Explicit {
                     let e = g.element(i, j, k);
                     let mat = element_material[e];
                     let ratio = constants[mat as usize].lambda_over_mu;
-                    let key = (size.map(|s| (s * 1e9).round() as u64), ratio.to_bits());
+                    // lambda / mu to 1e-9 (the same nu gives values a last bit apart).
+                    let key = (
+                        size.map(|s| (s * 1e9).round() as u64),
+                        (ratio * 1e9).round() as u64,
+                    );
                     let s = *keys.entry(key).or_insert_with(|| {
                         shapes.push(BoxElement::new(size, ratio));
                         (shapes.len() - 1) as u32

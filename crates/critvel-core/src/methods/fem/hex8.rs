@@ -2,9 +2,10 @@
 //! axis-aligned boxes dx x dy x dz: trilinear shape functions, lumped mass, and a stiffness
 //! K_e = mu k(lambda / mu) free of both kinds of locking.
 //!
-//! - **Shear locking** (a fully integrated trilinear brick cannot bend: a thin stiff layer, the
-//!   ballast, the embankment or a slab two elements thick, comes out 12-50 % too stiff in
-//!   bending): nine incompatible modes (Wilson et al. 1973; on a box Taylor et al.'s 1976
+//! - **Shear locking** (a fully integrated trilinear brick cannot bend without parasitic
+//!   shear: a thin stiff layer, the ballast, the embankment or a slab one to four elements
+//!   thick, comes out 12-50 % too stiff in bending with the B-bar brick at length / thickness
+//!   1.5-3, and 33 % too soft as one long thin element): nine incompatible modes (Wilson et al. 1973; on a box Taylor et al.'s 1976
 //!   correction is not needed) phi_d = 1 - xi_d^2 for each displacement component, condensed
 //!   out element by element. They let the element bend without parasitic shear.
 //! - **Volumetric locking** (Ledsgård's clays: nu = 0.498, lambda / mu = 250): the volumetric
@@ -12,7 +13,9 @@
 //!   (exact 2x2x2 Gauss integration otherwise): its constant and linear parts, the bilinear
 //!   ones dropped. With the incompatible modes absorbing the linear parts, only the mean
 //!   dilatation b . u stays stiff: k - (lambda / mu) V b b^T has eigenvalues of the shear
-//!   scale, so the element neither locks nor stiffens the step, and the beta damping of the
+//!   scale, so the element does not lock (a nearly incompressible layer in bending keeps a
+//!   3-8 % stiffening with two to eight elements through it, 2.5 % with sixteen), does not
+//!   shorten the step, and the beta damping of the
 //!   shear part alone (`StiffnessDamping::Shear`) is the rank-one correction it was. Keeping the
 //!   linear parts matters: dropping them (mean dilatation only, B-bar) with the modes makes
 //!   bending up to 2x too soft as nu -> 0.5.

@@ -15,7 +15,7 @@
 
 use super::beam::RailBeam;
 use super::coupled::{CoupledTrack, PadSupport, Railpad};
-use super::explicit::{Explicit, Face, Faces, FemMaterial, Model};
+use super::explicit::{Explicit, Face, Faces, FemMaterial, Model, VOID};
 use super::grid::Grid;
 use super::mesh::{self, MeshSpec, Region};
 use super::statics::solve_static;
@@ -167,7 +167,12 @@ pub fn self_weight(model: &TrackModel, tolerance: f64) -> Result<SelfWeight, Par
 /// The ballast-top nodes under a flexible sleeper at `x` and their weights, the shares of the
 /// sleeper's area [x - w/2, x + w/2] x [0, half_length] that each node's tributary rectangle
 /// covers (sum 1).
-fn footprint(grid: &Grid, x: f64, s: &SleeperSpec) -> Result<Vec<(usize, f64)>, ParameterError> {
+fn footprint(
+    grid: &Grid,
+    element_material: &[u16],
+    x: f64,
+    s: &SleeperSpec,
+) -> Result<Vec<(usize, f64)>, ParameterError> {
     // The length of [lo, hi] that each node's tributary interval covers, per axis.
     let shares = |nodes: &[f64], lo: f64, hi: f64| -> Vec<(usize, f64)> {
         (0..nodes.len())
@@ -189,15 +194,47 @@ fn footprint(grid: &Grid, x: f64, s: &SleeperSpec) -> Result<Vec<(usize, f64)>, 
     };
     let along = shares(grid.x.nodes(), x - 0.5 * s.width, x + 0.5 * s.width);
     let across = shares(grid.y.nodes(), 0.0, s.half_length);
-    let total: f64 =
-        along.iter().map(|a| a.1).sum::<f64>() * across.iter().map(|a| a.1).sum::<f64>();
-    if along.is_empty() || across.is_empty() || total <= 0.0 {
+    let covered_x: f64 = along.iter().map(|a| a.1).sum();
+    let covered_y: f64 = across.iter().map(|a| a.1).sum();
+    if covered_x < s.width * (1.0 - 1e-9) {
         return Err(ParameterError::new(
-            "sleepers.width",
-            s.width,
-            format!("a flexible sleeper at {x} m covers no ballast-top node"),
+            "railpads.first",
+            x,
+            format!(
+                "a flexible sleeper there ({} m wide) crosses the model's end: keep the first and last sleepers inside the model",
+                s.width
+            ),
         ));
     }
+    if covered_y < s.half_length * (1.0 - 1e-9) {
+        return Err(ParameterError::new(
+            "sleepers.half_length",
+            s.half_length,
+            "reaches beyond the model's width",
+        ));
+    }
+    // Every footprint node must carry ballast (not only void, where nodes are held at rest).
+    let [ex, ey, _] = grid.shape();
+    let solid = |i: usize, j: usize| {
+        (i.saturating_sub(1)..=i.min(ex - 1)).any(|ie| {
+            (j.saturating_sub(1)..=j.min(ey - 1))
+                .any(|je| element_material[grid.element(ie, je, 0)] != VOID)
+        })
+    };
+    if let Some(&(j, _)) = across
+        .iter()
+        .find(|&&(j, _)| along.iter().any(|&(i, _)| !solid(i, j)))
+    {
+        return Err(ParameterError::new(
+            "sleepers.half_length",
+            s.half_length,
+            format!(
+                "a flexible sleeper reaches void at y = {} m: keep it on the ballast",
+                grid.y.nodes()[j]
+            ),
+        ));
+    }
+    let total = covered_x * covered_y;
     Ok(along
         .iter()
         .flat_map(|&(i, a)| {
@@ -376,7 +413,7 @@ pub fn build(spec: &TrackModelSpec) -> Result<TrackModel, ParameterError> {
     for (n, &x) in pad_x.iter().enumerate() {
         match &spec.sleepers {
             Some(s) if s.kind == SleeperKind::Flexible => {
-                let footprint = footprint(&grid, x, s)?;
+                let footprint = footprint(&grid, &element_material, x, s)?;
                 for &(node, w) in &footprint {
                     soil.add_nodal_mass(node, 0.5 * s.mass * w)?;
                 }
@@ -473,7 +510,7 @@ pub fn build(spec: &TrackModelSpec) -> Result<TrackModel, ParameterError> {
         }
     };
     let track = CoupledTrack::new(soil, rail, pads, substeps).map_err(|e| match &spec.sleepers {
-        Some(s) if s.kind == SleeperKind::Flexible && e.name == "railpads" => ParameterError::new(
+        Some(s) if s.kind == SleeperKind::Flexible && e.name == "railpads.footprint" => ParameterError::new(
             "sleepers.width",
             s.width,
             "flexible sleepers' footprints share ballast-top nodes: make them narrower than the spacing by at least one element",
