@@ -7,9 +7,9 @@
 use std::hint::black_box;
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
-use critvel_core::methods::fem::explicit::{Explicit, Face, Faces, FemMaterial, Model};
 use critvel_core::methods::fem::grid::{Axis, Grid};
 use critvel_core::methods::fem::hex8::BoxElement;
+use critvel_core::methods::fem::{Explicit, Face, Faces, FemMaterial, Model};
 use critvel_core::physics::soil::Material;
 
 fn benches(c: &mut Criterion) {

@@ -2,8 +2,8 @@
 //! closed forms (SPEC §5-§6): P- and S-wave arrival times, reflection-free absorption by the
 //! Lysmer dashpots, and energy conservation without damping.
 
-use critvel_core::methods::fem::explicit::{Explicit, Face, Faces, FemMaterial, Model};
 use critvel_core::methods::fem::grid::{Axis, Grid};
+use critvel_core::methods::fem::{Explicit, Face, Faces, FemMaterial, Model};
 use critvel_core::physics::soil::Material;
 
 const DEPTH: f64 = 20.0;

@@ -5,8 +5,8 @@
 
 use critvel_core::methods::fem::beam::RailBeam;
 use critvel_core::methods::fem::coupled::{CoupledTrack, PadSupport, Railpad};
-use critvel_core::methods::fem::explicit::{Explicit, Face, Faces, FemMaterial, Model};
 use critvel_core::methods::fem::grid::{Axis, Grid};
+use critvel_core::methods::fem::{Explicit, Face, Faces, FemMaterial, Model};
 use critvel_core::physics::soil::Material;
 
 const H: f64 = 0.3;

@@ -3,13 +3,12 @@
 //! hardly excited), and the passage's checks (a train longer than the model without a
 //! lead-in, a receiver outside the mesh) are errors.
 
-use critvel_core::methods::fem::explicit::{Face, FemMaterial};
 use critvel_core::methods::fem::mesh::{LayerMesh, MeshSpec};
 use critvel_core::methods::fem::passage::{self, Passage, Receiver};
-use critvel_core::methods::fem::track_model::{
-    self, PadSpec, RailSpec, SleeperKind, SleeperSpec, TrackModelSpec,
-};
+use critvel_core::methods::fem::sleepers::{SleeperKind, SleeperSpec};
+use critvel_core::methods::fem::track_model::{self, PadSpec, RailSpec, TrackModelSpec};
 use critvel_core::methods::fem::vehicle::{QuarterCar, GRAVITY};
+use critvel_core::methods::fem::{Face, FemMaterial};
 use critvel_core::physics::soil::Material;
 
 const LENGTH: f64 = 12.0;
@@ -181,8 +180,8 @@ fn a_long_train_needs_a_lead_in_and_receivers_must_lie_in_the_mesh() {
 
 #[test]
 fn void_beside_the_ballast_stays_at_rest_and_the_track_still_deflects() {
-    use critvel_core::methods::fem::explicit::VOID;
     use critvel_core::methods::fem::mesh::Region;
+    use critvel_core::methods::fem::VOID;
     let mut s = spec();
     s.mesh.regions.push(Region {
         name: "air".into(),

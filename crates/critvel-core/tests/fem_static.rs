@@ -8,9 +8,9 @@
 //! the four sides (each a symmetry plane), a uniform pressure on the corner patch (a quarter
 //! of a patch of the full, periodic problem); `periodic_block` gives the series.
 
-use critvel_core::methods::fem::explicit::{Explicit, Face, Faces, FemMaterial, Model};
 use critvel_core::methods::fem::grid::{Axis, Grid};
 use critvel_core::methods::fem::statics::solve_static;
+use critvel_core::methods::fem::{Explicit, Face, Faces, FemMaterial, Model};
 use critvel_core::physics::soil::thin_layer::{Base, ThinLayerSoil};
 use critvel_core::physics::soil::{Layer, Material, Profile};
 

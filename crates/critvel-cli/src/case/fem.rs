@@ -4,13 +4,12 @@
 //! `docs/case-files.md`.
 
 use anyhow::{anyhow, bail, Result};
-use critvel_core::methods::fem::explicit::{Face, FemMaterial, StiffnessDamping, VOID};
 use critvel_core::methods::fem::mesh::{LayerMesh, MeshSpec, Region};
 use critvel_core::methods::fem::passage::{Passage, Receiver};
-use critvel_core::methods::fem::track_model::{
-    PadSpec, RailSpec, SleeperKind, SleeperSpec, TrackModelSpec,
-};
+use critvel_core::methods::fem::sleepers::{SleeperKind, SleeperSpec};
+use critvel_core::methods::fem::track_model::{PadSpec, RailSpec, TrackModelSpec};
 use critvel_core::methods::fem::vehicle::{QuarterCar, GRAVITY};
+use critvel_core::methods::fem::{Face, FemMaterial, StiffnessDamping, VOID};
 use critvel_core::physics::soil::Material;
 use serde::{Deserialize, Serialize};
 

@@ -13,7 +13,8 @@ use std::time::Instant;
 
 use anyhow::{anyhow, Result};
 use critvel_core::methods::fem::passage::{self, PassageResult, Probe};
-use critvel_core::methods::fem::track_model::{self, SelfWeight, TrackModel};
+use critvel_core::methods::fem::statics::{self, SelfWeight};
+use critvel_core::methods::fem::track_model::{self, TrackModel};
 
 use crate::case::fem::{fem_case, FemCase};
 use crate::case::Case;
@@ -57,7 +58,7 @@ pub fn run(case_path: &Path, case: &Case, out: &Path, json: bool) -> Result<()> 
     std::fs::create_dir_all(out)
         .map_err(|e| anyhow!("cannot create output folder {}: {e}", out.display()))?;
     let gravity = if fem.gravity {
-        let s = track_model::self_weight(&model, 1e-8)
+        let s = statics::self_weight(&model, 1e-8)
             .map_err(|e| anyhow!("the self-weight state: {e}"))?;
         snapshots::write_volume(
             &model,

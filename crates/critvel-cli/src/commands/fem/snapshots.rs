@@ -8,9 +8,9 @@
 use std::path::{Path, PathBuf};
 
 use anyhow::{anyhow, Result};
-use critvel_core::methods::fem::explicit::VOID;
 use critvel_core::methods::fem::passage::Passage;
 use critvel_core::methods::fem::track_model::TrackModel;
+use critvel_core::methods::fem::VOID;
 
 use crate::case::fem::FemCase;
 use crate::output::contour::Contour;

@@ -4,7 +4,8 @@ use std::fmt::Write as _;
 use std::path::Path;
 
 use critvel_core::methods::fem::passage::PassageResult;
-use critvel_core::methods::fem::track_model::{SleeperKind, TrackModel};
+use critvel_core::methods::fem::sleepers::SleeperKind;
+use critvel_core::methods::fem::track_model::TrackModel;
 use serde_json::{json, Value};
 
 use super::snapshots::Snapshots;

@@ -1,27 +1,39 @@
 //! The 3D finite-element method (thesis ch. 6): explicit time integration of a structured
-//! hexahedral model of the track and the layered ground.
+//! hexahedral model of the track and the layered ground. The stages are separate modules:
 //!
-//! Built so far (the first steps of the design record in `docs/fem.md`):
-//! - [`grid`]: structured grids of boxes with independently graded axes;
-//! - [`mesh`]: the half-model mesh generator from layers (graded with depth and width) and box
-//!   regions with their own material;
-//! - [`hex8`]: the 8-node box element with incompatible modes and a projected volumetric
-//!   term (no shear locking in bending, no volumetric locking as nu -> 0.5) and lumped mass;
-//! - [`explicit`]: matrix-free central differences with Rayleigh damping as internal forces,
-//!   fixed / roller / Lysmer-absorbing faces and the stable step from the mesh;
-//! - [`beam`]: the rail as an Euler-Bernoulli beam (Hermite elements, lumped mass) under moving
-//!   point loads, on a Winkler bed for the closed-form check;
-//! - [`coupled`]: the rail on railpads on the hexahedral model, the rail subcycled (multi-rate);
-//! - [`vehicle`]: the quarter-car vehicle per wheel with Hertz contact and loss of contact;
-//! - [`statics`]: static solutions by preconditioned conjugate gradients on the same kernel.
+//! - the **model** a run works on: [`grid`] (structured grids of boxes with independently
+//!   graded axes), [`model`] (materials with Rayleigh damping, face conditions, void, the
+//!   model description the solver reads), [`mesh`] (the half-model mesh generator from layers
+//!   graded with depth and width, and box regions with their own material);
+//! - the **solver**: [`hex8`] (the 8-node box element with incompatible modes and a projected
+//!   volumetric term: no shear locking in bending, no volumetric locking as nu -> 0.5),
+//!   `kernel` (the matrix-free coloured element loop), [`explicit`] (central differences
+//!   with Rayleigh damping as internal forces), `boundaries` (fixed, roller and
+//!   Lysmer-absorbing faces), `constraints` (rigid bodies and point masses),
+//!   `stability` (the stable step from the elements, eq. 6.4-6.5), [`statics`] (static
+//!   solutions by preconditioned conjugate gradients on the same kernel);
+//! - the **track and train** on it: [`beam`] (the rail as an Euler-Bernoulli beam, Hermite
+//!   elements), [`coupled`] (the rail on railpads on the hexahedral model, subcycled),
+//!   [`sleepers`] (embedded and flexible sleepers), [`track_model`] (the coupled half model of
+//!   §6.2 from one description), [`vehicle`] (the quarter car with Hertz contact), [`passage`]
+//!   (the train's passage, receivers and the energy balance).
 
 pub mod beam;
+mod boundaries;
+mod constraints;
 pub mod coupled;
 pub mod explicit;
 pub mod grid;
 pub mod hex8;
+mod kernel;
 pub mod mesh;
+pub mod model;
 pub mod passage;
+pub mod sleepers;
+mod stability;
 pub mod statics;
 pub mod track_model;
 pub mod vehicle;
+
+pub use explicit::Explicit;
+pub use model::{Face, Faces, FemMaterial, Model, StiffnessDamping, VOID};

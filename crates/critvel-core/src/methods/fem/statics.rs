@@ -1,9 +1,11 @@
 //! Static solutions of the finite-element model, K u = f, by the conjugate-gradient method
 //! with a Jacobi preconditioner on the matrix-free stiffness of [`super::explicit::Explicit`]
-//! (static checks and the self-weight state). Rigid bodies (sleepers) are honoured: the
+//! (static checks and [`self_weight`], the state under the model's own weight). Rigid bodies (sleepers) are honoured: the
 //! iteration runs on the constrained system E^T K E, E copying a body's motion to its nodes.
 
 use super::explicit::Explicit;
+use super::track_model::TrackModel;
+use super::vehicle::GRAVITY;
 use crate::error::ParameterError;
 
 /// A static solution.
@@ -93,6 +95,58 @@ pub fn solve_static(
         max_iterations as f64,
         "the static solution did not converge (is the model supported against rigid motion?)",
     ))
+}
+
+/// The static state under self-weight (the gravity preload).
+#[derive(Debug, Clone, PartialEq)]
+pub struct SelfWeight {
+    /// Soil displacements (m, 3 per node, z downward).
+    pub displacement: Vec<f64>,
+    /// The rail's settlement at each railpad (m): its sleeper's plus the pad's compression
+    /// under the rail's weight.
+    pub rail: Vec<f64>,
+    pub iterations: usize,
+    pub residual: f64,
+}
+
+/// The static equilibrium of the model under its own weight (soil, sleepers, the rail's
+/// weight shared equally by the railpads), by conjugate gradients on the constrained system
+/// ([`solve_static`]) to the relative residual `tolerance`. The model is
+/// linear: a train's response does not depend on this state and the dynamic run starts from
+/// rest; the total displacement is this plus the train's.
+pub fn self_weight(model: &TrackModel, tolerance: f64) -> Result<SelfWeight, ParameterError> {
+    let soil = model.track.soil();
+    let mut load: Vec<f64> = soil
+        .masses()
+        .iter()
+        .flat_map(|&m| [0.0, 0.0, m * GRAVITY])
+        .collect();
+    let pads = model.track.pads();
+    let per_pad = model.rail_mass * GRAVITY * model.track.rail().length() / pads.len() as f64;
+    for p in pads {
+        for (d, w) in p.support.dofs(soil) {
+            load[d] += w * per_pad;
+        }
+    }
+    let s = solve_static(soil, &load, tolerance, 100_000)?;
+    let rail = pads
+        .iter()
+        .map(|p| {
+            let support: f64 = p
+                .support
+                .dofs(soil)
+                .iter()
+                .map(|&(d, w)| w * s.displacement[d])
+                .sum();
+            support + per_pad / model.pad_stiffness
+        })
+        .collect();
+    Ok(SelfWeight {
+        displacement: s.displacement,
+        rail,
+        iterations: s.iterations,
+        residual: s.residual,
+    })
 }
 
 fn dot(a: &[f64], b: &[f64]) -> f64 {
