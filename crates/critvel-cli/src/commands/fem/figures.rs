@@ -26,8 +26,8 @@ pub(super) fn rail_history(fem: &FemCase, result: &PassageResult, out: &Path) ->
     let is_track = |r: &Receiver| matches!(r, Receiver::Rail { .. } | Receiver::Sleeper { .. });
     let mut charts = Vec::new();
     for (track, what) in [(true, "track"), (false, "ground")] {
-        let chosen: Vec<usize> = (0..fem.receivers.len())
-            .filter(|&i| is_track(&fem.receivers[i].1) == track)
+        let chosen: Vec<usize> = (0..fem.run.receivers.len())
+            .filter(|&i| is_track(&fem.run.receivers[i].1) == track)
             .collect();
         if chosen.is_empty() {
             continue;
@@ -38,8 +38,8 @@ pub(super) fn rail_history(fem: &FemCase, result: &PassageResult, out: &Path) ->
         charts.push(LineChart {
             title: format!(
                 "{what} receivers, {:.1} m/s ({:.0} km/h)",
-                fem.passage.speed,
-                3.6 * fem.passage.speed
+                fem.run.passage.speed,
+                3.6 * fem.run.passage.speed
             ),
             x_label: "time (s)".into(),
             y_label: "displacement (mm, down +)".into(),
@@ -49,7 +49,7 @@ pub(super) fn rail_history(fem: &FemCase, result: &PassageResult, out: &Path) ->
                 .iter()
                 .enumerate()
                 .map(|(c, &i)| Curve {
-                    label: fem.receivers[i].0.clone(),
+                    label: fem.run.receivers[i].0.clone(),
                     points: result
                         .times
                         .iter()

@@ -12,9 +12,9 @@ use std::path::Path;
 use std::time::Instant;
 
 use anyhow::{anyhow, Result};
-use critvel_core::methods::fem::passage::{self, PassageResult, Probe};
+use critvel_core::methods::fem::passage::{self, PassageResult};
 use critvel_core::methods::fem::statics::{self, SelfWeight};
-use critvel_core::methods::fem::track_model::{self, TrackModel};
+use critvel_core::methods::fem::track_model::TrackModel;
 
 use crate::case::fem::{fem_case, FemCase};
 use crate::case::Case;
@@ -45,19 +45,10 @@ pub(crate) struct RunStats {
 pub fn run(case_path: &Path, case: &Case, out: &Path, json: bool) -> Result<()> {
     let start = Instant::now();
     let fem = fem_case(case)?;
-    let mut model = track_model::build(&fem.spec).map_err(|e| anyhow!("{}", e.within("fem")))?;
-    fem.passage
-        .check_step(model.track.rail().time_steps().1)
-        .map_err(|e| anyhow!("{}", e.within("fem")))?;
-    let probes: Vec<Probe> = fem
-        .receivers
-        .iter()
-        .map(|(name, r)| r.locate(&model, name))
-        .collect::<Result<_, _>>()
-        .map_err(|e| anyhow!("{}", e.within("fem")))?;
+    let (mut model, probes) = fem.run.build()?;
     std::fs::create_dir_all(out)
         .map_err(|e| anyhow!("cannot create output folder {}: {e}", out.display()))?;
-    let gravity = if fem.gravity {
+    let gravity = if fem.run.gravity {
         let s = statics::self_weight(&model, 1e-8)
             .map_err(|e| anyhow!("the self-weight state: {e}"))?;
         snapshots::write_volume(
@@ -74,14 +65,14 @@ pub fn run(case_path: &Path, case: &Case, out: &Path, json: bool) -> Result<()> 
     let setup = start.elapsed().as_secs_f64();
 
     let dt = model.track.soil().time_step();
-    let total = (fem.passage.duration / dt).ceil() as u64;
+    let total = (fem.run.passage.duration / dt).ceil() as u64;
     let progress = Progress::new(total, "fem");
     let stepping = Instant::now();
     let result = passage::run(
         &mut model,
-        &fem.passage,
+        &fem.run.passage,
         &probes,
-        fem.record_every,
+        fem.run.record_every,
         |m, step| {
             snaps.after_step(m, step);
             if step.is_multiple_of(16) {
@@ -117,7 +108,7 @@ pub fn run(case_path: &Path, case: &Case, out: &Path, json: bool) -> Result<()> 
 /// Wide format: time, then one column per receiver (vertical displacement, m, downward +).
 fn receivers_csv(fem: &FemCase, r: &PassageResult) -> String {
     let mut s = String::from("time_s");
-    for (name, _) in &fem.receivers {
+    for (name, _) in &fem.run.receivers {
         let _ = write!(s, ",{name}_m");
     }
     s.push('\n');

@@ -58,7 +58,7 @@ impl Snapshots {
                 top_depth.push(g.z.nodes()[k]);
             }
         }
-        let surface_every = fem.surface_every as u64;
+        let surface_every = fem.run.surface_every as u64;
         if surface_every > 0 {
             let dir = out.join("surface");
             std::fs::create_dir_all(&dir)
@@ -70,11 +70,11 @@ impl Snapshots {
             top,
             top_depth,
             series: Vec::new(),
-            volume_times: fem.volume_times.clone(),
+            volume_times: fem.run.volume_times.clone(),
             volumes: Vec::new(),
-            contour_time: fem.contour_time,
+            contour_time: fem.run.contour_time,
             contour: None,
-            passage: fem.passage.clone(),
+            passage: fem.run.passage.clone(),
             error: None,
         };
         // The state at t = 0 (at rest) opens the series.

@@ -40,6 +40,7 @@ pub(super) fn summary(case_path: &Path, case: &Case, run: &Run, snaps: &Snapshot
     let g = soil.grid();
     let [ex, ey, ez] = g.shape();
     let receivers: Vec<Value> = fem
+        .run
         .receivers
         .iter()
         .zip(&result.histories)
@@ -64,7 +65,7 @@ pub(super) fn summary(case_path: &Path, case: &Case, run: &Run, snaps: &Snapshot
         "case": case_path.display().to_string(),
         "method": "3D finite elements, explicit (thesis ch. 6)",
         "train": fem.train_label,
-        "speed": fem.passage.speed,
+        "speed": fem.run.passage.speed,
         "max_downward": json_number(result.max_downward),
         "max_downward_x": result.max_downward_x,
         "max_upward": json_number(result.max_upward),
@@ -74,7 +75,7 @@ pub(super) fn summary(case_path: &Path, case: &Case, run: &Run, snaps: &Snapshot
         "rail_time_step": model.track.rail().time_steps().1,
         "substeps": model.track.substeps(),
         "steps": result.steps,
-        "duration": fem.passage.duration,
+        "duration": fem.run.passage.duration,
         "elements": model.elements,
         "mesh": { "elements_x": ex, "elements_y": ey, "elements_z": ez, "nodes": g.node_count() },
         "sleepers": if model.sleepers.is_some() { json!(model.pad_x.len()) } else { Value::Null },
@@ -95,7 +96,7 @@ pub(super) fn summary(case_path: &Path, case: &Case, run: &Run, snaps: &Snapshot
             "strain_at_end": e.strain,
             "dissipated_and_radiated": e.dissipated(),
         },
-        "vehicles": if fem.passage.vehicles.is_empty() {
+        "vehicles": if fem.run.passage.vehicles.is_empty() {
             json!("moving constant loads")
         } else {
             // No contact range when no wheel got wholly onto the model within the run.
@@ -119,8 +120,8 @@ pub(super) fn summary(case_path: &Path, case: &Case, run: &Run, snaps: &Snapshot
         "volume_snapshots": files(&snaps.volumes),
         "contour_time": snaps.contour.as_ref().map(|c| c.time),
         "mesh_resolution": {
-            "max_frequency": fem.max_frequency,
-            "elements_per_wavelength": fem.elements_per_wavelength,
+            "max_frequency": fem.run.max_frequency,
+            "elements_per_wavelength": fem.run.elements_per_wavelength,
         },
     })
 }
@@ -146,16 +147,16 @@ pub(super) fn report(case: &Case, run: &Run, out: &Path) -> String {
         s,
         "  train: {} at {:.2} m/s ({:.0} km/h), {:.3} s simulated",
         fem.train_label,
-        fem.passage.speed,
-        3.6 * fem.passage.speed,
-        fem.passage.duration
+        fem.run.passage.speed,
+        3.6 * fem.run.passage.speed,
+        fem.run.passage.duration
     );
     let _ = writeln!(
         s,
         "  mesh: {ex} x {ey} x {ez} = {} hexahedra, {} nodes; layers: {}",
         model.elements,
         g.node_count(),
-        fem.layer_names.join(", ")
+        fem.run.layer_names.join(", ")
     );
     let _ = writeln!(
         s,
@@ -174,7 +175,7 @@ pub(super) fn report(case: &Case, run: &Run, out: &Path) -> String {
         result.max_upward * 1e3,
         result.max_upward_x
     );
-    for ((name, _), h) in fem.receivers.iter().zip(&result.histories) {
+    for ((name, _), h) in fem.run.receivers.iter().zip(&result.histories) {
         let (down, up) = peaks(h);
         let _ = writeln!(
             s,

@@ -4,6 +4,7 @@
 //! nudges through which the multi-rate coupling ([`super::coupled`]) moves the supports of
 //! the railpads within the soil's step.
 
+use super::error::FemError;
 use super::explicit::Explicit;
 use crate::error::ParameterError;
 
@@ -54,24 +55,20 @@ impl Explicit {
     /// Makes `nodes` one rigid body moving in translation (a sleeper: the nodes of its
     /// elements), with the sum of their masses; returns its index. Constraining motion
     /// lowers no bound of the stable step (Rayleigh quotients on a subspace), so the step is
-    /// unchanged. An error if a node does not exist, is already in a body or the list is empty.
-    pub fn add_rigid_body(&mut self, nodes: Vec<usize>) -> Result<usize, ParameterError> {
+    /// unchanged. An error if the list is empty ([`FemError::Parameter`]) or a node does not
+    /// exist or is already in a body ([`FemError::BodyNode`]).
+    pub fn add_rigid_body(&mut self, nodes: Vec<usize>) -> Result<usize, FemError> {
         let index = self.bodies.len();
         if nodes.is_empty() {
-            return Err(ParameterError::new(
-                "rigid body",
-                index as f64,
-                "has no nodes",
-            ));
+            return Err(ParameterError::new("rigid body", index as f64, "has no nodes").into());
         }
         let mut fixed = [false; 3];
         for &n in &nodes {
             if n >= self.mass.len() || self.node_body[n] != NO_BODY {
-                return Err(ParameterError::new(
-                    "rigid body",
-                    index as f64,
-                    format!("node {n} does not exist or is already in a body"),
-                ));
+                return Err(FemError::BodyNode {
+                    body: index,
+                    node: n,
+                });
             }
             for (c, f) in fixed.iter_mut().enumerate() {
                 *f |= self.fixed[3 * n + c];

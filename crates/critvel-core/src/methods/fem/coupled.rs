@@ -1,4 +1,4 @@
-//! The rail on railpads on the hexahedral model, with multi-rate time stepping (SPEC §5): the
+//! The rail on railpads on the hexahedral model, with multi-rate time stepping (thesis §6.3.1): the
 //! rail ([`super::beam::RailBeam`]) needs a step 10-70 times below the soil's, so the system is
 //! integrated by impulse multiple time stepping (r-RESPA, Tuckerman, Berne & Martyna 1992):
 //! the forces are split into slow ones (the soil's internal, damping and boundary forces) and
@@ -27,6 +27,7 @@
 //! constraint).
 
 use super::beam::RailBeam;
+use super::error::FemError;
 use super::explicit::Explicit;
 use crate::error::ParameterError;
 
@@ -96,19 +97,21 @@ struct Scalar {
 impl CoupledTrack {
     /// Couples `rail` to `soil` through `pads`, the rail taking `substeps` steps per soil step:
     /// the soil's step becomes `substeps` times the rail's, which must stay below the soil's
-    /// stable step (an error names both).
+    /// stable step (an error names both). Footprints that share a node are
+    /// [`FemError::SharedFootprint`].
     pub fn new(
         mut soil: Explicit,
         rail: RailBeam,
         pads: Vec<Railpad>,
         substeps: usize,
-    ) -> Result<Self, ParameterError> {
+    ) -> Result<Self, FemError> {
         if substeps == 0 {
             return Err(ParameterError::new(
                 "substeps",
                 0.0,
                 "the rail needs at least one step per soil step",
-            ));
+            )
+            .into());
         }
         let n_rail = rail.deflections().len();
         let mut used_body = vec![false; soil.body_count()];
@@ -120,7 +123,8 @@ impl CoupledTrack {
                     "railpads",
                     i as f64 + 1.0,
                     format!("railpad {}: {why}", i + 1),
-                ))
+                )
+                .into())
             };
             if p.rail_node >= n_rail {
                 return bad("its rail node does not exist");
@@ -140,14 +144,7 @@ impl CoupledTrack {
                     }
                     for &(n, w) in nodes {
                         if n < used_node.len() && used_node[n] {
-                            return Err(ParameterError::new(
-                                "railpads.footprint",
-                                i as f64 + 1.0,
-                                format!(
-                                    "railpad {}: its footprint shares a node with another",
-                                    i + 1
-                                ),
-                            ));
+                            return Err(FemError::SharedFootprint { pad: i + 1 });
                         }
                         if n >= used_node.len() || w.is_nan() || w <= 0.0 || soil.node_in_body(n) {
                             return bad("a footprint node does not exist or is in a rigid body, or has a weight <= 0");
@@ -168,7 +165,8 @@ impl CoupledTrack {
                     "{substeps} rail steps of {:.3e} s exceed the soil's stable step {limit:.3e} s: the run would be unstable",
                     rail.time_steps().1
                 ),
-            ));
+            )
+            .into());
         }
         soil.set_time_step(dt)?;
         Ok(Self {

@@ -1,7 +1,8 @@
 //! The mesh generator of the half model (thesis §6.5.1): a structured grid built from the
 //! layers, no external mesher needed.
 //!
-//! - x (along the track): uniform elements of `x_element` over `length`;
+//! - x (along the track): uniform elements of `x_element` over `length`, which it must
+//!   divide;
 //! - y (across, 0 = symmetry plane under the track centre): uniform elements of `y_element`
 //!   over `fine_width` (the track), then growing by `stretch` to `width`; every face of a
 //!   region and every `y_breaks` coordinate (e.g. the rail) is a node;
@@ -75,7 +76,18 @@ pub fn build(spec: &MeshSpec) -> Result<(Grid, Vec<u16>), ParameterError> {
             "the mesh needs at least one layer",
         ));
     }
-    let nx = (spec.length / spec.x_element).round().max(1.0) as usize;
+    let along = spec.length / spec.x_element;
+    if (along - along.round()).abs() > 1e-6 * along.max(1.0) {
+        return Err(ParameterError::new(
+            "x_element",
+            spec.x_element,
+            format!(
+                "must divide the length {} m into whole elements ({along:.3} here)",
+                spec.length
+            ),
+        ));
+    }
+    let nx = along.round().max(1.0) as usize;
     let x = Axis::uniform(0.0, spec.length, nx)?;
     let y = across(spec)?;
     let z = depth(spec)?;

@@ -3,10 +3,10 @@
 //! (static checks and [`self_weight`], the state under the model's own weight). Rigid bodies (sleepers) are honoured: the
 //! iteration runs on the constrained system E^T K E, E copying a body's motion to its nodes.
 
+use super::error::FemError;
 use super::explicit::Explicit;
 use super::track_model::TrackModel;
 use super::vehicle::GRAVITY;
-use crate::error::ParameterError;
 
 /// A static solution.
 #[derive(Debug, Clone, PartialEq)]
@@ -21,14 +21,14 @@ pub struct StaticSolution {
 
 /// Solves K u = `load` (N, 3 per node; constrained DOFs ignored; a rigid body takes the sum of
 /// its nodes' loads) to the relative residual
-/// `tolerance`, at most `max_iterations`; an error when it does not converge (a model without
-/// enough supports is singular).
+/// `tolerance`, at most `max_iterations`; [`FemError::NotConverged`] when it does not converge
+/// (a model without enough supports is singular).
 pub fn solve_static(
     model: &Explicit,
     load: &[f64],
     tolerance: f64,
     max_iterations: usize,
-) -> Result<StaticSolution, ParameterError> {
+) -> Result<StaticSolution, FemError> {
     // Onto the free coordinates: constrained DOFs zero, each body's sum at its first node.
     let free = |v: &mut [f64]| {
         for (x, &fixed) in v.iter_mut().zip(model.constrained()) {
@@ -90,11 +90,10 @@ pub fn solve_static(
             *pi = zi + ratio * *pi;
         }
     }
-    Err(ParameterError::new(
-        "max_iterations",
-        max_iterations as f64,
-        "the static solution did not converge (is the model supported against rigid motion?)",
-    ))
+    Err(FemError::NotConverged {
+        iterations: max_iterations,
+        residual: dot(&r, &r).sqrt() / norm_f,
+    })
 }
 
 /// The static state under self-weight (the gravity preload).
@@ -114,7 +113,7 @@ pub struct SelfWeight {
 /// ([`solve_static`]) to the relative residual `tolerance`. The model is
 /// linear: a train's response does not depend on this state and the dynamic run starts from
 /// rest; the total displacement is this plus the train's.
-pub fn self_weight(model: &TrackModel, tolerance: f64) -> Result<SelfWeight, ParameterError> {
+pub fn self_weight(model: &TrackModel, tolerance: f64) -> Result<SelfWeight, FemError> {
     let soil = model.track.soil();
     let mut load: Vec<f64> = soil
         .masses()

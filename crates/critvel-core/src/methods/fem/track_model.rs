@@ -8,6 +8,7 @@
 
 use super::beam::RailBeam;
 use super::coupled::{CoupledTrack, PadSupport, Railpad};
+use super::error::FemError;
 use super::explicit::Explicit;
 use super::mesh::{self, MeshSpec};
 use super::model::{Face, Faces, FemMaterial, Model};
@@ -81,7 +82,7 @@ pub struct TrackModel {
 }
 
 /// Builds the model: mesh, materials, sleepers, rail, railpads and the time steps.
-pub fn build(spec: &TrackModelSpec) -> Result<TrackModel, ParameterError> {
+pub fn build(spec: &TrackModelSpec) -> Result<TrackModel, FemError> {
     let pad_x = pad_positions(spec)?;
     let mut mesh_spec = spec.mesh.clone();
     mesh_spec.y_breaks.push(spec.rail.y);
@@ -147,13 +148,14 @@ pub fn build(spec: &TrackModelSpec) -> Result<TrackModel, ParameterError> {
             damping: p.damping,
         })
         .collect();
-    let track = CoupledTrack::new(soil, rail, pads, substeps).map_err(|e| match &spec.sleepers {
-        Some(s) if s.kind == SleeperKind::Flexible && e.name == "railpads.footprint" => ParameterError::new(
+    let track = CoupledTrack::new(soil, rail, pads, substeps).map_err(|e| match (&spec.sleepers, e) {
+        (Some(s), FemError::SharedFootprint { .. }) => ParameterError::new(
             "sleepers.width",
             s.width,
             "flexible sleepers' footprints share ballast-top nodes: make them narrower than the spacing by at least one element",
-        ),
-        _ => e,
+        )
+        .into(),
+        (_, e) => e,
     })?;
     Ok(TrackModel {
         track,
@@ -211,7 +213,7 @@ fn pad_supports(
     element_material: &[u16],
     pad_x: &[f64],
     sleeper_elements: &[Vec<[usize; 3]>],
-) -> Result<Vec<PadSupport>, ParameterError> {
+) -> Result<Vec<PadSupport>, FemError> {
     let grid = soil.grid().clone();
     let r = &spec.rail;
     let j_rail = grid
@@ -254,17 +256,19 @@ fn pad_supports(
                     format!(
                         "must divide the sleeper positions (a node under the railpad at {x} m)"
                     ),
-                ));
+                )
+                .into());
             }
             vec![grid.node(i, j_rail, 0)]
         };
-        let body = soil.add_rigid_body(nodes).map_err(|e| match &spec.sleepers {
-            Some(s) => ParameterError::new(
+        let body = soil.add_rigid_body(nodes).map_err(|e| match (&spec.sleepers, e) {
+            (Some(s), FemError::BodyNode { .. }) => ParameterError::new(
                 "sleepers.width",
                 s.width,
                 "the sleepers touch (neighbours share nodes): make them narrower than the spacing by at least one element",
-            ),
-            None => e,
+            )
+            .into(),
+            (_, e) => e,
         })?;
         supports.push(PadSupport::Body(body));
     }

@@ -1,0 +1,277 @@
+//! The track keys of a 3D run (`[fem.rail]`, `[fem.railpads]`, `[fem.sleepers]`,
+//! `[fem.vehicles]`), their defaults and rules: the first pad on an element centre where
+//! sleepers take elements, the rail element halved where the mesh's misses a pad, the
+//! vehicle presets.
+
+use crate::error::{non_negative, positive, ParameterError};
+use crate::methods::fem::error::FemError;
+use crate::methods::fem::mesh::MeshSpec;
+use crate::methods::fem::sleepers::{SleeperKind, SleeperSpec};
+use crate::methods::fem::track_model::{PadSpec, RailSpec};
+use crate::methods::fem::vehicle::{QuarterCar, GRAVITY};
+
+use super::FemSpec;
+
+/// `[fem.rail]`: one rail (the half model).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RailKeys {
+    /// EI of one rail (N m2).
+    pub bending_stiffness: f64,
+    /// kg/m, one rail.
+    pub mass: f64,
+    /// Rail element length (m), default `mesh.x_element` (half of it where that misses a
+    /// pad).
+    pub element_length: Option<f64>,
+    /// Distance from the track centre (m), default 0.75.
+    pub y: Option<f64>,
+}
+
+impl RailKeys {
+    /// One rail of bending stiffness EI (N m2) and `mass` (kg/m), the rest by default.
+    pub fn new(bending_stiffness: f64, mass: f64) -> Self {
+        Self {
+            bending_stiffness,
+            mass,
+            element_length: None,
+            y: None,
+        }
+    }
+}
+
+/// `[fem.railpads]`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RailpadKeys {
+    /// N/m per pad.
+    pub stiffness: f64,
+    /// N s/m per pad, default 0.
+    pub damping: Option<f64>,
+    /// Sleeper spacing (m), default 0.6.
+    pub spacing: Option<f64>,
+    /// Position of the first pad (m), default half the spacing (on an element centre with
+    /// sleepers).
+    pub first: Option<f64>,
+}
+
+impl RailpadKeys {
+    /// Pads of `stiffness` (N/m each), the rest by default.
+    pub fn new(stiffness: f64) -> Self {
+        Self {
+            stiffness,
+            damping: None,
+            spacing: None,
+            first: None,
+        }
+    }
+}
+
+/// `[fem.sleepers]`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SleeperKeys {
+    pub kind: SleeperKind,
+    /// Along the track (m).
+    pub width: f64,
+    /// From the track centre (m).
+    pub half_length: f64,
+    /// m, embedded from the top of the ballast: required for embedded sleepers, not given
+    /// for flexible ones.
+    pub height: Option<f64>,
+    /// kg, the whole sleeper.
+    pub mass: f64,
+}
+
+/// The presets of `[fem.vehicles]`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum VehiclePreset {
+    X2000,
+    AlfaPendular,
+}
+
+/// The presets by name: (name, preset, [bogie mass, wheel mass, primary k, c, secondary k,
+/// c] per wheel). Alfa-Pendular: bogie 4.8 t / 4 and wheelset 1.7 t / 2 from thesis Table
+/// 6.3 (mid values of its ranges); X2000: bogie about 5 t and wheelset about 1.5 t (public
+/// data, approximate). The suspensions of both are typical of passenger stock (primary about
+/// 1 MN/m and 10 kN s/m, secondary about 0.2 MN/m and 20 kN s/m per wheel) and are
+/// approximations: the thesis does not give them.
+pub const VEHICLE_PRESETS: [(&str, VehiclePreset, [f64; 6]); 2] = [
+    (
+        "x2000",
+        VehiclePreset::X2000,
+        [1250.0, 750.0, 1.0e6, 1.0e4, 2.0e5, 2.0e4],
+    ),
+    (
+        "alfa-pendular",
+        VehiclePreset::AlfaPendular,
+        [1200.0, 850.0, 1.0e6, 1.0e4, 2.0e5, 2.0e4],
+    ),
+];
+
+impl VehiclePreset {
+    /// The preset of `name` (`x2000`, `alfa-pendular`).
+    pub fn named(name: &str) -> Option<Self> {
+        VEHICLE_PRESETS
+            .iter()
+            .find(|(n, _, _)| *n == name)
+            .map(|&(_, p, _)| p)
+    }
+
+    /// [bogie mass, wheel mass (kg), primary stiffness (N/m) and damping (N s/m), secondary
+    /// stiffness and damping], per wheel.
+    pub fn values(self) -> [f64; 6] {
+        VEHICLE_PRESETS
+            .iter()
+            .find(|(_, p, _)| *p == self)
+            .map(|&(_, _, v)| v)
+            .expect("every preset is in the table")
+    }
+}
+
+/// `[fem.vehicles]`: a quarter car per wheel (eq. 6.17), its body mass the rest of the
+/// wheel's load. A preset gives the values the other keys do not (all per wheel).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct VehicleKeys {
+    pub preset: Option<VehiclePreset>,
+    /// kg: a quarter of a bogie frame (m_b / 4).
+    pub bogie_mass: Option<f64>,
+    /// kg: half a wheelset (the unsprung mass of one wheel).
+    pub wheel_mass: Option<f64>,
+    /// N/m and N s/m between the wheel and the bogie.
+    pub primary_stiffness: Option<f64>,
+    pub primary_damping: Option<f64>,
+    /// N/m and N s/m between the bogie and the car body.
+    pub secondary_stiffness: Option<f64>,
+    pub secondary_damping: Option<f64>,
+    /// Hertz constant K_H (N/m^1.5) of F = K_H d^1.5 (eq. 6.18), default 1e9.
+    pub hertz: Option<f64>,
+}
+
+impl VehicleKeys {
+    /// One quarter car per wheel (position m, load N), each with the wheel's load as its
+    /// weight.
+    pub(crate) fn quarter_cars(&self, wheels: &[(f64, f64)]) -> Result<Vec<QuarterCar>, FemError> {
+        let preset = self.preset.map(VehiclePreset::values);
+        let keys = [
+            ("bogie_mass", self.bogie_mass),
+            ("wheel_mass", self.wheel_mass),
+            ("primary_stiffness", self.primary_stiffness),
+            ("primary_damping", self.primary_damping),
+            ("secondary_stiffness", self.secondary_stiffness),
+            ("secondary_damping", self.secondary_damping),
+        ];
+        let mut values = [0.0; 6];
+        for (i, (key, given)) in keys.iter().enumerate() {
+            values[i] = match (given, preset) {
+                (Some(x), _) => *x,
+                (None, Some(p)) => p[i],
+                (None, None) => {
+                    return Err(FemError::input(
+                        format!("fem.vehicles.{key}"),
+                        "is missing: give it, or a preset (\"x2000\" or \"alfa-pendular\")",
+                    ))
+                }
+            };
+        }
+        let [bogie, wheel, kp, cp, ks, cs] = values;
+        let hertz = self.hertz.unwrap_or(1e9);
+        wheels
+            .iter()
+            .enumerate()
+            .map(|(i, &(_, load))| {
+                let body = load / GRAVITY - bogie - wheel;
+                if body.is_nan() || body <= 0.0 {
+                    return Err(ParameterError::new(
+                        "fem.vehicles.bogie_mass",
+                        bogie,
+                        format!(
+                            "with wheel_mass = {wheel} kg weighs {:.0} N, more than wheel {} carries ({load:.0} N): lower bogie_mass or wheel_mass",
+                            (bogie + wheel) * GRAVITY,
+                            i + 1,
+                        ),
+                    )
+                    .into());
+                }
+                let q = QuarterCar {
+                    body_mass: body,
+                    bogie_mass: bogie,
+                    wheel_mass: wheel,
+                    secondary_stiffness: ks,
+                    secondary_damping: cs,
+                    primary_stiffness: kp,
+                    primary_damping: cp,
+                    hertz,
+                };
+                q.validate().map_err(|e| e.within("fem.vehicles"))?;
+                Ok(q)
+            })
+            .collect()
+    }
+}
+
+/// The rail, the railpads and the sleepers of `spec` on `mesh`. The first pad: half a
+/// spacing in, on an element centre when sleepers take the elements whose centres they
+/// hold. The rail's elements: the mesh's, or half of them where they miss a pad position.
+pub(crate) fn track(
+    spec: &FemSpec,
+    mesh: &MeshSpec,
+) -> Result<(RailSpec, PadSpec, Option<SleeperSpec>), FemError> {
+    let keys = &spec.railpads;
+    let spacing = positive("fem.railpads.spacing", keys.spacing.unwrap_or(0.6))?;
+    let x = mesh.x_element;
+    let first = match (keys.first, &spec.sleepers) {
+        (Some(v), _) => v,
+        (None, None) => 0.5 * spacing,
+        (None, Some(_)) => (((0.5 * spacing / x) - 0.5).round().max(0.0) + 0.5) * x,
+    };
+    let pads = PadSpec {
+        stiffness: positive("fem.railpads.stiffness", keys.stiffness)?,
+        damping: non_negative("fem.railpads.damping", keys.damping.unwrap_or(0.0))?,
+        spacing,
+        first: non_negative("fem.railpads.first", first)?,
+    };
+    let divides = |h: f64, v: f64| ((v / h).round() * h - v).abs() < 1e-9 * v.max(1.0);
+    let rail_element = if divides(x, spacing) && divides(x, pads.first) {
+        x
+    } else {
+        0.5 * x
+    };
+    let r = &spec.rail;
+    let rail = RailSpec {
+        bending_stiffness: positive("fem.rail.bending_stiffness", r.bending_stiffness)?,
+        mass: positive("fem.rail.mass", r.mass)?,
+        element_length: positive(
+            "fem.rail.element_length",
+            r.element_length.unwrap_or(rail_element),
+        )?,
+        y: non_negative("fem.rail.y", r.y.unwrap_or(0.75))?,
+    };
+    let sleepers = match &spec.sleepers {
+        None => None,
+        Some(s) => {
+            let height = match (s.kind, s.height) {
+                (SleeperKind::Embedded, Some(h)) => positive("fem.sleepers.height", h)?,
+                (SleeperKind::Embedded, None) => {
+                    return Err(FemError::input(
+                        "fem.sleepers.height",
+                        "is missing: give the depth (m) to which the sleepers are embedded in the ballast",
+                    ))
+                }
+                (SleeperKind::Flexible, Some(h)) => {
+                    return Err(ParameterError::new(
+                        "fem.sleepers.height",
+                        h,
+                        "flexible sleepers rest on the ballast top and have no height (leave the key out)",
+                    )
+                    .into())
+                }
+                (SleeperKind::Flexible, None) => 0.0,
+            };
+            Some(SleeperSpec {
+                kind: s.kind,
+                width: positive("fem.sleepers.width", s.width)?,
+                half_length: positive("fem.sleepers.half_length", s.half_length)?,
+                height,
+                mass: positive("fem.sleepers.mass", s.mass)?,
+            })
+        }
+    };
+    Ok((rail, pads, sleepers))
+}
