@@ -10,6 +10,7 @@
 //! entering above them inside the interval are not looked for). Two crossings inside one grid
 //! interval cancel and are not seen: refine the grid if the curves run nearly tangent.
 
+use crate::error::{positive, ParameterError};
 use crate::numerics::roots::brent;
 use crate::physics::soil::dispersion::modes::Seed;
 use crate::physics::soil::dispersion::{
@@ -97,13 +98,44 @@ impl DispersionResult {
 
 /// Errors of the dispersion method.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
 pub enum DispersionError {
     /// The frequency grid is empty, not finite, not positive or not strictly increasing.
     #[error("frequency grid: {0}")]
-    Grid(String),
-    /// The soil mode search failed.
+    Grid(GridError),
+    /// An option of the mode search is out of range (`modes`, `scan_step`, `tolerance`).
+    #[error(transparent)]
+    Parameter(#[from] ParameterError),
+    /// The soil mode search failed (a numerical failure: NaN or no convergence).
     #[error(transparent)]
     Mode(#[from] ModeError),
+}
+
+/// What is wrong with a frequency grid (Hz).
+#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum GridError {
+    /// The grid has no frequency.
+    #[error("no frequencies")]
+    Empty,
+    /// The frequency at `index` (from 0) is not a finite number > 0.
+    #[error("frequency {frequency} Hz is not a finite number > 0")]
+    NotPositive {
+        /// Position in the grid, from 0.
+        index: usize,
+        /// The rejected frequency (Hz).
+        frequency: f64,
+    },
+    /// The frequency at `index` (from 1) is not above the one before it.
+    #[error("frequencies must be strictly increasing ({previous} Hz then {next} Hz)")]
+    NotIncreasing {
+        /// Position of `next` in the grid, from 1.
+        index: usize,
+        /// The frequency before it (Hz).
+        previous: f64,
+        /// The frequency at `index` (Hz), <= `previous`.
+        next: f64,
+    },
 }
 
 /// Runs the dispersion method for `track` on `profile` over `frequencies` (Hz, ascending).
@@ -166,7 +198,8 @@ impl SoilDispersion {
         frequencies: &[f64],
         options: &DispersionOptions,
     ) -> Result<Self, DispersionError> {
-        check_grid(frequencies)?;
+        check_grid(frequencies).map_err(DispersionError::Grid)?;
+        check_search(&options.search)?;
         let func = match options.formulation {
             Formulation::FastDelta => SoilFunction::FastDelta(FastDelta::new(profile)),
             Formulation::Compound => SoilFunction::Compound(Compound::new(profile)),
@@ -198,21 +231,45 @@ impl SoilDispersion {
     }
 }
 
-fn check_grid(frequencies: &[f64]) -> Result<(), DispersionError> {
+fn check_grid(frequencies: &[f64]) -> Result<(), GridError> {
     if frequencies.is_empty() {
-        return Err(DispersionError::Grid("no frequencies".into()));
+        return Err(GridError::Empty);
     }
-    if let Some(f) = frequencies.iter().find(|f| !(f.is_finite() && **f > 0.0)) {
-        return Err(DispersionError::Grid(format!(
-            "frequency {f} Hz is not a finite number > 0"
-        )));
+    if let Some((index, &frequency)) = frequencies
+        .iter()
+        .enumerate()
+        .find(|(_, f)| !(f.is_finite() && **f > 0.0))
+    {
+        return Err(GridError::NotPositive { index, frequency });
     }
-    if let Some(w) = frequencies.windows(2).find(|w| w[1] <= w[0]) {
-        return Err(DispersionError::Grid(format!(
-            "frequencies must be strictly increasing ({} Hz then {} Hz)",
-            w[0], w[1]
-        )));
+    if let Some((i, w)) = frequencies
+        .windows(2)
+        .enumerate()
+        .find(|(_, w)| w[1] <= w[0])
+    {
+        return Err(GridError::NotIncreasing {
+            index: i + 1,
+            previous: w[0],
+            next: w[1],
+        });
     }
+    Ok(())
+}
+
+/// Checks the mode search settings: at least one mode, a finite scan step in (0, 1) and a
+/// finite tolerance > 0 (a zero step would never end the scan).
+fn check_search(search: &ModeSearch) -> Result<(), ParameterError> {
+    if search.modes == 0 {
+        return Err(ParameterError::new("modes", 0.0, "must be at least 1"));
+    }
+    if !(search.scan_step.is_finite() && search.scan_step > 0.0 && search.scan_step < 1.0) {
+        return Err(ParameterError::new(
+            "scan_step",
+            search.scan_step,
+            "must be a finite number in (0, 1) (a relative step in phase velocity)",
+        ));
+    }
+    positive("tolerance", search.tolerance)?;
     Ok(())
 }
 
@@ -350,4 +407,93 @@ fn locate_crossings<F: SecularFunction>(
 pub fn linear_grid(min: f64, max: f64, count: usize) -> Vec<f64> {
     let step = (max - min) / (count.max(2) - 1) as f64;
     (0..count).map(|i| min + step * i as f64).collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::physics::soil::Material;
+    use crate::physics::track::BeamTrack;
+
+    fn soil() -> Profile {
+        Profile::half_space(Material::new(75e6, 0.40, 2000.0, 0.0).unwrap())
+    }
+
+    fn beam() -> Track {
+        Track::Beam(BeamTrack {
+            rail_bending_stiffness: 12.9e6,
+            rail_mass: 120.0,
+            foundation_stiffness: 0.0,
+        })
+    }
+
+    fn error(frequencies: &[f64], options: &DispersionOptions) -> DispersionError {
+        critical_speed(&soil(), &beam(), frequencies, options).unwrap_err()
+    }
+
+    #[test]
+    fn grid_errors_are_typed_and_keep_their_messages() {
+        let o = DispersionOptions::default();
+        assert_eq!(error(&[], &o), DispersionError::Grid(GridError::Empty));
+        let e = error(&[1.0, -2.0], &o);
+        assert_eq!(
+            e,
+            DispersionError::Grid(GridError::NotPositive {
+                index: 1,
+                frequency: -2.0
+            })
+        );
+        assert_eq!(
+            e.to_string(),
+            "frequency grid: frequency -2 Hz is not a finite number > 0"
+        );
+        let e = error(&[1.0, 5.0, 5.0], &o);
+        assert_eq!(
+            e,
+            DispersionError::Grid(GridError::NotIncreasing {
+                index: 2,
+                previous: 5.0,
+                next: 5.0
+            })
+        );
+        assert_eq!(
+            e.to_string(),
+            "frequency grid: frequencies must be strictly increasing (5 Hz then 5 Hz)"
+        );
+    }
+
+    #[test]
+    fn mode_search_options_are_checked() {
+        let with = |search: ModeSearch| DispersionOptions {
+            search,
+            ..Default::default()
+        };
+        let d = ModeSearch::default();
+        let key = |search: ModeSearch| match error(&[1.0, 2.0], &with(search)) {
+            DispersionError::Parameter(p) => p.name,
+            e => panic!("not a parameter error: {e}"),
+        };
+        assert_eq!(key(ModeSearch { modes: 0, ..d }), "modes");
+        assert_eq!(
+            key(ModeSearch {
+                scan_step: 0.0,
+                ..d
+            }),
+            "scan_step"
+        );
+        assert_eq!(
+            key(ModeSearch {
+                scan_step: f64::NAN,
+                ..d
+            }),
+            "scan_step"
+        );
+        assert_eq!(
+            key(ModeSearch {
+                tolerance: -1.0,
+                ..d
+            }),
+            "tolerance"
+        );
+    }
 }

@@ -4,14 +4,21 @@
 //! quadratic interpolation and secant steps, safeguarded by bisection, so that the bracket
 //! always shrinks and convergence is guaranteed for a continuous function with a sign change.
 
+/// Iteration limit of [`brent`] (it converges in far fewer for any continuous function).
+const MAX_ITERATIONS: usize = 200;
+
 /// Why a bracketed root search failed.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
+#[non_exhaustive]
 pub enum RootError {
     /// `f(a)` and `f(b)` have the same sign.
+    #[error("f(a) and f(b) have the same sign: no root bracketed")]
     NotBracketed,
     /// The function returned NaN at the given abscissa.
+    #[error("the function is NaN at {0}")]
     NotANumber(f64),
-    /// The iteration limit was reached.
+    /// The iteration limit (200) was reached before the bracket met the tolerance.
+    #[error("no convergence in {MAX_ITERATIONS} iterations")]
     NoConvergence,
 }
 
@@ -46,7 +53,7 @@ pub fn brent<F: FnMut(f64) -> f64>(
     let (mut c, mut fc) = (a, fa);
     let mut d = b - a;
     let mut e = d;
-    for _ in 0..200 {
+    for _ in 0..MAX_ITERATIONS {
         if (fb > 0.0) == (fc > 0.0) {
             c = a;
             fc = fa;

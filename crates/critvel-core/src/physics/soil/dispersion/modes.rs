@@ -24,10 +24,12 @@
 use super::SecularFunction;
 use crate::numerics::roots::{brent, RootError};
 
-/// A failure of the mode search.
+/// A numerical failure of the mode search.
 #[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
+#[non_exhaustive]
 pub enum ModeError {
-    /// Brent's method failed (NaN from the secular function or no convergence).
+    /// Brent's method failed on a bracketed root (NaN from the secular function or no
+    /// convergence).
     #[error("root refinement failed at {frequency:.4} Hz: {reason:?}")]
     Refinement {
         /// Frequency (Hz).
