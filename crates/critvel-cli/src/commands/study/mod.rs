@@ -11,9 +11,9 @@ use std::time::Instant;
 
 use anyhow::{anyhow, Result};
 use critvel_core::methods::dispersion::{Crossing, DispersionOptions, PERMISSIBLE_FRACTION};
-use critvel_core::methods::study::critical_speeds;
 use critvel_core::methods::study::random_profiles::{ProfileDistribution, Sample};
 use critvel_core::methods::study::statistics::{summarize, Summary};
+use critvel_core::methods::study::{critical_speeds, StudyError};
 use critvel_core::physics::soil::dispersion::ModeSearch;
 use critvel_core::physics::soil::Profile;
 use critvel_core::physics::track::Track;
@@ -33,7 +33,7 @@ pub struct Variant {
     /// Its value.
     pub value: Option<f64>,
     /// Critical crossing (or the reason there is none) per profile.
-    pub outcomes: Vec<Result<Crossing, String>>,
+    pub outcomes: Vec<Result<Crossing, StudyError>>,
 }
 
 impl Variant {
@@ -197,7 +197,7 @@ pub fn run(case_path: &Path, case: &Case, out: &Path, json_out: bool) -> Result<
     let (runs, soils) = plan(case, &study, &profiles)?;
     let progress = Progress::new(runs.len() as u64 * profiles.len() as u64, "study");
     // One soil computation per profile and soil set, shared by all the runs on that set.
-    let mut outcomes: Vec<Option<Vec<Result<Crossing, String>>>> = vec![None; runs.len()];
+    let mut outcomes: Vec<Option<Vec<Result<Crossing, StudyError>>>> = vec![None; runs.len()];
     for (k, soil) in soils.iter().enumerate() {
         let members: Vec<usize> = (0..runs.len()).filter(|&i| runs[i].soil == k).collect();
         let tracks: Vec<Track> = members.iter().map(|&i| runs[i].track.clone()).collect();
@@ -340,7 +340,7 @@ fn results_csv(variants: &[Variant]) -> String {
                     "{},{},{parameter},{value},,,\"{}\"",
                     i + 1,
                     v.track,
-                    why.replace('"', "'")
+                    why.to_string().replace('"', "'")
                 ),
             };
         }

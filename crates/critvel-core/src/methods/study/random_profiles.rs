@@ -19,8 +19,12 @@ use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Exp1, Normal};
 use rayon::prelude::*;
 
+use super::StudyError;
 use crate::error::ParameterError;
 use crate::physics::soil::{Layer, Material, Profile};
+
+/// Draws tried for one profile before giving up ([`StudyError::NoAdmissibleProfile`]).
+pub(crate) const MAX_DRAWS: usize = 10_000;
 
 /// The distribution of the random profiles (defaults: thesis §4.4).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -135,30 +139,30 @@ impl ProfileDistribution {
     }
 
     /// `count` profiles from `seed`, in parallel; sample i is the same for any thread count.
-    /// Gives up on a sample after 10 000 rejected draws (an impossible distribution).
-    pub fn generate(&self, count: usize, seed: u64) -> Result<Vec<Sample>, ParameterError> {
+    /// Gives up on a sample after 10 000 rejected draws (an impossible distribution):
+    /// [`StudyError::NoAdmissibleProfile`].
+    pub fn generate(&self, count: usize, seed: u64) -> Result<Vec<Sample>, StudyError> {
         self.validate()?;
         (0..count)
             .into_par_iter()
-            .map(|i| self.sample(seed, i as u64))
+            .map(|i| self.sample(seed, i))
             .collect()
     }
 
-    fn sample(&self, seed: u64, index: u64) -> Result<Sample, ParameterError> {
+    fn sample(&self, seed: u64, index: usize) -> Result<Sample, StudyError> {
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
-        rng.set_stream(index);
+        rng.set_stream(index as u64);
         let mut rejected = Vec::new();
-        while rejected.len() < 10_000 {
+        while rejected.len() < MAX_DRAWS {
             match self.draw(&mut rng) {
                 Ok(profile) => return Ok(Sample { profile, rejected }),
                 Err(why) => rejected.push(why),
             }
         }
-        Err(ParameterError::new(
-            "count",
-            index as f64,
-            "the profile distribution rejects every draw (10 000 tries)",
-        ))
+        Err(StudyError::NoAdmissibleProfile {
+            sample: index,
+            tries: MAX_DRAWS,
+        })
     }
 
     fn draw(&self, rng: &mut ChaCha8Rng) -> Result<Profile, Rejection> {

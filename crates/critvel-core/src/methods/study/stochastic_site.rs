@@ -16,7 +16,8 @@ use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution as _, StandardNormal};
 use rayon::prelude::*;
 
-use super::random_profiles::Sample;
+use super::random_profiles::{Sample, MAX_DRAWS};
+use super::StudyError;
 use crate::error::ParameterError;
 use crate::physics::soil::{Layer, Material, Profile};
 
@@ -111,7 +112,9 @@ impl StochasticSite {
     }
 
     /// `count` profiles of the site from `seed`, in parallel, independent of the thread count.
-    pub fn generate(&self, count: usize, seed: u64) -> Result<Vec<Sample>, ParameterError> {
+    /// Gives up on a sample after 10 000 inadmissible draws:
+    /// [`StudyError::NoAdmissibleProfile`].
+    pub fn generate(&self, count: usize, seed: u64) -> Result<Vec<Sample>, StudyError> {
         self.validate()?;
         (0..count)
             .into_par_iter()
@@ -119,17 +122,16 @@ impl StochasticSite {
                 let mut rng = ChaCha8Rng::seed_from_u64(seed);
                 rng.set_stream(i as u64);
                 let mut rejected = Vec::new();
-                while rejected.len() < 10_000 {
+                while rejected.len() < MAX_DRAWS {
                     match self.draw(&mut rng) {
                         Some(profile) => return Ok(Sample { profile, rejected }),
                         None => rejected.push(super::random_profiles::Rejection::Inadmissible),
                     }
                 }
-                Err(ParameterError::new(
-                    "count",
-                    i as f64,
-                    "the site's distributions give no admissible profile in 10 000 draws",
-                ))
+                Err(StudyError::NoAdmissibleProfile {
+                    sample: i,
+                    tries: MAX_DRAWS,
+                })
             })
             .collect()
     }
