@@ -159,7 +159,7 @@ pub fn daf_case(case: &Case) -> Result<DafCase> {
         max_wavenumber: section.max_wavenumber,
     };
     let grid = automatic_grid(&train, &track.track, &reference, overrides)
-        .map_err(|e| anyhow!("{}", e.within("daf")))?;
+        .map_err(|e| anyhow!("daf: {e}"))?;
     let grid_automatic = overrides == GridOverrides::default();
     let plot_speeds = plot_speeds(section.plot_speeds.as_deref(), &speeds, &mut warnings)?;
     Ok(DafCase {

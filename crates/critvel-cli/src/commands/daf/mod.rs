@@ -46,7 +46,7 @@ pub fn run(case_path: &Path, case: &Case, out: &Path, json: bool) -> Result<()> 
         daf.grid,
         &|| progress.inc(1),
     )
-    .map_err(|e| anyhow::anyhow!("{}", e.within("daf")))?;
+    .map_err(|e| anyhow::anyhow!("daf: {e}"))?;
     progress.finish();
     let method_one = method_one(case, &daf);
     let wall = start.elapsed().as_secs_f64();

@@ -12,6 +12,7 @@
 //! A user may set the window and the largest wavenumber; values that cannot hold the train or
 //! resolve its axles are errors.
 
+use super::SemiAnalyticalError;
 use crate::error::ParameterError;
 use crate::methods::moving_load::WavenumberGrid;
 use crate::physics::foundation::Foundation;
@@ -30,13 +31,15 @@ pub struct GridOverrides {
     pub max_wavenumber: Option<f64>,
 }
 
-/// The grid for `train` on `track` over `foundation` (see the module docs).
+/// The grid for `train` on `track` over `foundation` (see the module docs): an override out of
+/// range is a [`SemiAnalyticalError::Parameter`] naming `window_length` or `max_wavenumber`, a
+/// grid of more than [`MAX_POINTS`] points [`SemiAnalyticalError::TooManyPoints`].
 pub fn automatic_grid(
     train: &Train,
     track: &Track,
     foundation: &Foundation,
     overrides: GridOverrides,
-) -> Result<WavenumberGrid, ParameterError> {
+) -> Result<WavenumberGrid, SemiAnalyticalError> {
     let length = train.length().max(1.0);
     // The train, the lead and tail of the histories and a wake of 100 m must not wrap around.
     let min_window = 2.0 * (length + super::LEAD) + 100.0;
@@ -50,7 +53,8 @@ pub fn automatic_grid(
                     format!(
                         "the k1 grid is too coarse for the train: the window 2 pi / dk must hold the train ({length:.1} m) and its wake, at least {min_window:.0} m"
                     ),
-                ));
+                )
+                .into());
             }
             w
         }
@@ -78,7 +82,8 @@ pub fn automatic_grid(
                         "too small to resolve the axles {gap:.2} m apart: needs at least {:.2} rad/m",
                         0.5 * resolve_axles
                     ),
-                ));
+                )
+                .into());
             }
             k
         }
@@ -92,13 +97,11 @@ pub fn automatic_grid(
     let dk = 2.0 * std::f64::consts::PI / window;
     let bins = (2.0 * k_max / dk).ceil();
     if !bins.is_finite() || bins > MAX_POINTS as f64 {
-        return Err(ParameterError::new(
-            "max_wavenumber",
-            k_max,
-            format!(
-                "with a {window:.0} m window this needs {bins:.3e} FFT points, more than {MAX_POINTS}: lower max_wavenumber or window_length (axles closer than a few cm also raise the automatic wavenumber)"
-            ),
-        ));
+        return Err(SemiAnalyticalError::TooManyPoints {
+            max_wavenumber: k_max,
+            window_length: window,
+            points: bins,
+        });
     }
     let n = (bins as usize).next_power_of_two().max(1024);
     Ok(WavenumberGrid { n, dk })

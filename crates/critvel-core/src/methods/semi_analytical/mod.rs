@@ -38,6 +38,34 @@ pub const QUASI_STATIC_SPEED: f64 = 1e-3;
 /// end when the rear is as far past it.
 pub const LEAD: f64 = 30.0;
 
+/// Errors of the semi-analytical method.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum SemiAnalyticalError {
+    /// An input is out of range: no speed, a speed <= 0, a window or largest wavenumber that
+    /// cannot hold the train or resolve its axles.
+    #[error(transparent)]
+    Parameter(#[from] ParameterError),
+    /// The wavenumber grid would need more than [`grid::MAX_POINTS`] FFT points.
+    #[error("max_wavenumber = {max_wavenumber}: with a {window_length:.0} m window this needs {points:.3e} FFT points, more than {}: lower max_wavenumber or window_length (axles closer than a few cm also raise the automatic wavenumber)", grid::MAX_POINTS)]
+    TooManyPoints {
+        /// Largest wavenumber k_max of the grid (rad/m).
+        max_wavenumber: f64,
+        /// Window length 2 pi / dk (m).
+        window_length: f64,
+        /// Bins 2 k_max / dk that the grid would need (not finite when k_max is not).
+        points: f64,
+    },
+    /// The rail displacement at a speed is not finite (NaN or infinite: a receptance pole on
+    /// the grid, e.g. an undamped track at or above its critical speed, or a failed ground
+    /// evaluation).
+    #[error("speed {speed} m/s: the rail displacement is not finite (undamped resonance or a failed ground evaluation)")]
+    NotFinite {
+        /// The train speed (m/s); [`QUASI_STATIC_SPEED`] for the reference.
+        speed: f64,
+    },
+}
+
 /// One speed and the ground the train runs on at that speed (its moduli possibly reduced).
 #[derive(Debug, Clone, PartialEq)]
 pub struct SpeedCase {
@@ -145,7 +173,8 @@ pub fn respond(
 }
 
 /// The DAF curve of `train` on `track`: the quasi-static solution over `reference` and one response
-/// per entry of `cases`, computed in parallel; `progress` is called after each speed.
+/// per entry of `cases`, computed in parallel; `progress` is called after each speed. A
+/// response that is not finite is an error ([`SemiAnalyticalError::NotFinite`]).
 pub fn daf_curve(
     track: &Track,
     train: &Train,
@@ -153,29 +182,110 @@ pub fn daf_curve(
     cases: &[SpeedCase],
     grid: WavenumberGrid,
     progress: &(dyn Fn() + Sync),
-) -> Result<DafCurve, ParameterError> {
+) -> Result<DafCurve, SemiAnalyticalError> {
     if cases.is_empty() {
-        return Err(ParameterError::new(
-            "speeds",
-            0.0,
-            "give at least one speed (m/s)",
-        ));
+        return Err(ParameterError::new("speeds", 0.0, "give at least one speed (m/s)").into());
     }
     for (i, c) in cases.iter().enumerate() {
         crate::error::positive(&format!("speeds[{}]", i + 1), c.speed)?;
     }
-    let reference = respond(track, train, reference, QUASI_STATIC_SPEED, grid);
+    let reference = finite(respond(track, train, reference, QUASI_STATIC_SPEED, grid))?;
     let speeds = cases
         .par_iter()
         .map(|c| {
             let r = respond(track, train, &c.foundation, c.speed, grid);
             progress();
-            r
+            finite(r)
         })
-        .collect();
+        .collect::<Result<_, _>>()?;
     Ok(DafCurve {
         grid,
         reference,
         speeds,
     })
+}
+
+/// `response`, or [`SemiAnalyticalError::NotFinite`] if a displacement is NaN or infinite.
+fn finite(response: SpeedResponse) -> Result<SpeedResponse, SemiAnalyticalError> {
+    if response.displacement.iter().all(|u| u.is_finite()) {
+        Ok(response)
+    } else {
+        Err(SemiAnalyticalError::NotFinite {
+            speed: response.speed,
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::grid::{automatic_grid, GridOverrides};
+    use super::*;
+    use crate::physics::foundation::WinklerFoundation;
+    use crate::physics::track::BeamTrack;
+    use crate::physics::train::Axle;
+
+    fn beam(rail_mass: f64) -> Track {
+        Track::Beam(BeamTrack {
+            rail_bending_stiffness: 12.9e6,
+            rail_mass,
+            foundation_stiffness: 0.0,
+        })
+    }
+
+    fn bed() -> Foundation {
+        Foundation::Winkler(WinklerFoundation::new(40e6, 0.0).unwrap())
+    }
+
+    fn one_axle() -> Train {
+        Train::new(vec![Axle {
+            position: 0.0,
+            load: 100e3,
+        }])
+        .unwrap()
+    }
+
+    fn at(speeds: &[f64]) -> Vec<SpeedCase> {
+        speeds
+            .iter()
+            .map(|&speed| SpeedCase {
+                speed,
+                foundation: bed(),
+            })
+            .collect()
+    }
+
+    #[test]
+    fn inputs_numerical_failures_and_grid_size_are_told_apart() {
+        let grid = WavenumberGrid { n: 1024, dk: 0.02 };
+        let run = |track: &Track, speeds: &[f64]| {
+            daf_curve(track, &one_axle(), &bed(), &at(speeds), grid, &|| {}).unwrap_err()
+        };
+        let key = |e: SemiAnalyticalError| match e {
+            SemiAnalyticalError::Parameter(p) => p.name,
+            e => panic!("not a parameter error: {e}"),
+        };
+        assert_eq!(key(run(&beam(610.0), &[])), "speeds");
+        assert_eq!(key(run(&beam(610.0), &[20.0, -1.0])), "speeds[2]");
+        // A rail mass of NaN makes every receptance NaN: a numerical failure, not a panic.
+        assert_eq!(
+            run(&beam(f64::NAN), &[20.0]),
+            SemiAnalyticalError::NotFinite {
+                speed: QUASI_STATIC_SPEED
+            }
+        );
+        let huge = GridOverrides {
+            max_wavenumber: Some(1e300),
+            ..Default::default()
+        };
+        let e = automatic_grid(&one_axle(), &beam(610.0), &bed(), huge).unwrap_err();
+        assert!(
+            matches!(e, SemiAnalyticalError::TooManyPoints { max_wavenumber, .. } if max_wavenumber == 1e300),
+            "{e}"
+        );
+        assert!(e.to_string().starts_with("max_wavenumber = 1000"), "{e}");
+        assert!(
+            e.to_string().contains("FFT points, more than 4194304"),
+            "{e}"
+        );
+    }
 }
