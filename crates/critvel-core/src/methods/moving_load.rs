@@ -12,7 +12,8 @@
 //!
 //! evaluated on n wavenumbers spaced dk ([`WavenumberGrid`]), which gives u on n points spaced
 //! 2 pi / (n dk) over a periodic window of length 2 pi / dk: the window must be much longer than
-//! the train plus the decay length of the response.
+//! the train plus the decay length of the response. The solver is internal to
+//! [`crate::methods::semi_analytical`], which reports its results; the grid is public.
 
 use num_complex::Complex64 as C64;
 use rustfft::FftPlanner;
@@ -34,7 +35,7 @@ impl WavenumberGrid {
     /// ln(1 / |k1|) as k1 -> 0 (the static k_eq vanishes), and for H = A + B ln |k1| the value
     /// at dk / (2 e) is exactly the mean of H over the bin [-dk/2, dk/2]; a bounded H changes
     /// by O(dk^2) there.
-    pub fn nonnegative_wavenumbers(&self) -> Vec<f64> {
+    pub(crate) fn nonnegative_wavenumbers(&self) -> Vec<f64> {
         (0..=self.n / 2)
             .map(|j| {
                 if j == 0 {
@@ -65,18 +66,18 @@ impl WavenumberGrid {
 /// The rail displacement in the moving frame: `xi[m]` (m, xi = x - c t, negative behind the
 /// front) and `displacement[m]` (m, downward positive), ascending in xi.
 #[derive(Debug, Clone, PartialEq)]
-pub struct MovingFrameResponse {
+pub(crate) struct MovingFrameResponse {
     /// Positions relative to the train front (m).
-    pub xi: Vec<f64>,
+    pub(crate) xi: Vec<f64>,
     /// Displacement (m).
-    pub displacement: Vec<f64>,
+    pub(crate) displacement: Vec<f64>,
 }
 
 /// The response to `loads` (position behind the front, m; load, N) moving along a track whose
 /// receptance at the moving load's frequency, H(k1, k1 c) (m/N per m, see the module docs),
 /// is `receptance[j]` at `grid.nonnegative_wavenumbers()[j]`; the negative wavenumbers follow
 /// from H(-k1, -omega) = conj H(k1, omega), so the displacement is real by construction.
-pub fn moving_frame_response(
+pub(crate) fn moving_frame_response(
     receptance: &[C64],
     loads: &[(f64, f64)],
     grid: WavenumberGrid,

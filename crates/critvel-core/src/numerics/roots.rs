@@ -25,7 +25,7 @@ pub enum RootError {
 /// Root of `f` in `[a, b]` where `f(a)` and `f(b)` (passed as `fa`, `fb`, already computed)
 /// have opposite signs (or one is zero). Converges to an interval of width below
 /// `2 * (4 eps |x| + xtol)`.
-pub fn brent<F: FnMut(f64) -> f64>(
+pub(crate) fn brent<F: FnMut(f64) -> f64>(
     mut f: F,
     a: f64,
     b: f64,

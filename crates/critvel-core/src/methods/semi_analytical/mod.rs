@@ -4,7 +4,7 @@
 //! axle loads of a train moving at speed c (eq. 5.7 with Omega = 0), solved in the
 //! wavenumber domain and brought to the moving frame and to time histories by inverse FFT.
 //!
-//! Per speed: the ground is tabulated along the ray omega = k1 c ([`ray_table`]), the rail
+//! Per speed: the ground is tabulated along the ray omega = k1 c (`ray_table`), the rail
 //! receptance H(k1, k1 c) is evaluated on every FFT bin of the automatic grid ([`grid`]), the
 //! train's forcing applied and the moving-frame displacement u(xi) computed
 //! ([`crate::methods::moving_load`]). The time history at a fixed point is u(t) = u(lead - c t):
@@ -18,7 +18,7 @@
 //! DAF tends to 1.)
 
 pub mod grid;
-pub mod ray_table;
+mod ray_table;
 
 use num_complex::Complex64 as C64;
 use rayon::prelude::*;

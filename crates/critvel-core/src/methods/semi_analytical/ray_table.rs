@@ -74,11 +74,6 @@ impl RayTable {
         self.ln_k.len()
     }
 
-    /// Whether the table is empty (never, once built).
-    pub fn is_empty(&self) -> bool {
-        self.ln_k.is_empty()
-    }
-
     /// k_eq at `k1` (rad/m, >= the table's lowest wavenumber): linear in ln k1 between samples,
     /// scaled by k1 / cut above the sampled range.
     pub fn at(&self, k1: f64) -> C64 {

@@ -9,8 +9,11 @@
 //! integrated on [0, K] by globally adaptive Gauss-Kronrod (7-15) quadrature on panels that
 //! start at the zeros of sinc^2, the width k1 of the 1/k peak of static responses, and the
 //! wavenumbers where u_zz has poles and branch points (surface-wave poles, k_s and k_p of each
-//! material: see [`equivalent_stiffness`]), plus the tail beyond K, where u_zz falls like 1/k
-//! and sinc^2 averages 1 / (2 (k2 b)^2): int_K^inf ~ u_zz(K) / (4 b^2 K).
+//! material, given by the caller), plus the tail beyond K, where u_zz falls like 1/k and sinc^2
+//! averages 1 / (2 (k2 b)^2): int_K^inf ~ u_zz(K) / (4 b^2 K).
+//!
+//! The quadrature is internal; k_eq of a layered soil is
+//! [`Foundation::equivalent_stiffness`](crate::physics::foundation::Foundation::equivalent_stiffness).
 //!
 //! On a half-space the static k_eq vanishes (logarithmically) as k1 -> 0: k1 = 0 with
 //! omega = 0 is singular (k_eq = 0) and callers must not ask for it (the moving-load solver
@@ -33,7 +36,7 @@ fn sinc(x: f64) -> f64 {
 /// wavenumber k in rad/m, at the frequency of interest), strip half-width `b` (m), and the
 /// radial wavenumbers `features` (rad/m) near which u_zz varies sharply (poles, branch points;
 /// more points only cost a few evaluations), to a relative tolerance `tolerance`.
-pub fn equivalent_stiffness(
+pub(crate) fn equivalent_stiffness(
     u_zz: impl Fn(f64) -> C64,
     k1: f64,
     b: f64,

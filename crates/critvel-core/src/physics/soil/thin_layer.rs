@@ -124,7 +124,7 @@ impl ThinLayerSoil {
 
     /// Sublayer thickness (m) allowed in `material` at radial wavenumber `k` (rad/m) and
     /// angular frequency `omega` (rad/s): 2 pi / (D max(k, |omega| / c_s)).
-    pub fn sublayer_thickness(&self, material: &Material, k: f64, omega: f64) -> f64 {
+    fn sublayer_thickness(&self, material: &Material, k: f64, omega: f64) -> f64 {
         let ks = omega.abs() / material.shear_wave_speed();
         2.0 * std::f64::consts::PI / (self.per_wavelength * k.max(ks))
     }

@@ -47,7 +47,7 @@ pub trait SecularFunction {
 /// See [`SecularFunction::search_range`]. No mode of a layered elastic half-space travels
 /// slower than the slowest Rayleigh wave of its materials (the interface and channel waves all
 /// travel faster); 2 % below that is a safe lower end.
-pub fn search_range(profile: &Profile) -> (f64, f64) {
+pub(crate) fn search_range(profile: &Profile) -> (f64, f64) {
     let c_min = profile
         .materials()
         .map(|m| m.rayleigh_wave_speed())

@@ -226,7 +226,7 @@ impl ModeSearch {
 
     /// The lowest mode at `frequency` (Hz) below `c_limit` (m/s), by a full scan from c_min with
     /// pair detection; `None` if there is none. Used to verify a followed fundamental mode.
-    pub fn lowest_below<F: SecularFunction + ?Sized>(
+    pub(crate) fn lowest_below<F: SecularFunction + ?Sized>(
         &self,
         func: &F,
         frequency: f64,
