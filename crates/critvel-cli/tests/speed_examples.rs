@@ -1,5 +1,6 @@
 //! Every shipped example runs and gives the headline number stated in its header and in
-//! README.md; the outputs follow the contract of SPEC §2.
+//! README.md; the outputs follow the output contract of `critvel speed` (docs/validation.md,
+//! "Input and output").
 
 mod common;
 

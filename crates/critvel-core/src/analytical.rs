@@ -1,5 +1,5 @@
 //! Closed-form solutions used as independent references by the tests and by
-//! `docs/validation.md` (SPEC §6): the homogeneous half-space's surface Green's function and
+//! `docs/validation.md`: the homogeneous half-space's surface Green's function and
 //! its static limit, Boussinesq's point-load settlement, the uniform disk, and the beam on a
 //! Winkler foundation under a moving load. Units SI; a downward load and displacement are
 //! positive.
@@ -26,7 +26,7 @@ pub fn damped_lame(material: &Material, omega: f64) -> (C64, C64) {
 
 /// Vertical surface displacement of a homogeneous (damped) half-space under a unit vertical
 /// surface point load, in the wavenumber-frequency domain (m / N x m^2), for the radial
-/// wavenumber `k` (rad/m) and angular frequency `omega` (rad/s) (SPEC §4):
+/// wavenumber `k` (rad/m) and angular frequency `omega` (rad/s) (Lamb's problem):
 ///
 /// u_zz = -k_s^2 nu_p / (G [(2 k^2 - k_s^2)^2 - 4 k^2 nu_p nu_s]),
 /// nu_p = sqrt(k^2 - k_p^2), nu_s = sqrt(k^2 - k_s^2), k_s = omega / c_s, k_p = omega / c_p,

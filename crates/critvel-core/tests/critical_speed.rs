@@ -1,7 +1,8 @@
 //! Critical speed by the dispersion method on thesis Profile 3 with the Table 4.1 tracks.
 //! Reference: thesis Table 4.2 (analytical 78.31 m/s) and the grid-based open peer (78.22 m/s)
-//! for the ballasted track; SPEC §3: about 95 m/s for the 0.3 m slab with the rectangular-slab
-//! EI and mass (the thesis prints 90.39 m/s with inputs it does not fully state).
+//! for the ballasted track; about 95 m/s for the 0.3 m slab with the rectangular-slab EI and
+//! mass (thesis Table 4.2 prints 90.39 m/s with inputs it does not fully state; see
+//! docs/dispersion.md).
 
 mod common;
 

@@ -1,6 +1,6 @@
 //! The explicit finite-element solver on one-dimensional columns and a small block, against
-//! closed forms (SPEC §5-§6): P- and S-wave arrival times, reflection-free absorption by the
-//! Lysmer dashpots, and energy conservation without damping.
+//! closed forms (docs/validation.md, "3D finite elements"): P- and S-wave arrival times,
+//! reflection-free absorption by the Lysmer dashpots, and energy conservation without damping.
 
 use critvel_core::methods::fem::explicit::{Explicit, Face, Faces, FemMaterial, Model};
 use critvel_core::methods::fem::grid::{Axis, Grid};

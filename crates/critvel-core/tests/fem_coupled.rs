@@ -1,7 +1,7 @@
 //! Multi-rate stepping of the rail on railpads on a hexahedral soil block: subcycling the rail
 //! (m rail steps per soil step) gives the rail deflection of the single-rate scheme (m = 1,
-//! everything at the rail's step) within 1 % (SPEC §5, issue 5), and stays bounded without any
-//! damping.
+//! everything at the rail's step) within 1 % (docs/fem.md, "Measured"), and stays bounded
+//! without any damping.
 
 use critvel_core::methods::fem::beam::RailBeam;
 use critvel_core::methods::fem::coupled::{CoupledTrack, PadSupport, Railpad};

@@ -1,6 +1,6 @@
-//! Exact Rayleigh-wave speed of a homogeneous half-space (SPEC §3 table; the root of the
-//! Rayleigh equation, e.g. Achenbach 1973 §5.11), and Viktorov's approximation (thesis eq. 2.3)
-//! within its stated 0.5 %.
+//! Exact Rayleigh-wave speed of a homogeneous half-space (the root of the Rayleigh equation,
+//! e.g. Achenbach 1973 §5.11, tabulated in docs/validation.md), and Viktorov's approximation
+//! (thesis eq. 2.3) within its stated 0.5 %.
 
 use critvel_core::physics::soil::rayleigh::{rayleigh_speed_ratio, rayleigh_speed_ratio_viktorov};
 

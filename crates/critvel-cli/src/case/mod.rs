@@ -230,7 +230,8 @@ pub struct TrainSection {
 
 /// Default frequency grid (Hz): min, max, count.
 pub const DEFAULT_GRID: (f64, f64, usize) = (0.5, 60.0, 200);
-/// Default ballast load-spread factor alpha (SPEC §3: 0.5 as in the open peers).
+/// Default ballast load-spread factor alpha of thesis eq. 4.1, which the thesis leaves
+/// undefined: 0.5, as in the open peers.
 pub const DEFAULT_BALLAST_ALPHA: f64 = 0.5;
 
 /// A track with its label.

@@ -1,6 +1,7 @@
 //! What carries the track in the frequency-domain method (thesis ch. 5): a layered soil,
 //! coupled through its equivalent stiffness k_eq(k1, omega) (eq. 4.3) computed from thin-layer
-//! Green's functions, or a Winkler bed (SPEC §4) of constant stiffness and viscous damping.
+//! Green's functions, or a Winkler bed (the classic beam on an elastic foundation, for checks)
+//! of constant stiffness and viscous damping.
 
 use num_complex::Complex64 as C64;
 

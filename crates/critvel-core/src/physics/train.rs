@@ -1,6 +1,6 @@
 //! Trains as lists of axle loads (for the moving-load methods of thesis ch. 5-6).
 //!
-//! The built-in X2000 is the Ledsgård test train of thesis Table 5.2 (SPEC §4): a power car,
+//! The built-in X2000 is the Ledsgård test train of thesis Table 5.2 (§5.3): a power car,
 //! three coaches and a driving trailer, 20 axles. Its geometry (Table 5.3's figure is not in the
 //! text) uses public X2 vehicle dimensions, an approximation: power car 17.75 m long, bogie
 //! centres 8.975 m apart; coaches and driving trailer 24.95 m, bogie centres 17.70 m; bogie

@@ -29,8 +29,8 @@ pub fn profile3() -> Profile {
     )
 }
 
-/// Ledsgård soil (SPEC §4, soil rows): crust over organic clay over marine clay; inversely
-/// dispersive (a soft layer under a stiffer crust).
+/// Ledsgård soil (thesis Table 5.3, soil rows): crust over organic clay over marine clay;
+/// inversely dispersive (a soft layer under a stiffer crust).
 pub fn ledsgard_soil() -> Profile {
     layered(
         &[(1.0, 20e6, 0.491, 1500.0), (3.0, 6e6, 0.498, 1250.0)],

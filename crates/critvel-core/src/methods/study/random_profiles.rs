@@ -1,4 +1,4 @@
-//! Random layered soil profiles as in thesis §4.4 (SPEC §3 "Studies").
+//! Random layered soil profiles as in thesis §4.4.
 //!
 //! Each profile: a number of finite layers n uniform in 1..=`max_layers` over a half-space; a
 //! total depth uniform in [n `min_thickness`, `max_depth`], split into n thicknesses by uniform
@@ -7,7 +7,7 @@
 //! increases with depth (the half-space is the stiffest); densities from N(`density_mean`,
 //! `density_sd`); Poisson's ratios uniform in [`poisson_min`, `poisson_max`]. The thesis prints
 //! the modulus distribution (65 MPa, sd 16.25 MPa) under "shear wave velocity": a slip in units
-//! (SPEC §3); critvel reads it as Young's modulus.
+//! (a speed in MPa); critvel reads it as Young's modulus.
 //!
 //! Unrealistic combinations are rejected and drawn again, and counted: a modulus below
 //! `youngs_modulus_min`, a density outside `density_range`, or a shear-wave speed that falls

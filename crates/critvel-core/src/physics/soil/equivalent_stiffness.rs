@@ -198,8 +198,8 @@ mod tests {
             (keq.re / asymptote - 1.0).abs() < 0.02,
             "{keq} vs {asymptote}"
         );
-        // It varies with k1 (SPEC §8: one open script applied the last k1's value everywhere)
-        // and vanishes (slowly) as k1 -> 0.
+        // It varies with k1 (one open thin-layer script applied the last k1's value at every
+        // k1) and vanishes (slowly) as k1 -> 0.
         let small = equivalent_stiffness(u, 1e-4, b, &[], 1e-8).re;
         let smaller = equivalent_stiffness(u, 1e-6, b, &[], 1e-8).re;
         let mid = equivalent_stiffness(u, 0.5, b, &[], 1e-8).re;

@@ -1,4 +1,4 @@
-//! Thin-layer method (TLM, Kausel 1981; thesis §5.2, SPEC §4) for the surface response of a
+//! Thin-layer method (TLM, Kausel 1981; thesis §5.2, eq. 5.2-5.6) for the surface response of a
 //! layered soil in the wavenumber-frequency domain: the vertical surface displacement
 //! u_zz(k, omega) under a unit vertical surface point load, over an exact half-space (or a
 //! rigid base).
@@ -346,7 +346,7 @@ mod tests {
     #[test]
     fn homogeneous_stack_over_its_own_half_space_equals_the_closed_form() {
         // N thin layers of the half-space's own material over it must give the closed form,
-        // at several (k, omega) including static, within 0.5 % (SPEC §4); the termination
+        // at several (k, omega) including static, within 0.5 %; the termination
         // alone must be exact.
         let m = Material::new(75e6, 0.40, 2000.0, 0.05).unwrap();
         let pure = ThinLayerSoil::new(&Profile::half_space(m), 8.0).unwrap();
@@ -416,7 +416,7 @@ mod tests {
         // k = 0 is a uniform pressure: a layer of height H on a rigid base responds as a 1D
         // constrained rod, u = tan(kappa H) / (M kappa), kappa = omega / c_p, M = lambda + 2 mu
         // (complex with damping); static limit H / M (oedometer settlement), resonance at
-        // f = c_p / (4 H) (SPEC §6 stratum formula).
+        // f = c_p / (4 H) (thesis eq. 2.17 with n = 1).
         let m = Material::new(30e6, 0.3, 1900.0, 0.04).unwrap();
         let h = 6.0;
         let profile = Profile::new(vec![Layer::new(h, m).unwrap()], m);
