@@ -24,10 +24,12 @@
 use super::SecularFunction;
 use crate::numerics::roots::{brent, RootError};
 
-/// A failure of the mode search.
+/// A numerical failure of the mode search.
 #[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
+#[non_exhaustive]
 pub enum ModeError {
-    /// Brent's method failed (NaN from the secular function or no convergence).
+    /// Brent's method failed on a bracketed root (NaN from the secular function or no
+    /// convergence).
     #[error("root refinement failed at {frequency:.4} Hz: {reason:?}")]
     Refinement {
         /// Frequency (Hz).
@@ -224,7 +226,7 @@ impl ModeSearch {
 
     /// The lowest mode at `frequency` (Hz) below `c_limit` (m/s), by a full scan from c_min with
     /// pair detection; `None` if there is none. Used to verify a followed fundamental mode.
-    pub fn lowest_below<F: SecularFunction + ?Sized>(
+    pub(crate) fn lowest_below<F: SecularFunction + ?Sized>(
         &self,
         func: &F,
         frequency: f64,
