@@ -3,6 +3,9 @@
 //! Exit codes: 0 success; 1 invalid input or I/O error; 2 usage error (from clap);
 //! 3 the computation ran but found no critical speed (outputs are still written). `screen`
 //! exits with 0 once every site is computed, whether or not sites fail: failures are results.
+// The subcommands' doc comments are their `--help` text, where `[track]` names a case-file
+// table, not a Rust item, and `<case file stem>` a placeholder, not HTML.
+#![allow(rustdoc::broken_intra_doc_links, rustdoc::invalid_html_tags)]
 
 mod case;
 mod commands;

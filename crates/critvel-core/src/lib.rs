@@ -11,15 +11,26 @@
 //!   ([`physics::track`]: ballasted eq. 4.1, slab eq. 4.2 and a bare rail beam, dispersion and
 //!   receptance), the ground under it ([`physics::foundation`]) and the train
 //!   ([`physics::train`]);
-//! - [`methods`]: the thesis' methods built on the physics — the dispersion method for the
-//!   critical speed (ch. 4), the quick indicators of ch. 2, studies (§4.4) and the
-//!   semi-analytical moving-train method with DAF curves (ch. 5);
+//! - [`methods`]: the thesis' three methods built on the physics, each with an example in
+//!   its module docs:
+//!   - [`methods::dispersion`]: the critical speed where the track and soil dispersion
+//!     curves cross (ch. 4), with [`methods::study`] for many profiles (§4.4) and
+//!     [`methods::indicators`] for the quick indicators of ch. 2;
+//!   - [`methods::semi_analytical`]: the moving train on the analytical track on thin-layer
+//!     soil, time histories and DAF curves (ch. 5);
+//!   - [`methods::fem`]: the 3D explicit finite-element model of track and ground (ch. 6),
+//!     a run described by [`methods::fem::spec::FemSpec`];
 //! - [`numerics`]: small numerical building blocks (bracketed root finding);
 //! - [`analytical`]: closed-form references (half-space Green's function, Boussinesq,
 //!   Winkler beam) for the tests and the validation record.
 //!
 //! Units are SI throughout: m, s, kg, N, Pa; frequencies in Hz at the interfaces (`omega` in
 //! rad/s only where a function says so); speeds in m/s.
+//!
+//! Errors are typed: [`ParameterError`] (a key, its value and the rule it breaks) for inputs,
+//! and per method a `#[non_exhaustive]` enum that adds its numerical failures
+//! ([`methods::dispersion::DispersionError`], [`methods::study::StudyError`],
+//! [`methods::semi_analytical::SemiAnalyticalError`], [`methods::fem::FemError`]).
 
 pub mod analytical;
 pub mod error;

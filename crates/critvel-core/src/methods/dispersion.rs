@@ -9,6 +9,39 @@
 //! from their straight-line interpolation between the grid values on either side; modes
 //! entering above them inside the interval are not looked for). Two crossings inside one grid
 //! interval cancel and are not seen: refine the grid if the curves run nearly tangent.
+//!
+//! Thesis Profile 3 under the Table 4.1 ballasted track (Table 4.2: 78.3 m/s):
+//!
+//! ```
+//! use critvel_core::methods::dispersion::{critical_speed, linear_grid, DispersionOptions};
+//! use critvel_core::physics::soil::{Layer, Material, Profile};
+//! use critvel_core::physics::track::{BallastedTrack, Track};
+//!
+//! let soil = |e: f64, nu: f64| Material::new(e, nu, 2000.0, 0.0).unwrap(); // Pa, -, kg/m3
+//! let profile = Profile::new(
+//!     vec![Layer::new(2.0, soil(30e6, 0.35)).unwrap(), Layer::new(4.0, soil(40e6, 0.35)).unwrap()],
+//!     soil(75e6, 0.40), // the half-space
+//! );
+//! let track = Track::Ballasted(BallastedTrack {
+//!     rail_bending_stiffness: 12.9e6, // N m2, both rails
+//!     rail_mass: 120.0,               // kg/m
+//!     railpad_stiffness: 5e8,         // N/m per m
+//!     railpad_damping: 2.5e5,
+//!     sleeper_mass: 490.0,            // kg/m
+//!     ballast_height: 0.35,           // m
+//!     ballast_youngs_modulus: 130e6,
+//!     ballast_density: 1700.0,
+//!     half_width: 1.25,
+//!     ballast_alpha: 0.5,
+//!     foundation_stiffness: 0.0,
+//!     ballast_damping: 0.0,
+//! });
+//! let frequencies = linear_grid(0.5, 60.0, 200); // Hz
+//! let result = critical_speed(&profile, &track, &frequencies, &DispersionOptions::default())?;
+//! let c = result.critical().expect("the curves cross");
+//! assert!((c.speed - 78.2).abs() < 0.2); // m/s, at c.frequency Hz on soil mode c.soil_mode
+//! # Ok::<(), critvel_core::methods::dispersion::DispersionError>(())
+//! ```
 
 use crate::error::{positive, ParameterError};
 use crate::numerics::roots::brent;

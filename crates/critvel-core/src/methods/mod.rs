@@ -2,7 +2,8 @@
 //!
 //! - [`dispersion`]: critical speed as the crossing of the track and soil dispersion curves
 //!   (thesis ch. 4);
-//! - [`fem`]: the 3D explicit finite-element model (ch. 6), in progress;
+//! - [`fem`]: the 3D explicit finite-element model of the track and the ground under a
+//!   passing train (ch. 6): [`fem::spec::FemSpec`] describes a run, validates it and runs it;
 //! - [`indicators`]: the quick indicators of thesis ch. 2 (Mach ratio, layer resonance, ...);
 //! - [`moving_load`]: constant loads moving along an infinite track, by inverse FFT (ch. 5);
 //! - [`semi_analytical`]: the train on the track on thin-layer soil, DAF curves (ch. 5);

@@ -6,7 +6,7 @@
 //! on the pads' bodies). Per soil step dt = m dt_rail:
 //!
 //! 1. slow kick of every soil DOF by dt times its slow accelerations, and the drift of all but
-//!    the pads' bodies (one fused pass, [`Explicit::step_holding`]);
+//!    the pads' bodies (one fused pass, `Explicit::step_holding`);
 //! 2. m fast substeps of dt_rail: the railpad forces F = k_p (w - u_p) + c_p (v_w - v_p) and the
 //!    rail's forces kick the rail and the pads' bodies, which then drift.
 //!

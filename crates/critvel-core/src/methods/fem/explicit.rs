@@ -15,11 +15,11 @@
 //! (the centred velocity of the classical central-difference scheme): still explicit, second
 //! order, and it does not shorten the stable step, whereas taken at v- the Lysmer dashpots of
 //! a nearly incompressible clay (rate 2 c_p / dx) cut the step by a quarter. K is never
-//! assembled: the matrix-free element kernel ([`super::kernel`]) applies it.
+//! assembled: the matrix-free element kernel (`kernel`) applies it.
 //!
-//! The stable step (eq. 6.4-6.5) comes from the mesh ([`super::stability`]) times a safety
-//! factor; the faces' constraints and dashpots from [`super::boundaries`]; rigid bodies and
-//! point masses from [`super::constraints`].
+//! The stable step (eq. 6.4-6.5) comes from the mesh (`stability`) times a safety
+//! factor; the faces' constraints and dashpots from `boundaries`; rigid bodies and
+//! point masses from `constraints`.
 
 use rayon::prelude::*;
 

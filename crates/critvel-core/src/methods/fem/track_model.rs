@@ -74,7 +74,7 @@ pub struct TrackModel {
     /// Number of hexahedra.
     pub elements: usize,
     /// Each element's material: an index into the spec's materials (then the sleepers'), or
-    /// [`super::explicit::VOID`].
+    /// [`super::model::VOID`].
     pub element_material: Vec<u16>,
     /// Rail mass (kg/m) and railpad stiffness (N/m), for the self-weight state.
     pub rail_mass: f64,

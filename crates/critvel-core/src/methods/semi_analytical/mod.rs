@@ -16,6 +16,32 @@
 //! magnitude |1 + 2 i xi| and settles by about 4 xi^2 less than the undamped elastic static
 //! solution at omega = 0, 1 % for xi = 0.05: the reference is the limit c -> 0+, so that the
 //! DAF tends to 1.)
+//!
+//! A 100 kN load on a rail beam on a Winkler bed at half its critical speed (closed form
+//! DAF 1 / sqrt(1 - 0.5^2) = 1.155):
+//!
+//! ```
+//! use critvel_core::analytical::winkler_critical_speed;
+//! use critvel_core::methods::semi_analytical::grid::{automatic_grid, GridOverrides};
+//! use critvel_core::methods::semi_analytical::{daf_curve, SpeedCase};
+//! use critvel_core::physics::foundation::{Foundation, WinklerFoundation};
+//! use critvel_core::physics::track::{BeamTrack, Track};
+//! use critvel_core::physics::train::{Axle, Train};
+//!
+//! let track = Track::Beam(BeamTrack {
+//!     rail_bending_stiffness: 12.9e6, // N m2
+//!     rail_mass: 610.0,               // kg/m
+//!     foundation_stiffness: 0.0,
+//! });
+//! let bed = Foundation::Winkler(WinklerFoundation::new(40e6, 0.0)?); // N/m per m, N s/m2
+//! let train = Train::new(vec![Axle { position: 0.0, load: 100e3 }])?; // m, N
+//! let grid = automatic_grid(&train, &track, &bed, GridOverrides::default())?;
+//! let speed = 0.5 * winkler_critical_speed(40e6, 12.9e6, 610.0); // m/s
+//! let cases = [SpeedCase { speed, foundation: bed.clone() }];
+//! let curve = daf_curve(&track, &train, &bed, &cases, grid, &|| {})?;
+//! assert!((curve.daf()[0] - 1.155).abs() < 0.01);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
 
 pub mod grid;
 mod ray_table;
