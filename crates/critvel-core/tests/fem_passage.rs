@@ -4,7 +4,8 @@
 //! lead-in, a receiver outside the mesh) are errors.
 
 use critvel_core::methods::fem::mesh::{LayerMesh, MeshSpec};
-use critvel_core::methods::fem::passage::{self, Passage, Receiver};
+use critvel_core::methods::fem::passage::{self, Passage};
+use critvel_core::methods::fem::receivers::Receiver;
 use critvel_core::methods::fem::sleepers::{SleeperKind, SleeperSpec};
 use critvel_core::methods::fem::track_model::{self, PadSpec, RailSpec, TrackModelSpec};
 use critvel_core::methods::fem::vehicle::{QuarterCar, GRAVITY};

@@ -6,7 +6,7 @@
 
 use critvel_core::analytical::{winkler_critical_speed, winkler_undamped_daf};
 use critvel_core::methods::dispersion::{critical_speed, linear_grid, DispersionOptions};
-use critvel_core::methods::fem::passage::Receiver;
+use critvel_core::methods::fem::receivers::Receiver;
 use critvel_core::methods::fem::sleepers::SleeperKind;
 use critvel_core::methods::fem::spec::{
     Damping, FemLayer, FemSpec, MaterialSpec, MeshKeys, RailKeys, RailpadKeys, SleeperKeys,

@@ -4,7 +4,7 @@
 //! documented in `docs/case-files.md`.
 
 use anyhow::{anyhow, bail, Result};
-use critvel_core::methods::fem::passage::Receiver;
+use critvel_core::methods::fem::receivers::Receiver;
 use critvel_core::methods::fem::sleepers::SleeperKind;
 use critvel_core::methods::fem::spec::{
     Damping, FemLayer, FemRegion, FemRun, FemSpec, MaterialSpec, MeshKeys, OutputKeys, RailKeys,

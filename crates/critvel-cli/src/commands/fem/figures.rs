@@ -5,7 +5,8 @@
 use std::path::Path;
 
 use anyhow::Result;
-use critvel_core::methods::fem::passage::{PassageResult, Receiver};
+use critvel_core::methods::fem::passage::PassageResult;
+use critvel_core::methods::fem::receivers::Receiver;
 use plotters::style::RGBColor;
 
 use crate::case::fem::FemCase;

@@ -16,7 +16,7 @@
 //!   elements), [`coupled`] (the rail on railpads on the hexahedral model, subcycled),
 //!   [`sleepers`] (embedded and flexible sleepers), [`track_model`] (the coupled half model of
 //!   §6.2 from one description), [`vehicle`] (the quarter car with Hertz contact), [`passage`]
-//!   (the train's passage, receivers and the energy balance).
+//!   (the train's passage and the energy balance) and [`receivers`] (where histories are read).
 
 pub mod beam;
 mod boundaries;
@@ -30,6 +30,7 @@ mod kernel;
 pub mod mesh;
 pub mod model;
 pub mod passage;
+pub mod receivers;
 pub mod sleepers;
 pub mod spec;
 mod stability;

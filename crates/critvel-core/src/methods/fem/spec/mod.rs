@@ -38,13 +38,15 @@
 //! ```
 
 mod materials;
+mod mesh;
 mod outputs;
+mod passage;
 mod track;
 
 use super::error::FemError;
-use super::mesh::{LayerMesh, MeshSpec, Region};
-use super::model::{Face, StiffnessDamping, VOID};
-use super::passage::{self, Passage, PassageResult, Probe, Receiver};
+use super::model::{Face, StiffnessDamping};
+use super::passage::{Passage, PassageResult};
+use super::receivers::{Probe, Receiver};
 use super::track_model::{self, TrackModel, TrackModelSpec};
 use super::vehicle::QuarterCar;
 use crate::error::{positive, ParameterError};
@@ -304,10 +306,14 @@ impl FemSpec {
             .into());
         }
         let resolution = (max_frequency, per_wavelength);
-        let (mesh, materials, layer_names) = self.mesh_and_materials(frequencies, resolution)?;
+        let mesh::MeshedLayers {
+            mesh,
+            materials,
+            layer_names,
+        } = mesh::mesh_and_materials(self, frequencies, resolution)?;
         let (rail, pads, sleepers) = track::track(self, &mesh)?;
-        let passage = self.passage(train, &mesh)?;
-        let receivers = self.receivers(mesh.length)?;
+        let passage = passage::passage(self, train, &mesh)?;
+        let receivers = passage::receivers(self, mesh.length)?;
         let outputs = self.output.resolve(mesh.length, &passage)?;
         Ok(FemRun {
             spec: TrackModelSpec {
@@ -339,200 +345,6 @@ impl FemSpec {
             gravity: self.gravity,
         })
     }
-
-    /// The mesh, the materials of its layers and regions (each checked against the
-    /// resolution rule) and the layers' names.
-    fn mesh_and_materials(
-        &self,
-        frequencies: [f64; 2],
-        (max_frequency, per_wavelength): (f64, f64),
-    ) -> Result<(MeshSpec, Vec<super::model::FemMaterial>, Vec<String>), FemError> {
-        if self.layers.is_empty() {
-            return Err(FemError::input(
-                "fem.layers",
-                "is empty: give the meshed layers, top (ballast) to the base, each with thickness and element_size",
-            ));
-        }
-        let m = &self.mesh;
-        // The far field across is meshed up to this size (default: the largest layer's).
-        let largest = self
-            .layers
-            .iter()
-            .map(|l| l.element_size)
-            .fold(0.0, f64::max);
-        let y_element_max = m.y_element_max.unwrap_or(largest);
-        let mut materials = Vec::new();
-        let mut layers = Vec::new();
-        let mut layer_names = Vec::new();
-        for (i, l) in self.layers.iter().enumerate() {
-            let loc = format!("fem.layers[{}]", i + 1);
-            positive(&format!("{loc}.thickness"), l.thickness)?;
-            positive(&format!("{loc}.element_size"), l.element_size)?;
-            let material = l
-                .material
-                .material(&loc, frequencies, self.stiffness_damping)?;
-            let name = l.name.clone().unwrap_or_else(|| loc.clone());
-            let sizes = [
-                (format!("{loc}.element_size"), l.element_size),
-                ("fem.mesh.x_element".to_string(), m.x_element),
-                ("fem.mesh.y_element".to_string(), m.y_element),
-                ("fem.mesh.y_element_max".to_string(), y_element_max),
-            ];
-            materials::resolves(&name, &material, &sizes, max_frequency, per_wavelength)?;
-            materials.push(material);
-            layers.push(LayerMesh {
-                thickness: l.thickness,
-                element_size: l.element_size,
-                material: i as u16,
-            });
-            layer_names.push(l.name.clone().unwrap_or_else(|| format!("layer {}", i + 1)));
-        }
-        let mut regions = Vec::new();
-        for (i, r) in self.regions.iter().enumerate() {
-            let loc = format!("fem.regions[{}]", i + 1);
-            for a in 0..3 {
-                finite(&format!("{loc}.min[{}]", a + 1), r.min[a])?;
-                finite(&format!("{loc}.max[{}]", a + 1), r.max[a])?;
-            }
-            let index = match &r.material {
-                None => VOID,
-                Some(spec) => {
-                    let material = spec.material(&loc, frequencies, self.stiffness_damping)?;
-                    let name = r.name.clone().unwrap_or_else(|| loc.clone());
-                    let sizes = [
-                        ("fem.mesh.x_element".to_string(), m.x_element),
-                        ("fem.mesh.y_element".to_string(), m.y_element),
-                    ];
-                    materials::resolves(&name, &material, &sizes, max_frequency, per_wavelength)?;
-                    materials.push(material);
-                    (materials.len() - 1) as u16
-                }
-            };
-            regions.push(Region {
-                name: r
-                    .name
-                    .clone()
-                    .unwrap_or_else(|| format!("region {}", i + 1)),
-                min: r.min,
-                max: r.max,
-                material: index,
-            });
-        }
-        let mesh = MeshSpec {
-            length: positive("fem.mesh.length", m.length)?,
-            x_element: positive("fem.mesh.x_element", m.x_element)?,
-            width: positive("fem.mesh.width", m.width)?,
-            fine_width: positive("fem.mesh.fine_width", m.fine_width.unwrap_or(3.0))?,
-            y_element: positive("fem.mesh.y_element", m.y_element)?,
-            y_element_max: positive("fem.mesh.y_element_max", y_element_max)?,
-            y_breaks: Vec::new(),
-            stretch: m.stretch.unwrap_or(1.2),
-            layers,
-            regions,
-        };
-        let along = mesh.length / mesh.x_element;
-        if (along - along.round()).abs() > 1e-6 * along.max(1.0) {
-            return Err(ParameterError::new(
-                "fem.mesh.x_element",
-                mesh.x_element,
-                format!(
-                    "must divide fem.mesh.length = {} m into whole elements ({along:.3} here)",
-                    mesh.length
-                ),
-            )
-            .into());
-        }
-        if !(1.0..=3.0).contains(&mesh.stretch) {
-            return Err(ParameterError::new(
-                "fem.mesh.stretch",
-                mesh.stretch,
-                "must be between 1 and 3 (the thesis grades by 1.2)",
-            )
-            .into());
-        }
-        Ok((mesh, materials, layer_names))
-    }
-
-    /// The passage of `train` over the mesh: half of each axle load on the rail of the half
-    /// model, the quarter cars, lead-in, start and duration.
-    fn passage(&self, train: &Train, mesh: &MeshSpec) -> Result<Passage, FemError> {
-        let wheels: Vec<(f64, f64)> = train
-            .axles()
-            .iter()
-            .map(|a| (a.position, 0.5 * a.load))
-            .collect();
-        let vehicles = match &self.vehicles {
-            None => Vec::new(),
-            Some(v) => v.quarter_cars(&wheels)?,
-        };
-        let length = mesh.length;
-        let lead_in = crate::error::non_negative(
-            "fem.lead_in",
-            self.lead_in.unwrap_or(5.0_f64.min(0.2 * length)),
-        )?;
-        let start = finite("fem.start", self.start.unwrap_or(0.0))?;
-        let duration = match self.duration {
-            Some(d) => positive("fem.duration", d)?,
-            None => {
-                let leaves = length + train.length() - start;
-                if leaves <= 0.0 {
-                    return Err(ParameterError::new(
-                        "fem.start",
-                        start,
-                        format!("the whole train starts beyond the model (length {length} m)"),
-                    )
-                    .into());
-                }
-                leaves / self.speed
-            }
-        };
-        let passage = Passage {
-            speed: self.speed,
-            wheels,
-            start,
-            ramp: lead_in,
-            duration,
-            vehicles,
-        };
-        passage.validate(length).map_err(|e| e.within("fem"))?;
-        Ok(passage)
-    }
-
-    /// The receivers: by default the rail and the sleeper at mid-length. Names must be
-    /// unique and not empty; coordinates finite.
-    fn receivers(&self, length: f64) -> Result<Vec<(String, Receiver)>, FemError> {
-        let entries = self.receivers.clone().unwrap_or_else(|| {
-            vec![
-                ("rail".into(), Receiver::Rail { x: 0.5 * length }),
-                ("sleeper".into(), Receiver::Sleeper { x: 0.5 * length }),
-            ]
-        });
-        let mut receivers: Vec<(String, Receiver)> = Vec::new();
-        for (i, (name, r)) in entries.into_iter().enumerate() {
-            let loc = format!("fem.receivers[{}]", i + 1);
-            if name.is_empty() || name.contains([',', '"', '\n']) {
-                return Err(FemError::input(
-                    format!("{loc}.name"),
-                    format!("= \"{name}\": give a name without commas or quotes"),
-                ));
-            }
-            if receivers.iter().any(|(n, _)| n == &name) {
-                return Err(FemError::input(
-                    format!("{loc}.name"),
-                    format!("= \"{name}\" is used twice"),
-                ));
-            }
-            let coordinates = match r {
-                Receiver::Rail { x } | Receiver::Sleeper { x } => vec![("x", x)],
-                Receiver::Ground { x, y, z } => vec![("x", x), ("y", y), ("z", z)],
-            };
-            for (key, v) in coordinates {
-                finite(&format!("{loc}.{key}"), v)?;
-            }
-            receivers.push((name, r));
-        }
-        Ok(receivers)
-    }
 }
 
 impl FemRun {
@@ -559,7 +371,7 @@ impl FemRun {
         observer: impl FnMut(&TrackModel, u64),
     ) -> Result<(TrackModel, PassageResult), FemError> {
         let (mut model, probes) = self.build()?;
-        let result = passage::run(
+        let result = super::passage::run(
             &mut model,
             &self.passage,
             &probes,

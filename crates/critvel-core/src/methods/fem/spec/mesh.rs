@@ -1,0 +1,136 @@
+//! The mesh of a 3D run from `[fem.mesh]`, `[[fem.layers]]` and `[[fem.regions]]`: each
+//! layer's and region's material checked against the resolution rule, the element along the
+//! track dividing the model's length, the grading between 1 and 3.
+
+use super::materials::resolves;
+use super::{finite, FemSpec};
+use crate::error::{positive, ParameterError};
+use crate::methods::fem::error::FemError;
+use crate::methods::fem::mesh::{LayerMesh, MeshSpec, Region};
+use crate::methods::fem::model::{FemMaterial, VOID};
+
+/// The mesh description and what it refers to.
+pub(super) struct MeshedLayers {
+    pub mesh: MeshSpec,
+    /// The layers' materials (in layer order), then the regions'.
+    pub materials: Vec<FemMaterial>,
+    /// Layer names (top first) for reports.
+    pub layer_names: Vec<String>,
+}
+
+/// The mesh, the materials of its layers and regions (each checked against the
+/// resolution rule) and the layers' names.
+pub(super) fn mesh_and_materials(
+    spec: &FemSpec,
+    frequencies: [f64; 2],
+    (max_frequency, per_wavelength): (f64, f64),
+) -> Result<MeshedLayers, FemError> {
+    if spec.layers.is_empty() {
+        return Err(FemError::input(
+            "fem.layers",
+            "is empty: give the meshed layers, top (ballast) to the base, each with thickness and element_size",
+        ));
+    }
+    let m = &spec.mesh;
+    // The far field across is meshed up to this size (default: the largest layer's).
+    let largest = spec
+        .layers
+        .iter()
+        .map(|l| l.element_size)
+        .fold(0.0, f64::max);
+    let y_element_max = m.y_element_max.unwrap_or(largest);
+    let mut materials = Vec::new();
+    let mut layers = Vec::new();
+    let mut layer_names = Vec::new();
+    for (i, l) in spec.layers.iter().enumerate() {
+        let loc = format!("fem.layers[{}]", i + 1);
+        positive(&format!("{loc}.thickness"), l.thickness)?;
+        positive(&format!("{loc}.element_size"), l.element_size)?;
+        let material = l
+            .material
+            .material(&loc, frequencies, spec.stiffness_damping)?;
+        let name = l.name.clone().unwrap_or_else(|| loc.clone());
+        let sizes = [
+            (format!("{loc}.element_size"), l.element_size),
+            ("fem.mesh.x_element".to_string(), m.x_element),
+            ("fem.mesh.y_element".to_string(), m.y_element),
+            ("fem.mesh.y_element_max".to_string(), y_element_max),
+        ];
+        resolves(&name, &material, &sizes, max_frequency, per_wavelength)?;
+        materials.push(material);
+        layers.push(LayerMesh {
+            thickness: l.thickness,
+            element_size: l.element_size,
+            material: i as u16,
+        });
+        layer_names.push(l.name.clone().unwrap_or_else(|| format!("layer {}", i + 1)));
+    }
+    let mut regions = Vec::new();
+    for (i, r) in spec.regions.iter().enumerate() {
+        let loc = format!("fem.regions[{}]", i + 1);
+        for a in 0..3 {
+            finite(&format!("{loc}.min[{}]", a + 1), r.min[a])?;
+            finite(&format!("{loc}.max[{}]", a + 1), r.max[a])?;
+        }
+        let index = match &r.material {
+            None => VOID,
+            Some(keys) => {
+                let material = keys.material(&loc, frequencies, spec.stiffness_damping)?;
+                let name = r.name.clone().unwrap_or_else(|| loc.clone());
+                let sizes = [
+                    ("fem.mesh.x_element".to_string(), m.x_element),
+                    ("fem.mesh.y_element".to_string(), m.y_element),
+                ];
+                resolves(&name, &material, &sizes, max_frequency, per_wavelength)?;
+                materials.push(material);
+                (materials.len() - 1) as u16
+            }
+        };
+        regions.push(Region {
+            name: r
+                .name
+                .clone()
+                .unwrap_or_else(|| format!("region {}", i + 1)),
+            min: r.min,
+            max: r.max,
+            material: index,
+        });
+    }
+    let mesh = MeshSpec {
+        length: positive("fem.mesh.length", m.length)?,
+        x_element: positive("fem.mesh.x_element", m.x_element)?,
+        width: positive("fem.mesh.width", m.width)?,
+        fine_width: positive("fem.mesh.fine_width", m.fine_width.unwrap_or(3.0))?,
+        y_element: positive("fem.mesh.y_element", m.y_element)?,
+        y_element_max: positive("fem.mesh.y_element_max", y_element_max)?,
+        y_breaks: Vec::new(),
+        stretch: m.stretch.unwrap_or(1.2),
+        layers,
+        regions,
+    };
+    let along = mesh.length / mesh.x_element;
+    if (along - along.round()).abs() > 1e-6 * along.max(1.0) {
+        return Err(ParameterError::new(
+            "fem.mesh.x_element",
+            mesh.x_element,
+            format!(
+                "must divide fem.mesh.length = {} m into whole elements ({along:.3} here)",
+                mesh.length
+            ),
+        )
+        .into());
+    }
+    if !(1.0..=3.0).contains(&mesh.stretch) {
+        return Err(ParameterError::new(
+            "fem.mesh.stretch",
+            mesh.stretch,
+            "must be between 1 and 3 (the thesis grades by 1.2)",
+        )
+        .into());
+    }
+    Ok(MeshedLayers {
+        mesh,
+        materials,
+        layer_names,
+    })
+}
