@@ -118,7 +118,7 @@ fn small_fem() -> FemSpec {
         width: 0.3,
         half_length: 1.25,
         height: Some(0.3),
-        mass: 300.0,
+        mass: Some(300.0),
     });
     spec.max_frequency = Some(5.0);
     spec.duration = Some(0.12);

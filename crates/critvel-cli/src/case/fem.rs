@@ -56,7 +56,11 @@ pub struct FemSection {
     pub layers: Vec<FemLayerEntry>,
     /// Box regions with their own material or void.
     pub regions: Option<Vec<RegionEntry>>,
+    /// Default: one rail of `[track]`.
+    #[serde(default)]
     pub rail: RailSection,
+    /// Default: the railpads of `[track]` under one rail.
+    #[serde(default)]
     pub railpads: RailpadSection,
     pub sleepers: Option<SleeperSection>,
     /// Quarter-car vehicles per wheel instead of moving constant loads.
@@ -105,8 +109,11 @@ pub struct MaterialKeys {
 #[serde(deny_unknown_fields)]
 pub struct FemLayerEntry {
     pub name: Option<String>,
+    /// The `[[soil.layers]]` entry of this name gives the material (E, nu, rho, its damping
+    /// ratio) and the thickness; keys given here override them.
+    pub soil: Option<String>,
     /// m.
-    pub thickness: f64,
+    pub thickness: Option<f64>,
     /// Largest element size in the layer (m).
     pub element_size: f64,
     #[serde(flatten)]
@@ -128,13 +135,13 @@ pub struct RegionEntry {
 }
 
 /// `[fem.rail]`: one rail (the half model).
-#[derive(Debug, Clone, Deserialize, Serialize)]
+#[derive(Debug, Clone, Default, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct RailSection {
-    /// EI of one rail (N m2).
-    pub bending_stiffness: f64,
-    /// kg/m, one rail.
-    pub mass: f64,
+    /// EI of one rail (N m2), default half of `[track]`'s.
+    pub bending_stiffness: Option<f64>,
+    /// kg/m, one rail, default half of `[track]`'s.
+    pub mass: Option<f64>,
     /// Rail element length (m), default `mesh.x_element`.
     pub element_length: Option<f64>,
     /// Distance from the track centre (m), default 0.75.
@@ -142,12 +149,12 @@ pub struct RailSection {
 }
 
 /// `[fem.railpads]`.
-#[derive(Debug, Clone, Deserialize, Serialize)]
+#[derive(Debug, Clone, Default, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct RailpadSection {
-    /// N/m per pad.
-    pub stiffness: f64,
-    /// N s/m per pad, default 0.
+    /// N/m per pad, default `[track]`'s k_p over half a spacing.
+    pub stiffness: Option<f64>,
+    /// N s/m per pad, default `[track]`'s c_p over half a spacing, else 0.
     pub damping: Option<f64>,
     /// Sleeper spacing (m), default 0.6.
     pub spacing: Option<f64>,
@@ -168,8 +175,8 @@ pub struct SleeperSection {
     pub half_length: f64,
     /// m, embedded from the top of the ballast (embedded sleepers only).
     pub height: Option<f64>,
-    /// kg, the whole sleeper.
-    pub mass: f64,
+    /// kg, the whole sleeper, default a ballasted `[track]`'s sleeper_mass over one spacing.
+    pub mass: Option<f64>,
 }
 
 /// `[fem.vehicles]`: a quarter car per wheel (eq. 6.17), its body mass the rest of the
@@ -251,6 +258,58 @@ fn material(loc: &str, keys: &MaterialKeys) -> Result<MaterialSpec> {
     })
 }
 
+/// The layer entry at `loc`, its material and thickness from the `[[soil.layers]]` entry it
+/// names (`soil`) where it does not give them.
+fn layer(case: &Case, loc: &str, l: &FemLayerEntry) -> Result<FemLayer> {
+    let Some(name) = &l.soil else {
+        let thickness = l
+            .thickness
+            .ok_or_else(|| anyhow!("{loc}.thickness is missing"))?;
+        return Ok(FemLayer {
+            name: l.name.clone(),
+            thickness,
+            element_size: l.element_size,
+            material: material(loc, &l.material)?,
+        });
+    };
+    let entries = case
+        .raw
+        .soil
+        .as_ref()
+        .map_or(&[][..], |s| s.layers.as_slice());
+    let index = entries
+        .iter()
+        .position(|e| e.name.as_deref() == Some(name.as_str()))
+        .ok_or_else(|| {
+            anyhow!("{loc}.soil = \"{name}\": no [[soil.layers]] entry has this name")
+        })?;
+    let profile = case.require_profile("fem")?;
+    let soil = match profile.layers().get(index) {
+        Some(layer) => (Some(layer.thickness), layer.material),
+        None => (None, *profile.half_space_material()),
+    };
+    let from_soil = MaterialSpec::from_soil(&soil.1);
+    let m = &l.material;
+    let mut keys = MaterialKeys {
+        youngs_modulus: m.youngs_modulus.or(Some(from_soil.youngs_modulus)),
+        poisson_ratio: m.poisson_ratio.or(Some(from_soil.poisson_ratio)),
+        density: m.density.or(Some(from_soil.density)),
+        ..m.clone()
+    };
+    if m.damping.is_none() && m.rayleigh_alpha.is_none() && m.rayleigh_beta.is_none() {
+        keys.damping = Some(soil.1.damping);
+    }
+    let thickness = l.thickness.or(soil.0).ok_or_else(|| {
+        anyhow!("{loc}.thickness is missing: the soil layer \"{name}\" is the half-space, give the meshed thickness")
+    })?;
+    Ok(FemLayer {
+        name: l.name.clone().or_else(|| Some(name.clone())),
+        thickness,
+        element_size: l.element_size,
+        material: material(loc, &keys)?,
+    })
+}
+
 /// The value of a text key among `choices` (text, value); an error listing them.
 fn choice<T: Copy>(key: &str, given: Option<&str>, default: T, choices: &[(&str, T)]) -> Result<T> {
     let Some(text) = given else {
@@ -284,14 +343,7 @@ pub fn fem_case(case: &Case) -> Result<FemCase> {
         .layers
         .iter()
         .enumerate()
-        .map(|(i, l)| {
-            Ok(FemLayer {
-                name: l.name.clone(),
-                thickness: l.thickness,
-                element_size: l.element_size,
-                material: material(&format!("fem.layers[{}]", i + 1), &l.material)?,
-            })
-        })
+        .map(|(i, l)| layer(case, &format!("fem.layers[{}]", i + 1), l))
         .collect::<Result<_>>()?;
     let regions = f
         .regions
@@ -419,6 +471,10 @@ pub fn fem_case(case: &Case) -> Result<FemCase> {
         },
         layers,
         regions,
+        track: match case.tracks.as_slice() {
+            [one] => Some(one.track.clone()),
+            _ => None,
+        },
         rail: RailKeys {
             bending_stiffness: f.rail.bending_stiffness,
             mass: f.rail.mass,

@@ -40,6 +40,19 @@ pub struct MaterialSpec {
 }
 
 impl MaterialSpec {
+    /// The material of a soil layer of the thin-layer model (the same site's `[[soil.layers]]`),
+    /// its hysteretic damping ratio taken as the Rayleigh ratio at the two damping
+    /// frequencies (the two agree there; the Rayleigh damping is smaller between them and
+    /// larger beyond, eq. 6.8-6.9).
+    pub fn from_soil(material: &Material) -> Self {
+        Self {
+            youngs_modulus: material.youngs_modulus,
+            poisson_ratio: material.poisson_ratio,
+            density: material.density,
+            damping: Damping::Ratio(material.damping),
+        }
+    }
+
     /// The model's material at `location` (a key prefix such as `fem.layers[2]`), the ratio
     /// damping taken at `frequencies` (Hz), the beta term on `stiffness_damping`.
     pub(crate) fn material(

@@ -50,6 +50,7 @@ use super::receivers::{Probe, Receiver};
 use super::track_model::{self, TrackModel, TrackModelSpec};
 use super::vehicle::QuarterCar;
 use crate::error::{positive, ParameterError};
+use crate::physics::track::Track;
 use crate::physics::train::Train;
 
 pub use materials::{Damping, MaterialSpec};
@@ -98,6 +99,9 @@ pub struct FemSpec {
     pub regions: Vec<FemRegion>,
     pub rail: RailKeys,
     pub railpads: RailpadKeys,
+    /// The 2D track of the same site (`[track]` of `critvel daf`), whose rail and railpads
+    /// the rail and pad keys default to: one of its two rails, its pads over one spacing.
+    pub track: Option<Track>,
     pub sleepers: Option<SleeperKeys>,
     /// Quarter-car vehicles per wheel instead of moving constant loads.
     pub vehicles: Option<VehicleKeys>,
@@ -240,6 +244,7 @@ impl FemSpec {
             regions: Vec::new(),
             rail,
             railpads,
+            track: None,
             sleepers: None,
             vehicles: None,
             receivers: None,

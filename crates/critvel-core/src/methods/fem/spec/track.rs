@@ -9,16 +9,17 @@ use crate::methods::fem::mesh::MeshSpec;
 use crate::methods::fem::sleepers::{SleeperKind, SleeperSpec};
 use crate::methods::fem::track_model::{PadSpec, RailSpec};
 use crate::methods::fem::vehicle::{QuarterCar, GRAVITY};
+use crate::physics::track::Track;
 
 use super::FemSpec;
 
 /// `[fem.rail]`: one rail (the half model).
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct RailKeys {
-    /// EI of one rail (N m2).
-    pub bending_stiffness: f64,
-    /// kg/m, one rail.
-    pub mass: f64,
+    /// EI of one rail (N m2); default half the `track`'s EI_r (both rails).
+    pub bending_stiffness: Option<f64>,
+    /// kg/m, one rail; default half the `track`'s m_r.
+    pub mass: Option<f64>,
     /// Rail element length (m), default `mesh.x_element` (half of it where that misses a
     /// pad).
     pub element_length: Option<f64>,
@@ -30,8 +31,8 @@ impl RailKeys {
     /// One rail of bending stiffness EI (N m2) and `mass` (kg/m), the rest by default.
     pub fn new(bending_stiffness: f64, mass: f64) -> Self {
         Self {
-            bending_stiffness,
-            mass,
+            bending_stiffness: Some(bending_stiffness),
+            mass: Some(mass),
             element_length: None,
             y: None,
         }
@@ -39,11 +40,12 @@ impl RailKeys {
 }
 
 /// `[fem.railpads]`.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct RailpadKeys {
-    /// N/m per pad.
-    pub stiffness: f64,
-    /// N s/m per pad, default 0.
+    /// N/m per pad; default from the `track`: k_p s / 2 (its k_p is per metre under both
+    /// rails, s the spacing).
+    pub stiffness: Option<f64>,
+    /// N s/m per pad; default c_p s / 2 of the `track`, else 0.
     pub damping: Option<f64>,
     /// Sleeper spacing (m), default 0.6.
     pub spacing: Option<f64>,
@@ -56,7 +58,7 @@ impl RailpadKeys {
     /// Pads of `stiffness` (N/m each), the rest by default.
     pub fn new(stiffness: f64) -> Self {
         Self {
-            stiffness,
+            stiffness: Some(stiffness),
             damping: None,
             spacing: None,
             first: None,
@@ -75,8 +77,8 @@ pub struct SleeperKeys {
     /// m, embedded from the top of the ballast: required for embedded sleepers, not given
     /// for flexible ones.
     pub height: Option<f64>,
-    /// kg, the whole sleeper.
-    pub mass: f64,
+    /// kg, the whole sleeper; default the ballasted `track`'s m_s (kg/m) over one spacing.
+    pub mass: Option<f64>,
 }
 
 /// The presets of `[fem.vehicles]`.
@@ -215,15 +217,52 @@ pub(crate) fn track(
 ) -> Result<(RailSpec, PadSpec, Option<SleeperSpec>), FemError> {
     let keys = &spec.railpads;
     let spacing = positive("fem.railpads.spacing", keys.spacing.unwrap_or(0.6))?;
+    // One rail of the 2D track and its pads over one spacing: EI_r, m_r, k_p and c_p are
+    // both rails' (per metre of track for the pads).
+    let two_rails = spec.track.as_ref().map(|t| match t {
+        Track::Ballasted(b) => (
+            b.rail_bending_stiffness,
+            b.rail_mass,
+            Some((b.railpad_stiffness, b.railpad_damping)),
+        ),
+        Track::Slab(s) => (
+            s.rail_bending_stiffness,
+            s.rail_mass,
+            Some((s.railpad_stiffness, s.railpad_damping)),
+        ),
+        Track::Beam(b) => (b.rail_bending_stiffness, b.rail_mass, None),
+    });
+    let from_track = |key: &str, given: Option<f64>, derived: Option<f64>| {
+        given.or(derived).ok_or_else(|| {
+            FemError::input(
+                key,
+                "is missing: give it, or a [track] to take it from (one of its rails, its pads and sleepers over one spacing)",
+            )
+        })
+    };
+    let pads_per_metre = two_rails.and_then(|t| t.2);
+    let sleeper_mass = match &spec.track {
+        Some(Track::Ballasted(b)) => Some(b.sleeper_mass * spacing),
+        _ => None,
+    };
     let x = mesh.x_element;
     let first = match (keys.first, &spec.sleepers) {
         (Some(v), _) => v,
         (None, None) => 0.5 * spacing,
         (None, Some(_)) => (((0.5 * spacing / x) - 0.5).round().max(0.0) + 0.5) * x,
     };
+    let stiffness = from_track(
+        "fem.railpads.stiffness",
+        keys.stiffness,
+        pads_per_metre.map(|p| 0.5 * p.0 * spacing),
+    )?;
+    let damping = keys
+        .damping
+        .or(pads_per_metre.map(|p| 0.5 * p.1 * spacing))
+        .unwrap_or(0.0);
     let pads = PadSpec {
-        stiffness: positive("fem.railpads.stiffness", keys.stiffness)?,
-        damping: non_negative("fem.railpads.damping", keys.damping.unwrap_or(0.0))?,
+        stiffness: positive("fem.railpads.stiffness", stiffness)?,
+        damping: non_negative("fem.railpads.damping", damping)?,
         spacing,
         first: non_negative("fem.railpads.first", first)?,
     };
@@ -234,9 +273,15 @@ pub(crate) fn track(
         0.5 * x
     };
     let r = &spec.rail;
+    let bending_stiffness = from_track(
+        "fem.rail.bending_stiffness",
+        r.bending_stiffness,
+        two_rails.map(|t| 0.5 * t.0),
+    )?;
+    let mass = from_track("fem.rail.mass", r.mass, two_rails.map(|t| 0.5 * t.1))?;
     let rail = RailSpec {
-        bending_stiffness: positive("fem.rail.bending_stiffness", r.bending_stiffness)?,
-        mass: positive("fem.rail.mass", r.mass)?,
+        bending_stiffness: positive("fem.rail.bending_stiffness", bending_stiffness)?,
+        mass: positive("fem.rail.mass", mass)?,
         element_length: positive(
             "fem.rail.element_length",
             r.element_length.unwrap_or(rail_element),
@@ -269,7 +314,10 @@ pub(crate) fn track(
                 width: positive("fem.sleepers.width", s.width)?,
                 half_length: positive("fem.sleepers.half_length", s.half_length)?,
                 height,
-                mass: positive("fem.sleepers.mass", s.mass)?,
+                mass: positive(
+                    "fem.sleepers.mass",
+                    from_track("fem.sleepers.mass", s.mass, sleeper_mass)?,
+                )?,
             })
         }
     };
