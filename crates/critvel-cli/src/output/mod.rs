@@ -1,10 +1,10 @@
 //! Output files: CSV tables, JSON summaries and plots.
 
 pub mod contour;
+pub mod csv_file;
 pub mod plot;
 pub mod vtu;
 
-use std::fmt::Write as _;
 use std::path::Path;
 
 use anyhow::{Context, Result};
@@ -30,24 +30,6 @@ pub fn emit_summary(
         print!("{}", report());
     }
     Ok(())
-}
-
-/// A CSV table: a header row and rows of optional numbers (empty cell for `None`).
-pub fn csv_table(header: &[String], rows: impl Iterator<Item = Vec<Option<f64>>>) -> String {
-    let mut out = header.join(",");
-    out.push('\n');
-    for row in rows {
-        for (i, v) in row.iter().enumerate() {
-            if i > 0 {
-                out.push(',');
-            }
-            if let Some(v) = v {
-                let _ = write!(out, "{v}");
-            }
-        }
-        out.push('\n');
-    }
-    out
 }
 
 /// A JSON number, or null for NaN / infinity (JSON has no NaN).

@@ -7,7 +7,6 @@
 mod figures;
 mod summary;
 
-use std::fmt::Write as _;
 use std::path::Path;
 use std::time::Instant;
 
@@ -21,7 +20,8 @@ use critvel_core::physics::track::Track;
 
 use crate::case::daf::{daf_case, DafCase};
 use crate::case::Case;
-use crate::output::{emit_summary, write_file};
+use crate::output::csv_file::CsvFile;
+use crate::output::emit_summary;
 use crate::progress::Progress;
 
 /// The dispersion-method (ch. 4) critical speed and frequency of the same track and soil (for a
@@ -53,8 +53,8 @@ pub fn run(case_path: &Path, case: &Case, out: &Path, json: bool) -> Result<()> 
 
     std::fs::create_dir_all(out)
         .map_err(|e| anyhow::anyhow!("cannot create output folder {}: {e}", out.display()))?;
-    write_file(&out.join("histories.csv"), &histories_csv(&curve))?;
-    write_file(&out.join("peaks.csv"), &peaks_csv(&curve))?;
+    histories_csv(&out.join("histories.csv"), &curve)?;
+    peaks_csv(&out.join("peaks.csv"), &curve)?;
     figures::histories(&daf, &curve, out)?;
     figures::peaks(case, &daf, &curve, &method_one, out)?;
     let summary = summary::summary(case_path, case, &daf, &curve, &method_one, wall);
@@ -93,25 +93,29 @@ fn method_one(case: &Case, daf: &DafCase) -> MethodOne {
         .map_err(|e| e.to_string())
 }
 
-/// Long format: one row per speed and time step.
-fn histories_csv(curve: &DafCurve) -> String {
-    let mut s = String::from("speed,time,displacement\n");
+/// `histories.csv`, long format: one row per speed (m/s, as given) and time step (s, 6
+/// decimals), the rail's displacement (m, downward +, 6 significant digits).
+fn histories_csv(path: &Path, curve: &DafCurve) -> Result<()> {
+    let mut csv = CsvFile::create(path, ["speed", "time", "displacement"])?;
     for r in &curve.speeds {
+        let speed = r.speed.to_string();
         for (t, u) in r.time().iter().zip(&r.displacement) {
-            let _ = writeln!(s, "{},{t:.6},{u:.6e}", r.speed);
+            csv.row([speed.clone(), format!("{t:.6}"), format!("{u:.6e}")])?;
         }
     }
-    s
+    csv.finish()
 }
 
-fn peaks_csv(curve: &DafCurve) -> String {
-    let mut s = String::from("speed,max_downward,max_upward,daf\n");
+/// `peaks.csv`: per speed (m/s), the largest deflection and rise of the rail (m) and the DAF.
+fn peaks_csv(path: &Path, curve: &DafCurve) -> Result<()> {
+    let mut csv = CsvFile::create(path, ["speed", "max_downward", "max_upward", "daf"])?;
     for (r, daf) in curve.speeds.iter().zip(curve.daf()) {
-        let _ = writeln!(
-            s,
-            "{},{:.6e},{:.6e},{daf:.5}",
-            r.speed, r.max_downward, r.max_upward
-        );
+        csv.row([
+            r.speed.to_string(),
+            format!("{:.6e}", r.max_downward),
+            format!("{:.6e}", r.max_upward),
+            format!("{daf:.5}"),
+        ])?;
     }
-    s
+    csv.finish()
 }

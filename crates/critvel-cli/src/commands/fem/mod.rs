@@ -7,7 +7,6 @@ mod figures;
 mod snapshots;
 mod summary;
 
-use std::fmt::Write as _;
 use std::path::Path;
 use std::time::Instant;
 
@@ -17,7 +16,8 @@ use critvel_core::methods::fem::track_model::{self, SelfWeight, TrackModel};
 
 use crate::case::fem::{fem_case, FemCase};
 use crate::case::Case;
-use crate::output::{emit_summary, write_file};
+use crate::output::csv_file::CsvFile;
+use crate::output::emit_summary;
 use crate::progress::Progress;
 use snapshots::Snapshots;
 
@@ -93,8 +93,8 @@ pub fn run(case_path: &Path, case: &Case, out: &Path, json: bool) -> Result<()> 
     let stepping = stepping.elapsed().as_secs_f64();
     snaps.finish(&fem, &model)?;
 
-    write_file(&out.join("receivers.csv"), &receivers_csv(&fem, &result))?;
-    write_file(&out.join("envelope.csv"), &envelope_csv(&model, &result))?;
+    receivers_csv(&out.join("receivers.csv"), &fem, &result)?;
+    envelope_csv(&out.join("envelope.csv"), &model, &result)?;
     figures::rail_history(&fem, &result, out)?;
     let stats = RunStats {
         setup,
@@ -113,31 +113,33 @@ pub fn run(case_path: &Path, case: &Case, out: &Path, json: bool) -> Result<()> 
     Ok(())
 }
 
-/// Wide format: time, then one column per receiver (vertical displacement, m, downward +).
-fn receivers_csv(fem: &FemCase, r: &PassageResult) -> String {
-    let mut s = String::from("time_s");
-    for (name, _) in &fem.receivers {
-        let _ = write!(s, ",{name}_m");
-    }
-    s.push('\n');
+/// `receivers.csv`, wide format: the time (s), then one column `<name>_m` per receiver (its
+/// vertical displacement, m, downward +); any name is quoted as CSV needs.
+fn receivers_csv(path: &Path, fem: &FemCase, r: &PassageResult) -> Result<()> {
+    let header = std::iter::once("time_s".to_string())
+        .chain(fem.receivers.iter().map(|(name, _)| format!("{name}_m")));
+    let mut csv = CsvFile::create(path, header)?;
     for (i, t) in r.times.iter().enumerate() {
-        let _ = write!(s, "{t:.6}");
-        for h in &r.histories {
-            let _ = write!(s, ",{:.6e}", h[i]);
-        }
-        s.push('\n');
+        let row = std::iter::once(format!("{t:.6}"))
+            .chain(r.histories.iter().map(|h| format!("{:.6e}", h[i])));
+        csv.row(row)?;
     }
-    s
+    csv.finish()
 }
 
-/// The rail's envelope: per rail node, the largest deflection and rise (m).
-fn envelope_csv(model: &TrackModel, r: &PassageResult) -> String {
+/// `envelope.csv`: per rail node, its position x (m) and the rail's largest deflection and
+/// rise there (m).
+fn envelope_csv(path: &Path, model: &TrackModel, r: &PassageResult) -> Result<()> {
     let h = model.track.rail().element_length();
-    let mut s = String::from("x_m,max_downward_m,max_upward_m\n");
+    let mut csv = CsvFile::create(path, ["x_m", "max_downward_m", "max_upward_m"])?;
     for (i, (down, up)) in r.envelope.iter().enumerate() {
-        let _ = writeln!(s, "{:.4},{down:.6e},{up:.6e}", i as f64 * h);
+        csv.row([
+            format!("{:.4}", i as f64 * h),
+            format!("{down:.6e}"),
+            format!("{up:.6e}"),
+        ])?;
     }
-    s
+    csv.finish()
 }
 
 /// The peak resident memory (VmHWM of /proc/self/status, Linux), bytes.

@@ -17,7 +17,8 @@ use anyhow::{Context, Result};
 
 use crate::case::screen::Screen;
 use crate::case::Case;
-use crate::output::{emit_summary, write_file};
+use crate::output::csv_file::{cell, CsvFile};
+use crate::output::emit_summary;
 use compute::{Row, Status};
 use sites::Site;
 
@@ -78,7 +79,7 @@ pub fn run(case_path: &Path, case: &Case, out: &Path, json: bool) -> Result<()> 
 
     std::fs::create_dir_all(out)
         .with_context(|| format!("cannot create output folder {}", out.display()))?;
-    write_file(&out.join("screening.csv"), &screening_csv(&screening)?)?;
+    screening_csv(&out.join("screening.csv"), &screening)?;
     figure::plot(
         &screening,
         &out.join("screening.png"),
@@ -93,23 +94,24 @@ pub fn run(case_path: &Path, case: &Case, out: &Path, json: bool) -> Result<()> 
 
 /// `screening.csv`: one row per site and track; speeds m/s, frequency Hz, chainage m; empty
 /// cells where there is no value.
-fn screening_csv(s: &Screening<'_>) -> Result<String> {
-    let mut w = csv::Writer::from_writer(Vec::new());
-    w.write_record([
-        "site_id",
-        "critical_speed",
-        "critical_frequency",
-        "permissible_speed",
-        "pass",
-        "track",
-        "chainage_m",
-        "margin_m_s",
-        "reason",
-    ])?;
-    let cell = |v: Option<f64>| v.map_or(String::new(), |v| v.to_string());
+fn screening_csv(path: &Path, s: &Screening<'_>) -> Result<()> {
+    let mut csv = CsvFile::create(
+        path,
+        [
+            "site_id",
+            "critical_speed",
+            "critical_frequency",
+            "permissible_speed",
+            "pass",
+            "track",
+            "chainage_m",
+            "margin_m_s",
+            "reason",
+        ],
+    )?;
     for r in &s.rows {
         let site = &s.sites[r.site];
-        w.write_record([
+        csv.row([
             site.id.as_str(),
             &cell(r.critical.map(|c| c.speed)),
             &cell(r.critical.map(|c| c.frequency)),
@@ -125,6 +127,5 @@ fn screening_csv(s: &Screening<'_>) -> Result<String> {
             r.reason.as_deref().unwrap_or(""),
         ])?;
     }
-    let bytes = w.into_inner().context("cannot write screening.csv")?;
-    String::from_utf8(bytes).context("screening.csv is not UTF-8")
+    csv.finish()
 }

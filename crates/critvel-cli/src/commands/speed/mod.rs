@@ -16,7 +16,8 @@ use critvel_core::physics::soil::dispersion::ModeSearch;
 use critvel_core::physics::track::Track;
 
 use crate::case::Case;
-use crate::output::{csv_table, emit_summary, write_file};
+use crate::output::csv_file::{cell, CsvFile};
+use crate::output::emit_summary;
 
 /// Outcome of the command for the exit code.
 pub enum Outcome {
@@ -44,7 +45,7 @@ pub fn run(case_path: &Path, case: &Case, out: &Path, json: bool) -> Result<Outc
 
     std::fs::create_dir_all(out)
         .map_err(|e| anyhow::anyhow!("cannot create output folder {}: {e}", out.display()))?;
-    write_file(&out.join("dispersion.csv"), &dispersion_csv(&result, track))?;
+    dispersion_csv(&out.join("dispersion.csv"), &result, track)?;
     figure::plot(
         case,
         track,
@@ -63,7 +64,10 @@ pub fn run(case_path: &Path, case: &Case, out: &Path, json: bool) -> Result<Outc
     })
 }
 
-fn dispersion_csv(r: &DispersionResult, track: &Track) -> String {
+/// `dispersion.csv`: per grid frequency (Hz), the track's phase velocity (m/s), each soil
+/// mode's, and the second track branch's when the track has one; empty where a curve has no
+/// value.
+fn dispersion_csv(path: &Path, r: &DispersionResult, track: &Track) -> Result<()> {
     let mut header = vec![
         "frequency_hz".to_string(),
         "track_phase_velocity".to_string(),
@@ -73,15 +77,16 @@ fn dispersion_csv(r: &DispersionResult, track: &Track) -> String {
     if second_branch {
         header.push("track_phase_velocity_branch_1".to_string());
     }
-    let rows = r.frequencies.iter().enumerate().map(|(i, &f)| {
-        let mut row = vec![Some(f), r.track[i][0]];
-        row.extend(r.soil.iter().map(|mode| mode[i]));
+    let mut csv = CsvFile::create(path, &header)?;
+    for (i, &f) in r.frequencies.iter().enumerate() {
+        let mut row = vec![cell(Some(f)), cell(r.track[i][0])];
+        row.extend(r.soil.iter().map(|mode| cell(mode[i])));
         if second_branch {
-            row.push(r.track[i][1]);
+            row.push(cell(r.track[i][1]));
         }
-        row
-    });
-    csv_table(&header, rows)
+        csv.row(&row)?;
+    }
+    csv.finish()
 }
 
 /// Speed in km/h from m/s.

@@ -21,7 +21,8 @@ use serde_json::{json, Value};
 
 use crate::case::study::{Study, SOIL_POISSON};
 use crate::case::{track, track_kind_has_key, Case};
-use crate::output::{csv_table, emit_summary, json_number, write_file};
+use crate::output::csv_file::{cell, CsvFile};
+use crate::output::{emit_summary, json_number};
 use crate::progress::Progress;
 
 /// One run of all profiles: a track, possibly with a swept parameter.
@@ -225,8 +226,8 @@ pub fn run(case_path: &Path, case: &Case, out: &Path, json_out: bool) -> Result<
 
     std::fs::create_dir_all(out)
         .map_err(|e| anyhow!("cannot create output folder {}: {e}", out.display()))?;
-    write_file(&out.join("profiles.csv"), &profiles_csv(&profiles))?;
-    write_file(&out.join("results.csv"), &results_csv(&variants))?;
+    profiles_csv(&out.join("profiles.csv"), &profiles)?;
+    results_csv(&out.join("results.csv"), &variants)?;
     figures::histogram(
         &variants,
         &out.join("histogram.png"),
@@ -283,69 +284,76 @@ fn read_profiles(path: &Path) -> Result<Vec<Sample>> {
         .collect()
 }
 
-/// The profiles in the sites-file format (one row per layer; empty thickness: half-space).
-fn profiles_csv(profiles: &[Profile]) -> String {
-    let header: Vec<String> = [
-        "site_id",
-        "layer",
-        "thickness",
-        "youngs_modulus",
-        "poisson_ratio",
-        "density",
-    ]
-    .map(String::from)
-    .to_vec();
-    let rows = profiles.iter().enumerate().flat_map(|(i, p)| {
+/// `profiles.csv`: the profiles in the sites-file format (one row per layer, numbered from 1
+/// at the top; m, Pa, -, kg/m3; an empty thickness for the half-space).
+fn profiles_csv(path: &Path, profiles: &[Profile]) -> Result<()> {
+    let mut csv = CsvFile::create(
+        path,
+        [
+            "site_id",
+            "layer",
+            "thickness",
+            "youngs_modulus",
+            "poisson_ratio",
+            "density",
+        ],
+    )?;
+    for (i, p) in profiles.iter().enumerate() {
         let thicknesses = p
             .layers()
             .iter()
             .map(|l| Some(l.thickness))
             .chain(std::iter::once(None));
-        p.materials()
-            .zip(thicknesses)
-            .enumerate()
-            .map(move |(j, (m, h))| {
-                vec![
-                    Some((i + 1) as f64),
-                    Some((j + 1) as f64),
-                    h,
-                    Some(m.youngs_modulus),
-                    Some(m.poisson_ratio),
-                    Some(m.density),
-                ]
-            })
-            .collect::<Vec<_>>()
-    });
-    csv_table(&header, rows)
-}
-
-fn results_csv(variants: &[Variant]) -> String {
-    let mut s =
-        String::from("profile,track,parameter,value,critical_speed,critical_frequency,reason\n");
-    for v in variants {
-        for (i, o) in v.outcomes.iter().enumerate() {
-            let value = v.value.map_or(String::new(), |x| x.to_string());
-            let parameter = v.parameter.as_deref().unwrap_or("baseline");
-            let _ = match o {
-                Ok(c) => writeln!(
-                    s,
-                    "{},{},{parameter},{value},{},{},",
-                    i + 1,
-                    v.track,
-                    c.speed,
-                    c.frequency
-                ),
-                Err(why) => writeln!(
-                    s,
-                    "{},{},{parameter},{value},,,\"{}\"",
-                    i + 1,
-                    v.track,
-                    why.replace('"', "'")
-                ),
-            };
+        for (j, (m, h)) in p.materials().zip(thicknesses).enumerate() {
+            csv.row([
+                (i + 1).to_string(),
+                (j + 1).to_string(),
+                cell(h),
+                cell(Some(m.youngs_modulus)),
+                cell(Some(m.poisson_ratio)),
+                cell(Some(m.density)),
+            ])?;
         }
     }
-    s
+    csv.finish()
+}
+
+/// `results.csv`: one row per profile (numbered from 1) and variant: the track, the swept
+/// parameter (`baseline` when none) and its value, the critical speed (m/s) and frequency (Hz),
+/// or empty cells and the reason when there is no crossing.
+fn results_csv(path: &Path, variants: &[Variant]) -> Result<()> {
+    let mut csv = CsvFile::create(
+        path,
+        [
+            "profile",
+            "track",
+            "parameter",
+            "value",
+            "critical_speed",
+            "critical_frequency",
+            "reason",
+        ],
+    )?;
+    for v in variants {
+        let value = cell(v.value);
+        let parameter = v.parameter.as_deref().unwrap_or("baseline");
+        for (i, o) in v.outcomes.iter().enumerate() {
+            let (speed, frequency, reason) = match o {
+                Ok(c) => (cell(Some(c.speed)), cell(Some(c.frequency)), ""),
+                Err(why) => (String::new(), String::new(), why.as_str()),
+            };
+            csv.row([
+                &(i + 1).to_string(),
+                &v.track,
+                parameter,
+                &value,
+                &speed,
+                &frequency,
+                reason,
+            ])?;
+        }
+    }
+    csv.finish()
 }
 
 fn stats_json(s: Option<Summary>) -> Value {
