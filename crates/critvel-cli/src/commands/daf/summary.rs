@@ -5,13 +5,12 @@ use std::path::Path;
 
 use critvel_core::methods::semi_analytical::{DafCurve, SpeedResponse, LEAD, QUASI_STATIC_SPEED};
 use critvel_core::physics::foundation::Foundation;
-use serde_json::{json, Value};
+use serde::Serialize;
 
 use super::MethodOne;
 use crate::case::daf::DafCase;
 use crate::case::Case;
-use crate::commands::speed::summary::{layers_json, track_json};
-use crate::output::json_number;
+use crate::commands::speed::summary::{layers_json, LayerJson, TrackJson};
 
 /// The response with the largest value of `key`.
 pub(super) fn largest(curve: &DafCurve, key: impl Fn(&SpeedResponse) -> f64) -> &SpeedResponse {
@@ -22,95 +21,196 @@ pub(super) fn largest(curve: &DafCurve, key: impl Fn(&SpeedResponse) -> f64) -> 
         .expect("at least one speed")
 }
 
-pub(super) fn summary(
+/// `summary.json` of `critvel daf`. Speeds m/s, displacements m (downward positive).
+#[derive(Serialize)]
+pub(super) struct DafSummary<'a> {
+    pub title: &'a Option<String>,
+    /// The case file, as given on the command line.
+    pub case: String,
+    pub method: &'static str,
+    /// The speed of the largest settlement and that settlement.
+    pub speed_of_max_downward: f64,
+    pub max_downward: f64,
+    /// The speed of the largest rise above rest and that rise.
+    pub speed_of_max_upward: f64,
+    pub max_upward: f64,
+    /// The settlement at [`QUASI_STATIC_SPEED`], the DAF's reference.
+    pub quasi_static_max_downward: f64,
+    pub quasi_static_speed: f64,
+    /// One entry per speed, in the order given.
+    pub daf: Vec<DafRow<'a>>,
+    /// The dispersion method's critical speed and frequency (Hz) of the same case, or why
+    /// there is none (`dispersion_note`).
+    pub dispersion_critical_speed: Option<f64>,
+    pub dispersion_critical_frequency: Option<f64>,
+    pub dispersion_note: Option<&'a str>,
+    pub train: TrainJson<'a>,
+    pub track: TrackJson<'a>,
+    pub ground: GroundJson,
+    pub wavenumber_grid: GridJson,
+    /// Where the histories' time 0 lies.
+    pub history_start: String,
+    pub units: Units,
+    /// Seconds of the computation.
+    pub wall_time_s: f64,
+}
+
+/// One speed of the DAF curve.
+#[derive(Serialize)]
+pub(super) struct DafRow<'a> {
+    pub speed: f64,
+    /// The largest settlement and rise (m) and the DAF (settlement / quasi-static).
+    pub max_downward: f64,
+    pub max_upward: f64,
+    pub daf: f64,
+    /// Evaluations of the ground's stiffness.
+    pub ground_evaluations: usize,
+    /// The soil layers' modulus factors at this speed (top first, the half-space last); only
+    /// with `[[daf.modulus_factors]]`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub modulus_factors: Option<&'a [f64]>,
+}
+
+/// The train: how it was given, its axle count, length (m) and total load (N).
+#[derive(Serialize)]
+pub(super) struct TrainJson<'a> {
+    pub description: &'a str,
+    pub axles: usize,
+    pub length: f64,
+    pub total_load: f64,
+}
+
+/// The ground under the track, by `kind`.
+#[derive(Serialize)]
+#[serde(tag = "kind", rename_all = "lowercase")]
+pub(super) enum GroundJson {
+    /// A Winkler bed: N/m per m, N s/m per m.
+    Winkler {
+        stiffness: f64,
+        viscous_damping: f64,
+    },
+    /// The layered soil: the strip's half-width (m), thin sublayers per wavelength and the
+    /// layers at the original moduli.
+    Soil {
+        contact_half_width: Option<f64>,
+        layers_per_wavelength: f64,
+        layers: Option<Vec<LayerJson>>,
+    },
+}
+
+/// The wavenumber grid of the FFT.
+#[derive(Serialize)]
+pub(super) struct GridJson {
+    /// Whether it was chosen automatically (no override in the case file).
+    pub automatic: bool,
+    pub points: usize,
+    /// rad/m.
+    pub step: f64,
+    /// m.
+    pub window_length: f64,
+    /// rad/m.
+    pub max_wavenumber: f64,
+    /// m between the output points.
+    pub output_spacing: f64,
+}
+
+/// The units of the summary and the CSV files.
+#[derive(Serialize)]
+pub(super) struct Units {
+    pub speed: &'static str,
+    pub displacement: &'static str,
+    pub time: &'static str,
+    pub wavenumber: &'static str,
+    pub frequency: &'static str,
+}
+
+const UNITS: Units = Units {
+    speed: "m/s",
+    displacement: "m (downward positive; max_upward is the largest rise above rest)",
+    time: "s",
+    wavenumber: "rad/m",
+    frequency: "Hz",
+};
+
+pub(super) fn summary<'a>(
     case_path: &Path,
-    case: &Case,
-    daf: &DafCase,
+    case: &'a Case,
+    daf: &'a DafCase,
     curve: &DafCurve,
-    method_one: &MethodOne,
+    method_one: &'a MethodOne,
     wall: f64,
-) -> Value {
+) -> DafSummary<'a> {
     let down = largest(curve, |r| r.max_downward);
     let up = largest(curve, |r| r.max_upward);
-    let rows: Vec<Value> = curve
+    let rows = curve
         .speeds
         .iter()
         .zip(curve.daf())
         .enumerate()
-        .map(|(i, (r, d))| {
-            let mut v = json!({
-                "speed": r.speed,
-                "max_downward": json_number(r.max_downward),
-                "max_upward": json_number(r.max_upward),
-                "daf": json_number(d),
-                "ground_evaluations": r.ground_evaluations,
-            });
-            if let Some(f) = daf.factors.get(i) {
-                v["modulus_factors"] = json!(f);
-            }
-            v
+        .map(|(i, (r, d))| DafRow {
+            speed: r.speed,
+            max_downward: r.max_downward,
+            max_upward: r.max_upward,
+            daf: d,
+            ground_evaluations: r.ground_evaluations,
+            modulus_factors: daf.factors.get(i).map(Vec::as_slice),
         })
         .collect();
     let ground = match &daf.reference {
-        Foundation::Winkler(w) => json!({
-            "kind": "winkler",
-            "stiffness": w.stiffness,
-            "viscous_damping": w.viscous_damping,
-        }),
-        Foundation::Soil(_) => json!({
-            "kind": "soil",
-            "contact_half_width": daf.contact_half_width,
-            "layers_per_wavelength": daf.layers_per_wavelength,
-            "layers": daf.profile.as_ref().map(|p| layers_json(case, p)),
-        }),
+        Foundation::Winkler(w) => GroundJson::Winkler {
+            stiffness: w.stiffness,
+            viscous_damping: w.viscous_damping,
+        },
+        Foundation::Soil(_) => GroundJson::Soil {
+            contact_half_width: daf.contact_half_width,
+            layers_per_wavelength: daf.layers_per_wavelength,
+            layers: daf.profile.as_ref().map(|p| layers_json(case, p)),
+        },
     };
     let (c1, f1, note) = match method_one {
-        Ok(Some((c, f))) => (json!(c), json!(f), Value::Null),
+        Ok(Some((c, f))) => (Some(*c), Some(*f), None),
         Ok(None) => (
-            Value::Null,
-            Value::Null,
-            json!("the track and soil dispersion curves do not cross in the frequency range"),
+            None,
+            None,
+            Some("the track and soil dispersion curves do not cross in the frequency range"),
         ),
-        Err(why) => (Value::Null, Value::Null, json!(why)),
+        Err(why) => (None, None, Some(why.as_str())),
     };
     let g = curve.grid;
-    json!({
-        "title": case.raw.title,
-        "case": case_path.display().to_string(),
-        "method": "semi-analytical (thesis ch. 5)",
-        "speed_of_max_downward": down.speed,
-        "max_downward": json_number(down.max_downward),
-        "speed_of_max_upward": up.speed,
-        "max_upward": json_number(up.max_upward),
-        "quasi_static_max_downward": json_number(curve.reference.max_downward),
-        "quasi_static_speed": QUASI_STATIC_SPEED,
-        "daf": rows,
-        "dispersion_critical_speed": c1,
-        "dispersion_critical_frequency": f1,
-        "dispersion_note": note,
-        "train": {
-            "description": daf.train_label,
-            "axles": daf.train.axles().len(),
-            "length": daf.train.length(),
-            "total_load": daf.train.total_load(),
+    DafSummary {
+        title: &case.raw.title,
+        case: case_path.display().to_string(),
+        method: "semi-analytical (thesis ch. 5)",
+        speed_of_max_downward: down.speed,
+        max_downward: down.max_downward,
+        speed_of_max_upward: up.speed,
+        max_upward: up.max_upward,
+        quasi_static_max_downward: curve.reference.max_downward,
+        quasi_static_speed: QUASI_STATIC_SPEED,
+        daf: rows,
+        dispersion_critical_speed: c1,
+        dispersion_critical_frequency: f1,
+        dispersion_note: note,
+        train: TrainJson {
+            description: &daf.train_label,
+            axles: daf.train.axles().len(),
+            length: daf.train.length(),
+            total_load: daf.train.total_load(),
         },
-        "track": track_json(&daf.track.track),
-        "ground": ground,
-        "wavenumber_grid": {
-            "automatic": daf.grid_automatic,
-            "points": g.n,
-            "step": g.dk,
-            "window_length": g.window_length(),
-            "max_wavenumber": g.max_wavenumber(),
-            "output_spacing": g.spacing(),
+        track: (&daf.track.track).into(),
+        ground,
+        wavenumber_grid: GridJson {
+            automatic: daf.grid_automatic,
+            points: g.n,
+            step: g.dk,
+            window_length: g.window_length(),
+            max_wavenumber: g.max_wavenumber(),
+            output_spacing: g.spacing(),
         },
-        "history_start": format!("time 0: the train front {LEAD} m before the observation point"),
-        "units": {
-            "speed": "m/s", "displacement": "m (downward positive; max_upward is the largest rise above rest)",
-            "time": "s", "wavenumber": "rad/m", "frequency": "Hz",
-        },
-        "wall_time_s": wall,
-    })
+        history_start: format!("time 0: the train front {LEAD} m before the observation point"),
+        units: UNITS,
+        wall_time_s: wall,
+    }
 }
 
 pub(super) fn report(

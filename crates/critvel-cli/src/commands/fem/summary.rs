@@ -5,12 +5,11 @@ use std::path::Path;
 
 use critvel_core::methods::fem::passage::PassageResult;
 use critvel_core::methods::fem::track_model::{SleeperKind, TrackModel};
-use serde_json::{json, Value};
+use serde::Serialize;
 
 use super::snapshots::Snapshots;
 use super::{Run, RunStats};
 use crate::case::Case;
-use crate::output::json_number;
 
 /// The largest downward value and the largest rise of a history (m, >= 0).
 fn peaks(h: &[f64]) -> (f64, f64) {
@@ -27,101 +26,234 @@ fn updates_per_second(model: &TrackModel, result: &PassageResult, stats: &RunSta
     model.elements as f64 * result.steps as f64 / stats.stepping.max(1e-9)
 }
 
-pub(super) fn summary(case_path: &Path, case: &Case, run: &Run, snaps: &Snapshots) -> Value {
+/// `summary.json` of `critvel fem`: SI units (m, s, N, J, bytes); displacements downward +.
+#[derive(Serialize)]
+pub(super) struct FemSummary<'a> {
+    pub title: &'a Option<String>,
+    /// The case file, as given on the command line.
+    pub case: String,
+    pub method: &'static str,
+    /// How the train was given.
+    pub train: &'a str,
+    /// m/s.
+    pub speed: f64,
+    /// The rail's largest deflection and rise (m) and where along the track (m).
+    pub max_downward: f64,
+    pub max_downward_x: f64,
+    pub max_upward: f64,
+    pub max_upward_x: f64,
+    /// The soil's time step and its stability limit, and the rail's (s).
+    pub time_step: f64,
+    pub stable_time_step: f64,
+    pub rail_time_step: f64,
+    /// Rail steps per soil step.
+    pub substeps: usize,
+    pub steps: u64,
+    /// Simulated time (s).
+    pub duration: f64,
+    /// Soil hexahedra.
+    pub elements: usize,
+    pub mesh: MeshJson,
+    /// Sleepers on the model; null without sleepers.
+    pub sleepers: Option<usize>,
+    /// "embedded" or "flexible"; null without sleepers.
+    pub sleeper_kind: Option<&'static str>,
+    /// Seconds: set-up and time loop together, each, and the loop's soil element updates per
+    /// second.
+    pub wall_time: f64,
+    pub setup_time: f64,
+    pub stepping_time: f64,
+    pub element_updates_per_second: f64,
+    pub threads: usize,
+    /// Peak resident memory (bytes), where the OS reports it.
+    pub peak_memory_bytes: Option<u64>,
+    pub energy: EnergyJson,
+    pub vehicles: VehiclesJson,
+    /// The self-weight state; null without `fem.gravity`.
+    pub self_weight: Option<SelfWeightJson>,
+    pub receivers: Vec<ReceiverJson<'a>>,
+    pub surface_snapshots: Vec<SnapshotJson<'a>>,
+    pub volume_snapshots: Vec<SnapshotJson<'a>>,
+    /// The time of the contour figure (s); null when the run ends before it.
+    pub contour_time: Option<f64>,
+    pub mesh_resolution: ResolutionJson,
+}
+
+/// Elements along x, y and z, and the node count.
+#[derive(Serialize)]
+pub(super) struct MeshJson {
+    pub elements_x: usize,
+    pub elements_y: usize,
+    pub elements_z: usize,
+    pub nodes: usize,
+}
+
+/// The energy balance of the half model (J).
+#[derive(Serialize)]
+pub(super) struct EnergyJson {
+    pub work_by_loads: f64,
+    pub kinetic_at_end: f64,
+    pub strain_at_end: f64,
+    pub dissipated_and_radiated: f64,
+}
+
+/// The train's model: "moving constant loads", or the quarter cars and their contact forces
+/// (N; null when no wheel got wholly onto the model within the run).
+#[derive(Serialize)]
+#[serde(untagged)]
+pub(super) enum VehiclesJson {
+    Loads(&'static str),
+    QuarterCars {
+        model: &'static str,
+        contact_force_min: Option<f64>,
+        contact_force_max: Option<f64>,
+        loss_of_contact: Option<bool>,
+    },
+}
+
+/// The self-weight state: its file, the rail's mean and the largest settlement (m), the
+/// solver's iterations and residual.
+#[derive(Serialize)]
+pub(super) struct SelfWeightJson {
+    pub file: &'static str,
+    pub rail_settlement_mean: f64,
+    pub largest_settlement: f64,
+    pub iterations: usize,
+    pub residual: f64,
+}
+
+/// One receiver: its name, where it is, its largest deflection and rise (m).
+#[derive(Serialize)]
+pub(super) struct ReceiverJson<'a> {
+    pub name: &'a str,
+    pub location: String,
+    pub max_downward: f64,
+    pub max_upward: f64,
+}
+
+/// A snapshot file (relative to the output folder) and its time (s).
+#[derive(Serialize)]
+pub(super) struct SnapshotJson<'a> {
+    pub time: f64,
+    pub file: &'a str,
+}
+
+/// The frequency (Hz) up to which the mesh resolves the shear waves, with how many elements
+/// per wavelength.
+#[derive(Serialize)]
+pub(super) struct ResolutionJson {
+    pub max_frequency: f64,
+    pub elements_per_wavelength: f64,
+}
+
+pub(super) fn summary<'a>(
+    case_path: &Path,
+    case: &'a Case,
+    run: &Run<'a>,
+    snaps: &'a Snapshots,
+) -> FemSummary<'a> {
     let Run {
         fem,
         model,
         result,
         stats,
         gravity,
-    } = run;
+    } = *run;
     let soil = model.track.soil();
     let g = soil.grid();
     let [ex, ey, ez] = g.shape();
-    let receivers: Vec<Value> = fem
+    let receivers = fem
         .receivers
         .iter()
         .zip(&result.histories)
         .map(|((name, r), h)| {
             let (down, up) = peaks(h);
-            json!({
-                "name": name,
-                "location": format!("{r:?}"),
-                "max_downward": json_number(down),
-                "max_upward": json_number(up),
-            })
+            ReceiverJson {
+                name,
+                location: format!("{r:?}"),
+                max_downward: down,
+                max_upward: up,
+            }
         })
         .collect();
     let e = &result.energy;
-    let files = |list: &[(f64, String)]| -> Vec<Value> {
+    let files = |list: &'a [(f64, String)]| -> Vec<SnapshotJson<'a>> {
         list.iter()
-            .map(|(t, f)| json!({ "time": t, "file": f }))
+            .map(|(time, file)| SnapshotJson { time: *time, file })
             .collect()
     };
-    json!({
-        "title": case.raw.title,
-        "case": case_path.display().to_string(),
-        "method": "3D finite elements, explicit (thesis ch. 6)",
-        "train": fem.train_label,
-        "speed": fem.passage.speed,
-        "max_downward": json_number(result.max_downward),
-        "max_downward_x": result.max_downward_x,
-        "max_upward": json_number(result.max_upward),
-        "max_upward_x": result.max_upward_x,
-        "time_step": soil.time_step(),
-        "stable_time_step": soil.stable_step(),
-        "rail_time_step": model.track.rail().time_steps().1,
-        "substeps": model.track.substeps(),
-        "steps": result.steps,
-        "duration": fem.passage.duration,
-        "elements": model.elements,
-        "mesh": { "elements_x": ex, "elements_y": ey, "elements_z": ez, "nodes": g.node_count() },
-        "sleepers": if model.sleepers.is_some() { json!(model.pad_x.len()) } else { Value::Null },
-        "sleeper_kind": match model.sleepers {
-            Some(SleeperKind::Embedded) => json!("embedded"),
-            Some(SleeperKind::Flexible) => json!("flexible"),
-            None => Value::Null,
+    FemSummary {
+        title: &case.raw.title,
+        case: case_path.display().to_string(),
+        method: "3D finite elements, explicit (thesis ch. 6)",
+        train: &fem.train_label,
+        speed: fem.passage.speed,
+        max_downward: result.max_downward,
+        max_downward_x: result.max_downward_x,
+        max_upward: result.max_upward,
+        max_upward_x: result.max_upward_x,
+        time_step: soil.time_step(),
+        stable_time_step: soil.stable_step(),
+        rail_time_step: model.track.rail().time_steps().1,
+        substeps: model.track.substeps(),
+        steps: result.steps,
+        duration: fem.passage.duration,
+        elements: model.elements,
+        mesh: MeshJson {
+            elements_x: ex,
+            elements_y: ey,
+            elements_z: ez,
+            nodes: g.node_count(),
         },
-        "wall_time": stats.setup + stats.stepping,
-        "setup_time": stats.setup,
-        "stepping_time": stats.stepping,
-        "element_updates_per_second": updates_per_second(model, result, stats),
-        "threads": rayon::current_num_threads(),
-        "peak_memory_bytes": stats.peak_memory,
-        "energy": {
-            "work_by_loads": e.work,
-            "kinetic_at_end": e.kinetic,
-            "strain_at_end": e.strain,
-            "dissipated_and_radiated": e.dissipated(),
+        sleepers: model.sleepers.is_some().then_some(model.pad_x.len()),
+        sleeper_kind: model.sleepers.map(|k| match k {
+            SleeperKind::Embedded => "embedded",
+            SleeperKind::Flexible => "flexible",
+        }),
+        wall_time: stats.setup + stats.stepping,
+        setup_time: stats.setup,
+        stepping_time: stats.stepping,
+        element_updates_per_second: updates_per_second(model, result, stats),
+        threads: rayon::current_num_threads(),
+        peak_memory_bytes: stats.peak_memory,
+        energy: EnergyJson {
+            work_by_loads: e.work,
+            kinetic_at_end: e.kinetic,
+            strain_at_end: e.strain,
+            dissipated_and_radiated: e.dissipated(),
         },
-        "vehicles": if fem.passage.vehicles.is_empty() {
-            json!("moving constant loads")
+        vehicles: if fem.passage.vehicles.is_empty() {
+            VehiclesJson::Loads("moving constant loads")
         } else {
-            // No contact range when no wheel got wholly onto the model within the run.
-            let (lo, hi) = result.contact.map_or((Value::Null, Value::Null), |(lo, hi)| (json!(lo), json!(hi)));
-            json!({
-                "model": "quarter car per wheel with Hertz contact (eq. 6.17-6.18)",
-                "contact_force_min": lo,
-                "contact_force_max": hi,
-                "loss_of_contact": result.contact.map(|(lo, _)| lo <= 0.0),
-            })
+            VehiclesJson::QuarterCars {
+                model: "quarter car per wheel with Hertz contact (eq. 6.17-6.18)",
+                contact_force_min: result.contact.map(|(lo, _)| lo),
+                contact_force_max: result.contact.map(|(_, hi)| hi),
+                loss_of_contact: result.contact.map(|(lo, _)| lo <= 0.0),
+            }
         },
-        "self_weight": gravity.as_ref().map(|s| json!({
-            "file": "gravity.vtu",
-            "rail_settlement_mean": mean(&s.rail),
-            "largest_settlement": s.displacement.iter().skip(2).step_by(3).copied().fold(0.0, f64::max),
-            "iterations": s.iterations,
-            "residual": s.residual,
-        })),
-        "receivers": receivers,
-        "surface_snapshots": files(&snaps.series),
-        "volume_snapshots": files(&snaps.volumes),
-        "contour_time": snaps.contour.as_ref().map(|c| c.time),
-        "mesh_resolution": {
-            "max_frequency": fem.max_frequency,
-            "elements_per_wavelength": fem.elements_per_wavelength,
+        self_weight: gravity.as_ref().map(|s| SelfWeightJson {
+            file: "gravity.vtu",
+            rail_settlement_mean: mean(&s.rail),
+            largest_settlement: s
+                .displacement
+                .iter()
+                .skip(2)
+                .step_by(3)
+                .copied()
+                .fold(0.0, f64::max),
+            iterations: s.iterations,
+            residual: s.residual,
+        }),
+        receivers,
+        surface_snapshots: files(&snaps.series),
+        volume_snapshots: files(&snaps.volumes),
+        contour_time: snaps.contour.as_ref().map(|c| c.time),
+        mesh_resolution: ResolutionJson {
+            max_frequency: fem.max_frequency,
+            elements_per_wavelength: fem.elements_per_wavelength,
         },
-    })
+    }
 }
 
 pub(super) fn report(case: &Case, run: &Run, out: &Path) -> String {

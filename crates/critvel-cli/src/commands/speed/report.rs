@@ -3,13 +3,17 @@
 use std::path::Path;
 
 use critvel_core::methods::dispersion::{DispersionResult, PERMISSIBLE_FRACTION};
-use serde_json::Value;
 
 use super::kmh;
-use super::summary::{no_crossing_message, warnings};
+use super::summary::{no_crossing_message, warnings, SpeedSummary};
 use crate::case::Case;
 
-pub(super) fn report(case: &Case, r: &DispersionResult, summary: &Value, out: &Path) -> String {
+pub(super) fn report(
+    case: &Case,
+    r: &DispersionResult,
+    summary: &SpeedSummary<'_>,
+    out: &Path,
+) -> String {
     use std::fmt::Write as _;
     let mut s = String::new();
     let title = case.raw.title.as_deref().unwrap_or("");
@@ -87,45 +91,41 @@ pub(super) fn report(case: &Case, r: &DispersionResult, summary: &Value, out: &P
         "f1(S) Hz",
         "f1(P) Hz"
     );
-    for l in summary["layers"].as_array().into_iter().flatten() {
-        let num = |k: &str| l[k].as_f64();
-        let cell = |k: &str, w: usize, p: usize| {
-            num(k).map_or(format!("{:>w$}", "-"), |v| format!("{v:>w$.p$}"))
-        };
+    let cell = |v: Option<f64>, w: usize, p: usize| {
+        v.map_or(format!("{:>w$}", "-"), |v| format!("{v:>w$.p$}"))
+    };
+    for l in &summary.layers {
+        let m = &l.material;
         let _ = writeln!(
             s,
             "    {:>5} {} {} {:>9.1} {:>6.3} {:>7.0} {:>8.1} {:>8.1} {:>8.1} {} {}",
-            l["layer"].as_u64().unwrap_or(0),
-            cell("thickness", 7, 2),
-            cell("depth_top", 8, 2),
-            num("youngs_modulus").unwrap_or(0.0) / 1e6,
-            num("poisson_ratio").unwrap_or(0.0),
-            num("density").unwrap_or(0.0),
-            num("p_wave_speed").unwrap_or(0.0),
-            num("shear_wave_speed").unwrap_or(0.0),
-            num("rayleigh_wave_speed").unwrap_or(0.0),
-            cell("resonance_s_hz", 8, 2),
-            cell("resonance_p_hz", 8, 2),
+            l.layer,
+            cell(l.thickness, 7, 2),
+            cell(Some(l.depth_top), 8, 2),
+            m.youngs_modulus / 1e6,
+            m.poisson_ratio,
+            m.density,
+            m.p_wave_speed,
+            m.shear_wave_speed,
+            m.rayleigh_wave_speed,
+            cell(l.resonance_s_hz, 8, 2),
+            cell(l.resonance_p_hz, 8, 2),
         );
     }
-    let ls = &summary["line_speed"];
-    if !ls.is_null() {
+    if let Some(ls) = &summary.line_speed {
         let _ = writeln!(
             s,
             "\n  line speed {:.2} m/s ({:.1} km/h): ground Mach ratio {:.3} (top-layer V_R {:.1} m/s, eq. 2.15) -> {} (Table 2.3)",
-            ls["speed"].as_f64().unwrap_or(0.0),
-            ls["speed_kmh"].as_f64().unwrap_or(0.0),
-            ls["ground_mach_ratio"].as_f64().unwrap_or(0.0),
-            ls["top_layer_rayleigh_speed"].as_f64().unwrap_or(0.0),
-            ls["track_condition"].as_str().unwrap_or(""),
+            ls.speed,
+            ls.speed_kmh,
+            ls.ground_mach_ratio,
+            ls.top_layer_rayleigh_speed,
+            ls.track_condition,
         );
-        if let Some(a) = ls["mach_half_angle_deg"].as_f64() {
+        if let Some(a) = ls.mach_half_angle_deg {
             let _ = writeln!(s, "    Mach cone half-angle {a:.1} deg (eq. 2.16)");
         }
-        if let (Some(ratio), Some(ok)) = (
-            ls["ratio_to_critical_speed"].as_f64(),
-            ls["within_permissible_speed"].as_bool(),
-        ) {
+        if let (Some(ratio), Some(ok)) = (ls.ratio_to_critical_speed, ls.within_permissible_speed) {
             let verdict = if ok { "within" } else { "ABOVE" };
             let _ = writeln!(
                 s,

@@ -3,8 +3,8 @@
 //! value of every sweep, on the same profiles.
 
 mod figures;
+mod summary;
 
-use std::collections::BTreeMap;
 use std::fmt::Write as _;
 use std::path::Path;
 use std::time::Instant;
@@ -17,12 +17,11 @@ use critvel_core::methods::study::statistics::{summarize, Summary};
 use critvel_core::physics::soil::dispersion::ModeSearch;
 use critvel_core::physics::soil::Profile;
 use critvel_core::physics::track::Track;
-use serde_json::{json, Value};
 
 use crate::case::study::{Study, SOIL_POISSON};
 use crate::case::{track, track_kind_has_key, Case};
 use crate::output::csv_file::{cell, CsvFile};
-use crate::output::{emit_summary, json_number};
+use crate::output::emit_summary;
 use crate::progress::Progress;
 
 /// One run of all profiles: a track, possibly with a swept parameter.
@@ -259,7 +258,7 @@ pub fn run(case_path: &Path, case: &Case, out: &Path, json_out: bool) -> Result<
             figures::sweep(&variants, &sweep.parameter, quantity, &png, &svg)?;
         }
     }
-    let summary = summary(case_path, case, &study, &samples, &variants, wall);
+    let summary = summary::summary(case_path, case, &study, &samples, &variants, wall);
     emit_summary(out, &summary, json_out, || {
         report(case, &study, &samples, &variants, out)
     })?;
@@ -356,63 +355,12 @@ fn results_csv(path: &Path, variants: &[Variant]) -> Result<()> {
     csv.finish()
 }
 
-fn stats_json(s: Option<Summary>) -> Value {
-    match s {
-        None => Value::Null,
-        Some(s) => json!({
-            "count": s.count, "mean": json_number(s.mean), "sd": json_number(s.sd),
-            "p5": json_number(s.p5), "p50": json_number(s.p50), "p95": json_number(s.p95),
-        }),
-    }
-}
-
 /// Fraction of the profiles whose critical speed is below `required` (m/s), among those with a
 /// crossing; `None` without any.
-fn probability_below(v: &Variant, required: f64) -> Option<f64> {
+pub(crate) fn probability_below(v: &Variant, required: f64) -> Option<f64> {
     let speeds = v.speeds();
     (!speeds.is_empty())
         .then(|| speeds.iter().filter(|&&s| s < required).count() as f64 / speeds.len() as f64)
-}
-
-fn summary(
-    case_path: &Path,
-    case: &Case,
-    study: &Study,
-    samples: &[Sample],
-    variants: &[Variant],
-    wall: f64,
-) -> Value {
-    // A line speed v is permissible where v <= 0.7 v_cr, i.e. v_cr >= v / 0.7.
-    let required = case.line_speed.map(|v| v / PERMISSIBLE_FRACTION);
-    let mut rejected: BTreeMap<&str, usize> = BTreeMap::new();
-    for r in samples.iter().flat_map(|s| &s.rejected) {
-        *rejected.entry(r.label()).or_default() += 1;
-    }
-    json!({
-        "tool": {"name": "critvel", "version": env!("CARGO_PKG_VERSION"), "command": "study"},
-        "case_file": case_path.display().to_string(),
-        "count": samples.len(),
-        "seed": study.seed,
-        "rejected_draws": rejected,
-        "profiles": match (&study.profiles, &study.site) {
-            (Some(file), _) => file.clone(),
-            (None, Some(_)) => "stochastic site".to_string(),
-            (None, None) => "thesis 4.4 random profiles".to_string(),
-        },
-        "line_speed": case.line_speed,
-        "required_critical_speed": required,
-        "variants": variants.iter().map(|v| json!({
-            "track": v.track,
-            "parameter": v.parameter.as_deref().unwrap_or("baseline"),
-            "value": v.value,
-            "found": v.outcomes.iter().filter(|o| o.is_ok()).count(),
-            "failures": v.outcomes.iter().filter(|o| o.is_err()).count(),
-            "critical_speed": stats_json(v.speed_summary()),
-            "critical_frequency": stats_json(v.frequency_summary()),
-            "probability_below_required": required.and_then(|r| probability_below(v, r)),
-        })).collect::<Vec<_>>(),
-        "wall_time_s": wall,
-    })
 }
 
 fn report(

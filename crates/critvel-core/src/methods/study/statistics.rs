@@ -1,7 +1,7 @@
 //! Sample statistics of a study's critical speeds.
 
 /// Count, mean, standard deviation (n - 1) and the 5 / 50 / 95 % percentiles of a sample.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct Summary {
     /// Number of values.
     pub count: usize,

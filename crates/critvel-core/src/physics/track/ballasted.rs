@@ -14,7 +14,7 @@ use crate::error::{non_negative, positive, ParameterError};
 
 /// A ballasted track: rail (Euler beam) on railpads on sleepers (distributed mass) on a
 /// ballast column of height h_b, optionally on a constant foundation spring.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct BallastedTrack {
     /// EI_r, both rails (N m2).
     pub rail_bending_stiffness: f64,

@@ -6,7 +6,7 @@ use num_complex::Complex64 as C64;
 use crate::error::{non_negative, positive, ParameterError};
 
 /// A bare Euler-Bernoulli rail beam (both rails together).
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct BeamTrack {
     /// EI, both rails (N m2).
     pub rail_bending_stiffness: f64,

@@ -5,7 +5,7 @@ use num_complex::Complex64 as C64;
 use crate::error::{non_negative, positive, ParameterError};
 
 /// A slab track.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct SlabTrack {
     /// EI_r, both rails (N m2).
     pub rail_bending_stiffness: f64,
