@@ -71,35 +71,6 @@ pub struct LayerEntry {
     pub damping: Option<f64>,
 }
 
-#[derive(Debug, Clone, Default, Deserialize, Serialize)]
-#[serde(deny_unknown_fields)]
-pub struct TrackSection {
-    /// Label of the track in reports (default: its kind).
-    pub name: Option<String>,
-    pub kind: String,
-    pub rail_bending_stiffness: Option<f64>,
-    pub rail_mass: Option<f64>,
-    pub railpad_stiffness: Option<f64>,
-    pub railpad_damping: Option<f64>,
-    pub half_width: Option<f64>,
-    pub foundation_stiffness: Option<f64>,
-    // ballasted
-    pub sleeper_mass: Option<f64>,
-    pub ballast_height: Option<f64>,
-    pub ballast_youngs_modulus: Option<f64>,
-    pub ballast_density: Option<f64>,
-    pub ballast_alpha: Option<f64>,
-    pub ballast_damping: Option<f64>,
-    // slab
-    pub slab_height: Option<f64>,
-    pub slab_youngs_modulus: Option<f64>,
-    pub slab_density: Option<f64>,
-    pub slab_bending_stiffness: Option<f64>,
-    pub slab_mass: Option<f64>,
-    /// Bonded slab layers, top to bottom, instead of the rectangular slab keys.
-    pub slab_layers: Option<Vec<SlabLayerEntry>>,
-}
-
 /// One `slab_layers` entry: a layer of the composite slab, 2b wide.
 #[derive(Debug, Clone, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
@@ -112,96 +83,108 @@ pub struct SlabLayerEntry {
     pub density: f64,
 }
 
-/// The track kinds and the physical keys each accepts (every key of [`TrackSection`] but
-/// `name` and `kind`).
-const TRACK_KINDS: [(&str, &[&str]); 3] = [
-    (
-        "ballasted",
-        &[
-            "rail_bending_stiffness",
-            "rail_mass",
-            "railpad_stiffness",
-            "railpad_damping",
-            "half_width",
-            "foundation_stiffness",
-            "sleeper_mass",
-            "ballast_height",
-            "ballast_youngs_modulus",
-            "ballast_density",
-            "ballast_alpha",
-            "ballast_damping",
-        ],
-    ),
-    (
-        "slab",
-        &[
-            "rail_bending_stiffness",
-            "rail_mass",
-            "railpad_stiffness",
-            "railpad_damping",
-            "half_width",
-            "foundation_stiffness",
-            "slab_height",
-            "slab_youngs_modulus",
-            "slab_density",
-            "slab_bending_stiffness",
-            "slab_mass",
-            "slab_layers",
-        ],
-    ),
-    (
-        "beam",
-        &[
-            "rail_bending_stiffness",
-            "rail_mass",
-            "foundation_stiffness",
-        ],
-    ),
-];
+/// The track kinds, in the order the error messages list them.
+const TRACK_KINDS: [&str; 3] = ["ballasted", "slab", "beam"];
 
-/// Whether a track of `kind` has the key `key` (false for an unknown kind).
-pub fn track_kind_has_key(kind: &str, key: &str) -> bool {
-    TRACK_KINDS
-        .iter()
-        .any(|(k, keys)| *k == kind && keys.contains(&key))
+/// Declares [`TrackSection`] from one table of its physical keys, each with its doc comment
+/// and the kinds that accept it (numeric keys first, then the others with their type), and
+/// derives from the same table [`TRACK_KEYS`], [`TrackSection::given_keys`] and
+/// [`TrackSection::set`].
+macro_rules! track_section {
+    (
+        numeric { $( $(#[$doc:meta])* $key:ident: [$($kind:literal),+], )* }
+        other { $( $(#[$other_doc:meta])* $other:ident: $ty:ty, [$($other_kind:literal),+], )* }
+    ) => {
+        /// `[track]` or one `[[tracks]]` entry, as written in the case file.
+        #[derive(Debug, Clone, Default, Deserialize, Serialize)]
+        #[serde(deny_unknown_fields)]
+        pub struct TrackSection {
+            /// Label of the track in reports (default: its kind).
+            pub name: Option<String>,
+            /// One of [`TRACK_KINDS`].
+            pub kind: String,
+            $( $(#[$doc])* pub $key: Option<f64>, )*
+            $( $(#[$other_doc])* pub $other: Option<$ty>, )*
+        }
+
+        /// Every physical key of [`TrackSection`] (all but `name` and `kind`), in declaration
+        /// order, with the kinds that accept it.
+        const TRACK_KEYS: &[(&str, &[&str])] = &[
+            $( (stringify!($key), &[$($kind),+]), )*
+            $( (stringify!($other), &[$($other_kind),+]), )*
+        ];
+
+        impl TrackSection {
+            /// The physical keys given in the table, in declaration order.
+            fn given_keys(&self) -> Vec<&'static str> {
+                let mut keys = Vec::new();
+                $( if self.$key.is_some() { keys.push(stringify!($key)); } )*
+                $( if self.$other.is_some() { keys.push(stringify!($other)); } )*
+                keys
+            }
+
+            /// Sets the numeric key `key` to `value` (for sweeps); an error for other keys.
+            pub fn set(&mut self, key: &str, value: f64) -> Result<(), String> {
+                let slot = match key {
+                    $( stringify!($key) => &mut self.$key, )*
+                    other => return Err(format!("{other} is not a numeric track key")),
+                };
+                *slot = Some(value);
+                Ok(())
+            }
+        }
+    };
 }
 
-impl TrackSection {
-    /// The physical keys given in the table, in declaration order.
-    fn given_keys(&self) -> Vec<&'static str> {
-        [
-            (
-                "rail_bending_stiffness",
-                self.rail_bending_stiffness.is_some(),
-            ),
-            ("rail_mass", self.rail_mass.is_some()),
-            ("railpad_stiffness", self.railpad_stiffness.is_some()),
-            ("railpad_damping", self.railpad_damping.is_some()),
-            ("half_width", self.half_width.is_some()),
-            ("foundation_stiffness", self.foundation_stiffness.is_some()),
-            ("sleeper_mass", self.sleeper_mass.is_some()),
-            ("ballast_height", self.ballast_height.is_some()),
-            (
-                "ballast_youngs_modulus",
-                self.ballast_youngs_modulus.is_some(),
-            ),
-            ("ballast_density", self.ballast_density.is_some()),
-            ("ballast_alpha", self.ballast_alpha.is_some()),
-            ("ballast_damping", self.ballast_damping.is_some()),
-            ("slab_height", self.slab_height.is_some()),
-            ("slab_youngs_modulus", self.slab_youngs_modulus.is_some()),
-            ("slab_density", self.slab_density.is_some()),
-            (
-                "slab_bending_stiffness",
-                self.slab_bending_stiffness.is_some(),
-            ),
-            ("slab_mass", self.slab_mass.is_some()),
-            ("slab_layers", self.slab_layers.is_some()),
-        ]
-        .into_iter()
-        .filter_map(|(key, given)| given.then_some(key))
-        .collect()
+track_section! {
+    numeric {
+        /// EI_r of both rails (N m2).
+        rail_bending_stiffness: ["ballasted", "slab", "beam"],
+        /// m_r of both rails (kg/m).
+        rail_mass: ["ballasted", "slab", "beam"],
+        /// k_p (N/m per m).
+        railpad_stiffness: ["ballasted", "slab"],
+        /// c_p (N s/m per m), default 0.
+        railpad_damping: ["ballasted", "slab"],
+        /// b: the track (slab) is 2b wide (m).
+        half_width: ["ballasted", "slab"],
+        /// Constant spring under the ballast / slab / beam (N/m per m), default 0.
+        foundation_stiffness: ["ballasted", "slab", "beam"],
+        /// m_s, the sleepers as a distributed mass (kg/m).
+        sleeper_mass: ["ballasted"],
+        /// h_b (m).
+        ballast_height: ["ballasted"],
+        /// E_b (Pa).
+        ballast_youngs_modulus: ["ballasted"],
+        /// rho_b (kg/m3).
+        ballast_density: ["ballasted"],
+        /// Load-spread factor alpha (-): the ballast column's area per metre is 2 b alpha;
+        /// default [`DEFAULT_BALLAST_ALPHA`].
+        ballast_alpha: ["ballasted"],
+        /// Hysteretic damping ratio xi_b of the ballast (-), default 0.
+        ballast_damping: ["ballasted"],
+        /// h of a rectangular slab (m).
+        slab_height: ["slab"],
+        /// E_s of a rectangular slab (Pa).
+        slab_youngs_modulus: ["slab"],
+        /// rho_s of a rectangular slab (kg/m3).
+        slab_density: ["slab"],
+        /// EI_s (N m2), overriding the rectangular slab's.
+        slab_bending_stiffness: ["slab"],
+        /// m_s (kg/m), overriding the rectangular slab's.
+        slab_mass: ["slab"],
     }
+    other {
+        /// Bonded slab layers, top to bottom, instead of the rectangular slab keys.
+        slab_layers: Vec<SlabLayerEntry>, ["slab"],
+    }
+}
+
+/// Whether a track of `kind` has the key `key` (false for an unknown kind or key).
+pub fn track_kind_has_key(kind: &str, key: &str) -> bool {
+    TRACK_KEYS
+        .iter()
+        .any(|(k, kinds)| *k == key && kinds.contains(&kind))
 }
 
 #[derive(Debug, Clone, Deserialize, Serialize)]
@@ -410,11 +393,8 @@ fn tracks(one: Option<&TrackSection>, many: Option<&[TrackSection]>) -> Result<V
 
 /// A validated track from its table (`table` names it in errors).
 pub fn track(table: &str, t: &TrackSection) -> Result<Track> {
-    let Some((kind, keys)) = TRACK_KINDS.iter().find(|(k, _)| *k == t.kind) else {
-        let names: Vec<String> = TRACK_KINDS
-            .iter()
-            .map(|(k, _)| format!("\"{k}\""))
-            .collect();
+    let Some(kind) = TRACK_KINDS.iter().find(|k| **k == t.kind) else {
+        let names: Vec<String> = TRACK_KINDS.iter().map(|k| format!("\"{k}\"")).collect();
         let (last, rest) = names.split_last().expect("at least one track kind");
         bail!(
             "{table}.kind = \"{}\": must be {} or {last}",
@@ -422,7 +402,11 @@ pub fn track(table: &str, t: &TrackSection) -> Result<Track> {
             rest.join(", ")
         );
     };
-    if let Some(key) = t.given_keys().into_iter().find(|key| !keys.contains(key)) {
+    if let Some(key) = t
+        .given_keys()
+        .into_iter()
+        .find(|key| !track_kind_has_key(kind, key))
+    {
         bail!("{table}.{key} is not a key of a {kind} track");
     }
     let req = |key: &str, v: Option<f64>| {
@@ -577,4 +561,24 @@ fn frequencies(section: Option<&FrequencySection>) -> Result<Vec<f64>> {
         bail!("frequencies.count = {count}: must be at most 100000");
     }
     Ok(linear_grid(min, max, count))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_track_key_names_known_kinds() {
+        for (key, kinds) in TRACK_KEYS {
+            for kind in *kinds {
+                assert!(TRACK_KINDS.contains(kind), "{key}: unknown kind {kind}");
+            }
+        }
+        assert!(track_kind_has_key("slab", "slab_layers"));
+        assert!(!track_kind_has_key("beam", "railpad_stiffness"));
+        let mut t = TrackSection::default();
+        t.set("ballast_height", 0.3).unwrap();
+        assert_eq!(t.given_keys(), ["ballast_height"]);
+        assert!(t.set("slab_layers", 1.0).is_err());
+    }
 }

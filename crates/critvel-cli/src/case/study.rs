@@ -213,31 +213,3 @@ impl StudySection {
         })
     }
 }
-
-impl TrackSection {
-    /// Sets the numeric key `key` to `value` (for sweeps); an error for other keys.
-    pub fn set(&mut self, key: &str, value: f64) -> Result<(), String> {
-        let slot = match key {
-            "rail_bending_stiffness" => &mut self.rail_bending_stiffness,
-            "rail_mass" => &mut self.rail_mass,
-            "railpad_stiffness" => &mut self.railpad_stiffness,
-            "railpad_damping" => &mut self.railpad_damping,
-            "half_width" => &mut self.half_width,
-            "foundation_stiffness" => &mut self.foundation_stiffness,
-            "sleeper_mass" => &mut self.sleeper_mass,
-            "ballast_height" => &mut self.ballast_height,
-            "ballast_youngs_modulus" => &mut self.ballast_youngs_modulus,
-            "ballast_density" => &mut self.ballast_density,
-            "ballast_alpha" => &mut self.ballast_alpha,
-            "ballast_damping" => &mut self.ballast_damping,
-            "slab_height" => &mut self.slab_height,
-            "slab_youngs_modulus" => &mut self.slab_youngs_modulus,
-            "slab_density" => &mut self.slab_density,
-            "slab_bending_stiffness" => &mut self.slab_bending_stiffness,
-            "slab_mass" => &mut self.slab_mass,
-            other => return Err(format!("{other} is not a numeric track key")),
-        };
-        *slot = Some(value);
-        Ok(())
-    }
-}
