@@ -119,6 +119,13 @@ fn bad_study_input_is_an_error() {
         (
             small_case(10, 1).replace(
                 "values = [0.2, 0.3, 0.4, 0.45, 0.49]",
+                "values = [0.3, 0.2]",
+            ),
+            "study.sweep[3].values must be strictly increasing: 0.3 is followed by 0.2",
+        ),
+        (
+            small_case(10, 1).replace(
+                "values = [0.2, 0.3, 0.4, 0.45, 0.49]",
                 "values = [0.2, 0.5]",
             ),
             "poisson_ratio = 0.5",

@@ -4,16 +4,18 @@
 
 pub mod daf;
 pub mod fem;
+pub mod grid;
 pub mod screen;
 
 use std::path::Path;
 
 use anyhow::{anyhow, bail, Context, Result};
-use critvel_core::methods::dispersion::linear_grid;
 use critvel_core::physics::soil::dispersion::Formulation;
 use critvel_core::physics::soil::{Layer, Material, Profile};
 use critvel_core::physics::track::{BallastedTrack, BeamTrack, SlabTrack, Track};
 use serde::{Deserialize, Serialize};
+
+use grid::{grid, GridKeys, GridRules};
 
 pub mod study;
 
@@ -187,6 +189,8 @@ pub fn track_kind_has_key(kind: &str, key: &str) -> bool {
         .any(|(k, kinds)| *k == key && kinds.contains(&kind))
 }
 
+/// `[frequencies]`: the frequency grid (Hz) of the dispersion curves, `values` or `min`, `max`,
+/// `count` (read by [`grid::grid`]).
 #[derive(Debug, Clone, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct FrequencySection {
@@ -523,44 +527,21 @@ fn slab_section(
     ))
 }
 
+/// The frequency grid (Hz, each > 0) of `[frequencies]`, [`DEFAULT_GRID`] for the keys it
+/// leaves out (or without the table).
 fn frequencies(section: Option<&FrequencySection>) -> Result<Vec<f64>> {
-    let Some(s) = section else {
-        let (min, max, count) = DEFAULT_GRID;
-        return Ok(linear_grid(min, max, count));
+    let keys = section.map_or_else(GridKeys::default, |s| GridKeys {
+        values: s.values.as_deref(),
+        min: s.min,
+        max: s.max,
+        count: s.count,
+    });
+    let rules = GridRules {
+        unit: "Hz",
+        positive: true,
+        defaults: Some(DEFAULT_GRID),
     };
-    if let Some(values) = &s.values {
-        if s.min.is_some() || s.max.is_some() || s.count.is_some() {
-            bail!("frequencies: give either values or min/max/count, not both");
-        }
-        if values.is_empty() {
-            bail!("frequencies.values is empty: give at least one frequency (Hz)");
-        }
-        for (i, &v) in values.iter().enumerate() {
-            positive(&format!("frequencies.values[{}]", i + 1), v)?;
-        }
-        if let Some(w) = values.windows(2).find(|w| w[1] <= w[0]) {
-            bail!(
-                "frequencies.values must be strictly increasing: {} Hz is followed by {} Hz",
-                w[0],
-                w[1]
-            );
-        }
-        return Ok(values.clone());
-    }
-    let (dmin, dmax, dcount) = DEFAULT_GRID;
-    let min = positive("frequencies.min", s.min.unwrap_or(dmin))?;
-    let max = positive("frequencies.max", s.max.unwrap_or(dmax))?;
-    let count = s.count.unwrap_or(dcount);
-    if max <= min {
-        bail!("frequencies.max = {max} must be greater than frequencies.min = {min} (the range is empty or inverted)");
-    }
-    if count < 2 {
-        bail!("frequencies.count = {count}: must be at least 2");
-    }
-    if count > 100_000 {
-        bail!("frequencies.count = {count}: must be at most 100000");
-    }
-    Ok(linear_grid(min, max, count))
+    grid("frequencies", &keys, &rules)
 }
 
 #[cfg(test)]

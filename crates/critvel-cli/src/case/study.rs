@@ -4,6 +4,7 @@ use anyhow::{bail, Result};
 use critvel_core::methods::study::stochastic_site::{Property, StochasticLayer, StochasticSite};
 use serde::{Deserialize, Serialize};
 
+use super::grid::{grid, GridKeys, GridRules};
 use super::TrackSection;
 
 /// `[study]` as written in the case file.
@@ -121,7 +122,8 @@ impl SiteSection {
     }
 }
 
-/// One `[[study.sweep]]`.
+/// One `[[study.sweep]]`: the parameter and its values, `values` or `min`, `max`, `count`
+/// (read by [`super::grid::grid`]).
 #[derive(Debug, Clone, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct SweepSection {
@@ -153,6 +155,14 @@ pub struct Sweep {
     pub values: Vec<f64>,
 }
 
+/// The values of a sweep: in the swept key's unit, any finite numbers (the track or soil checks
+/// each value), no defaults.
+const SWEEP_GRID: GridRules = GridRules {
+    unit: "",
+    positive: false,
+    defaults: None,
+};
+
 /// The soil parameter a sweep may name.
 pub const SOIL_POISSON: &str = "soil.poisson_ratio";
 
@@ -175,25 +185,19 @@ impl StudySection {
                     s.parameter
                 );
             }
-            let values = match (&s.values, s.min, s.max, s.count) {
-                (Some(v), None, None, None) => v.clone(),
-                (None, Some(min), Some(max), Some(n)) => {
-                    if !(min.is_finite() && max.is_finite() && max > min && n >= 2) {
-                        bail!("{key}: min = {min}, max = {max}, count = {n}: needs finite min < max and count >= 2");
-                    }
-                    // Rounded to 12 significant digits: 0.3, not 0.30000000000000004.
-                    (0..n)
-                        .map(|j| min + (max - min) * j as f64 / (n - 1) as f64)
-                        .map(|v| format!("{v:.11e}").parse().unwrap_or(v))
-                        .collect()
-                }
-                _ => bail!("{key}: give either values = [...] or min, max and count"),
+            let keys = GridKeys {
+                values: s.values.as_deref(),
+                min: s.min,
+                max: s.max,
+                count: s.count,
             };
-            if values.is_empty() {
-                bail!("{key}.values is empty");
-            }
-            if let Some(v) = values.iter().find(|v| !v.is_finite()) {
-                bail!("{key}.values: {v} is not a finite number");
+            let mut values = grid(&key, &keys, &SWEEP_GRID)?;
+            if s.values.is_none() {
+                // A range's points rounded to 12 significant digits: 0.3, not
+                // 0.30000000000000004 (in results.csv, the summary and the plots).
+                for v in &mut values {
+                    *v = format!("{v:.11e}").parse().unwrap_or(*v);
+                }
             }
             sweeps.push(Sweep {
                 parameter: s.parameter.clone(),
