@@ -6,6 +6,7 @@ pub mod daf;
 pub mod fem;
 pub mod grid;
 pub mod screen;
+pub mod sites;
 
 use std::path::Path;
 

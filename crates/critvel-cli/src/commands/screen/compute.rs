@@ -9,7 +9,7 @@ use critvel_core::physics::soil::dispersion::{Formulation, ModeSearch};
 use critvel_core::physics::track::Track;
 use rayon::prelude::*;
 
-use super::sites::Site;
+use crate::case::sites::Site;
 use crate::case::NamedTrack;
 use crate::commands::speed::summary::{no_crossing_message, warnings};
 use crate::progress::Progress;

@@ -7,7 +7,6 @@
 mod compute;
 mod figure;
 mod report;
-pub(crate) mod sites;
 mod summary;
 
 use std::path::Path;
@@ -16,11 +15,11 @@ use std::time::Instant;
 use anyhow::{Context, Result};
 
 use crate::case::screen::Screen;
+use crate::case::sites::{self, Site};
 use crate::case::Case;
 use crate::output::csv_file::{cell, CsvFile};
 use crate::output::emit_summary;
 use compute::{Row, Status};
-use sites::Site;
 
 /// The screening of one case: its sites, line speed and rows.
 pub struct Screening<'a> {

@@ -267,7 +267,7 @@ pub fn run(case_path: &Path, case: &Case, out: &Path, json_out: bool) -> Result<
 
 /// Profiles from a sites-format file (every site must be valid).
 fn read_profiles(path: &Path) -> Result<Vec<Sample>> {
-    crate::commands::screen::sites::read(path)?
+    crate::case::sites::read(path)?
         .into_iter()
         .map(|site| match site.soil {
             Ok(profile) => Ok(Sample {

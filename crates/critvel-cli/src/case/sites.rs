@@ -1,4 +1,6 @@
-//! The sites file of `critvel screen`: CSV with a header row and one row per soil layer,
+//! The sites file: soil profiles in CSV, the sites of `critvel screen` (`screen.sites`) and the
+//! profiles `critvel study` reads (`study.profiles`, e.g. an earlier study's `profiles.csv`). A
+//! header row and one row per soil layer,
 //! `site_id,layer,thickness,youngs_modulus,poisson_ratio,density` (m, Pa, -, kg/m3), or
 //! `shear_wave_speed` (m/s) instead of `youngs_modulus`, and optionally `chainage` (m, one value
 //! per site) and `damping` (-). The layers of a site are consecutive rows numbered 1, 2, ...
