@@ -3,8 +3,8 @@
 //! value of every sweep, on the same profiles.
 
 mod figures;
+mod summary;
 
-use std::collections::BTreeMap;
 use std::fmt::Write as _;
 use std::path::Path;
 use std::time::Instant;
@@ -17,11 +17,11 @@ use critvel_core::methods::study::{critical_speeds, StudyError};
 use critvel_core::physics::soil::dispersion::ModeSearch;
 use critvel_core::physics::soil::Profile;
 use critvel_core::physics::track::Track;
-use serde_json::{json, Value};
 
 use crate::case::study::{Study, SOIL_POISSON};
 use crate::case::{track, track_kind_has_key, Case};
-use crate::output::{csv_table, emit_summary, json_number, write_file};
+use crate::output::csv_file::{cell, CsvFile};
+use crate::output::emit_summary;
 use crate::progress::Progress;
 
 /// One run of all profiles: a track, possibly with a swept parameter.
@@ -225,8 +225,8 @@ pub fn run(case_path: &Path, case: &Case, out: &Path, json_out: bool) -> Result<
 
     std::fs::create_dir_all(out)
         .map_err(|e| anyhow!("cannot create output folder {}: {e}", out.display()))?;
-    write_file(&out.join("profiles.csv"), &profiles_csv(&profiles))?;
-    write_file(&out.join("results.csv"), &results_csv(&variants))?;
+    profiles_csv(&out.join("profiles.csv"), &profiles)?;
+    results_csv(&out.join("results.csv"), &variants)?;
     figures::histogram(
         &variants,
         &out.join("histogram.png"),
@@ -258,7 +258,7 @@ pub fn run(case_path: &Path, case: &Case, out: &Path, json_out: bool) -> Result<
             figures::sweep(&variants, &sweep.parameter, quantity, &png, &svg)?;
         }
     }
-    let summary = summary(case_path, case, &study, &samples, &variants, wall);
+    let summary = summary::summary(case_path, case, &study, &samples, &variants, wall);
     emit_summary(out, &summary, json_out, || {
         report(case, &study, &samples, &variants, out)
     })?;
@@ -267,7 +267,7 @@ pub fn run(case_path: &Path, case: &Case, out: &Path, json_out: bool) -> Result<
 
 /// Profiles from a sites-format file (every site must be valid).
 fn read_profiles(path: &Path) -> Result<Vec<Sample>> {
-    crate::commands::screen::sites::read(path)?
+    crate::case::sites::read(path)?
         .into_iter()
         .map(|site| match site.soil {
             Ok(profile) => Ok(Sample {
@@ -283,128 +283,84 @@ fn read_profiles(path: &Path) -> Result<Vec<Sample>> {
         .collect()
 }
 
-/// The profiles in the sites-file format (one row per layer; empty thickness: half-space).
-fn profiles_csv(profiles: &[Profile]) -> String {
-    let header: Vec<String> = [
-        "site_id",
-        "layer",
-        "thickness",
-        "youngs_modulus",
-        "poisson_ratio",
-        "density",
-    ]
-    .map(String::from)
-    .to_vec();
-    let rows = profiles.iter().enumerate().flat_map(|(i, p)| {
+/// `profiles.csv`: the profiles in the sites-file format (one row per layer, numbered from 1
+/// at the top; m, Pa, -, kg/m3; an empty thickness for the half-space).
+fn profiles_csv(path: &Path, profiles: &[Profile]) -> Result<()> {
+    let mut csv = CsvFile::create(
+        path,
+        [
+            "site_id",
+            "layer",
+            "thickness",
+            "youngs_modulus",
+            "poisson_ratio",
+            "density",
+        ],
+    )?;
+    for (i, p) in profiles.iter().enumerate() {
         let thicknesses = p
             .layers()
             .iter()
             .map(|l| Some(l.thickness))
             .chain(std::iter::once(None));
-        p.materials()
-            .zip(thicknesses)
-            .enumerate()
-            .map(move |(j, (m, h))| {
-                vec![
-                    Some((i + 1) as f64),
-                    Some((j + 1) as f64),
-                    h,
-                    Some(m.youngs_modulus),
-                    Some(m.poisson_ratio),
-                    Some(m.density),
-                ]
-            })
-            .collect::<Vec<_>>()
-    });
-    csv_table(&header, rows)
-}
-
-fn results_csv(variants: &[Variant]) -> String {
-    let mut s =
-        String::from("profile,track,parameter,value,critical_speed,critical_frequency,reason\n");
-    for v in variants {
-        for (i, o) in v.outcomes.iter().enumerate() {
-            let value = v.value.map_or(String::new(), |x| x.to_string());
-            let parameter = v.parameter.as_deref().unwrap_or("baseline");
-            let _ = match o {
-                Ok(c) => writeln!(
-                    s,
-                    "{},{},{parameter},{value},{},{},",
-                    i + 1,
-                    v.track,
-                    c.speed,
-                    c.frequency
-                ),
-                Err(why) => writeln!(
-                    s,
-                    "{},{},{parameter},{value},,,\"{}\"",
-                    i + 1,
-                    v.track,
-                    why.to_string().replace('"', "'")
-                ),
-            };
+        for (j, (m, h)) in p.materials().zip(thicknesses).enumerate() {
+            csv.row([
+                (i + 1).to_string(),
+                (j + 1).to_string(),
+                cell(h),
+                cell(Some(m.youngs_modulus)),
+                cell(Some(m.poisson_ratio)),
+                cell(Some(m.density)),
+            ])?;
         }
     }
-    s
+    csv.finish()
 }
 
-fn stats_json(s: Option<Summary>) -> Value {
-    match s {
-        None => Value::Null,
-        Some(s) => json!({
-            "count": s.count, "mean": json_number(s.mean), "sd": json_number(s.sd),
-            "p5": json_number(s.p5), "p50": json_number(s.p50), "p95": json_number(s.p95),
-        }),
+/// `results.csv`: one row per profile (numbered from 1) and variant: the track, the swept
+/// parameter (`baseline` when none) and its value, the critical speed (m/s) and frequency (Hz),
+/// or empty cells and the reason when there is no crossing.
+fn results_csv(path: &Path, variants: &[Variant]) -> Result<()> {
+    let mut csv = CsvFile::create(
+        path,
+        [
+            "profile",
+            "track",
+            "parameter",
+            "value",
+            "critical_speed",
+            "critical_frequency",
+            "reason",
+        ],
+    )?;
+    for v in variants {
+        let value = cell(v.value);
+        let parameter = v.parameter.as_deref().unwrap_or("baseline");
+        for (i, o) in v.outcomes.iter().enumerate() {
+            let (speed, frequency, reason) = match o {
+                Ok(c) => (cell(Some(c.speed)), cell(Some(c.frequency)), String::new()),
+                Err(why) => (String::new(), String::new(), why.to_string()),
+            };
+            csv.row([
+                &(i + 1).to_string(),
+                &v.track,
+                parameter,
+                &value,
+                &speed,
+                &frequency,
+                &reason,
+            ])?;
+        }
     }
+    csv.finish()
 }
 
 /// Fraction of the profiles whose critical speed is below `required` (m/s), among those with a
 /// crossing; `None` without any.
-fn probability_below(v: &Variant, required: f64) -> Option<f64> {
+pub(crate) fn probability_below(v: &Variant, required: f64) -> Option<f64> {
     let speeds = v.speeds();
     (!speeds.is_empty())
         .then(|| speeds.iter().filter(|&&s| s < required).count() as f64 / speeds.len() as f64)
-}
-
-fn summary(
-    case_path: &Path,
-    case: &Case,
-    study: &Study,
-    samples: &[Sample],
-    variants: &[Variant],
-    wall: f64,
-) -> Value {
-    // A line speed v is permissible where v <= 0.7 v_cr, i.e. v_cr >= v / 0.7.
-    let required = case.line_speed.map(|v| v / PERMISSIBLE_FRACTION);
-    let mut rejected: BTreeMap<&str, usize> = BTreeMap::new();
-    for r in samples.iter().flat_map(|s| &s.rejected) {
-        *rejected.entry(r.label()).or_default() += 1;
-    }
-    json!({
-        "tool": {"name": "critvel", "version": env!("CARGO_PKG_VERSION"), "command": "study"},
-        "case_file": case_path.display().to_string(),
-        "count": samples.len(),
-        "seed": study.seed,
-        "rejected_draws": rejected,
-        "profiles": match (&study.profiles, &study.site) {
-            (Some(file), _) => file.clone(),
-            (None, Some(_)) => "stochastic site".to_string(),
-            (None, None) => "thesis 4.4 random profiles".to_string(),
-        },
-        "line_speed": case.line_speed,
-        "required_critical_speed": required,
-        "variants": variants.iter().map(|v| json!({
-            "track": v.track,
-            "parameter": v.parameter.as_deref().unwrap_or("baseline"),
-            "value": v.value,
-            "found": v.outcomes.iter().filter(|o| o.is_ok()).count(),
-            "failures": v.outcomes.iter().filter(|o| o.is_err()).count(),
-            "critical_speed": stats_json(v.speed_summary()),
-            "critical_frequency": stats_json(v.frequency_summary()),
-            "probability_below_required": required.and_then(|r| probability_below(v, r)),
-        })).collect::<Vec<_>>(),
-        "wall_time_s": wall,
-    })
 }
 
 fn report(

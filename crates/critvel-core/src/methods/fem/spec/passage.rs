@@ -55,7 +55,7 @@ pub(super) fn passage(spec: &FemSpec, train: &Train, mesh: &MeshSpec) -> Result<
 }
 
 /// The receivers: by default the rail and the sleeper at mid-length. Names must be
-/// unique and not empty; coordinates finite.
+/// unique and not blank (any text: the CSV writer quotes it); coordinates finite.
 pub(super) fn receivers(spec: &FemSpec, length: f64) -> Result<Vec<(String, Receiver)>, FemError> {
     let entries = spec.receivers.clone().unwrap_or_else(|| {
         vec![
@@ -66,10 +66,10 @@ pub(super) fn receivers(spec: &FemSpec, length: f64) -> Result<Vec<(String, Rece
     let mut receivers: Vec<(String, Receiver)> = Vec::new();
     for (i, (name, r)) in entries.into_iter().enumerate() {
         let loc = format!("fem.receivers[{}]", i + 1);
-        if name.is_empty() || name.contains([',', '"', '\n']) {
+        if name.trim().is_empty() {
             return Err(FemError::input(
                 format!("{loc}.name"),
-                format!("= \"{name}\": give a name without commas or quotes"),
+                format!("= \"{name}\": give a name (receivers.csv's column is <name>_m)"),
             ));
         }
         if receivers.iter().any(|(n, _)| n == &name) {
