@@ -1,14 +1,10 @@
 //! Case-file tables of `critvel daf` (the semi-analytical method, thesis ch. 5): `[daf]`,
-//! `[foundation]` and the train keys of `[train]`, turned into the core's objects.
+//! `[foundation]` and the train keys of `[train]`, mapped onto the core's `DafSpec`.
 
 use anyhow::{anyhow, bail, Result};
-use critvel_core::methods::moving_load::WavenumberGrid;
-use critvel_core::methods::semi_analytical::grid::{automatic_grid, GridOverrides};
-use critvel_core::methods::semi_analytical::SpeedCase;
-use critvel_core::physics::foundation::{Foundation, SoilFoundation, WinklerFoundation};
-use critvel_core::physics::soil::thin_layer::ThinLayerSoil;
-use critvel_core::physics::soil::{Layer, Material, Profile};
-use critvel_core::physics::track::Track;
+use critvel_core::methods::semi_analytical::spec::{DafRun, DafSpec, Ground, ModulusFactors};
+use critvel_core::physics::foundation::WinklerFoundation;
+use critvel_core::physics::soil::Profile;
 use critvel_core::physics::train::{Axle, Train};
 use serde::{Deserialize, Serialize};
 
@@ -66,127 +62,79 @@ pub struct AxleEntry {
     pub load: f64,
 }
 
-/// A validated `critvel daf` case.
+/// A validated `critvel daf` case: the core's spec and run, and what the reports add.
 pub struct DafCase {
     pub track: NamedTrack,
-    pub train: Train,
     /// How the train was given ("X2000 (built in)", "3 axles from the case file", ...).
     pub train_label: String,
-    /// The ground at the original moduli (the quasi-static reference).
-    pub reference: Foundation,
-    /// One entry per speed, with the ground at that speed.
-    pub cases: Vec<SpeedCase>,
-    /// The modulus factors applied at each speed (empty without `modulus_factors`).
-    pub factors: Vec<Vec<f64>>,
-    pub grid: WavenumberGrid,
-    /// Whether the grid was chosen automatically (no override given).
-    pub grid_automatic: bool,
+    pub spec: DafSpec,
+    pub run: DafRun,
     /// Speeds whose histories are plotted.
     pub plot_speeds: Vec<f64>,
-    /// The soil profile at the original moduli (none for a Winkler bed).
-    pub profile: Option<Profile>,
-    /// Contact half-width (m), for a soil.
-    pub contact_half_width: Option<f64>,
-    pub layers_per_wavelength: f64,
     /// Notes on what was adjusted or assumed.
     pub warnings: Vec<String>,
 }
 
-/// The `critvel daf` case of `case`.
+impl DafCase {
+    /// The soil profile at the original moduli (none for a Winkler bed).
+    pub fn profile(&self) -> Option<&Profile> {
+        match &self.spec.ground {
+            Ground::Soil(p) => Some(p),
+            Ground::Winkler(_) => None,
+        }
+    }
+}
+
+/// The `critvel daf` case of `case`: `[daf]` and the ground mapped onto [`DafSpec`], which
+/// holds the rules.
 pub fn daf_case(case: &Case) -> Result<DafCase> {
     let section = case
         .raw
         .daf
         .as_ref()
         .ok_or_else(|| anyhow!("critvel daf needs a [daf] table with speeds = [...] (m/s)"))?;
-    let speeds = speeds(&section.speeds)?;
     let track = case.require_single_track("daf")?.clone();
-    let train = train(case, "daf")?;
-    let (train, train_label) = train;
-    let per_wavelength = section
-        .layers_per_wavelength
-        .unwrap_or(ThinLayerSoil::DEFAULT_PER_WAVELENGTH);
-    let mut warnings = Vec::new();
-    let (reference, profile, contact) = match (&case.raw.foundation, &case.profile) {
+    let (train, train_label) = train(case, "daf")?;
+    let ground = match (&case.raw.foundation, &case.profile) {
         (Some(_), Some(_)) => bail!(
             "give either [[soil.layers]] or [foundation], not both: [foundation] replaces the soil by a Winkler bed"
         ),
         (None, None) => bail!(
             "critvel daf needs the ground: give [[soil.layers]] (the last one, without thickness, is the half-space) or a [foundation] table with kind = \"winkler\""
         ),
-        (Some(f), None) => {
-            undamped_critical(f, &track.track, &speeds)?;
-            if section.contact_half_width.is_some() {
-                bail!("daf.contact_half_width is the width of the strip on a soil; a Winkler bed has none");
-            }
-            if section.modulus_factors.is_some() {
-                bail!("daf.modulus_factors scales soil layers; a Winkler bed has none");
-            }
-            if let Some(n) = section.layers_per_wavelength {
-                bail!("daf.layers_per_wavelength = {n}: it sets the thin sublayers of a soil; a Winkler bed has none");
-            }
-            (winkler(f)?, None, None)
-        }
-        (None, Some(p)) => {
-            let b = contact_half_width(section, &track.track)?;
-            (soil(p, b, per_wavelength)?, Some(p.clone()), Some(b))
-        }
+        (Some(f), None) => Ground::Winkler(winkler(f)?),
+        (None, Some(p)) => Ground::Soil(p.clone()),
     };
-    let factor_table = match (&section.modulus_factors, &profile) {
-        (Some(entries), Some(p)) => modulus_factors(entries, p)?,
-        _ => Vec::new(),
-    };
-    let mut cases = Vec::with_capacity(speeds.len());
-    let mut factors = Vec::new();
-    for &speed in &speeds {
-        let applied = factor_table
-            .iter()
-            .rev()
-            .find(|(from, _)| *from <= speed)
-            .map(|(_, f)| f.clone());
-        let foundation = match (&applied, &profile, contact) {
-            (Some(f), Some(p), Some(b)) => soil(&scaled(p, f)?, b, per_wavelength)?,
-            _ => reference.clone(),
-        };
-        if !factor_table.is_empty() {
-            let n = profile.as_ref().map_or(0, |p| p.layers().len() + 1);
-            factors.push(applied.unwrap_or_else(|| vec![1.0; n]));
-        }
-        cases.push(SpeedCase { speed, foundation });
-    }
-    let overrides = GridOverrides {
+    let spec = DafSpec {
+        track: track.track.clone(),
+        train,
+        ground,
+        speeds: section.speeds.clone(),
+        layers_per_wavelength: section.layers_per_wavelength,
+        contact_half_width: section.contact_half_width,
         window_length: section.window_length,
         max_wavenumber: section.max_wavenumber,
+        modulus_factors: section
+            .modulus_factors
+            .iter()
+            .flatten()
+            .map(|e| ModulusFactors {
+                from_speed: e.from_speed,
+                factors: e.factors.clone(),
+            })
+            .collect(),
     };
-    let grid = automatic_grid(&train, &track.track, &reference, overrides)
-        .map_err(|e| anyhow!("daf: {e}"))?;
-    let grid_automatic = overrides == GridOverrides::default();
-    let plot_speeds = plot_speeds(section.plot_speeds.as_deref(), &speeds, &mut warnings)?;
+    let run = spec.validate()?;
+    let mut warnings = Vec::new();
+    let plot_speeds = plot_speeds(section.plot_speeds.as_deref(), &spec.speeds, &mut warnings)?;
     Ok(DafCase {
         track,
-        train,
         train_label,
-        reference,
-        cases,
-        factors,
-        grid,
-        grid_automatic,
+        spec,
+        run,
         plot_speeds,
-        profile,
-        contact_half_width: contact,
-        layers_per_wavelength: per_wavelength,
         warnings,
     })
-}
-
-fn speeds(values: &[f64]) -> Result<Vec<f64>> {
-    if values.is_empty() {
-        bail!("daf.speeds is empty: give at least one train speed (m/s)");
-    }
-    for (i, &v) in values.iter().enumerate() {
-        positive(&format!("daf.speeds[{}]", i + 1), v)?;
-    }
-    Ok(values.to_vec())
 }
 
 /// The train of `[train]`: `builtin = "x2000"` (optionally `coach_length`) or `axles`, and
@@ -247,31 +195,7 @@ pub fn train(case: &Case, command: &str) -> Result<(Train, String)> {
     }
 }
 
-/// A bare beam on an undamped Winkler bed has real poles at and above its critical speed
-/// sqrt(2 sqrt(k EI) / m): no steady response exists there, and the FFT would return numbers
-/// that depend on where its bins fall. Such speeds are errors.
-fn undamped_critical(f: &FoundationSection, track: &Track, speeds: &[f64]) -> Result<()> {
-    let (Track::Beam(b), Some(k)) = (track, f.stiffness) else {
-        return Ok(());
-    };
-    if f.viscous_damping.unwrap_or(0.0) > 0.0 || k.is_nan() || k <= 0.0 {
-        return Ok(());
-    }
-    let c_cr = critvel_core::analytical::winkler_critical_speed(
-        k + b.foundation_stiffness,
-        b.rail_bending_stiffness,
-        b.rail_mass,
-    );
-    if let Some((i, &v)) = speeds.iter().enumerate().find(|(_, &v)| v >= 0.999 * c_cr) {
-        bail!(
-            "daf.speeds[{}] = {v} m/s: an undamped beam on a Winkler bed has no steady response at or above its critical speed {c_cr:.2} m/s; give foundation.viscous_damping > 0 or lower speeds",
-            i + 1
-        );
-    }
-    Ok(())
-}
-
-fn winkler(f: &FoundationSection) -> Result<Foundation> {
+fn winkler(f: &FoundationSection) -> Result<WinklerFoundation> {
     if f.kind != "winkler" {
         bail!(
             "foundation.kind = \"{}\": must be \"winkler\" (for a soil give [[soil.layers]] instead)",
@@ -281,74 +205,8 @@ fn winkler(f: &FoundationSection) -> Result<Foundation> {
     let k = f
         .stiffness
         .ok_or_else(|| anyhow!("foundation.stiffness is missing (N/m per m)"))?;
-    let w = WinklerFoundation::new(k, f.viscous_damping.unwrap_or(0.0))
-        .map_err(|e| anyhow!("{}", e.within("foundation")))?;
-    Ok(Foundation::Winkler(w))
-}
-
-/// The strip half-width: `daf.contact_half_width`, else the ballast's effective half-width
-/// b alpha (ballasted) or b (slab); a bare beam on a soil needs it given.
-fn contact_half_width(section: &DafSection, track: &Track) -> Result<f64> {
-    if let Some(b) = section.contact_half_width {
-        return positive("daf.contact_half_width", b);
-    }
-    match track {
-        Track::Ballasted(t) => Ok(t.half_width * t.ballast_alpha),
-        Track::Slab(_) | Track::Beam(_) => bail!(
-            "daf.contact_half_width is missing: give the half-width (m) of the strip through which the track loads the soil (for a slab, usually track.half_width)"
-        ),
-    }
-}
-
-fn soil(profile: &Profile, b: f64, per_wavelength: f64) -> Result<Foundation> {
-    let tls =
-        ThinLayerSoil::new(profile, per_wavelength).map_err(|e| anyhow!("{}", e.within("daf")))?;
-    let s = SoilFoundation::new(tls, b).map_err(|e| anyhow!("{}", e.within("daf")))?;
-    Ok(Foundation::Soil(s))
-}
-
-/// Validated modulus-factor entries: (from_speed, factors), ascending in speed.
-fn modulus_factors(entries: &[ModulusFactorEntry], p: &Profile) -> Result<Vec<(f64, Vec<f64>)>> {
-    let n = p.layers().len() + 1;
-    let mut out: Vec<(f64, Vec<f64>)> = Vec::new();
-    for (i, e) in entries.iter().enumerate() {
-        let key = format!("daf.modulus_factors[{}]", i + 1);
-        let from = positive(&format!("{key}.from_speed"), e.from_speed)?;
-        if e.factors.len() != n {
-            bail!(
-                "{key}.factors has {} values: give one per soil layer, the half-space included ({n})",
-                e.factors.len()
-            );
-        }
-        for (j, &f) in e.factors.iter().enumerate() {
-            positive(&format!("{key}.factors[{}]", j + 1), f)?;
-        }
-        if let Some((prev, _)) = out.last() {
-            if from <= *prev {
-                bail!("{key}.from_speed = {from} m/s: entries must be in increasing speed (the previous one starts at {prev} m/s)");
-            }
-        }
-        out.push((from, e.factors.clone()));
-    }
-    Ok(out)
-}
-
-/// The profile with each material's Young's modulus multiplied by its factor.
-fn scaled(p: &Profile, factors: &[f64]) -> Result<Profile> {
-    let scale = |m: &Material, f: f64| {
-        Material::new(m.youngs_modulus * f, m.poisson_ratio, m.density, m.damping)
-            .map_err(|e| anyhow!("{}", e.within("daf.modulus_factors")))
-    };
-    let layers = p
-        .layers()
-        .iter()
-        .zip(factors)
-        .map(|(l, &f)| Ok(Layer::new(l.thickness, scale(&l.material, f)?)?))
-        .collect::<Result<Vec<_>>>()?;
-    Ok(Profile::new(
-        layers,
-        scale(p.half_space_material(), factors[factors.len() - 1])?,
-    ))
+    WinklerFoundation::new(k, f.viscous_damping.unwrap_or(0.0))
+        .map_err(|e| anyhow!("{}", e.within("foundation")))
 }
 
 /// The speeds to plot: those given (each must be one of `speeds`; at most 12), else up to six

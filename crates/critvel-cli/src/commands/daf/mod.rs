@@ -13,7 +13,7 @@ use std::time::Instant;
 use anyhow::Result;
 use critvel_core::analytical::winkler_critical_speed;
 use critvel_core::methods::dispersion::{critical_speed, DispersionOptions};
-use critvel_core::methods::semi_analytical::{daf_curve, DafCurve};
+use critvel_core::methods::semi_analytical::DafCurve;
 use critvel_core::physics::foundation::Foundation;
 use critvel_core::physics::soil::dispersion::ModeSearch;
 use critvel_core::physics::track::Track;
@@ -37,16 +37,11 @@ pub fn run(case_path: &Path, case: &Case, out: &Path, json: bool) -> Result<()> 
     for w in &daf.warnings {
         eprintln!("warning: {w}");
     }
-    let progress = Progress::new(daf.cases.len() as u64, "daf");
-    let curve = daf_curve(
-        &daf.track.track,
-        &daf.train,
-        &daf.reference,
-        &daf.cases,
-        daf.grid,
-        &|| progress.inc(1),
-    )
-    .map_err(|e| anyhow::anyhow!("daf: {e}"))?;
+    let progress = Progress::new(daf.run.cases.len() as u64, "daf");
+    let curve = daf
+        .run
+        .run(&|| progress.inc(1))
+        .map_err(|e| anyhow::anyhow!("daf: {e}"))?;
     progress.finish();
     let method_one = method_one(case, &daf);
     let wall = start.elapsed().as_secs_f64();
@@ -65,9 +60,9 @@ pub fn run(case_path: &Path, case: &Case, out: &Path, json: bool) -> Result<()> 
 }
 
 fn method_one(case: &Case, daf: &DafCase) -> MethodOne {
-    let Some(profile) = &daf.profile else {
+    let Some(profile) = daf.profile() else {
         // A beam on a Winkler bed has the closed-form critical speed sqrt(2 sqrt(k EI) / m).
-        return match (&daf.track.track, &daf.reference) {
+        return match (&daf.track.track, &daf.run.reference) {
             (Track::Beam(b), Foundation::Winkler(w)) => {
                 let k = w.stiffness + b.foundation_stiffness;
                 let c = winkler_critical_speed(k, b.rail_bending_stiffness, b.rail_mass);

@@ -153,18 +153,18 @@ pub(super) fn summary<'a>(
             max_upward: r.max_upward,
             daf: d,
             ground_evaluations: r.ground_evaluations,
-            modulus_factors: daf.factors.get(i).map(Vec::as_slice),
+            modulus_factors: daf.run.factors.get(i).map(Vec::as_slice),
         })
         .collect();
-    let ground = match &daf.reference {
+    let ground = match &daf.run.reference {
         Foundation::Winkler(w) => GroundJson::Winkler {
             stiffness: w.stiffness,
             viscous_damping: w.viscous_damping,
         },
         Foundation::Soil(_) => GroundJson::Soil {
-            contact_half_width: daf.contact_half_width,
-            layers_per_wavelength: daf.layers_per_wavelength,
-            layers: daf.profile.as_ref().map(|p| layers_json(case, p)),
+            contact_half_width: daf.run.contact_half_width,
+            layers_per_wavelength: daf.run.layers_per_wavelength,
+            layers: daf.profile().map(|p| layers_json(case, p)),
         },
     };
     let (c1, f1, note) = match method_one {
@@ -193,14 +193,14 @@ pub(super) fn summary<'a>(
         dispersion_note: note,
         train: TrainJson {
             description: &daf.train_label,
-            axles: daf.train.axles().len(),
-            length: daf.train.length(),
-            total_load: daf.train.total_load(),
+            axles: daf.spec.train.axles().len(),
+            length: daf.spec.train.length(),
+            total_load: daf.spec.train.total_load(),
         },
         track: (&daf.track.track).into(),
         ground,
         wavenumber_grid: GridJson {
-            automatic: daf.grid_automatic,
+            automatic: daf.run.grid_automatic,
             points: g.n,
             step: g.dk,
             window_length: g.window_length(),
@@ -230,11 +230,11 @@ pub(super) fn report(
         "Semi-analytical model (thesis ch. 5): {} on a {} track, {}",
         daf.train_label,
         daf.track.name,
-        match &daf.reference {
+        match &daf.run.reference {
             Foundation::Winkler(_) => "Winkler bed".to_string(),
             Foundation::Soil(_) => format!(
                 "thin-layer soil ({} layers over a half-space)",
-                daf.profile.as_ref().map_or(0, |p| p.layers().len())
+                daf.profile().map_or(0, |p| p.layers().len())
             ),
         }
     );
@@ -242,7 +242,7 @@ pub(super) fn report(
     let _ = writeln!(
         s,
         "Wavenumber grid ({}): {} points, dk = {:.5} rad/m (window {:.0} m), up to {:.1} rad/m",
-        if daf.grid_automatic {
+        if daf.run.grid_automatic {
             "automatic"
         } else {
             "from the case file"
@@ -280,7 +280,7 @@ pub(super) fn report(
     );
     match method_one {
         Ok(Some((c, f))) => {
-            let how = if daf.profile.is_some() {
+            let how = if daf.profile().is_some() {
                 "Dispersion method (ch. 4) on the same track and soil"
             } else {
                 "Beam on a Winkler bed, closed form"

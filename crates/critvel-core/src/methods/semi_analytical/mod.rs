@@ -45,6 +45,7 @@
 
 pub mod grid;
 mod ray_table;
+pub mod spec;
 
 use num_complex::Complex64 as C64;
 use rayon::prelude::*;
@@ -81,6 +82,15 @@ pub enum SemiAnalyticalError {
         window_length: f64,
         /// Bins 2 k_max / dk that the grid would need (not finite when k_max is not).
         points: f64,
+    },
+    /// An input that breaks a rule with no single number to show (keys that exclude each
+    /// other, a list of the wrong length): `"{key} {rule}"`.
+    #[error("{key} {rule}")]
+    Input {
+        /// The case-file key (`daf.contact_half_width`).
+        key: String,
+        /// What is wrong, as a phrase that follows the key.
+        rule: String,
     },
     /// The rail displacement at a speed is not finite (NaN or infinite: a receptance pole on
     /// the grid, e.g. an undamped track at or above its critical speed, or a failed ground

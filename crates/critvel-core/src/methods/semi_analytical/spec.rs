@@ -1,0 +1,315 @@
+//! A DAF curve described in the terms of the case file (`[daf]`, `[foundation]` or
+//! `[[soil.layers]]`, keys and defaults in `docs/case-files.md`) and every rule that turns it
+//! into the grounds, speeds and wavenumber grid of [`daf_curve`]: [`DafSpec::validate`] gives
+//! a [`DafRun`], [`DafRun::run`] computes the curve. The `critvel daf` command only maps
+//! TOML onto [`DafSpec`]; a library caller gets the same checks. Keys in messages are the
+//! case file's (`daf.speeds[2]`).
+//!
+//! ```
+//! use critvel_core::methods::semi_analytical::spec::{DafSpec, Ground};
+//! use critvel_core::physics::foundation::WinklerFoundation;
+//! use critvel_core::physics::track::{BeamTrack, Track};
+//! use critvel_core::physics::train::Train;
+//!
+//! let spec = DafSpec {
+//!     track: Track::Beam(BeamTrack {
+//!         rail_bending_stiffness: 12.9e6, // N m2
+//!         rail_mass: 610.0,               // kg/m
+//!         foundation_stiffness: 0.0,
+//!     }),
+//!     train: Train::x2000(),
+//!     ground: Ground::Winkler(WinklerFoundation::new(40e6, 1e5)?), // N/m2, N s/m2
+//!     speeds: vec![30.0, 60.0], // m/s
+//!     layers_per_wavelength: None,
+//!     contact_half_width: None,
+//!     window_length: None,
+//!     max_wavenumber: None,
+//!     modulus_factors: Vec::new(),
+//! };
+//! let curve = spec.validate()?.run(&|| {})?;
+//! assert!(curve.daf()[1] > curve.daf()[0]); // closer to the critical speed, 104 m/s
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+
+use super::grid::{automatic_grid, GridOverrides};
+use super::{daf_curve, DafCurve, SemiAnalyticalError, SpeedCase};
+use crate::analytical::winkler_critical_speed;
+use crate::error::{positive, ParameterError};
+use crate::methods::moving_load::WavenumberGrid;
+use crate::physics::foundation::{Foundation, SoilFoundation, WinklerFoundation};
+use crate::physics::soil::thin_layer::ThinLayerSoil;
+use crate::physics::soil::{Layer, Material, Profile};
+use crate::physics::track::Track;
+use crate::physics::train::Train;
+
+/// The ground under the track.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Ground {
+    /// A layered soil (thin-layer Green's functions, eq. 4.3).
+    Soil(Profile),
+    /// A Winkler bed (`[foundation]`).
+    Winkler(WinklerFoundation),
+}
+
+/// One `[[daf.modulus_factors]]` entry: from `from_speed` (m/s) on, until the next entry,
+/// each soil layer's Young's modulus is multiplied by its factor (top first, the half-space
+/// last): the thesis' hand-set reduction above 38.9 m/s at Ledsgård.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ModulusFactors {
+    pub from_speed: f64,
+    pub factors: Vec<f64>,
+}
+
+/// `[daf]` with the track, the train and the ground.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DafSpec {
+    pub track: Track,
+    pub train: Train,
+    pub ground: Ground,
+    /// Train speeds (m/s), at least one, each > 0.
+    pub speeds: Vec<f64>,
+    /// Thin sublayers per wavelength (eq. 5.2), soil only, default 8.
+    pub layers_per_wavelength: Option<f64>,
+    /// Half-width b (m) of the strip through which the track loads the soil (eq. 4.3), soil
+    /// only; default b alpha of a ballasted track, required for the other kinds.
+    pub contact_half_width: Option<f64>,
+    /// Length (m) of the moving-frame window and largest wavenumber (rad/m) of the FFT
+    /// (default: automatic).
+    pub window_length: Option<f64>,
+    pub max_wavenumber: Option<f64>,
+    /// Soil only, in increasing `from_speed`.
+    pub modulus_factors: Vec<ModulusFactors>,
+}
+
+/// A validated DAF curve: the track, the train, the grounds per speed and the grid.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DafRun {
+    pub track: Track,
+    pub train: Train,
+    /// The ground at the original moduli (the quasi-static reference).
+    pub reference: Foundation,
+    /// One entry per speed, with the ground at that speed.
+    pub cases: Vec<SpeedCase>,
+    /// The modulus factors applied at each speed (empty without modulus factors).
+    pub factors: Vec<Vec<f64>>,
+    pub grid: WavenumberGrid,
+    /// Whether the grid was chosen automatically (no override given).
+    pub grid_automatic: bool,
+    /// Contact half-width (m), for a soil.
+    pub contact_half_width: Option<f64>,
+    /// Thin sublayers per wavelength.
+    pub layers_per_wavelength: f64,
+}
+
+impl DafSpec {
+    /// Checks every rule and fills the defaults.
+    pub fn validate(&self) -> Result<DafRun, SemiAnalyticalError> {
+        if self.speeds.is_empty() {
+            return Err(input(
+                "daf.speeds",
+                "is empty: give at least one train speed (m/s)",
+            ));
+        }
+        for (i, &v) in self.speeds.iter().enumerate() {
+            positive(&format!("daf.speeds[{}]", i + 1), v)?;
+        }
+        let per_wavelength = self
+            .layers_per_wavelength
+            .unwrap_or(ThinLayerSoil::DEFAULT_PER_WAVELENGTH);
+        let (reference, contact) = match &self.ground {
+            Ground::Winkler(w) => {
+                self.undamped_critical(w)?;
+                if self.contact_half_width.is_some() {
+                    return Err(input(
+                        "daf.contact_half_width",
+                        "is the width of the strip on a soil; a Winkler bed has none",
+                    ));
+                }
+                if !self.modulus_factors.is_empty() {
+                    return Err(input(
+                        "daf.modulus_factors",
+                        "scales soil layers; a Winkler bed has none",
+                    ));
+                }
+                if let Some(n) = self.layers_per_wavelength {
+                    return Err(input(
+                        "daf.layers_per_wavelength",
+                        format!(
+                            "= {n}: it sets the thin sublayers of a soil; a Winkler bed has none"
+                        ),
+                    ));
+                }
+                (Foundation::Winkler(*w), None)
+            }
+            Ground::Soil(p) => {
+                let b = self.contact_half_width()?;
+                (soil(p, b, per_wavelength)?, Some(b))
+            }
+        };
+        let factor_table = match &self.ground {
+            Ground::Soil(p) => self.factor_table(p)?,
+            Ground::Winkler(_) => Vec::new(),
+        };
+        let mut cases = Vec::with_capacity(self.speeds.len());
+        let mut factors = Vec::new();
+        for &speed in &self.speeds {
+            let applied = factor_table
+                .iter()
+                .rev()
+                .find(|m| m.from_speed <= speed)
+                .map(|m| m.factors.clone());
+            let foundation = match (&applied, &self.ground, contact) {
+                (Some(f), Ground::Soil(p), Some(b)) => soil(&scaled(p, f)?, b, per_wavelength)?,
+                _ => reference.clone(),
+            };
+            if let (false, Ground::Soil(p)) = (factor_table.is_empty(), &self.ground) {
+                factors.push(applied.unwrap_or_else(|| vec![1.0; p.layers().len() + 1]));
+            }
+            cases.push(SpeedCase { speed, foundation });
+        }
+        let overrides = GridOverrides {
+            window_length: self.window_length,
+            max_wavenumber: self.max_wavenumber,
+        };
+        let grid = automatic_grid(&self.train, &self.track, &reference, overrides).map_err(
+            |e| match e {
+                SemiAnalyticalError::Parameter(p) => {
+                    SemiAnalyticalError::Parameter(p.within("daf"))
+                }
+                other => other,
+            },
+        )?;
+        Ok(DafRun {
+            track: self.track.clone(),
+            train: self.train.clone(),
+            reference,
+            cases,
+            factors,
+            grid,
+            grid_automatic: overrides == GridOverrides::default(),
+            contact_half_width: contact,
+            layers_per_wavelength: per_wavelength,
+        })
+    }
+
+    /// A bare beam on an undamped Winkler bed has real poles at and above its critical speed
+    /// sqrt(2 sqrt(k EI) / m): no steady response exists there, and the FFT would return
+    /// numbers that depend on where its bins fall. Such speeds are errors.
+    fn undamped_critical(&self, w: &WinklerFoundation) -> Result<(), SemiAnalyticalError> {
+        let Track::Beam(b) = &self.track else {
+            return Ok(());
+        };
+        if w.viscous_damping > 0.0 {
+            return Ok(());
+        }
+        let c_cr = winkler_critical_speed(
+            w.stiffness + b.foundation_stiffness,
+            b.rail_bending_stiffness,
+            b.rail_mass,
+        );
+        if let Some((i, &v)) = self
+            .speeds
+            .iter()
+            .enumerate()
+            .find(|(_, &v)| v >= 0.999 * c_cr)
+        {
+            return Err(input(
+                format!("daf.speeds[{}]", i + 1),
+                format!("= {v} m/s: an undamped beam on a Winkler bed has no steady response at or above its critical speed {c_cr:.2} m/s; give foundation.viscous_damping > 0 or lower speeds"),
+            ));
+        }
+        Ok(())
+    }
+
+    /// The strip half-width: given, else the ballast's effective half-width b alpha
+    /// (ballasted); a slab or a bare beam on a soil needs it given.
+    fn contact_half_width(&self) -> Result<f64, SemiAnalyticalError> {
+        if let Some(b) = self.contact_half_width {
+            return Ok(positive("daf.contact_half_width", b)?);
+        }
+        match &self.track {
+            Track::Ballasted(t) => Ok(t.half_width * t.ballast_alpha),
+            Track::Slab(_) | Track::Beam(_) => Err(input(
+                "daf.contact_half_width",
+                "is missing: give the half-width (m) of the strip through which the track loads the soil (for a slab, usually track.half_width)",
+            )),
+        }
+    }
+
+    /// The modulus factors checked: one per soil layer and the half-space, each > 0, the
+    /// entries in increasing speed.
+    fn factor_table(&self, p: &Profile) -> Result<Vec<ModulusFactors>, SemiAnalyticalError> {
+        let n = p.layers().len() + 1;
+        let mut previous: Option<f64> = None;
+        for (i, e) in self.modulus_factors.iter().enumerate() {
+            let key = format!("daf.modulus_factors[{}]", i + 1);
+            let from = positive(&format!("{key}.from_speed"), e.from_speed)?;
+            if e.factors.len() != n {
+                return Err(input(
+                    format!("{key}.factors"),
+                    format!(
+                        "has {} values: give one per soil layer, the half-space included ({n})",
+                        e.factors.len()
+                    ),
+                ));
+            }
+            for (j, &f) in e.factors.iter().enumerate() {
+                positive(&format!("{key}.factors[{}]", j + 1), f)?;
+            }
+            if let Some(prev) = previous.filter(|&prev| from <= prev) {
+                return Err(input(
+                    format!("{key}.from_speed"),
+                    format!("= {from} m/s: entries must be in increasing speed (the previous one starts at {prev} m/s)"),
+                ));
+            }
+            previous = Some(from);
+        }
+        Ok(self.modulus_factors.clone())
+    }
+}
+
+impl DafRun {
+    /// The DAF curve, `progress` called after each speed.
+    pub fn run(&self, progress: &(dyn Fn() + Sync)) -> Result<DafCurve, SemiAnalyticalError> {
+        daf_curve(
+            &self.track,
+            &self.train,
+            &self.reference,
+            &self.cases,
+            self.grid,
+            progress,
+        )
+    }
+}
+
+fn input(key: impl Into<String>, rule: impl Into<String>) -> SemiAnalyticalError {
+    SemiAnalyticalError::Input {
+        key: key.into(),
+        rule: rule.into(),
+    }
+}
+
+/// The thin-layer ground of `profile` under a strip of half-width `b` (m).
+fn soil(profile: &Profile, b: f64, per_wavelength: f64) -> Result<Foundation, ParameterError> {
+    let tls = ThinLayerSoil::new(profile, per_wavelength).map_err(|e| e.within("daf"))?;
+    let s = SoilFoundation::new(tls, b).map_err(|e| e.within("daf"))?;
+    Ok(Foundation::Soil(s))
+}
+
+/// The profile with each material's Young's modulus multiplied by its factor.
+fn scaled(p: &Profile, factors: &[f64]) -> Result<Profile, ParameterError> {
+    let scale = |m: &Material, f: f64| {
+        Material::new(m.youngs_modulus * f, m.poisson_ratio, m.density, m.damping)
+            .map_err(|e| e.within("daf.modulus_factors"))
+    };
+    let layers = p
+        .layers()
+        .iter()
+        .zip(factors)
+        .map(|(l, &f)| Layer::new(l.thickness, scale(&l.material, f)?))
+        .collect::<Result<Vec<_>, _>>()?;
+    Ok(Profile::new(
+        layers,
+        scale(p.half_space_material(), factors[factors.len() - 1])?,
+    ))
+}
