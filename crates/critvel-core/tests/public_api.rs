@@ -4,6 +4,8 @@
 //! method on a Winkler beam (closed form 1 / sqrt(1 - a^2)) and a short 3D passage built from
 //! a `FemSpec` (the same rules the `critvel fem` command applies).
 
+mod common;
+
 use critvel_core::analytical::{winkler_critical_speed, winkler_undamped_daf};
 use critvel_core::methods::dispersion::{critical_speed, linear_grid, DispersionOptions};
 use critvel_core::methods::fem::receivers::Receiver;
@@ -15,8 +17,7 @@ use critvel_core::methods::fem::FemError;
 use critvel_core::methods::semi_analytical::grid::{automatic_grid, GridOverrides};
 use critvel_core::methods::semi_analytical::{daf_curve, SpeedCase};
 use critvel_core::physics::foundation::{Foundation, WinklerFoundation};
-use critvel_core::physics::soil::{Layer, Material, Profile};
-use critvel_core::physics::track::{BallastedTrack, BeamTrack, Track};
+use critvel_core::physics::track::{BeamTrack, Track};
 use critvel_core::physics::train::{Axle, Train};
 
 fn one_axle(load: f64) -> Train {
@@ -29,29 +30,8 @@ fn one_axle(load: f64) -> Train {
 
 #[test]
 fn critical_speed_of_profile_3() {
-    let m = |e: f64, nu: f64| Material::new(e, nu, 2000.0, 0.0).unwrap();
-    let profile = Profile::new(
-        vec![
-            Layer::new(2.0, m(30e6, 0.35)).unwrap(),
-            Layer::new(4.0, m(40e6, 0.35)).unwrap(),
-        ],
-        m(75e6, 0.40),
-    );
-    // Thesis Table 4.1.
-    let track = Track::Ballasted(BallastedTrack {
-        rail_bending_stiffness: 12.9e6,
-        rail_mass: 120.0,
-        railpad_stiffness: 5e8,
-        railpad_damping: 0.25e6,
-        sleeper_mass: 490.0,
-        ballast_height: 0.35,
-        ballast_youngs_modulus: 130e6,
-        ballast_density: 1700.0,
-        half_width: 1.25,
-        ballast_alpha: 0.5,
-        foundation_stiffness: 0.0,
-        ballast_damping: 0.0,
-    });
+    let profile = common::profile3();
+    let track = common::table41_ballasted();
     let r = critical_speed(
         &profile,
         &track,

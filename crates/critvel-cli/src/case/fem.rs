@@ -8,86 +8,44 @@ use critvel_core::methods::fem::receivers::Receiver;
 use critvel_core::methods::fem::sleepers::SleeperKind;
 use critvel_core::methods::fem::spec::{
     Damping, FemLayer, FemRegion, FemRun, FemSpec, MaterialSpec, MeshKeys, OutputKeys, RailKeys,
-    RailpadKeys, SleeperKeys, VehicleKeys, VehiclePreset, VEHICLE_PRESETS,
+    RailpadKeys, SleeperKeys, VehicleKeys,
 };
 use critvel_core::methods::fem::{Face, StiffnessDamping};
 use serde::{Deserialize, Serialize};
 
 use super::{daf::train, Case};
 
-/// `[fem]`.
+/// `[fem]` as written; each key is the field of the same name of [`FemSpec`], which documents
+/// its meaning, units and default (and docs/case-files.md).
 #[derive(Debug, Clone, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct FemSection {
-    /// Train speed (m/s).
     pub speed: f64,
-    /// Simulated time (s); default: until the end of the train has left the model.
     pub duration: Option<f64>,
-    /// Position of the front of the train at t = 0 (m along the model), default 0.
     pub start: Option<f64>,
-    /// Length (m) over which each load grows after entering and falls before leaving, default
-    /// 5 m (at most a fifth of the model).
     pub lead_in: Option<f64>,
-    /// Safety factor on the stable steps, (0, 1], default 0.9.
     pub safety: Option<f64>,
-    /// Rail substeps per soil step (default: as few as the rail's stable step allows).
     pub substeps: Option<usize>,
-    /// The soil's time step by hand (s); must not exceed the stable step.
     pub time_step: Option<f64>,
-    /// "full" (C = alpha M + beta K, eq. 6.7, default) or "shear" (beta on the shear part).
     pub stiffness_damping: Option<String>,
-    /// The two frequencies (Hz) of eq. 6.8-6.9 for layers given a `damping` ratio, default
-    /// [5, 20] (the thesis).
     pub damping_frequencies: Option<Vec<f64>>,
-    /// "fixed" (the thesis, default) or "absorbing".
     pub base: Option<String>,
-    /// The ends and the far side: "absorbing" (Lysmer dashpots, default) or "fixed".
     pub sides: Option<String>,
-    /// Highest frequency (Hz) the mesh must resolve, default 10.
     pub max_frequency: Option<f64>,
-    /// Elements per shear wavelength at `max_frequency`, default 6.
     pub elements_per_wavelength: Option<f64>,
-    /// Receiver samples every this many soil steps, default 1.
     pub record_every: Option<usize>,
-    /// Also compute the static state under self-weight (gravity preload), default false.
     pub gravity: Option<bool>,
-    pub mesh: MeshSection,
-    /// Meshed layers, top (the ballast) to the base.
+    pub mesh: MeshKeys,
     pub layers: Vec<FemLayerEntry>,
-    /// Box regions with their own material or void.
     pub regions: Option<Vec<RegionEntry>>,
-    /// Default: one rail of `[track]`.
     #[serde(default)]
-    pub rail: RailSection,
-    /// Default: the railpads of `[track]` under one rail.
+    pub rail: RailKeys,
     #[serde(default)]
-    pub railpads: RailpadSection,
+    pub railpads: RailpadKeys,
     pub sleepers: Option<SleeperSection>,
-    /// Quarter-car vehicles per wheel instead of moving constant loads.
-    pub vehicles: Option<VehicleSection>,
+    pub vehicles: Option<VehicleKeys>,
     pub receivers: Option<Vec<ReceiverEntry>>,
     pub output: Option<OutputSection>,
-}
-
-/// `[fem.mesh]`.
-#[derive(Debug, Clone, Deserialize, Serialize)]
-#[serde(deny_unknown_fields)]
-pub struct MeshSection {
-    /// Model length along the track (m).
-    pub length: f64,
-    /// Half width from the track centre (m).
-    pub width: f64,
-    /// Element size along the track (m), all depths.
-    pub x_element: f64,
-    /// Element size across (m) over `fine_width`.
-    pub y_element: f64,
-    /// Width from the centre (m) meshed with `y_element`, default 3.
-    pub fine_width: Option<f64>,
-    /// Largest element across (m) in the graded far field, default the largest layer
-    /// `element_size`.
-    pub y_element_max: Option<f64>,
-    /// Geometric growth of the element size with depth and width, default 1.2.
-    pub stretch: Option<f64>,
 }
 
 /// A material: elastic constants and damping (a ratio, or Rayleigh alpha and beta).
@@ -134,71 +92,15 @@ pub struct RegionEntry {
     pub material: MaterialKeys,
 }
 
-/// `[fem.rail]`: one rail (the half model).
-#[derive(Debug, Clone, Default, Deserialize, Serialize)]
-#[serde(deny_unknown_fields)]
-pub struct RailSection {
-    /// EI of one rail (N m2), default half of `[track]`'s.
-    pub bending_stiffness: Option<f64>,
-    /// kg/m, one rail, default half of `[track]`'s.
-    pub mass: Option<f64>,
-    /// Rail element length (m), default `mesh.x_element`.
-    pub element_length: Option<f64>,
-    /// Distance from the track centre (m), default 0.75.
-    pub y: Option<f64>,
-}
-
-/// `[fem.railpads]`.
-#[derive(Debug, Clone, Default, Deserialize, Serialize)]
-#[serde(deny_unknown_fields)]
-pub struct RailpadSection {
-    /// N/m per pad, default `[track]`'s k_p over half a spacing.
-    pub stiffness: Option<f64>,
-    /// N s/m per pad, default `[track]`'s c_p over half a spacing, else 0.
-    pub damping: Option<f64>,
-    /// Sleeper spacing (m), default 0.6.
-    pub spacing: Option<f64>,
-    /// Position of the first pad (m), default half the spacing.
-    pub first: Option<f64>,
-}
-
-/// `[fem.sleepers]`.
+/// `[fem.sleepers]`: [`SleeperKeys`] (`kind` "embedded", the default, or "flexible").
 #[derive(Debug, Clone, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct SleeperSection {
-    /// "embedded" (rigid bodies in the ballast, the default) or "flexible" (a massive
-    /// footprint on the ballast top, the semi-analytical model's assumption).
     pub kind: Option<String>,
-    /// Along the track (m).
     pub width: f64,
-    /// From the track centre (m).
     pub half_length: f64,
-    /// m, embedded from the top of the ballast (embedded sleepers only).
     pub height: Option<f64>,
-    /// kg, the whole sleeper, default a ballasted `[track]`'s sleeper_mass over one spacing.
     pub mass: Option<f64>,
-}
-
-/// `[fem.vehicles]`: a quarter car per wheel (eq. 6.17), its body mass the rest of the
-/// wheel's load from `[train]`. A preset gives documented approximations; the other keys
-/// override them (all per wheel).
-#[derive(Debug, Clone, Deserialize, Serialize)]
-#[serde(deny_unknown_fields)]
-pub struct VehicleSection {
-    /// "x2000" or "alfa-pendular".
-    pub preset: Option<String>,
-    /// kg: a quarter of a bogie frame (m_b / 4).
-    pub bogie_mass: Option<f64>,
-    /// kg: half a wheelset (the unsprung mass of one wheel).
-    pub wheel_mass: Option<f64>,
-    /// N/m and N s/m between the wheel and the bogie.
-    pub primary_stiffness: Option<f64>,
-    pub primary_damping: Option<f64>,
-    /// N/m and N s/m between the bogie and the car body.
-    pub secondary_stiffness: Option<f64>,
-    pub secondary_damping: Option<f64>,
-    /// Hertz constant K_H (N/m^1.5) of F = K_H d^1.5 (eq. 6.18), default 1e9.
-    pub hertz: Option<f64>,
 }
 
 /// One `[[fem.receivers]]` entry.
@@ -215,16 +117,12 @@ pub struct ReceiverEntry {
     pub z: Option<f64>,
 }
 
-/// `[fem.output]`.
+/// `[fem.output]`: [`OutputKeys`].
 #[derive(Debug, Clone, Default, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct OutputSection {
-    /// A ground-surface VTU snapshot every this many soil steps (0 or absent: none).
     pub surface_every: Option<usize>,
-    /// Times (s) of whole-volume VTU snapshots.
     pub volume_times: Option<Vec<f64>>,
-    /// Time (s) of the ground-surface contour picture (the Mach cone); default: when the
-    /// front of the train reaches three quarters of the model (within the run).
     pub contour_time: Option<f64>,
 }
 
@@ -395,25 +293,6 @@ pub fn fem_case(case: &Case) -> Result<FemCase> {
             mass: s.mass,
         }),
     };
-    let vehicles = match &f.vehicles {
-        None => None,
-        Some(v) => {
-            let presets: Vec<(&str, Option<VehiclePreset>)> = VEHICLE_PRESETS
-                .iter()
-                .map(|&(n, p, _)| (n, Some(p)))
-                .collect();
-            Some(VehicleKeys {
-                preset: choice("fem.vehicles.preset", v.preset.as_deref(), None, &presets)?,
-                bogie_mass: v.bogie_mass,
-                wheel_mass: v.wheel_mass,
-                primary_stiffness: v.primary_stiffness,
-                primary_damping: v.primary_damping,
-                secondary_stiffness: v.secondary_stiffness,
-                secondary_damping: v.secondary_damping,
-                hertz: v.hertz,
-            })
-        }
-    };
     let receivers = match &f.receivers {
         None => None,
         Some(entries) => Some(
@@ -425,7 +304,6 @@ pub fn fem_case(case: &Case) -> Result<FemCase> {
         ),
     };
     let out = f.output.clone().unwrap_or_default();
-    let m = &f.mesh;
     let spec = FemSpec {
         speed: f.speed,
         duration: f.duration,
@@ -460,35 +338,17 @@ pub fn fem_case(case: &Case) -> Result<FemCase> {
         elements_per_wavelength: f.elements_per_wavelength,
         record_every: f.record_every,
         gravity: f.gravity.unwrap_or(false),
-        mesh: MeshKeys {
-            length: m.length,
-            width: m.width,
-            x_element: m.x_element,
-            y_element: m.y_element,
-            fine_width: m.fine_width,
-            y_element_max: m.y_element_max,
-            stretch: m.stretch,
-        },
+        mesh: f.mesh,
         layers,
         regions,
         track: match case.tracks.as_slice() {
             [one] => Some(one.track.clone()),
             _ => None,
         },
-        rail: RailKeys {
-            bending_stiffness: f.rail.bending_stiffness,
-            mass: f.rail.mass,
-            element_length: f.rail.element_length,
-            y: f.rail.y,
-        },
-        railpads: RailpadKeys {
-            stiffness: f.railpads.stiffness,
-            damping: f.railpads.damping,
-            spacing: f.railpads.spacing,
-            first: f.railpads.first,
-        },
+        rail: f.rail,
+        railpads: f.railpads,
         sleepers,
-        vehicles,
+        vehicles: f.vehicles,
         receivers,
         output: OutputKeys {
             surface_every: out.surface_every,

@@ -111,7 +111,8 @@ pub struct FemSpec {
 }
 
 /// `[fem.mesh]`.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Deserialize, serde::Serialize)]
+#[serde(deny_unknown_fields)]
 pub struct MeshKeys {
     /// Model length along the track (m).
     pub length: f64,

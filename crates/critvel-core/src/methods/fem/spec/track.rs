@@ -14,7 +14,8 @@ use crate::physics::track::Track;
 use super::FemSpec;
 
 /// `[fem.rail]`: one rail (the half model).
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Deserialize, serde::Serialize)]
+#[serde(deny_unknown_fields)]
 pub struct RailKeys {
     /// EI of one rail (N m2); default half the `track`'s EI_r (both rails).
     pub bending_stiffness: Option<f64>,
@@ -40,7 +41,8 @@ impl RailKeys {
 }
 
 /// `[fem.railpads]`.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Deserialize, serde::Serialize)]
+#[serde(deny_unknown_fields)]
 pub struct RailpadKeys {
     /// N/m per pad; default from the `track`: k_p s / 2 (its k_p is per metre under both
     /// rails, s the spacing).
@@ -81,10 +83,12 @@ pub struct SleeperKeys {
     pub mass: Option<f64>,
 }
 
-/// The presets of `[fem.vehicles]`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+/// The presets of `[fem.vehicles]`, by the names of [`VEHICLE_PRESETS`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Deserialize, serde::Serialize)]
 pub enum VehiclePreset {
+    #[serde(rename = "x2000")]
     X2000,
+    #[serde(rename = "alfa-pendular")]
     AlfaPendular,
 }
 
@@ -108,14 +112,6 @@ pub const VEHICLE_PRESETS: [(&str, VehiclePreset, [f64; 6]); 2] = [
 ];
 
 impl VehiclePreset {
-    /// The preset of `name` (`x2000`, `alfa-pendular`).
-    pub fn named(name: &str) -> Option<Self> {
-        VEHICLE_PRESETS
-            .iter()
-            .find(|(n, _, _)| *n == name)
-            .map(|&(_, p, _)| p)
-    }
-
     /// [bogie mass, wheel mass (kg), primary stiffness (N/m) and damping (N s/m), secondary
     /// stiffness and damping], per wheel.
     pub fn values(self) -> [f64; 6] {
@@ -129,7 +125,8 @@ impl VehiclePreset {
 
 /// `[fem.vehicles]`: a quarter car per wheel (eq. 6.17), its body mass the rest of the
 /// wheel's load. A preset gives the values the other keys do not (all per wheel).
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Deserialize, serde::Serialize)]
+#[serde(deny_unknown_fields)]
 pub struct VehicleKeys {
     pub preset: Option<VehiclePreset>,
     /// kg: a quarter of a bogie frame (m_b / 4).
