@@ -8,7 +8,7 @@
 //! Supports: a distributed Winkler bed of stiffness k and viscous damping c (N/m and N s/m per
 //! m), lumped to k h and c h per node, for the beam-on-elastic-foundation check; the coupled
 //! model attaches railpads to sleepers instead (their springs enter the stable step through
-//! [`RailBeam::support_nodes`]). Moving point loads are distributed to
+//! `RailBeam::support_nodes`). Moving point loads are distributed to
 //! the nodes of the element they stand on by the Hermite shape functions.
 
 use crate::error::{non_negative, positive, ParameterError};
@@ -94,7 +94,7 @@ impl RailBeam {
     /// some nodes (railpads, a wheel's linearised Hertz contact), on the lagged velocity: the
     /// element bound W = omega_beam^2 + k / (m h) with the damping rate c / (m h) in eq. 6.5;
     /// the step becomes `safety` times it.
-    pub fn support_nodes(&mut self, stiffness: f64, damping: f64, safety: f64) {
+    pub(crate) fn support_nodes(&mut self, stiffness: f64, damping: f64, safety: f64) {
         let w2 = self.max_frequency().powi(2) + stiffness / (self.mass * self.h);
         let w = w2.sqrt();
         let xi = damping / (self.mass * self.h) / (2.0 * w);
@@ -248,7 +248,7 @@ impl RailBeam {
     }
 
     /// One step under point loads and nodal forces `nodal` (node, force N, downward positive).
-    pub fn step_with(&mut self, loads: &[(f64, f64)], nodal: &[(usize, f64)]) {
+    pub(crate) fn step_with(&mut self, loads: &[(f64, f64)], nodal: &[(usize, f64)]) {
         let n = self.w.len();
         let mut fw = std::mem::take(&mut self.fw);
         let mut ft = std::mem::take(&mut self.ft);

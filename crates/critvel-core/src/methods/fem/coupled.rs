@@ -46,7 +46,7 @@ impl PadSupport {
     /// The z DOFs (3 n + 2) and weights through which a force acts on the support and its
     /// mean displacement is read: a body's first node (its nodes move together, its force is
     /// their sum) or the footprint's nodes.
-    pub fn dofs(&self, soil: &Explicit) -> Vec<(usize, f64)> {
+    pub(crate) fn dofs(&self, soil: &Explicit) -> Vec<(usize, f64)> {
         match self {
             PadSupport::Body(b) => vec![(3 * soil.body_nodes(*b)[0] + 2, 1.0)],
             PadSupport::Footprint(nodes) => nodes.iter().map(|&(n, w)| (3 * n + 2, w)).collect(),
@@ -222,7 +222,7 @@ impl CoupledTrack {
 
     /// The soil's step limit: its current step (the railpads are integrated with the rail's
     /// step, not the soil's).
-    pub fn soil_step_limit(soil: &Explicit) -> f64 {
+    pub(crate) fn soil_step_limit(soil: &Explicit) -> f64 {
         soil.time_step()
     }
 

@@ -172,7 +172,7 @@ impl BoxElement {
     /// bound of the whole mesh's is the largest element's, so the stable step of eq. 6.4 is
     /// 2 / omega_max); with `lambda_off` = lambda the shear part that
     /// `StiffnessDamping::Shear` damps.
-    pub fn max_eigenvalue(&self, mu: f64, lambda_off: f64, rho: f64) -> f64 {
+    pub(crate) fn max_eigenvalue(&self, mu: f64, lambda_off: f64, rho: f64) -> f64 {
         let m = rho * self.volume / 8.0;
         let apply = |v: &[f64; 24], f: &mut [f64; 24]| {
             self.force(mu, v, f);
