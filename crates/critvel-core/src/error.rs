@@ -35,7 +35,29 @@ impl ParameterError {
 
 impl fmt::Display for ParameterError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "{} = {}: {}", self.name, self.value, self.requirement)
+        write!(
+            f,
+            "{} = {}: {}",
+            self.name,
+            Short(self.value),
+            self.requirement
+        )
+    }
+}
+
+/// A number as a user reads it: as written for ordinary magnitudes (`0.35`, `-20000000`),
+/// in scientific form below 1e-4 and from 1e15 on (`1e-300`, not three hundred digits).
+#[derive(Debug, Clone, Copy)]
+pub struct Short(pub f64);
+
+impl fmt::Display for Short {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let v = self.0;
+        if v.is_finite() && v != 0.0 && !(1e-4..1e15).contains(&v.abs()) {
+            write!(f, "{v:e}")
+        } else {
+            write!(f, "{v}")
+        }
     }
 }
 
@@ -64,5 +86,22 @@ pub fn non_negative(name: &str, value: f64) -> Result<f64, ParameterError> {
             value,
             "must be a finite number >= 0",
         ))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn numbers_in_messages_are_short() {
+        let shown = |v: f64| ParameterError::new("k", v, "r").to_string();
+        assert_eq!(shown(0.35), "k = 0.35: r");
+        assert_eq!(shown(-20e6), "k = -20000000: r");
+        assert_eq!(shown(1e-300), "k = 1e-300: r");
+        assert_eq!(shown(5e-324), "k = 5e-324: r");
+        assert_eq!(shown(1e300), "k = 1e300: r");
+        assert_eq!(shown(f64::NAN), "k = NaN: r");
+        assert_eq!(shown(0.0), "k = 0: r");
     }
 }

@@ -17,7 +17,7 @@
 //! element edges (a sleeper of 0.2 m on 0.2 m elements), across they are nodes.
 
 use super::grid::{Axis, Grid};
-use crate::error::{positive, ParameterError};
+use crate::error::{positive, ParameterError, Short};
 
 /// One layer, top to bottom.
 #[derive(Debug, Clone, PartialEq)]
@@ -63,6 +63,62 @@ pub struct MeshSpec {
     pub regions: Vec<Region>,
 }
 
+/// The most elements along one axis.
+pub const MAX_PER_AXIS: f64 = 1e5;
+
+/// The most elements of a model (about 150 bytes each in the solver: about 3 GB).
+pub const MAX_ELEMENTS: usize = 20_000_000;
+
+/// Bounds on the element counts of the three axes before any is built: at most
+/// [`MAX_PER_AXIS`] each (an element size of 1e-300 m would otherwise exhaust the memory),
+/// and `y_element` within the width.
+fn check_axis_sizes(spec: &MeshSpec, along: f64) -> Result<(), ParameterError> {
+    let too_many = |key: &str, value: f64, count: f64, what: &str| {
+        ParameterError::new(
+            key,
+            value,
+            format!("gives {count:.3e} elements {what}, more than {MAX_PER_AXIS:.0}: use larger elements"),
+        )
+    };
+    if along > MAX_PER_AXIS {
+        return Err(too_many(
+            "x_element",
+            spec.x_element,
+            along,
+            "along the track",
+        ));
+    }
+    if spec.y_element > spec.width {
+        return Err(ParameterError::new(
+            "y_element",
+            spec.y_element,
+            format!("must not exceed the width {} m", Short(spec.width)),
+        ));
+    }
+    let across = spec.width / spec.y_element;
+    if across > MAX_PER_AXIS {
+        return Err(too_many("y_element", spec.y_element, across, "across"));
+    }
+    // In depth an element is at least the smallest element size of its layer and those above.
+    let (mut smallest, mut deep) = (f64::INFINITY, 0.0);
+    for (i, l) in spec.layers.iter().enumerate() {
+        let loc = format!("layers[{}]", i + 1);
+        positive("thickness", l.thickness).map_err(|e| e.within(&loc))?;
+        positive("element_size", l.element_size).map_err(|e| e.within(&loc))?;
+        smallest = smallest.min(l.element_size);
+        deep += l.thickness / smallest;
+        if deep > MAX_PER_AXIS {
+            return Err(too_many(
+                &format!("{loc}.element_size"),
+                l.element_size,
+                deep,
+                "in depth",
+            ));
+        }
+    }
+    Ok(())
+}
+
 /// The grid and each element's material.
 pub fn build(spec: &MeshSpec) -> Result<(Grid, Vec<u16>), ParameterError> {
     positive("length", spec.length)?;
@@ -87,11 +143,25 @@ pub fn build(spec: &MeshSpec) -> Result<(Grid, Vec<u16>), ParameterError> {
             ),
         ));
     }
+    check_axis_sizes(spec, along)?;
     let nx = along.round().max(1.0) as usize;
     let x = Axis::uniform(0.0, spec.length, nx)?;
     let y = across(spec)?;
     let z = depth(spec)?;
     let grid = Grid { x, y, z };
+    let elements = grid.element_count();
+    if elements > MAX_ELEMENTS {
+        return Err(ParameterError::new(
+            "x_element",
+            spec.x_element,
+            format!(
+                "with the other element sizes gives {elements} elements ({} along, {} across, {} deep), more than {MAX_ELEMENTS} (about 3 GB): use larger elements or a smaller model",
+                grid.x.elements(),
+                grid.y.elements(),
+                grid.z.elements()
+            ),
+        ));
+    }
     check_regions(spec, &grid)?;
     let [ex, ey, ez] = grid.shape();
     let mut material = vec![0u16; grid.element_count()];
@@ -356,5 +426,34 @@ mod tests {
             panic!("a region outside the mesh must be an error")
         };
         assert!(e.requirement.contains("inside the mesh"), "{e}");
+    }
+
+    /// Element sizes that would exhaust the memory or a width below the element are refused
+    /// before any axis is built (found by fuzzing: 1e-300 m elements along the track asked
+    /// for 3e301 nodes; a 12 micrometre width made the fine part's clamp panic).
+    #[test]
+    fn absurd_sizes_are_refused_before_allocating() {
+        let name_of = |s: MeshSpec| build(&s).unwrap_err().name;
+        let mut s = ledsgard_like();
+        s.x_element = 1e-300;
+        assert_eq!(name_of(s), "x_element");
+        let mut s = ledsgard_like();
+        s.width = 1.2e-5;
+        assert_eq!(name_of(s), "y_element");
+        let mut s = ledsgard_like();
+        s.layers[0].element_size = 1e-9;
+        assert_eq!(name_of(s), "layers[1].element_size");
+        // 60 000 x 100 x ~40 elements: each axis within bounds, the product not.
+        let mut s = ledsgard_like();
+        s.length = 12_000.0;
+        s.width = 20.0;
+        s.y_element = 0.2;
+        s.fine_width = 20.0;
+        let e = build(&s).unwrap_err();
+        assert!(e.requirement.contains("elements"), "{e}");
+        assert!(
+            e.to_string().starts_with("x_element = 0.2: "),
+            "short numbers in the message: {e}"
+        );
     }
 }
