@@ -195,7 +195,7 @@ impl Contour<'_> {
     where
         DB::ErrorType: 'static,
     {
-        let err = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
+        let err = super::plot::drawing_error::<DB::ErrorType>;
         root.fill(&WHITE).map_err(err)?;
         let vmax = self.limit();
         let ((x0, x1), (y0, y1)) = self.range();

@@ -22,6 +22,48 @@ pub(crate) fn register_font() {
     });
 }
 
+/// A drawing error as a sentence for the user. plotters-bitmap writes its errors' Debug form
+/// as their Display (`IOError(Os { code: 28, kind: StorageFull, message: "No space left on
+/// device" })`): such a form is reduced to the message of the I/O error it holds.
+pub(crate) fn drawing_error<E: std::error::Error + Send + Sync>(
+    e: DrawingAreaErrorKind<E>,
+) -> String {
+    // plotters does not export the inner error kind: its Display is "backend error: Drawing
+    // backend error: <the backend's error>".
+    let text = e.to_string();
+    match text
+        .strip_prefix("backend error: ")
+        .and_then(|t| t.strip_prefix("Drawing backend error: "))
+    {
+        Some(backend) => backend_message(backend),
+        None => text,
+    }
+}
+
+/// A backend error's text, without a Debug dump (see [`drawing_error`]).
+fn backend_message(text: &str) -> String {
+    let debug_form = ["IOError(", "ImageError(", "GifEncodingError("]
+        .iter()
+        .any(|p| text.starts_with(p))
+        || text == "InvalidBuffer";
+    if !debug_form {
+        return text.to_string();
+    }
+    if let Some(i) = text.find("message: \"") {
+        let message = &text[i + "message: \"".len()..];
+        if let Some(j) = message.find('"') {
+            return message[..j].to_string();
+        }
+    }
+    if text == "InvalidBuffer" {
+        "invalid image buffer".to_string()
+    } else if text.starts_with("IOError(") {
+        "input/output error".to_string()
+    } else {
+        "cannot encode the image".to_string()
+    }
+}
+
 /// One curve: points (x, y) with `None` gaps (drawn as breaks), a legend label and a style.
 pub struct Curve {
     pub label: String,
@@ -99,7 +141,7 @@ impl LineChart {
     where
         DB::ErrorType: 'static,
     {
-        let err = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
+        let err = drawing_error::<DB::ErrorType>;
         root.fill(&WHITE).map_err(err)?;
         let mut chart = ChartBuilder::on(&root)
             .caption(&self.title, (FONT, 30))
@@ -229,4 +271,19 @@ fn runs(points: &[(f64, Option<f64>)], ymin: f64, ymax: f64) -> Vec<Vec<(f64, f6
         out.push(cur);
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_bitmap_io_error_reads_as_its_message_not_a_debug_dump() {
+        let dump = format!("IOError({:?})", std::io::Error::from_raw_os_error(28));
+        assert!(dump.contains("StorageFull"), "{dump}");
+        assert_eq!(backend_message(&dump), "No space left on device");
+        assert_eq!(backend_message("InvalidBuffer"), "invalid image buffer");
+        let plain = "No space left on device (os error 28)";
+        assert_eq!(backend_message(plain), plain);
+    }
 }
