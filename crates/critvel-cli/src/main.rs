@@ -17,6 +17,10 @@ use std::process::ExitCode;
 
 use clap::{Args, Parser, Subcommand};
 
+use output::finite::NumericalFailure;
+use output::out_dir::OutDir;
+use output::{eprint_line, StdoutClosed};
+
 /// Critical velocity of high-speed railway lines: how fast a train may run over a given track and
 /// ground before the ground "breaks the sound barrier".
 ///
@@ -121,37 +125,50 @@ fn out_dir(args: &CommonArgs) -> PathBuf {
     })
 }
 
+/// The output folder of a run of `case`: checked (it may be replaced as a whole, and holds
+/// none of the run's inputs) before anything is computed or written.
+fn prepare(args: &CommonArgs, case: &case::Case) -> anyhow::Result<OutDir> {
+    OutDir::prepare(&out_dir(args), &case.input_files(&args.case))
+}
+
 fn run(cli: Cli) -> anyhow::Result<ExitCode> {
     match cli.command {
         Command::Speed(args) => {
             let case = case::Case::load(&args.case)?;
-            let outcome = commands::speed::run(&args.case, &case, &out_dir(&args), args.json)?;
+            let out = prepare(&args, &case)?;
+            let outcome = commands::speed::run(&args.case, &case, out, args.json)?;
             Ok(match outcome {
                 commands::speed::Outcome::Found => ExitCode::SUCCESS,
                 commands::speed::Outcome::NoCrossing => {
-                    eprintln!("critvel: no critical speed found (see the message above / in summary.json)");
+                    eprint_line(
+                        "critvel: no critical speed found (see the message above / in summary.json)",
+                    );
                     ExitCode::from(3)
                 }
             })
         }
         Command::Study(args) => {
             let case = case::Case::load(&args.case)?;
-            commands::study::run(&args.case, &case, &out_dir(&args), args.json)?;
+            let out = prepare(&args, &case)?;
+            commands::study::run(&args.case, &case, out, args.json)?;
             Ok(ExitCode::SUCCESS)
         }
         Command::Daf(args) => {
             let case = case::Case::load(&args.case)?;
-            commands::daf::run(&args.case, &case, &out_dir(&args), args.json)?;
+            let out = prepare(&args, &case)?;
+            commands::daf::run(&args.case, &case, out, args.json)?;
             Ok(ExitCode::SUCCESS)
         }
         Command::Fem(args) => {
             let case = case::Case::load(&args.case)?;
-            commands::fem::run(&args.case, &case, &out_dir(&args), args.json)?;
+            let out = prepare(&args, &case)?;
+            commands::fem::run(&args.case, &case, out, args.json)?;
             Ok(ExitCode::SUCCESS)
         }
         Command::Screen(args) => {
             let case = case::Case::load(&args.case)?;
-            commands::screen::run(&args.case, &case, &out_dir(&args), args.json)?;
+            let out = prepare(&args, &case)?;
+            commands::screen::run(&args.case, &case, out, args.json)?;
             Ok(ExitCode::SUCCESS)
         }
     }
@@ -160,9 +177,16 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
 fn main() -> ExitCode {
     match run(Cli::parse()) {
         Ok(code) => code,
+        // The reader of stdout has gone (`critvel speed case.toml | head -1`): the outputs are
+        // written, and nobody is left to tell anything.
+        Err(e) if e.chain().any(|c| c.is::<StdoutClosed>()) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("error: {e:#}");
-            ExitCode::from(1)
+            eprint_line(&format!("error: {e:#}"));
+            if e.chain().any(|c| c.is::<NumericalFailure>()) {
+                ExitCode::from(4)
+            } else {
+                ExitCode::from(1)
+            }
         }
     }
 }

@@ -8,7 +8,7 @@ pub mod grid;
 pub mod screen;
 pub mod sites;
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use anyhow::{anyhow, bail, Context, Result};
 use critvel_core::physics::soil::dispersion::Formulation;
@@ -246,6 +246,21 @@ pub struct Case {
 }
 
 impl Case {
+    /// The files a run of this case reads, as `(key, path)`: the case file (`case_path`) and
+    /// every file it names (`screen.sites`, `study.profiles`), resolved against its folder.
+    /// None of them may lie inside the output folder, which a run replaces as a whole.
+    pub fn input_files(&self, case_path: &Path) -> Vec<(&'static str, PathBuf)> {
+        let folder = case_path.parent().unwrap_or(Path::new(""));
+        let mut files = vec![("case file", case_path.to_path_buf())];
+        if let Some(screen) = &self.raw.screen {
+            files.push(("screen.sites", folder.join(&screen.sites)));
+        }
+        if let Some(profiles) = self.raw.study.as_ref().and_then(|s| s.profiles.as_ref()) {
+            files.push(("study.profiles", folder.join(profiles)));
+        }
+        files
+    }
+
     /// Reads and validates the case file at `path`.
     pub fn load(path: &Path) -> Result<Self> {
         let text = std::fs::read_to_string(path)

@@ -7,12 +7,22 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
 
+use super::finite::{non_finite_text, NumericalFailure};
+
 /// A CSV file being written: a header row, then [`CsvFile::row`] per record, all of the same
-/// length, then [`CsvFile::finish`].
+/// length, then [`CsvFile::finish`]. Every field of a numeric column (all but those named by
+/// [`CsvFile::text_columns`]) that reads as NaN or an infinity is refused: the row is not
+/// written and the error is a [`NumericalFailure`] naming the file, the column and the row.
 pub struct CsvFile {
     writer: csv::Writer<File>,
     /// The file, for errors.
     path: PathBuf,
+    /// The header, for errors.
+    columns: Vec<String>,
+    /// Per column, whether it holds text (not checked for non-finite numbers).
+    text: Vec<bool>,
+    /// Data rows written so far.
+    rows: usize,
 }
 
 impl CsvFile {
@@ -22,16 +32,33 @@ impl CsvFile {
         I: IntoIterator<Item = T>,
         T: AsRef<[u8]>,
     {
-        let writer = csv::WriterBuilder::new()
+        let mut writer = csv::WriterBuilder::new()
             .terminator(csv::Terminator::Any(b'\n'))
             .from_path(path)
             .with_context(|| format!("cannot write {}", path.display()))?;
-        let mut file = Self {
+        let columns: Vec<String> = header
+            .into_iter()
+            .map(|c| String::from_utf8_lossy(c.as_ref()).into_owned())
+            .collect();
+        writer
+            .write_record(&columns)
+            .with_context(|| format!("cannot write {}", path.display()))?;
+        Ok(Self {
             writer,
             path: path.to_path_buf(),
-        };
-        file.row(header)?;
-        Ok(file)
+            text: vec![false; columns.len()],
+            columns,
+            rows: 0,
+        })
+    }
+
+    /// Marks the columns named `names` as text: their fields are written as they are (a site
+    /// or track name may read "NaN").
+    pub fn text_columns(mut self, names: &[&str]) -> Self {
+        for (column, text) in self.columns.iter().zip(&mut self.text) {
+            *text |= names.contains(&column.as_str());
+        }
+        self
     }
 
     /// Writes one record (as many fields as the header).
@@ -40,8 +67,28 @@ impl CsvFile {
         I: IntoIterator<Item = T>,
         T: AsRef<[u8]>,
     {
+        let fields: Vec<T> = fields.into_iter().collect();
+        self.rows += 1;
+        for (i, field) in fields.iter().enumerate() {
+            let field = field.as_ref();
+            if !self.text.get(i).copied().unwrap_or(false) && non_finite_text(field) {
+                return Err(NumericalFailure(format!(
+                    "{}: column {}, row {}: {}",
+                    // The file's name: its folder is the run's temporary one, removed now.
+                    self.path
+                        .file_name()
+                        .map_or(self.path.display().to_string(), |n| {
+                            n.to_string_lossy().into_owned()
+                        }),
+                    self.columns.get(i).map_or("?", String::as_str),
+                    self.rows,
+                    String::from_utf8_lossy(field)
+                ))
+                .into());
+            }
+        }
         self.writer
-            .write_record(fields)
+            .write_record(&fields)
             .with_context(|| format!("cannot write {}", self.path.display()))
     }
 
@@ -54,7 +101,8 @@ impl CsvFile {
 }
 
 /// A number as the plain tables write it (the shortest decimal that reads back as the same
-/// number, no exponent: `0.5`, `0.0000001`, `NaN`), or an empty cell for `None`.
+/// number, no exponent: `0.5`, `0.0000001`), or an empty cell for `None` (a NaN it would
+/// write as `NaN`, which [`CsvFile::row`] refuses).
 pub fn cell(v: Option<f64>) -> String {
     v.map_or(String::new(), |v| v.to_string())
 }
@@ -83,6 +131,32 @@ mod tests {
         assert_eq!(
             text,
             "time_s,\"a,b_m\",\"say \"\"hi\"\"_m\",\"two\nlines\"\n0.5,,0.0000001,x\n"
+        );
+    }
+
+    #[test]
+    fn refuses_a_non_finite_number_naming_the_file_column_and_row_but_not_in_text_columns() {
+        let dir = std::env::temp_dir().join(format!("critvel-csv-nan-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("t.csv");
+        let mut csv = CsvFile::create(&path, ["site_id", "speed", "daf"])
+            .unwrap()
+            .text_columns(&["site_id"]);
+        csv.row(["NaN".to_string(), cell(Some(1.0)), cell(None)])
+            .unwrap();
+        let e = csv
+            .row(["a".to_string(), "2".to_string(), format!("{:.5}", f64::NAN)])
+            .unwrap_err();
+        let inf = csv
+            .row(["b".to_string(), cell(Some(f64::INFINITY)), String::new()])
+            .unwrap_err();
+        std::fs::remove_dir_all(&dir).unwrap();
+        assert!(e.downcast_ref::<NumericalFailure>().is_some());
+        let e = e.to_string();
+        assert!(e.contains("t.csv: column daf, row 2: NaN"), "{e}");
+        assert!(
+            inf.to_string().contains("column speed, row 3: inf"),
+            "{inf}"
         );
     }
 }

@@ -21,7 +21,8 @@ use critvel_core::physics::track::Track;
 use crate::case::daf::{daf_case, DafCase};
 use crate::case::Case;
 use crate::output::csv_file::CsvFile;
-use crate::output::emit_summary;
+use crate::output::out_dir::OutDir;
+use crate::output::{emit_summary, eprint_line};
 use crate::progress::Progress;
 
 /// The dispersion-method (ch. 4) critical speed and frequency of the same track and soil (for a
@@ -31,11 +32,11 @@ pub(crate) type MethodOne = Result<Option<(f64, f64)>, String>;
 
 /// Runs the semi-analytical method on `case`, writes the outputs into `out`, prints the report
 /// (or the JSON summary when `json` is set).
-pub fn run(case_path: &Path, case: &Case, out: &Path, json: bool) -> Result<()> {
+pub fn run(case_path: &Path, case: &Case, mut out: OutDir, json: bool) -> Result<()> {
     let start = Instant::now();
     let daf = daf_case(case)?;
     for w in &daf.warnings {
-        eprintln!("warning: {w}");
+        eprint_line(&format!("warning: {w}"));
     }
     let progress = Progress::new(daf.run.cases.len() as u64, "daf");
     let curve = daf
@@ -46,15 +47,15 @@ pub fn run(case_path: &Path, case: &Case, out: &Path, json: bool) -> Result<()> 
     let method_one = method_one(case, &daf);
     let wall = start.elapsed().as_secs_f64();
 
-    std::fs::create_dir_all(out)
-        .map_err(|e| anyhow::anyhow!("cannot create output folder {}: {e}", out.display()))?;
-    histories_csv(&out.join("histories.csv"), &curve)?;
-    peaks_csv(&out.join("peaks.csv"), &curve)?;
-    figures::histories(&daf, &curve, out)?;
-    figures::peaks(case, &daf, &curve, &method_one, out)?;
+    let shown = out.shown().to_path_buf();
+    let dir = out.create()?;
+    histories_csv(&dir.join("histories.csv"), &curve)?;
+    peaks_csv(&dir.join("peaks.csv"), &curve)?;
+    figures::histories(&daf, &curve, &dir)?;
+    figures::peaks(case, &daf, &curve, &method_one, &dir)?;
     let summary = summary::summary(case_path, case, &daf, &curve, &method_one, wall);
     emit_summary(out, &summary, json, || {
-        summary::report(case, &daf, &curve, &method_one, out, wall)
+        summary::report(case, &daf, &curve, &method_one, &shown, wall)
     })?;
     Ok(())
 }

@@ -19,6 +19,7 @@ use crate::case::fem::{fem_case, FemCase};
 use crate::case::Case;
 use crate::output::csv_file::CsvFile;
 use crate::output::emit_summary;
+use crate::output::out_dir::OutDir;
 use crate::progress::Progress;
 use snapshots::Snapshots;
 
@@ -42,12 +43,14 @@ pub(crate) struct RunStats {
 
 /// Runs the 3D model on `case`, writes the outputs into `out` and prints the report (or the
 /// JSON summary when `json` is set).
-pub fn run(case_path: &Path, case: &Case, out: &Path, json: bool) -> Result<()> {
+pub fn run(case_path: &Path, case: &Case, mut out: OutDir, json: bool) -> Result<()> {
     let start = Instant::now();
     let fem = fem_case(case)?;
     let (mut model, probes) = fem.run.build()?;
-    std::fs::create_dir_all(out)
-        .map_err(|e| anyhow!("cannot create output folder {}: {e}", out.display()))?;
+    // Snapshots are written during the run: into the run's own folder, which replaces --out
+    // only once everything is written.
+    let shown = out.shown().to_path_buf();
+    let dir = out.create()?;
     let gravity = if fem.run.gravity {
         let s = statics::self_weight(&model, 1e-8)
             .map_err(|e| anyhow!("the self-weight state: {e}"))?;
@@ -55,13 +58,13 @@ pub fn run(case_path: &Path, case: &Case, out: &Path, json: bool) -> Result<()> 
             &model,
             s.displacement.as_slice(),
             None,
-            &out.join("gravity.vtu"),
+            &dir.join("gravity.vtu"),
         )?;
         Some(s)
     } else {
         None
     };
-    let mut snaps = Snapshots::new(&fem, &model, out)?;
+    let mut snaps = Snapshots::new(&fem, &model, &dir)?;
     let setup = start.elapsed().as_secs_f64();
 
     let dt = model.track.soil().time_step();
@@ -85,9 +88,9 @@ pub fn run(case_path: &Path, case: &Case, out: &Path, json: bool) -> Result<()> 
     let stepping = stepping.elapsed().as_secs_f64();
     snaps.finish(&fem, &model)?;
 
-    receivers_csv(&out.join("receivers.csv"), &fem, &result)?;
-    envelope_csv(&out.join("envelope.csv"), &model, &result)?;
-    figures::rail_history(&fem, &result, out)?;
+    receivers_csv(&dir.join("receivers.csv"), &fem, &result)?;
+    envelope_csv(&dir.join("envelope.csv"), &model, &result)?;
+    figures::rail_history(&fem, &result, &dir)?;
     let stats = RunStats {
         setup,
         stepping,
@@ -101,7 +104,7 @@ pub fn run(case_path: &Path, case: &Case, out: &Path, json: bool) -> Result<()> 
         gravity: &gravity,
     };
     let summary = summary::summary(case_path, case, &run, &snaps);
-    emit_summary(out, &summary, json, || summary::report(case, &run, out))?;
+    emit_summary(out, &summary, json, || summary::report(case, &run, &shown))?;
     Ok(())
 }
 

@@ -12,13 +12,14 @@ mod summary;
 use std::path::Path;
 use std::time::Instant;
 
-use anyhow::{Context, Result};
+use anyhow::Result;
 
 use crate::case::screen::Screen;
 use crate::case::sites::{self, Site};
 use crate::case::Case;
 use crate::output::csv_file::{cell, CsvFile};
 use crate::output::emit_summary;
+use crate::output::out_dir::OutDir;
 use compute::{Row, Status};
 
 /// The screening of one case: its sites, line speed and rows.
@@ -57,7 +58,7 @@ impl Screening<'_> {
 
 /// Screens every site of the case's sites file, writes the outputs into `out` and prints the
 /// report (or the JSON summary when `json` is set) on stdout.
-pub fn run(case_path: &Path, case: &Case, out: &Path, json: bool) -> Result<()> {
+pub fn run(case_path: &Path, case: &Case, mut out: OutDir, json: bool) -> Result<()> {
     let start = Instant::now();
     let setup = Screen::from_case(case, case_path)?;
     let sites = sites::read(&setup.sites)?;
@@ -76,17 +77,17 @@ pub fn run(case_path: &Path, case: &Case, out: &Path, json: bool) -> Result<()> 
     };
     let wall = start.elapsed().as_secs_f64();
 
-    std::fs::create_dir_all(out)
-        .with_context(|| format!("cannot create output folder {}", out.display()))?;
-    screening_csv(&out.join("screening.csv"), &screening)?;
+    let shown = out.shown().to_path_buf();
+    let dir = out.create()?;
+    screening_csv(&dir.join("screening.csv"), &screening)?;
     figure::plot(
         &screening,
-        &out.join("screening.png"),
-        &out.join("screening.svg"),
+        &dir.join("screening.png"),
+        &dir.join("screening.svg"),
     )?;
     let summary = summary::summary(case_path, &setup, &screening, wall);
     emit_summary(out, &summary, json, || {
-        report::report(&setup, &screening, out, wall)
+        report::report(&setup, &screening, &shown, wall)
     })?;
     Ok(())
 }
@@ -107,7 +108,8 @@ fn screening_csv(path: &Path, s: &Screening<'_>) -> Result<()> {
             "margin_m_s",
             "reason",
         ],
-    )?;
+    )?
+    .text_columns(&["site_id", "pass", "track", "reason"]);
     for r in &s.rows {
         let site = &s.sites[r.site];
         csv.row([

@@ -18,6 +18,7 @@ use critvel_core::physics::track::Track;
 use crate::case::Case;
 use crate::output::csv_file::{cell, CsvFile};
 use crate::output::emit_summary;
+use crate::output::out_dir::OutDir;
 
 /// Outcome of the command for the exit code.
 pub enum Outcome {
@@ -29,7 +30,7 @@ pub enum Outcome {
 
 /// Runs the dispersion method on `case`, writes the outputs into `out`, prints the report
 /// (or the JSON summary when `json` is set) on stdout.
-pub fn run(case_path: &Path, case: &Case, out: &Path, json: bool) -> Result<Outcome> {
+pub fn run(case_path: &Path, case: &Case, mut out: OutDir, json: bool) -> Result<Outcome> {
     let start = Instant::now();
     let options = DispersionOptions {
         search: ModeSearch {
@@ -43,19 +44,19 @@ pub fn run(case_path: &Path, case: &Case, out: &Path, json: bool) -> Result<Outc
     let result = critical_speed(profile, track, &case.frequencies, &options)?;
     let wall = start.elapsed().as_secs_f64();
 
-    std::fs::create_dir_all(out)
-        .map_err(|e| anyhow::anyhow!("cannot create output folder {}: {e}", out.display()))?;
-    dispersion_csv(&out.join("dispersion.csv"), &result, track)?;
+    let shown = out.shown().to_path_buf();
+    let dir = out.create()?;
+    dispersion_csv(&dir.join("dispersion.csv"), &result, track)?;
     figure::plot(
         case,
         track,
         &result,
-        &out.join("dispersion.png"),
-        &out.join("dispersion.svg"),
+        &dir.join("dispersion.png"),
+        &dir.join("dispersion.svg"),
     )?;
     let summary = summary::summary(case_path, case, profile, track, &result, wall);
     emit_summary(out, &summary, json, || {
-        report::report(case, &result, &summary, out)
+        report::report(case, &result, &summary, &shown)
     })?;
     Ok(if result.critical().is_some() {
         Outcome::Found

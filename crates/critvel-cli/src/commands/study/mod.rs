@@ -22,6 +22,7 @@ use crate::case::study::{Study, SOIL_POISSON};
 use crate::case::{track, track_kind_has_key, Case};
 use crate::output::csv_file::{cell, CsvFile};
 use crate::output::emit_summary;
+use crate::output::out_dir::OutDir;
 use crate::progress::Progress;
 
 /// One run of all profiles: a track, possibly with a swept parameter.
@@ -161,7 +162,7 @@ fn plan(
 }
 
 /// Runs the study on `case`, writes the outputs into `out`, prints the report or the JSON.
-pub fn run(case_path: &Path, case: &Case, out: &Path, json_out: bool) -> Result<()> {
+pub fn run(case_path: &Path, case: &Case, mut out: OutDir, json_out: bool) -> Result<()> {
     let start = Instant::now();
     let study = case
         .raw
@@ -223,14 +224,14 @@ pub fn run(case_path: &Path, case: &Case, out: &Path, json_out: bool) -> Result<
     progress.finish();
     let wall = start.elapsed().as_secs_f64();
 
-    std::fs::create_dir_all(out)
-        .map_err(|e| anyhow!("cannot create output folder {}: {e}", out.display()))?;
-    profiles_csv(&out.join("profiles.csv"), &profiles)?;
-    results_csv(&out.join("results.csv"), &variants)?;
+    let shown = out.shown().to_path_buf();
+    let dir = out.create()?;
+    profiles_csv(&dir.join("profiles.csv"), &profiles)?;
+    results_csv(&dir.join("results.csv"), &variants)?;
     figures::histogram(
         &variants,
-        &out.join("histogram.png"),
-        &out.join("histogram.svg"),
+        &dir.join("histogram.png"),
+        &dir.join("histogram.svg"),
     )?;
     let quantities = [
         (
@@ -252,15 +253,15 @@ pub fn run(case_path: &Path, case: &Case, out: &Path, json_out: bool) -> Result<
         for (suffix, quantity) in &quantities {
             let stem = format!("sweep-{}{suffix}", sweep.parameter.replace('.', "-"));
             let (png, svg) = (
-                out.join(format!("{stem}.png")),
-                out.join(format!("{stem}.svg")),
+                dir.join(format!("{stem}.png")),
+                dir.join(format!("{stem}.svg")),
             );
             figures::sweep(&variants, &sweep.parameter, quantity, &png, &svg)?;
         }
     }
     let summary = summary::summary(case_path, case, &study, &samples, &variants, wall);
     emit_summary(out, &summary, json_out, || {
-        report(case, &study, &samples, &variants, out)
+        report(case, &study, &samples, &variants, &shown)
     })?;
     Ok(())
 }
@@ -332,7 +333,8 @@ fn results_csv(path: &Path, variants: &[Variant]) -> Result<()> {
             "critical_frequency",
             "reason",
         ],
-    )?;
+    )?
+    .text_columns(&["track", "parameter", "reason"]);
     for v in variants {
         let value = cell(v.value);
         let parameter = v.parameter.as_deref().unwrap_or("baseline");
