@@ -141,7 +141,7 @@ pub fn write_collection(path: &Path, entries: &[(f64, String)]) -> Result<()> {
             bail!("{}: time {time} of {file} is not finite", path.display());
         }
         if file.is_empty() {
-            bail!("{}: empty file name at time {time:?}", path.display());
+            bail!("{}: empty file name at time {time}", path.display());
         }
         xml.push_str(&format!(
             "    <DataSet timestep=\"{time:?}\" group=\"\" part=\"0\" file=\"{}\"/>\n",

@@ -30,7 +30,7 @@ use crate::numerics::roots::{brent, RootError};
 pub enum ModeError {
     /// Brent's method failed on a bracketed root (NaN from the secular function or no
     /// convergence).
-    #[error("root refinement failed at {frequency:.4} Hz: {reason:?}")]
+    #[error("root refinement failed at {frequency:.4} Hz: {reason}")]
     Refinement {
         /// Frequency (Hz).
         frequency: f64,
