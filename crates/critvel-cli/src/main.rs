@@ -1,8 +1,15 @@
 //! `critvel`: critical velocity of railway lines (command-line tool).
 //!
-//! Exit codes: 0 success; 1 invalid input or I/O error; 2 usage error (from clap);
-//! 3 the computation ran but found no critical speed (outputs are still written). `screen`
-//! exits with 0 once every site is computed, whether or not sites fail: failures are results.
+//! Exit codes: 0 success (also when the reader of stdout goes away early, a broken pipe: the
+//! outputs are written by then); 1 invalid input or I/O error (a full disk, stdout included);
+//! 2 usage error (from clap); 3 the computation ran but found no critical speed (outputs are
+//! still written); 4 numerical failure: a result that is not finite (NaN, infinity) reached an
+//! output, and no output folder is written. `screen` exits with 0 once every site is computed,
+//! whether or not sites fail: failures are results.
+//!
+//! `--out` is replaced as a whole: a run writes into `<out>.partial-<pid>` beside it and renames
+//! that over `--out` once every file is written ([`output::out_dir`]); a failed run leaves the
+//! previous `--out` untouched.
 // The subcommands' doc comments are their `--help` text, where `[track]` names a case-file
 // table, not a Rust item, and `<case file stem>` a placeholder, not HTML.
 #![allow(rustdoc::broken_intra_doc_links, rustdoc::invalid_html_tags)]
@@ -25,7 +32,10 @@ use output::{eprint_line, StdoutClosed};
 /// ground before the ground "breaks the sound barrier".
 ///
 /// Every subcommand reads a TOML case file in SI units (keys in docs/case-files.md) and writes
-/// its outputs (CSV, JSON, PNG/SVG) into --out.
+/// its outputs (CSV, JSON, PNG/SVG) into --out, which it replaces as a whole once every file is
+/// written (a failed run leaves it as it was). Exit codes: 0 success, 1 invalid input or I/O
+/// error, 2 bad command line, 3 no critical speed found (speed; outputs written), 4 numerical
+/// failure (a result that is not finite; nothing written).
 #[derive(Parser)]
 #[command(name = "critvel", version, about, long_about)]
 struct Cli {
@@ -107,7 +117,9 @@ enum Command {
 struct CommonArgs {
     /// Case file (TOML, SI units).
     case: PathBuf,
-    /// Output folder [default: out/<case file stem>/].
+    /// Output folder [default: out/<case file stem>/], replaced as a whole by this run's
+    /// outputs; refused if it holds one of the run's inputs or files that are not critvel
+    /// outputs (a non-empty folder without summary.json).
     #[arg(long, value_name = "DIR")]
     out: Option<PathBuf>,
     /// Print the summary JSON on stdout instead of the text report (nothing else on stdout).
