@@ -1,8 +1,15 @@
 //! `critvel`: critical velocity of railway lines (command-line tool).
 //!
-//! Exit codes: 0 success; 1 invalid input or I/O error; 2 usage error (from clap);
-//! 3 the computation ran but found no critical speed (outputs are still written). `screen`
-//! exits with 0 once every site is computed, whether or not sites fail: failures are results.
+//! Exit codes: 0 success (also when the reader of stdout goes away early, a broken pipe: the
+//! outputs are written by then); 1 invalid input or I/O error (a full disk, stdout included);
+//! 2 usage error (from clap); 3 the computation ran but found no critical speed (outputs are
+//! still written); 4 numerical failure: a result that is not finite (NaN, infinity) reached an
+//! output, and no output folder is written. `screen` exits with 0 once every site is computed,
+//! whether or not sites fail: failures are results.
+//!
+//! `--out` is replaced as a whole: a run writes into `<out>.partial-<pid>` beside it and renames
+//! that over `--out` once every file is written ([`output::out_dir`]); a failed run leaves the
+//! previous `--out` untouched.
 // The subcommands' doc comments are their `--help` text, where `[track]` names a case-file
 // table, not a Rust item, and `<case file stem>` a placeholder, not HTML.
 #![allow(rustdoc::broken_intra_doc_links, rustdoc::invalid_html_tags)]
@@ -17,11 +24,18 @@ use std::process::ExitCode;
 
 use clap::{Args, Parser, Subcommand};
 
+use output::finite::NumericalFailure;
+use output::out_dir::OutDir;
+use output::{eprint_line, StdoutClosed};
+
 /// Critical velocity of high-speed railway lines: how fast a train may run over a given track and
 /// ground before the ground "breaks the sound barrier".
 ///
 /// Every subcommand reads a TOML case file in SI units (keys in docs/case-files.md) and writes
-/// its outputs (CSV, JSON, PNG/SVG) into --out.
+/// its outputs (CSV, JSON, PNG/SVG) into --out, which it replaces as a whole once every file is
+/// written (a failed run leaves it as it was). Exit codes: 0 success, 1 invalid input or I/O
+/// error, 2 bad command line, 3 no critical speed found (speed; outputs written), 4 numerical
+/// failure (a result that is not finite; nothing written).
 #[derive(Parser)]
 #[command(name = "critvel", version, about, long_about)]
 struct Cli {
@@ -103,7 +117,9 @@ enum Command {
 struct CommonArgs {
     /// Case file (TOML, SI units).
     case: PathBuf,
-    /// Output folder [default: out/<case file stem>/].
+    /// Output folder [default: out/<case file stem>/], replaced as a whole by this run's
+    /// outputs; refused if it holds one of the run's inputs or files that are not critvel
+    /// outputs (a non-empty folder without summary.json).
     #[arg(long, value_name = "DIR")]
     out: Option<PathBuf>,
     /// Print the summary JSON on stdout instead of the text report (nothing else on stdout).
@@ -121,37 +137,50 @@ fn out_dir(args: &CommonArgs) -> PathBuf {
     })
 }
 
+/// The output folder of a run of `case`: checked (it may be replaced as a whole, and holds
+/// none of the run's inputs) before anything is computed or written.
+fn prepare(args: &CommonArgs, case: &case::Case) -> anyhow::Result<OutDir> {
+    OutDir::prepare(&out_dir(args), &case.input_files(&args.case))
+}
+
 fn run(cli: Cli) -> anyhow::Result<ExitCode> {
     match cli.command {
         Command::Speed(args) => {
             let case = case::Case::load(&args.case)?;
-            let outcome = commands::speed::run(&args.case, &case, &out_dir(&args), args.json)?;
+            let out = prepare(&args, &case)?;
+            let outcome = commands::speed::run(&args.case, &case, out, args.json)?;
             Ok(match outcome {
                 commands::speed::Outcome::Found => ExitCode::SUCCESS,
                 commands::speed::Outcome::NoCrossing => {
-                    eprintln!("critvel: no critical speed found (see the message above / in summary.json)");
+                    eprint_line(
+                        "critvel: no critical speed found (see the message above / in summary.json)",
+                    );
                     ExitCode::from(3)
                 }
             })
         }
         Command::Study(args) => {
             let case = case::Case::load(&args.case)?;
-            commands::study::run(&args.case, &case, &out_dir(&args), args.json)?;
+            let out = prepare(&args, &case)?;
+            commands::study::run(&args.case, &case, out, args.json)?;
             Ok(ExitCode::SUCCESS)
         }
         Command::Daf(args) => {
             let case = case::Case::load(&args.case)?;
-            commands::daf::run(&args.case, &case, &out_dir(&args), args.json)?;
+            let out = prepare(&args, &case)?;
+            commands::daf::run(&args.case, &case, out, args.json)?;
             Ok(ExitCode::SUCCESS)
         }
         Command::Fem(args) => {
             let case = case::Case::load(&args.case)?;
-            commands::fem::run(&args.case, &case, &out_dir(&args), args.json)?;
+            let out = prepare(&args, &case)?;
+            commands::fem::run(&args.case, &case, out, args.json)?;
             Ok(ExitCode::SUCCESS)
         }
         Command::Screen(args) => {
             let case = case::Case::load(&args.case)?;
-            commands::screen::run(&args.case, &case, &out_dir(&args), args.json)?;
+            let out = prepare(&args, &case)?;
+            commands::screen::run(&args.case, &case, out, args.json)?;
             Ok(ExitCode::SUCCESS)
         }
     }
@@ -160,9 +189,16 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
 fn main() -> ExitCode {
     match run(Cli::parse()) {
         Ok(code) => code,
+        // The reader of stdout has gone (`critvel speed case.toml | head -1`): the outputs are
+        // written, and nobody is left to tell anything.
+        Err(e) if e.chain().any(|c| c.is::<StdoutClosed>()) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("error: {e:#}");
-            ExitCode::from(1)
+            eprint_line(&format!("error: {e:#}"));
+            if e.chain().any(|c| c.is::<NumericalFailure>()) {
+                ExitCode::from(4)
+            } else {
+                ExitCode::from(1)
+            }
         }
     }
 }
