@@ -348,17 +348,120 @@ mod tests {
         assert!((fast / expected - 1.0).abs() < 0.01, "{fast} vs {expected}");
     }
 
+    /// The largest eigenvalue of M^-1 K of the whole `beam` (lumped masses, the bed at every
+    /// node, free ends), assembled here independently of `max_frequency`, by power iteration
+    /// on the symmetric M^-1/2 K M^-1/2.
+    fn assembled_max_eigenvalue(beam: &RailBeam) -> f64 {
+        let n = beam.w.len();
+        let dofs = 2 * n;
+        let (mw, mt) = beam.nodal_mass();
+        let share = |i: usize| if i == 0 || i == n - 1 { 0.5 } else { 1.0 };
+        let mass: Vec<f64> = (0..dofs)
+            .map(|d| share(d / 2) * if d % 2 == 0 { mw } else { mt })
+            .collect();
+        let mut k = vec![vec![0.0; dofs]; dofs];
+        let ke = beam.element_stiffness();
+        for e in 0..n - 1 {
+            for r in 0..4 {
+                for c in 0..4 {
+                    k[2 * e + r][2 * e + c] += ke[r][c];
+                }
+            }
+        }
+        for i in 0..n {
+            k[2 * i][2 * i] += share(i) * beam.k_node;
+        }
+        let mut v: Vec<f64> = (0..dofs).map(|d| ((d * 7919) % 13) as f64 - 6.0).collect();
+        let mut lambda = 0.0;
+        for _ in 0..20_000 {
+            let y: Vec<f64> = (0..dofs)
+                .map(|r| {
+                    (0..dofs)
+                        .map(|c| k[r][c] * v[c] / mass[c].sqrt())
+                        .sum::<f64>()
+                        / mass[r].sqrt()
+                })
+                .collect();
+            let next = v.iter().zip(&y).map(|(a, b)| a * b).sum::<f64>()
+                / v.iter().map(|a| a * a).sum::<f64>();
+            let norm = y.iter().map(|x| x * x).sum::<f64>().sqrt();
+            v = y.iter().map(|x| x / norm).collect();
+            if (next - lambda).abs() <= 1e-13 * next {
+                return next;
+            }
+            lambda = next;
+        }
+        lambda
+    }
+
+    /// Largest |w| after `steps` free steps of `beam` at step `dt` from a rough initial
+    /// deflection (every mode excited), over the initial largest |w|.
+    fn free_growth(beam: &RailBeam, dt: f64, steps: usize) -> f64 {
+        let mut b = beam.clone();
+        b.dt = dt;
+        for (i, w) in b.w.iter_mut().enumerate() {
+            *w = 1e-3 * (((i * 7919) % 11) as f64 - 5.0);
+        }
+        let w0 = b.w.iter().fold(0.0_f64, |a, &x| a.max(x.abs()));
+        for _ in 0..steps {
+            b.step(&[]);
+        }
+        // NaN or infinity (overflow) counts as growth.
+        b.w.iter().fold(0.0_f64, |a, &x| {
+            if x.is_finite() {
+                a.max(x.abs())
+            } else {
+                f64::INFINITY
+            }
+        }) / w0
+    }
+
     #[test]
-    fn stable_step_is_below_the_element_bound() {
-        let beam = RailBeam::new(10, 0.1, EI, MASS, K, 0.0, 1.0).unwrap();
+    fn stable_step_is_the_element_bound_below_the_beams_own_limit() {
+        let h = 0.1;
+        let beam = RailBeam::new(10, h, EI, MASS, K, 0.0, 1.0).unwrap();
         let (stable, dt) = beam.time_steps();
-        // Rotational lumped inertia m h^3 / 78 with 4 EI / h: omega^2 ~ 312 EI / (m h^4).
-        let rough = 2.0 / (312.0 * EI / (MASS * 0.1_f64.powi(4))).sqrt();
-        assert!(
-            stable > 0.3 * rough && stable < 3.0 * rough,
-            "{stable} vs {rough}"
-        );
         assert_eq!(stable, dt);
+        // The element bound in closed form: the element's highest mode is antisymmetric
+        // (w1 = -w2, theta1 = theta2); with e = EI / (m h^4) and the bed's k / m on the
+        // deflections, M^-1 K there is [[48 e + k/m, 24 e h], [936 e / h, 468 e]] (lumped
+        // m h / 2, m h^3 / 78), whose larger eigenvalue is omega_e^2 (516 e without the bed).
+        let e = EI / (MASS * h.powi(4));
+        let (trace, det) = (516.0 * e + K / MASS, 468.0 * e * K / MASS);
+        let omega_e = (0.5 * trace + (0.25 * trace * trace - det).sqrt()).sqrt();
+        let bound = 2.0 / omega_e;
+        // The power iteration converges to 1e-12 in omega^2.
+        assert!(
+            (stable / bound - 1.0).abs() < 1e-9,
+            "{stable} vs the element bound {bound}"
+        );
+        // Below the assembled beam's own limit 2 / omega_max (Irons: an element's largest
+        // eigenfrequency bounds the mesh's), and not far below it: measured 0.96 here. The
+        // floor 1/sqrt(2) holds for any beam of equal elements: the element's top mode put on
+        // one element of the beam (zero elsewhere) has at least the element's strain energy
+        // and at most twice its lumped mass (shared nodes), so its Rayleigh quotient gives
+        // omega_max^2 >= omega_e^2 / 2. A bound with the wrong masses or stiffness fails one
+        // side (the old test's rough 312 EI / (m h^4) reads 1.34 here).
+        let limit = 2.0 / assembled_max_eigenvalue(&beam).sqrt();
+        eprintln!(
+            "stable step {stable:.5e} s, beam's limit {limit:.5e} s: {:.4}",
+            stable / limit
+        );
+        assert!(stable <= limit, "{stable} above the beam's limit {limit}");
+        assert!(
+            stable >= 0.7 * limit,
+            "{stable} far below the limit {limit}"
+        );
+        // And the limit is the scheme's: 1 % below it free vibration stays bounded, 2 %
+        // above it the highest mode grows (amplification 1 + 2 sqrt(2 x 0.02) ~ 1.4 a step).
+        let bounded = free_growth(&beam, 0.99 * limit, 20_000);
+        let grows = free_growth(&beam, 1.02 * limit, 300);
+        eprintln!("growth over the initial deflection: {bounded:.3e} at 0.99, {grows:.3e} at 1.02");
+        assert!(bounded < 10.0, "unstable below the limit: {bounded}");
+        assert!(
+            !grows.is_finite() || grows > 1e6,
+            "stable above the limit: {grows}"
+        );
         assert!(RailBeam::new(10, 0.1, EI, MASS, K, 0.0, 1.5).is_err());
     }
 }
