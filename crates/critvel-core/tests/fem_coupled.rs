@@ -1,7 +1,7 @@
 //! Multi-rate stepping of the rail on railpads on a hexahedral soil block: subcycling the rail
 //! (m rail steps per soil step) gives the rail deflection of the single-rate scheme (m = 1,
 //! everything at the rail's step) within 1 % (docs/fem.md, "Measured"), and stays bounded
-//! without any damping.
+//! without any damping (the energy of the undamped system does not drift).
 
 use critvel_core::methods::fem::beam::RailBeam;
 use critvel_core::methods::fem::coupled::{CoupledTrack, PadSupport, Railpad};
@@ -132,41 +132,58 @@ fn subcycled_rail_equals_single_rate() {
 }
 
 #[test]
-fn undamped_subcycled_coupling_stays_bounded() {
+fn undamped_subcycled_coupling_keeps_its_energy() {
     // No damping anywhere (soil, pads; fixed sides): a 20 kN load held on the rail for 0.05 s
-    // and released, then free vibration for 1 s; the impulse multi-rate scheme is symplectic,
-    // so the motion stays bounded (a lagged, non-symplectic coupling diverged to 1e37 within
-    // 0.2 s on this case).
+    // and released, then free vibration for 1 s at the largest m the soil's step allows. The
+    // impulse multi-rate scheme is symplectic, so the energy of the closed system does not
+    // drift (a lagged, non-symplectic coupling diverged to 1e37 within 0.2 s on this case).
+    // The energy read at the half-step velocities oscillates by several per cent, so means
+    // over 0.1 s are compared: the last 0.1 s against the first 0.1 s after the release,
+    // within 1 % (measured +0.24 %: the 0.1 s means still carry some of the oscillation of
+    // the few slow modes, hence a 4x margin; a growth of 1e37 in 0.2 s, or any
+    // instability, is a factor, not a per cent). The old check, the late deflection below
+    // twice the loaded one, could not fail for a bounded run.
     let mut track = build(false, None);
     let m = track.substeps();
-    // A 20 kN point load held for 0.05 s, then released: free vibration afterwards.
     let mut peak: f64 = 0.0;
     let mut late: f64 = 0.0;
+    let (mut early_energy, mut late_energy) = ((0.0, 0), (0.0, 0));
     while track.rail().time() < 1.0 {
         track.step(|t, _, loads| {
             if t < 0.05 {
                 loads.push((4.2, 20e3));
             }
         });
+        let t = track.rail().time();
         let w = track
             .rail()
             .deflections()
             .iter()
             .fold(0.0_f64, |a, &b| a.max(b.abs()));
-        if track.rail().time() < 0.2 {
+        if t < 0.2 {
             peak = peak.max(w);
         } else {
             late = late.max(w);
         }
+        let (k, s) = track.energy();
+        if t > 0.06 && t <= 0.16 {
+            early_energy = (early_energy.0 + k + s, early_energy.1 + 1);
+        } else if t > 0.9 {
+            late_energy = (late_energy.0 + k + s, late_energy.1 + 1);
+        }
     }
+    let (e0, e1) = (
+        early_energy.0 / early_energy.1 as f64,
+        late_energy.0 / late_energy.1 as f64,
+    );
     eprintln!(
-        "m = {m}: largest rail deflection {peak:.3e} m in the first 0.2 s, {late:.3e} m after"
+        "m = {m}: largest rail deflection {peak:.3e} m in the first 0.2 s, {late:.3e} m after; \
+         mean energy {e0:.5e} J after the release, {e1:.5e} J at the end ({:+.3} %)",
+        100.0 * (e1 / e0 - 1.0)
     );
     assert!(m >= 10);
-    assert!(
-        late.is_finite() && late < 2.0 * peak,
-        "grows: {late} vs {peak}"
-    );
+    assert!(late.is_finite() && e0 > 0.0, "{late} {e0}");
+    assert!((e1 / e0 - 1.0).abs() < 0.01, "drifts: {e1} vs {e0}");
 }
 
 #[test]
