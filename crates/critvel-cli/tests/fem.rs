@@ -9,95 +9,12 @@ use std::process::Output;
 use common::*;
 use serde_json::Value;
 
-/// examples/fem-quick.toml scaled down to run in about a second: 12 m of track, 6 m of half
+/// (common/fem_small.toml) examples/fem-quick.toml scaled down to run in about a second: 12 m of track, 6 m of half
 /// width, soil 4.6 m deep, one bogie (two 180 kN axles) at 40 m/s for 0.15 s. Receivers are
 /// sampled every 4 steps, the ground surface written every 50 steps and the volume at 0.1 s.
 /// One layer's density is a TOML integer: the layer tables are read through a flattened
 /// material table, which must still take integers for floats.
-const SMALL: &str = r#"title = "small fem test"
-
-[train]
-axles = [{ position = 0.0, load = 180e3 }, { position = 2.7, load = 180e3 }]
-
-[fem]
-speed = 40.0
-duration = 0.15
-lead_in = 2.0
-stiffness_damping = "shear"
-record_every = 4
-
-[fem.mesh]
-length = 12.0
-width = 6.0
-x_element = 0.3
-y_element = 0.25
-fine_width = 2.0
-stretch = 1.2
-
-[[fem.layers]]
-name = "ballast"
-thickness = 0.6
-element_size = 0.3
-youngs_modulus = 130e6
-poisson_ratio = 0.3
-density = 1800
-
-[[fem.layers]]
-name = "soft clay"
-thickness = 2.0
-element_size = 0.6
-youngs_modulus = 20e6
-poisson_ratio = 0.45
-density = 1600.0
-damping = 0.04
-
-[[fem.layers]]
-name = "stiff clay"
-thickness = 2.0
-element_size = 1.0
-youngs_modulus = 80e6
-poisson_ratio = 0.45
-density = 1900.0
-damping = 0.04
-
-[fem.rail]
-bending_stiffness = 6.45e6
-mass = 60.0
-element_length = 0.15
-y = 0.75
-
-[fem.railpads]
-stiffness = 150e6
-damping = 20e3
-spacing = 0.6
-first = 0.45
-
-[fem.sleepers]
-width = 0.3
-half_length = 1.25
-height = 0.3
-mass = 250.0
-
-[[fem.receivers]]
-name = "rail"
-kind = "rail"
-x = 6.0
-
-[[fem.receivers]]
-name = "sleeper"
-kind = "sleeper"
-x = 6.0
-
-[[fem.receivers]]
-name = "ground_5m"
-kind = "ground"
-x = 6.0
-y = 5.0
-
-[fem.output]
-surface_every = 50
-volume_times = [0.1]
-"#;
+pub const SMALL: &str = include_str!("common/fem_small.toml");
 
 const DURATION: f64 = 0.15;
 const RECORD_EVERY: u64 = 4;
@@ -166,19 +83,25 @@ fn small_case_outputs_and_physics() {
     let up = number(&v, "max_upward");
     assert!(down > 0.0 && down.is_finite(), "max_downward {down}");
     assert!(up >= 0.0 && up.is_finite(), "max_upward {up}");
-    // Two 180 kN axles on a ballasted track on soft clay: millimetres, not metres.
-    assert!(down > 1e-4 && down < 1e-2, "max_downward {down} m");
+    // The magnitudes of this run are pinned in tests/regression_fem_small.rs; here the
+    // bounds that physics sets (below, against the rail on rigid ground).
 
-    // Energy: the loads do work; what is not stored at the end was dissipated or radiated.
+    // Energy: the loads do work and, with damping and absorbing sides, the model loses some
+    // of it: dissipated_and_radiated (work - kinetic - strain, so only its sign and size can
+    // be checked here) is positive and less than the work. A scheme that created energy, or
+    // damping and dashpots that were not applied, fails one side. The closed, undamped
+    // variant (`closed_small_case_stores_the_work`) checks the balance itself.
     let e = &v["energy"];
     let work = number(e, "work_by_loads");
     let kinetic = number(e, "kinetic_at_end");
     let strain = number(e, "strain_at_end");
     let lost = number(e, "dissipated_and_radiated");
     assert!(work > 0.0 && work.is_finite(), "work {work}");
-    assert!(kinetic >= 0.0 && strain >= 0.0, "{e}");
-    assert!(lost >= -1e-6 * work, "dissipated {lost} < 0 of work {work}");
-    assert!(close(kinetic + strain + lost, work, 1e-9), "{e}");
+    assert!(kinetic > 0.0 && strain > 0.0, "{e}");
+    assert!(
+        lost > 0.0 && lost < work,
+        "dissipated {lost} of work {work}"
+    );
 
     // receivers.csv: a sample at t = 0 and every RECORD_EVERY steps.
     let rows = csv_rows(
@@ -214,23 +137,43 @@ fn small_case_outputs_and_physics() {
     let (sleeper, _) = peak(1);
     let (ground_down, ground_up) = peak(2);
 
-    // The rail sits on the railpad spring above the sleeper: it deflects more than the
-    // sleeper, but not several times more with 150 MN/m pads on a soft subgrade.
+    // Against the rail on the same railpads on rigid ground: a Winkler beam of k = k_p / s
+    // (150 MN/m every 0.6 m), both axles superposed, P beta / (2 k) sum eta(beta x)
+    // (0.315 mm; its critical speed, 1160 m/s, makes 40 m/s quasi-static). The ground in
+    // series only softens the support, so the rail deflects more (measured 1.36 mm); and the
+    // railpads' compression, rail minus sleeper, is at most that beam's: on softer support
+    // the rail spreads a wheel over more pads (beta falls), so the most loaded pad carries
+    // less (measured 0.245 mm). The 10 % margin on the upper bound is for the discrete pads
+    // (beta s = 1.06: a point between pads peaks a few per cent above the continuous bed).
+    let (ei, k): (f64, f64) = (6.45e6, 150e6 / 0.6);
+    let beta = (k / (4.0 * ei)).powf(0.25);
+    let eta = |x: f64| (-beta * x).exp() * ((beta * x).cos() + (beta * x).sin());
+    let rigid = 90e3 * beta / (2.0 * k) * (1.0 + eta(2.7));
+    eprintln!(
+        "rail {rail:.4e} m, sleeper {sleeper:.4e} m, pads {:.4e} m; rigid ground {rigid:.4e} m",
+        rail - sleeper
+    );
     assert!(sleeper > 0.0, "sleeper peak {sleeper}");
     assert!(
-        rail > sleeper && rail < 3.0 * sleeper,
-        "rail peak {rail} m vs sleeper peak {sleeper} m"
+        rail > rigid,
+        "rail peak {rail} m below the rigid-ground {rigid} m"
+    );
+    assert!(
+        rail > sleeper && rail - sleeper < 1.1 * rigid,
+        "rail peak {rail} m vs sleeper peak {sleeper} m: pads {} m, rigid ground {rigid} m",
+        rail - sleeper
     );
     // The rail's peak at mid-length is within the rail's envelope.
     assert!(
         rail <= down * (1.0 + 1e-5),
         "rail receiver {rail} > max_downward {down}"
     );
-    // The ground 5 m from the track centre moves much less than the rail.
+    // The ground 5 m from the track centre moves (its value is pinned in
+    // tests/regression_fem_small.rs).
     let ground = ground_down.max(ground_up);
     assert!(
-        ground < 0.3 * rail,
-        "ground at 5 m moves {ground} m, the rail {rail} m"
+        ground > 0.0 && ground < rail,
+        "ground {ground} m, rail {rail} m"
     );
 
     // envelope.csv: every rail node, its largest deflection at least max_downward.
@@ -277,6 +220,34 @@ fn small_case_outputs_and_physics() {
     let vtu =
         String::from_utf8_lossy(&std::fs::read(out.join("volume_001.vtu")).unwrap()).into_owned();
     assert!(vtu.contains("VTKFile") && vtu.contains("displacement"));
+}
+
+/// The small case closed and undamped (fixed sides, no damping in the layers or the
+/// railpads): the work of the loads must be stored as kinetic and strain energy at the end.
+/// `dissipated_and_radiated` is their difference, so here it is the balance's error: within
+/// 1 % of the work, the core's limit for the same check (tests/fem_passage.rs: the work is
+/// summed with the velocity half a step early; measured 0.09 % here, 0.2 % there).
+#[test]
+fn closed_small_case_stores_the_work() {
+    let closed = edit(
+        &edit(
+            &SMALL.replace("damping = 0.04\n", ""),
+            "stiffness_damping = \"shear\"",
+            "sides = \"fixed\"",
+        ),
+        "damping = 20e3",
+        "damping = 0.0",
+    );
+    assert!(!closed.contains("0.04"), "every layer undamped");
+    let (_, o) = fem_run(&scratch("fem-closed"), &closed, true);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let v: Value = serde_json::from_str(&stdout(&o)).unwrap();
+    let e = &v["energy"];
+    let work = number(e, "work_by_loads");
+    let lost = number(e, "dissipated_and_radiated");
+    eprintln!("closed: work {work:.5e} J, not stored {lost:.3e} J");
+    assert!(work > 0.0, "{e}");
+    assert!((lost / work).abs() < 0.01, "{e}");
 }
 
 // ---------------------------------------------------------------------------------------------
