@@ -1,0 +1,109 @@
+//! The cross-check of the two moving-train methods on one track model (docs/validation.md,
+//! "Cross-check with the semi-analytical method"): examples/ledsgard-crosscheck.toml run by
+//! `critvel daf` (wavenumber-frequency solution, thin layers) and by `critvel fem` (explicit
+//! 3D finite elements), the rail's largest downward deflection compared.
+//!
+//! The full case (48 m x 16 m half model, the power car's four axles, 2.3 s) takes 4-8
+//! minutes on two cores and runs with `cargo test --test crosscheck -- --ignored`; CI runs a
+//! reduced model of the same ground and track (below).
+
+mod common;
+
+use std::time::Instant;
+
+use common::*;
+use serde_json::Value;
+
+/// The example as shipped.
+fn example() -> String {
+    std::fs::read_to_string(repo_root().join("examples/ledsgard-crosscheck.toml")).unwrap()
+}
+
+/// (rail deflection by `critvel daf`, by `critvel fem` at the rail receiver, fem wall time s).
+fn rail_peaks(case: &str, name: &str) -> (f64, f64, f64) {
+    let (_, o) = run_case("daf", &scratch(&format!("{name}-daf")), case, true);
+    assert_eq!(o.status.code(), Some(0), "daf: {}", stderr(&o));
+    let daf: Value = serde_json::from_str(&stdout(&o)).unwrap();
+    let start = Instant::now();
+    let (_, o) = run_case("fem", &scratch(&format!("{name}-fem")), case, true);
+    let wall = start.elapsed().as_secs_f64();
+    assert_eq!(o.status.code(), Some(0), "fem: {}", stderr(&o));
+    let fem: Value = serde_json::from_str(&stdout(&o)).unwrap();
+    let rail = fem["receivers"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|r| r["name"] == "rail_24m")
+        .map(|r| number(r, "max_downward"))
+        .expect("the rail receiver");
+    let d = number(&daf, "max_downward");
+    eprintln!(
+        "{name}: daf {:.4} mm, fem {:.4} mm ({:+.2} %), fem {wall:.0} s",
+        d * 1e3,
+        rail * 1e3,
+        100.0 * (rail / d - 1.0)
+    );
+    (d, rail, wall)
+}
+
+/// The full example: docs/validation.md states 3.875 mm (daf) and 3.769 mm (fem), -2.7 %,
+/// "with one track model the two methods agree within 3 %". 3 % is what remains of the two
+/// models' differences that cannot be removed from this case: the 3D mesh (halving every
+/// element softened an earlier version of it by 3 %), the model's finite width (the Lysmer
+/// sides carry no static load: a free side 16 m out softens a static strip by 1.2 %) and the
+/// sleepers' discreteness (0.3 m footprints every 0.6 m against a continuous mass).
+#[test]
+#[ignore = "the full 3D run takes 4-8 minutes: cargo test --test crosscheck -- --ignored"]
+fn full_crosscheck_agrees_within_three_per_cent() {
+    let (daf, fem, _) = rail_peaks(&example(), "crosscheck-full");
+    assert!(
+        close(daf, 3.875e-3, 1e-3),
+        "daf {daf} m, documented 3.875 mm"
+    );
+    assert!((fem / daf - 1.0).abs() < 0.03, "fem {fem} m vs daf {daf} m");
+}
+
+/// The same ground, track, speed and methods on a model small enough for CI: one axle (the
+/// power car's first, 188.5 kN) instead of four, 24 m instead of 48 m long, 8 m instead of
+/// 16 m wide, 0.6 m elements along the track instead of 0.3 m, 0.8 s (the axle passes the
+/// receiver at mid-length at 0.63 s); `critvel daf` gets the same single axle.
+fn reduced() -> String {
+    let case = example();
+    let start = case.find("axles = [").unwrap();
+    let end = start + case[start..].find("}]\n").unwrap() + 3;
+    let case = format!(
+        "{}axles = [{{ position = 0.0, load = 188.5e3 }}]\n{}",
+        &case[..start],
+        &case[end..]
+    );
+    let case = edit(&case, "length = 48.0", "length = 24.0");
+    let case = edit(&case, "width = 16.0", "width = 8.0");
+    let case = edit(&case, "x_element = 0.3", "x_element = 0.6");
+    let case = edit(&case, "duration = 2.3 ", "duration = 0.8 ");
+    assert_eq!(case.matches("x = 24.0").count(), 2, "the two receivers");
+    case.replace("x = 24.0", "x = 12.0")
+}
+
+/// The reduced model agrees less well than the full one, and is softer: measured daf
+/// 2.896 mm, fem 3.061 mm (+5.7 %; the full case -2.7 %), the fem run 15-41 s on two
+/// shared cores (29 440 elements, 4977 steps). A Lysmer dashpot carries no static load, so for the quasi-static part
+/// of the passage the sides and ends are free surfaces: on this ground (15 m of soft, nearly
+/// incompressible clay on a stiff base) a side 8 m from the track centre softens a static
+/// strip by 14 % against 1.2 % at 16 m (docs/fem.md, "The Lysmer sides"), and the 24 m
+/// length brings the free ends nearer; the coarser elements along the track add a little
+/// (24 m x 12 m: +2.0 % with 0.3 m elements, +3.1 % with 0.6 m). The semi-analytical
+/// ground is unbounded (24 m x 8 m with 0.3 m elements: +4.6 %, 39 s). Limit: 0 to +8 %,
+/// the measured +5.7 % with 2.3 points of margin (the difference moved by 1.1 points between
+/// 0.3 m and 0.6 m elements); more than about 10 % would mean the model had been shrunk past
+/// a useful check, and a stiffer fem than daf would mean the free sides no longer soften it.
+#[test]
+fn reduced_crosscheck_agrees_as_measured() {
+    let (daf, fem, wall) = rail_peaks(&reduced(), "crosscheck-reduced");
+    eprintln!("reduced fem run: {wall:.1} s");
+    // One axle deflects the rail less than the power car's four (documented 3.875 mm): the
+    // second axle, 2.9 m behind, adds to the first's basin.
+    assert!(daf < 3.875e-3, "daf {daf} m");
+    let diff = fem / daf - 1.0;
+    assert!(diff > 0.0, "the narrow, short model is softer: {diff}");
+    assert!(diff < 0.08, "fem {fem} m vs daf {daf} m: {diff}");
+}
