@@ -162,7 +162,7 @@ track_section! {
         /// rho_b (kg/m3).
         ballast_density: ["ballasted"],
         /// Load-spread factor alpha (-): the ballast column's area per metre is 2 b alpha;
-        /// default [`DEFAULT_BALLAST_ALPHA`].
+        /// default [`BallastedTrack::DEFAULT_ALPHA`].
         ballast_alpha: ["ballasted"],
         /// Hysteretic damping ratio xi_b of the ballast (-), default 0.
         ballast_damping: ["ballasted"],
@@ -218,9 +218,6 @@ pub struct TrainSection {
 
 /// Default frequency grid (Hz): min, max, count.
 pub const DEFAULT_GRID: (f64, f64, usize) = (0.5, 60.0, 200);
-/// Default ballast load-spread factor alpha of thesis eq. 4.1, which the thesis leaves
-/// undefined: 0.5, as in the open peers.
-pub const DEFAULT_BALLAST_ALPHA: f64 = 0.5;
 
 /// A track with its label.
 #[derive(Debug, Clone)]
@@ -446,7 +443,7 @@ pub fn track(table: &str, t: &TrackSection) -> Result<Track> {
                 ballast_youngs_modulus: req("ballast_youngs_modulus", t.ballast_youngs_modulus)?,
                 ballast_density: req("ballast_density", t.ballast_density)?,
                 half_width: req("half_width", t.half_width)?,
-                ballast_alpha: t.ballast_alpha.unwrap_or(DEFAULT_BALLAST_ALPHA),
+                ballast_alpha: t.ballast_alpha.unwrap_or(BallastedTrack::DEFAULT_ALPHA),
                 foundation_stiffness: t.foundation_stiffness.unwrap_or(0.0),
                 ballast_damping: t.ballast_damping.unwrap_or(0.0),
             };

@@ -47,6 +47,10 @@ pub struct BallastedTrack {
 }
 
 impl BallastedTrack {
+    /// The load-spread factor alpha of eq. 4.1 where none is given: the thesis leaves it
+    /// undefined; 0.5, as in the open peers.
+    pub const DEFAULT_ALPHA: f64 = 0.5;
+
     /// Checks every parameter: stiffnesses, masses and lengths > 0; damping and foundation >= 0;
     /// the ballast damping ratio < 0.5.
     pub fn validate(&self) -> Result<(), ParameterError> {
