@@ -284,7 +284,12 @@ fn parse_row(cells: &Cells<'_>, columns: &Columns) -> Result<Row> {
             None => 0.0,
         },
         chainage: match columns.chainage {
-            Some(i) => cells.optional(i)?,
+            Some(i) => match cells.optional(i)? {
+                Some(c) if !c.is_finite() => {
+                    return Err(cells.error(i, &format!("{c}: a chainage is a finite position (m)")))
+                }
+                c => c,
+            },
             None => None,
         },
     })
@@ -362,6 +367,17 @@ mod tests {
 
     fn error(text: &str) -> String {
         format!("{:#}", parse_str(text).unwrap_err())
+    }
+
+    #[test]
+    /// Found by fuzzing: `nan` parsed as a number and reached screening.csv.
+    #[test]
+    fn a_chainage_that_is_not_finite_is_an_error() {
+        let text = "site_id,chainage,layer,thickness,shear_wave_speed,poisson_ratio,density\n\
+            a,nan,1,2.0,100.0,0.3,1800.0\n\
+            a,,2,,200.0,0.3,1900.0\n";
+        let e = parse(text.as_bytes()).unwrap_err().to_string();
+        assert!(e.contains("line 2, column chainage: NaN"), "{e}");
     }
 
     #[test]
