@@ -369,7 +369,6 @@ mod tests {
         format!("{:#}", parse_str(text).unwrap_err())
     }
 
-    #[test]
     /// Found by fuzzing: `nan` parsed as a number and reached screening.csv.
     #[test]
     fn a_chainage_that_is_not_finite_is_an_error() {
