@@ -143,15 +143,17 @@ impl Cells<'_> {
         )
     }
 
-    /// A number, or `None` for an empty cell.
+    /// A finite number, or `None` for an empty cell (`nan` and `inf` parse as numbers but are
+    /// no value a site can have: malformed like any other text).
     fn optional(&self, i: usize) -> Result<Option<f64>> {
         let t = self.text(i);
         if t.is_empty() {
             return Ok(None);
         }
-        t.parse()
-            .map(Some)
-            .map_err(|_| self.error(i, &format!("\"{t}\" is not a number")))
+        match t.parse::<f64>() {
+            Ok(v) if v.is_finite() => Ok(Some(v)),
+            _ => Err(self.error(i, &format!("\"{t}\" is not a number"))),
+        }
     }
 
     /// A number that must be given.
@@ -284,12 +286,7 @@ fn parse_row(cells: &Cells<'_>, columns: &Columns) -> Result<Row> {
             None => 0.0,
         },
         chainage: match columns.chainage {
-            Some(i) => match cells.optional(i)? {
-                Some(c) if !c.is_finite() => {
-                    return Err(cells.error(i, &format!("{c}: a chainage is a finite position (m)")))
-                }
-                c => c,
-            },
+            Some(i) => cells.optional(i)?,
             None => None,
         },
     })
@@ -369,14 +366,17 @@ mod tests {
         format!("{:#}", parse_str(text).unwrap_err())
     }
 
-    /// Found by fuzzing: `nan` parsed as a number and reached screening.csv.
+    /// Found by fuzzing: `nan` parsed as a number and reached screening.csv as a chainage.
     #[test]
     fn a_chainage_that_is_not_finite_is_an_error() {
         let text = "site_id,chainage,layer,thickness,shear_wave_speed,poisson_ratio,density\n\
             a,nan,1,2.0,100.0,0.3,1800.0\n\
             a,,2,,200.0,0.3,1900.0\n";
         let e = parse(text.as_bytes()).unwrap_err().to_string();
-        assert!(e.contains("line 2, column chainage: NaN"), "{e}");
+        assert!(
+            e.contains("line 2, column chainage: \"nan\" is not a number"),
+            "{e}"
+        );
     }
 
     #[test]

@@ -74,11 +74,10 @@ impl Explicit {
         model.check()?;
         let g = &model.grid;
         let kernel = ElementKernel::new(model);
-        let (mass, alpha_mass) = lumped_mass(model, &kernel);
+        let (mut mass, alpha_mass) = lumped_mass(model, &kernel);
         let stable = stable_step(model, &kernel);
         let FaceConditions { mut fixed, dashpot } = face_conditions(model, &kernel);
         // Nodes of void elements only: at rest (a unit mass keeps the arithmetic finite).
-        let mut mass = mass;
         for (n, m) in mass.iter_mut().enumerate() {
             if *m == 0.0 {
                 *m = 1.0;

@@ -162,8 +162,10 @@ impl DafSpec {
                 (Some(f), Ground::Soil(p), Some(b)) => soil(&scaled(p, f)?, b, per_wavelength)?,
                 _ => reference.clone(),
             };
-            if let (false, Ground::Soil(p)) = (factor_table.is_empty(), &self.ground) {
-                factors.push(applied.unwrap_or_else(|| vec![1.0; p.layers().len() + 1]));
+            if !factor_table.is_empty() {
+                // Speeds below the first entry keep their moduli (factor 1 each).
+                let n = factor_table[0].factors.len();
+                factors.push(applied.unwrap_or_else(|| vec![1.0; n]));
             }
             cases.push(SpeedCase { speed, foundation });
         }
