@@ -114,6 +114,23 @@ pub fn uniform_disk_centre_settlement(material: &Material, q: f64, a: f64) -> f6
     2.0 * q * a * (1.0 - material.poisson_ratio.powi(2)) / material.youngs_modulus
 }
 
+/// Vertical stress (Pa, compression positive) at depth `z` (m, > 0) under the corner of a
+/// uniform pressure `q` (Pa) on an `a` x `b` rectangle (m) at the surface of a homogeneous
+/// half-space: Boussinesq's point-load stress 3 P z^3 / (2 pi R^5) integrated over the
+/// rectangle (Holl 1940, as tabulated by Poulos & Davis 1974), independent of the elastic
+/// constants,
+///
+/// q / (2 pi) [atan(a b / (z R3)) + a b z / R3 (1 / R1^2 + 1 / R2^2)],
+///
+/// R1^2 = a^2 + z^2, R2^2 = b^2 + z^2, R3^2 = a^2 + b^2 + z^2. Under any point of the
+/// rectangle the stress is the sum over the four rectangles it divides it into.
+pub fn rectangle_corner_vertical_stress(q: f64, a: f64, b: f64, z: f64) -> f64 {
+    let (r1, r2) = (a * a + z * z, b * b + z * z);
+    let r3 = (a * a + b * b + z * z).sqrt();
+    q / (2.0 * std::f64::consts::PI)
+        * ((a * b / (z * r3)).atan() + a * b * z / r3 * (1.0 / r1 + 1.0 / r2))
+}
+
 /// Critical speed of an Euler beam (bending stiffness `ei`, N m2; mass `m`, kg/m) on a Winkler
 /// foundation of stiffness `k` (N/m per m): sqrt(2 sqrt(k EI) / m) (m/s), the minimum phase
 /// velocity of its free waves.
@@ -165,6 +182,28 @@ mod tests {
             assert!((u.conj() - v).norm() < 1e-12 * u.norm(), "{u} vs {v}");
             assert!(u.im.abs() > 0.0, "damping makes the response complex");
         }
+    }
+
+    #[test]
+    fn the_rectangle_stress_is_the_integral_of_boussinesq_point_loads() {
+        // Midpoint rule on a 400 x 400 grid of point loads 3 P z^3 / (2 pi R^5); the corner
+        // formula's limits: q / 4 under the corner of a very large rectangle.
+        let (q, a, b, z) = (1e5, 0.8, 1.3, 0.6);
+        let n = 400;
+        let (da, db) = (a / n as f64, b / n as f64);
+        let mut sum = 0.0;
+        for i in 0..n {
+            for j in 0..n {
+                let (x, y) = ((i as f64 + 0.5) * da, (j as f64 + 0.5) * db);
+                let r2 = x * x + y * y + z * z;
+                sum += 3.0 * q * da * db * z.powi(3) / (2.0 * std::f64::consts::PI * r2.powf(2.5));
+            }
+        }
+        let exact = rectangle_corner_vertical_stress(q, a, b, z);
+        // The midpoint rule errs by O(h^2 / z^2) = 1e-5 here.
+        assert!((sum / exact - 1.0).abs() < 1e-4, "{sum} vs {exact}");
+        let far = rectangle_corner_vertical_stress(q, 1e6, 1e6, 1.0);
+        assert!((far / (0.25 * q) - 1.0).abs() < 1e-9, "{far}");
     }
 
     #[test]

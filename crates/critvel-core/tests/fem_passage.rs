@@ -70,6 +70,7 @@ fn spec() -> TrackModelSpec {
         substeps: None,
         time_step: None,
         wheel_stiffness: 0.0,
+        overrides: Default::default(),
     }
 }
 

@@ -17,12 +17,16 @@
 //!   elements), [`coupled`] (the rail on railpads on the hexahedral model, subcycled),
 //!   [`sleepers`] (embedded and flexible sleepers), [`track_model`] (the coupled half model of
 //!   §6.2 from one description), [`vehicle`] (the quarter car with Hertz contact), [`passage`]
-//!   (the train's passage and the energy balance) and [`receivers`] (where histories are read).
+//!   (the train's passage and the energy balance) and [`receivers`] (where histories are read);
+//! - the **soil's response**: [`stress`] (strain and stress recovered in the elements),
+//!   [`soil_record`] (stress points, the largest octahedral strains, strains along the track)
+//!   and [`equivalent_linear`] (the soil's moduli and damping iterated to the strains, §6.5.1).
 
 pub mod beam;
 mod boundaries;
 mod constraints;
 pub mod coupled;
+pub mod equivalent_linear;
 mod error;
 pub mod explicit;
 pub mod grid;
@@ -34,9 +38,11 @@ mod parity;
 pub mod passage;
 pub mod receivers;
 pub mod sleepers;
+pub mod soil_record;
 pub mod spec;
 mod stability;
 pub mod statics;
+pub mod stress;
 pub mod track_model;
 pub mod vehicle;
 

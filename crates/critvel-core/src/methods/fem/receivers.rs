@@ -28,7 +28,7 @@ pub enum Probe {
 
 /// Index of the interval of `nodes` holding `v` and the local coordinate in [0, 1], or None
 /// outside.
-fn locate_on(nodes: &[f64], v: f64) -> Option<(usize, f64)> {
+pub(crate) fn locate_on(nodes: &[f64], v: f64) -> Option<(usize, f64)> {
     let (first, last) = (nodes[0], nodes[nodes.len() - 1]);
     if !(v >= first - 1e-9 && v <= last + 1e-9) {
         return None;

@@ -2,7 +2,7 @@
 //! element: the largest eigenfrequency of the lumped-mass mesh is at most the largest of its
 //! elements', and the stiffness damping at that frequency shortens the step as eq. 6.5 says.
 
-use std::collections::HashSet;
+use std::collections::{HashMap, HashSet};
 
 use super::kernel::ElementKernel;
 use super::model::{Model, StiffnessDamping};
@@ -29,6 +29,10 @@ pub(crate) fn stable_step_of(pairs: &[(f64, f64)]) -> f64 {
 pub(crate) fn stable_step(model: &Model, kernel: &ElementKernel) -> f64 {
     let g = &model.grid;
     let mut seen = HashSet::new();
+    // Per shape, the two eigenvalues for mu = rho = 1: both scale with mu / rho (the shape
+    // fixes lambda / mu), so materials that differ in their moduli only (the softened rows of
+    // the equivalent-linear soil) cost no further eigenvalue problem.
+    let mut unit: HashMap<usize, (f64, f64)> = HashMap::new();
     let mut pairs = Vec::new();
     for e in 0..g.element_count() {
         let Some(mat) = kernel.material_of(e) else {
@@ -39,18 +43,23 @@ pub(crate) fn stable_step(model: &Model, kernel: &ElementKernel) -> f64 {
             continue;
         }
         let m = &model.materials[mat];
-        let mu = kernel.constants(mat).mu;
+        let c = kernel.constants(mat);
         let shape = &kernel.shapes()[s];
-        let rho = m.elastic.density;
-        let w2 = shape.max_eigenvalue(mu, 0.0, rho);
+        let (w2, shear) = *unit.entry(s).or_insert_with(|| {
+            (
+                shape.max_eigenvalue(1.0, 0.0, 1.0),
+                shape.max_eigenvalue(1.0, c.lambda_over_mu, 1.0),
+            )
+        });
+        let scale = c.mu / m.elastic.density;
         // The stiffness damping rate of the highest mode, beta omega^2, with the part of K
         // that beta damps (for the shear part alone, its own largest eigenvalue bounds the
         // Rayleigh quotient).
         let damped = match m.stiffness_damping {
             StiffnessDamping::Full => w2,
-            StiffnessDamping::Shear => shape.max_eigenvalue(mu, m.elastic.lame_lambda(), rho),
+            StiffnessDamping::Shear => shear,
         };
-        pairs.push((w2, m.beta * damped));
+        pairs.push((scale * w2, m.beta * scale * damped));
     }
     stable_step_of(&pairs)
 }

@@ -10,8 +10,9 @@ use super::beam::RailBeam;
 use super::coupled::{CoupledTrack, PadSupport, Railpad};
 use super::error::FemError;
 use super::explicit::Explicit;
+use super::grid::Grid;
 use super::mesh::{self, MeshSpec};
-use super::model::{Face, Faces, FemMaterial, Model};
+use super::model::{Face, Faces, FemMaterial, Model, VOID};
 use super::sleepers::{self, SleeperKind, SleeperSpec};
 use crate::error::{non_negative, positive, ParameterError};
 
@@ -62,6 +63,18 @@ pub struct TrackModelSpec {
     /// The stiffest wheel contact on the rail (N/m, linearised Hertz; 0 for constant loads),
     /// for the rail's stable step.
     pub wheel_stiffness: f64,
+    /// Materials given element by element over the mesh's (the softened soil of the
+    /// equivalent-linear iteration); none by default.
+    pub overrides: MaterialOverrides,
+}
+
+/// Materials set element by element on top of the mesh's layers and regions: appended to the
+/// model's materials (after the sleepers'), each listed element taking one of them.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct MaterialOverrides {
+    pub materials: Vec<FemMaterial>,
+    /// (element in [`super::grid::Grid::element`] order, index into `materials`).
+    pub elements: Vec<(usize, u16)>,
 }
 
 /// The built model.
@@ -81,8 +94,25 @@ pub struct TrackModel {
     pub pad_stiffness: f64,
 }
 
-/// Builds the model: mesh, materials, sleepers, rail, railpads and the time steps.
-pub fn build(spec: &TrackModelSpec) -> Result<TrackModel, FemError> {
+/// The model before the solver: the railpads' positions, the grid, the materials (the
+/// sleepers' added) and each element's, and the elements of each embedded sleeper.
+struct Layout {
+    pad_x: Vec<f64>,
+    grid: Grid,
+    materials: Vec<FemMaterial>,
+    element_material: Vec<u16>,
+    sleeper_elements: Vec<Vec<[usize; 3]>>,
+}
+
+/// The grid and each element's material (an index into the spec's materials, then the
+/// sleepers', or [`VOID`]) of the model [`build`] makes, without the overrides and without
+/// building the solver.
+pub fn element_layout(spec: &TrackModelSpec) -> Result<(Grid, Vec<u16>), FemError> {
+    let l = layout(spec)?;
+    Ok((l.grid, l.element_material))
+}
+
+fn layout(spec: &TrackModelSpec) -> Result<Layout, FemError> {
     let pad_x = pad_positions(spec)?;
     let mut mesh_spec = spec.mesh.clone();
     mesh_spec.y_breaks.push(spec.rail.y);
@@ -111,6 +141,25 @@ pub fn build(spec: &TrackModelSpec) -> Result<TrackModel, FemError> {
             .elastic
             .density = embedded.density;
     }
+    Ok(Layout {
+        pad_x,
+        grid,
+        materials,
+        element_material,
+        sleeper_elements,
+    })
+}
+
+/// Builds the model: mesh, materials, sleepers, rail, railpads and the time steps.
+pub fn build(spec: &TrackModelSpec) -> Result<TrackModel, FemError> {
+    let Layout {
+        pad_x,
+        grid,
+        mut materials,
+        element_material,
+        sleeper_elements,
+    } = layout(spec)?;
+    let element_material = apply_overrides(&spec.overrides, &mut materials, element_material)?;
     let side = spec.sides;
     let model = Model {
         grid: grid.clone(),
@@ -166,6 +215,39 @@ pub fn build(spec: &TrackModelSpec) -> Result<TrackModel, FemError> {
         rail_mass: spec.rail.mass,
         pad_stiffness: p.stiffness,
     })
+}
+
+/// The elements' materials with `overrides` applied (their materials appended to
+/// `materials`); an error when the materials would not fit the element index.
+fn apply_overrides(
+    overrides: &MaterialOverrides,
+    materials: &mut Vec<FemMaterial>,
+    mut element_material: Vec<u16>,
+) -> Result<Vec<u16>, ParameterError> {
+    let base = materials.len();
+    let total = base + overrides.materials.len();
+    if total >= VOID as usize {
+        return Err(ParameterError::new(
+            "materials",
+            total as f64,
+            format!("are too many for one model (at most {})", VOID - 1),
+        ));
+    }
+    materials.extend_from_slice(&overrides.materials);
+    for &(e, m) in &overrides.elements {
+        let (Some(slot), true) = (
+            element_material.get_mut(e),
+            (m as usize) < overrides.materials.len(),
+        ) else {
+            return Err(ParameterError::new(
+                "overrides.elements",
+                e as f64,
+                "names an element or a material that does not exist",
+            ));
+        };
+        *slot = (base + m as usize) as u16;
+    }
+    Ok(element_material)
 }
 
 /// The railpads' positions x (m): from the first, every spacing, within the model; the rail

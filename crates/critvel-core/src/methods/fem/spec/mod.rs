@@ -41,20 +41,25 @@ mod materials;
 mod mesh;
 mod outputs;
 mod passage;
+mod soil;
 mod track;
 
+use super::equivalent_linear::FemEquivalentLinear;
 use super::error::FemError;
 use super::model::{Face, StiffnessDamping};
 use super::passage::{Passage, PassageResult};
 use super::receivers::{Probe, Receiver};
+use super::soil_record::{default_sampling, SoilRecord, SoilRecordSpec, SoilRecorder};
 use super::track_model::{self, TrackModel, TrackModelSpec};
 use super::vehicle::QuarterCar;
 use crate::error::{positive, ParameterError};
+use crate::physics::soil::modulus_reduction::ModulusCurve;
 use crate::physics::track::Track;
 use crate::physics::train::Train;
 
 pub use materials::{Damping, MaterialSpec};
 pub use outputs::OutputKeys;
+pub use soil::{SoilOutputKeys, StrainKeys};
 pub use track::{RailKeys, RailpadKeys, SleeperKeys, VehicleKeys, VehiclePreset, VEHICLE_PRESETS};
 
 /// `[fem]`: the 3D run. `None` takes the documented default.
@@ -108,6 +113,11 @@ pub struct FemSpec {
     /// Named receivers; default: the rail and the sleeper at mid-length.
     pub receivers: Option<Vec<(String, Receiver)>>,
     pub output: OutputKeys,
+    /// Stress points and strains recorded in the soil.
+    pub soil: SoilOutputKeys,
+    /// The equivalent-linear soil (thesis §6.5.1): the layers with a `modulus_curve` take
+    /// part; None runs the soil linear.
+    pub equivalent_linear: Option<FemEquivalentLinear>,
 }
 
 /// `[fem.mesh]`.
@@ -157,16 +167,20 @@ pub struct FemLayer {
     /// Largest element size in the layer (m).
     pub element_size: f64,
     pub material: MaterialSpec,
+    /// The layer's modulus-reduction and damping curve: it takes part in the
+    /// equivalent-linear iteration (`FemSpec::equivalent_linear`).
+    pub modulus_curve: Option<ModulusCurve>,
 }
 
 impl FemLayer {
-    /// An unnamed layer.
+    /// An unnamed layer without a modulus curve.
     pub fn new(thickness: f64, element_size: f64, material: MaterialSpec) -> Self {
         Self {
             name: None,
             thickness,
             element_size,
             material,
+            modulus_curve: None,
         }
     }
 }
@@ -204,6 +218,24 @@ pub struct FemRun {
     pub elements_per_wavelength: f64,
     /// Whether the self-weight state is computed.
     pub gravity: bool,
+    /// The two frequencies (Hz) of the ratio damping (eq. 6.8-6.9).
+    pub damping_frequencies: [f64; 2],
+    /// Per layer (top first): its modulus curve and its small-strain damping ratio (0 for a
+    /// layer without a curve).
+    pub layer_curves: Vec<Option<ModulusCurve>>,
+    pub layer_damping: Vec<f64>,
+    pub equivalent_linear: Option<FemEquivalentLinear>,
+    /// What the run records in the soil; `every` 0 takes
+    /// [`default_sampling`] at the model's step unless `strain_every` is given.
+    pub soil: SoilRecordSpec,
+    pub strain_every: Option<usize>,
+}
+
+/// One passage run and what it recorded.
+pub struct FemPass {
+    pub model: TrackModel,
+    pub result: PassageResult,
+    pub record: SoilRecord,
 }
 
 fn finite(key: &str, v: f64) -> Result<f64, ParameterError> {
@@ -250,6 +282,8 @@ impl FemSpec {
             vehicles: None,
             receivers: None,
             output: OutputKeys::default(),
+            soil: SoilOutputKeys::default(),
+            equivalent_linear: None,
         }
     }
 
@@ -321,6 +355,31 @@ impl FemSpec {
         let passage = passage::passage(self, train, &mesh)?;
         let receivers = passage::receivers(self, mesh.length)?;
         let outputs = self.output.resolve(mesh.length, &passage)?;
+        let (soil, strain_every) = soil::record_spec(
+            self,
+            rail.y,
+            record_every,
+            outputs.contour_time,
+            passage.duration,
+        )?;
+        let layer_damping = soil::layer_damping(self)?;
+        let layer_curves: Vec<Option<ModulusCurve>> = self
+            .layers
+            .iter()
+            .map(|l| l.modulus_curve.clone())
+            .collect();
+        match (&self.equivalent_linear, layer_curves.iter().any(Option::is_some)) {
+            (Some(e), true) => e.settings.validate().map_err(|e| e.within("fem.equivalent_linear"))?,
+            (Some(_), false) => return Err(FemError::input(
+                "fem.equivalent_linear",
+                "is given but no fem.layers entry has a modulus_curve: name the curves of the layers that soften",
+            )),
+            (None, true) => return Err(FemError::input(
+                "fem.layers",
+                "name a modulus_curve but [fem.equivalent_linear] is missing: add the table (it may be empty) to iterate the soil, or remove the curves",
+            )),
+            (None, false) => {}
+        }
         Ok(FemRun {
             spec: TrackModelSpec {
                 mesh,
@@ -338,6 +397,7 @@ impl FemSpec {
                     .iter()
                     .map(QuarterCar::contact_stiffness)
                     .fold(0.0, f64::max),
+                overrides: Default::default(),
             },
             passage,
             layer_names,
@@ -349,6 +409,12 @@ impl FemSpec {
             max_frequency,
             elements_per_wavelength: per_wavelength,
             gravity: self.gravity,
+            damping_frequencies: frequencies,
+            layer_curves,
+            layer_damping,
+            equivalent_linear: self.equivalent_linear,
+            soil,
+            strain_every,
         })
     }
 }
@@ -376,14 +442,41 @@ impl FemRun {
         &self,
         observer: impl FnMut(&TrackModel, u64),
     ) -> Result<(TrackModel, PassageResult), FemError> {
+        let pass = self.run_recorded(observer)?;
+        Ok((pass.model, pass.result))
+    }
+
+    /// The recorder of the soil outputs on `model` (built from this run); errors are
+    /// located in `fem`.
+    pub fn recorder(&self, model: &TrackModel) -> Result<SoilRecorder, FemError> {
+        let mut spec = self.soil.clone();
+        spec.every = self.strain_every.unwrap_or_else(|| {
+            default_sampling(model.track.soil().time_step(), self.max_frequency)
+        });
+        SoilRecorder::new(spec, model).map_err(|e| FemError::from(e).within("fem"))
+    }
+
+    /// [`FemRun::run`] with the soil's records.
+    pub fn run_recorded(
+        &self,
+        mut observer: impl FnMut(&TrackModel, u64),
+    ) -> Result<FemPass, FemError> {
         let (mut model, probes) = self.build()?;
+        let mut recorder = self.recorder(&model)?;
         let result = super::passage::run(
             &mut model,
             &self.passage,
             &probes,
             self.record_every,
-            observer,
+            |m, step| {
+                recorder.after_step(m, step);
+                observer(m, step);
+            },
         )?;
-        Ok((model, result))
+        Ok(FemPass {
+            model,
+            result,
+            record: recorder.finish(),
+        })
     }
 }
