@@ -126,10 +126,14 @@ fn the_iteration_reaches_the_closed_form_fixed_point_in_both_modes() {
         // damping ratio at 5 and 20 Hz (eq. 6.8-6.9).
         let state = result.states[0];
         for m in seen.last().unwrap() {
-            assert!((m.elastic.youngs_modulus / (SOIL_E * state.modulus_factor) - 1.0).abs() < 1e-12);
+            assert!(
+                (m.elastic.youngs_modulus / (SOIL_E * state.modulus_factor) - 1.0).abs() < 1e-12
+            );
             assert_eq!(m.elastic.poisson_ratio, SOIL_NU);
             let expected = FemMaterial::with_damping_ratio(m.elastic, state.damping, 5.0, 20.0);
-            assert!((m.alpha - expected.alpha).abs() < 1e-12 && (m.beta - expected.beta).abs() < 1e-15);
+            assert!(
+                (m.alpha - expected.alpha).abs() < 1e-12 && (m.beta - expected.beta).abs() < 1e-15
+            );
         }
         // And the model ran with them: every soil element's mu is G_max g.
         let soil = last.model.track.soil();
@@ -145,7 +149,13 @@ fn the_iteration_reaches_the_closed_form_fixed_point_in_both_modes() {
         if mode == EquivalentLinearMode::Element {
             assert!(outcome.parts.len() > 1, "rows of the soil layer");
         }
-        finals.push(result.states.iter().map(|s| s.modulus_factor).collect::<Vec<_>>());
+        finals.push(
+            result
+                .states
+                .iter()
+                .map(|s| s.modulus_factor)
+                .collect::<Vec<_>>(),
+        );
     }
     // Layer mode equals element mode on this uniform field: every row the layer's factor.
     for g in &finals[1] {
@@ -210,7 +220,10 @@ fn curves_without_the_iteration_and_the_iteration_without_curves_are_errors() {
     let mut s = spec(curve, EquivalentLinearMode::Layer, 0.01);
     s.equivalent_linear = None;
     let e = s.validate(&axle()).unwrap_err();
-    assert!(matches!(&e, FemError::Input { key, .. } if key == "fem.layers"), "{e}");
+    assert!(
+        matches!(&e, FemError::Input { key, .. } if key == "fem.layers"),
+        "{e}"
+    );
     let mut s = spec(
         ModulusCurve::hyperbolic(1e-4, None).unwrap(),
         EquivalentLinearMode::Layer,

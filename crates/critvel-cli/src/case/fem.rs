@@ -4,16 +4,19 @@
 //! documented in `docs/case-files.md`.
 
 use anyhow::{anyhow, bail, Result};
+use critvel_core::methods::equivalent_linear::EquivalentLinearSettings;
+use critvel_core::methods::fem::equivalent_linear::{EquivalentLinearMode, FemEquivalentLinear};
 use critvel_core::methods::fem::receivers::Receiver;
 use critvel_core::methods::fem::sleepers::SleeperKind;
 use critvel_core::methods::fem::spec::{
     Damping, FemLayer, FemRegion, FemRun, FemSpec, MaterialSpec, MeshKeys, OutputKeys, RailKeys,
-    RailpadKeys, SleeperKeys, VehicleKeys,
+    RailpadKeys, SleeperKeys, SoilOutputKeys, StrainKeys, VehicleKeys,
 };
 use critvel_core::methods::fem::{Face, StiffnessDamping};
+use critvel_core::physics::soil::strain::DEFAULT_STRAIN_RATIO;
 use serde::{Deserialize, Serialize};
 
-use super::{daf::train, Case};
+use super::{curves, daf::train, Case};
 
 /// `[fem]` as written; each key is the field of the same name of [`FemSpec`], which documents
 /// its meaning, units and default (and docs/case-files.md).
@@ -46,6 +49,40 @@ pub struct FemSection {
     pub vehicles: Option<VehicleKeys>,
     pub receivers: Option<Vec<ReceiverEntry>>,
     pub output: Option<OutputSection>,
+    pub stress_points: Option<Vec<StressPointEntry>>,
+    pub strains: Option<StrainSection>,
+    pub equivalent_linear: Option<FemEquivalentLinearSection>,
+}
+
+/// One `[[fem.stress_points]]` entry: the element containing `position` records its stress
+/// and strain history.
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct StressPointEntry {
+    pub name: String,
+    /// [x, y, z] (m): along the track, from its centre, depth below the top of the model.
+    pub position: [f64; 3],
+}
+
+/// `[fem.strains]`: [`StrainKeys`].
+#[derive(Debug, Clone, Default, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct StrainSection {
+    pub depths: Option<Vec<f64>>,
+    pub y: Option<f64>,
+    pub time: Option<f64>,
+    pub every: Option<usize>,
+}
+
+/// `[fem.equivalent_linear]`: tolerance, max_iterations and strain_ratio as in
+/// `[daf.equivalent_linear]`, and the mode ("layer", the default, or "element").
+#[derive(Debug, Clone, Default, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct FemEquivalentLinearSection {
+    pub tolerance: Option<f64>,
+    pub max_iterations: Option<usize>,
+    pub strain_ratio: Option<f64>,
+    pub mode: Option<String>,
 }
 
 /// A material: elastic constants and damping (a ratio, or Rayleigh alpha and beta).
@@ -74,6 +111,9 @@ pub struct FemLayerEntry {
     pub thickness: Option<f64>,
     /// Largest element size in the layer (m).
     pub element_size: f64,
+    /// The `[[modulus_curves]]` entry of the layer for `[fem.equivalent_linear]`; a layer
+    /// given by `soil` takes that layer's curve unless this names another.
+    pub modulus_curve: Option<String>,
     #[serde(flatten)]
     pub material: MaterialKeys,
 }
@@ -159,6 +199,12 @@ fn material(loc: &str, keys: &MaterialKeys) -> Result<MaterialSpec> {
 /// The layer entry at `loc`, its material and thickness from the `[[soil.layers]]` entry it
 /// names (`soil`) where it does not give them.
 fn layer(case: &Case, loc: &str, l: &FemLayerEntry) -> Result<FemLayer> {
+    let named_curve = match &l.modulus_curve {
+        Some(name) => {
+            Some(curves::curve(&case.curves, name, &format!("{loc}.modulus_curve"))?.clone())
+        }
+        None => None,
+    };
     let Some(name) = &l.soil else {
         let thickness = l
             .thickness
@@ -168,6 +214,7 @@ fn layer(case: &Case, loc: &str, l: &FemLayerEntry) -> Result<FemLayer> {
             thickness,
             element_size: l.element_size,
             material: material(loc, &l.material)?,
+            modulus_curve: named_curve,
         });
     };
     let entries = case
@@ -205,6 +252,7 @@ fn layer(case: &Case, loc: &str, l: &FemLayerEntry) -> Result<FemLayer> {
         thickness,
         element_size: l.element_size,
         material: material(loc, &keys)?,
+        modulus_curve: named_curve.or_else(|| case.layer_curves.get(index).cloned().flatten()),
     })
 }
 
@@ -355,6 +403,24 @@ pub fn fem_case(case: &Case) -> Result<FemCase> {
             volume_times: out.volume_times.unwrap_or_default(),
             contour_time: out.contour_time,
         },
+        soil: SoilOutputKeys {
+            stress_points: f
+                .stress_points
+                .iter()
+                .flatten()
+                .map(|p| (p.name.clone(), p.position))
+                .collect(),
+            strains: f.strains.as_ref().map(|s| StrainKeys {
+                depths: s.depths.clone().unwrap_or_default(),
+                y: s.y,
+                time: s.time,
+                every: s.every,
+            }),
+        },
+        equivalent_linear: match &f.equivalent_linear {
+            None => None,
+            Some(e) => Some(equivalent_linear(e)?),
+        },
     };
     let (train, train_label) = train(case, "fem")?;
     Ok(FemCase {
@@ -362,6 +428,28 @@ pub fn fem_case(case: &Case) -> Result<FemCase> {
         train_label,
         run: spec.validate(&train)?,
     })
+}
+
+/// `[fem.equivalent_linear]` validated (errors name its keys).
+fn equivalent_linear(e: &FemEquivalentLinearSection) -> Result<FemEquivalentLinear> {
+    let settings = EquivalentLinearSettings::new(
+        e.tolerance
+            .unwrap_or(EquivalentLinearSettings::DEFAULT_TOLERANCE),
+        e.max_iterations
+            .unwrap_or(EquivalentLinearSettings::DEFAULT_MAX_ITERATIONS),
+        e.strain_ratio.unwrap_or(DEFAULT_STRAIN_RATIO),
+    )
+    .map_err(|err| anyhow!("{}", err.within("fem.equivalent_linear")))?;
+    let mode = choice(
+        "fem.equivalent_linear.mode",
+        e.mode.as_deref(),
+        EquivalentLinearMode::Layer,
+        &[
+            ("layer", EquivalentLinearMode::Layer),
+            ("element", EquivalentLinearMode::Element),
+        ],
+    )?;
+    Ok(FemEquivalentLinear { settings, mode })
 }
 
 /// One receiver entry at `loc`: its name and where it reads.

@@ -250,6 +250,8 @@ pub struct Case {
     pub bogie_spacing: Option<f64>,
     /// Each soil layer's modulus-reduction curve (the half-space last), when it names one.
     pub layer_curves: Vec<Option<ModulusCurve>>,
+    /// The `[[modulus_curves]]`, by name.
+    pub curves: Vec<(String, ModulusCurve)>,
 }
 
 impl Case {
@@ -339,6 +341,7 @@ impl Case {
             line_speed,
             bogie_spacing,
             layer_curves,
+            curves: known,
         })
     }
 }

@@ -6,13 +6,17 @@
 
 mod figures;
 mod snapshots;
+mod soil;
 mod summary;
 
 use std::path::Path;
 use std::time::Instant;
 
 use anyhow::{anyhow, Result};
+use critvel_core::methods::fem::equivalent_linear::FemEquivalentLinearResult;
 use critvel_core::methods::fem::passage::{self, PassageResult};
+use critvel_core::methods::fem::soil_record::SoilRecord;
+use critvel_core::methods::fem::spec::{FemPass, FemRun};
 use critvel_core::methods::fem::statics::{self, SelfWeight};
 use critvel_core::methods::fem::track_model::TrackModel;
 
@@ -25,34 +29,48 @@ use crate::progress::Progress;
 use snapshots::Snapshots;
 
 /// Everything a summary reports on.
-pub(crate) struct Run<'a> {
+pub(super) struct Run<'a> {
     pub fem: &'a FemCase,
     pub model: &'a TrackModel,
     pub result: &'a PassageResult,
     pub stats: &'a RunStats,
     pub gravity: &'a Option<SelfWeight>,
+    pub soil: &'a SoilReport,
 }
 
 /// What the run measured besides the passage itself.
-pub(crate) struct RunStats {
-    /// Seconds: building the model, and the time loop alone.
+pub(super) struct RunStats {
+    /// Seconds: building the model, and the time loop alone (of the last run of the
+    /// equivalent-linear iteration), and the whole command.
     pub setup: f64,
     pub stepping: f64,
+    pub total: f64,
     /// Peak resident memory of the process (bytes), where the OS reports it.
     pub peak_memory: Option<u64>,
 }
 
-/// Runs the 3D model on `case`, writes the outputs into `out` and prints the report (or the
-/// JSON summary when `json` is set).
-pub fn run(case_path: &Path, case: &Case, mut out: OutDir, json: bool) -> Result<()> {
+/// The soil's records and the iteration, as the summary reports them.
+pub(super) struct SoilReport {
+    pub record: SoilRecord,
+    pub depth: Vec<soil::DepthRow>,
+    pub equivalent_linear: Option<(FemEquivalentLinearResult, Vec<soil::LayerIterationJson>)>,
+}
+
+/// One passage of `run` (the case's, or a run of the equivalent-linear iteration): the model
+/// built, the self-weight state when asked, the snapshots written into `dir`, the soil
+/// recorded; `label` heads the progress bar.
+struct Extras {
+    snaps: Snapshots,
+    gravity: Option<SelfWeight>,
+    setup: f64,
+    stepping: f64,
+}
+
+fn one_pass(fem: &FemCase, run: &FemRun, dir: &Path, label: &str) -> Result<(FemPass, Extras)> {
     let start = Instant::now();
-    let fem = fem_case(case)?;
-    let (mut model, probes) = fem.run.build()?;
-    // Snapshots are written during the run: into the run's own folder, which replaces --out
-    // only once everything is written.
-    let shown = out.shown().to_path_buf();
-    let dir = out.create()?;
-    let gravity = if fem.run.gravity {
+    let (mut model, probes) = run.build()?;
+    let mut recorder = run.recorder(&model)?;
+    let gravity = if run.gravity {
         Some(
             statics::self_weight(&model, 1e-8)
                 .map_err(|e| anyhow!("the self-weight state: {e}"))?,
@@ -61,24 +79,24 @@ pub fn run(case_path: &Path, case: &Case, mut out: OutDir, json: bool) -> Result
         None
     };
     let mut snaps = Snapshots::new(
-        &fem,
+        fem,
         &model,
-        &dir,
+        dir,
         gravity.as_ref().map(|s| s.displacement.as_slice()),
     )?;
     let setup = start.elapsed().as_secs_f64();
-
     let dt = model.track.soil().time_step();
-    let total = (fem.run.passage.duration / dt).ceil() as u64;
-    let progress = Progress::new(total, "fem");
+    let total = (run.passage.duration / dt).ceil() as u64;
+    let progress = Progress::new(total, label);
     let stepping = Instant::now();
     let result = passage::run(
         &mut model,
-        &fem.run.passage,
+        &run.passage,
         &probes,
-        fem.run.record_every,
+        run.record_every,
         |m, step| {
             snaps.after_step(m, step);
+            recorder.after_step(m, step);
             if step.is_multiple_of(16) {
                 progress.inc(16);
             }
@@ -86,17 +104,99 @@ pub fn run(case_path: &Path, case: &Case, mut out: OutDir, json: bool) -> Result
     );
     progress.finish();
     let result = result.map_err(|e| anyhow!("{e}"))?;
-    let stepping = stepping.elapsed().as_secs_f64();
+    Ok((
+        FemPass {
+            model,
+            result,
+            record: recorder.finish(),
+        },
+        Extras {
+            snaps,
+            gravity,
+            setup,
+            stepping: stepping.elapsed().as_secs_f64(),
+        },
+    ))
+}
 
-    // While the writer finishes the last snapshots.
+/// Runs the 3D model on `case`, writes the outputs into `out` and prints the report (or the
+/// JSON summary when `json` is set).
+pub fn run(case_path: &Path, case: &Case, mut out: OutDir, json: bool) -> Result<()> {
+    let start = Instant::now();
+    let fem = fem_case(case)?;
+    // Check the model and its soil records before anything is written.
+    {
+        let (model, _) = fem.run.build()?;
+        fem.run.recorder(&model)?;
+    }
+    // Snapshots are written during the run: into the run's own folder, which replaces --out
+    // only once everything is written.
+    let shown = out.shown().to_path_buf();
+    let dir = out.create()?;
+    let (last, extras, eql) = match fem.run.equivalent_linear {
+        None => {
+            let (pass, extras) = one_pass(&fem, &fem.run, &dir, "fem")?;
+            (pass, extras, None)
+        }
+        Some(e) => {
+            let most = e.settings.max_iterations;
+            // The driver keeps the last run's model; its snapshots (written over the earlier
+            // runs' files) and the rest are kept here.
+            let mut kept = None;
+            let (pass, outcome) = fem.run.run_equivalent_linear(|run, n| -> Result<FemPass> {
+                let label = format!("fem, equivalent-linear run {n} (at most {most})");
+                let (pass, extras) = one_pass(&fem, run, &dir, &label)?;
+                // The earlier run's snapshot writer finishes before the next one's files.
+                if let Some(mut old) = kept.replace(extras) {
+                    let old: &mut Extras = &mut old;
+                    old.snaps.finish(&fem, &pass.model)?;
+                }
+                Ok(pass)
+            })?;
+            (pass, kept.expect("at least one run"), Some(outcome))
+        }
+    };
+    let FemPass {
+        model,
+        result,
+        record,
+    } = last;
+    let Extras {
+        mut snaps,
+        gravity,
+        setup,
+        stepping,
+    } = extras;
     receivers_csv(&dir.join("receivers.csv"), &fem, &result)?;
     envelope_csv(&dir.join("envelope.csv"), &model, &result)?;
     figures::rail_history(&fem, &result, &dir)?;
+    let gravity_stress = gravity
+        .as_ref()
+        .map(|g| soil::gravity_stresses(&record, &model, &g.displacement));
+    soil::stress_points(&dir, &fem, &record, gravity_stress.as_deref())?;
+    soil::strains_along(&dir, &fem, &record)?;
+    let depth = soil::depth_profile(&fem, &model, &record);
+    soil::strains_depth(&dir, &fem, &depth)?;
+    soil::soil_volume(&dir, &model, &record, eql.as_ref())?;
+    let equivalent_linear = match eql {
+        None => None,
+        Some(outcome) => {
+            let rows = soil::iteration_rows(&fem, &outcome);
+            soil::equivalent_linear_csv(&dir, &rows)?;
+            Some((outcome, rows))
+        }
+    };
     snaps.finish(&fem, &model)?;
     let stats = RunStats {
         setup,
         stepping,
+        total: start.elapsed().as_secs_f64(),
         peak_memory: peak_memory(),
+    };
+    let soil_report = SoilReport {
+        record,
+        depth,
+        equivalent_linear,
     };
     let run = Run {
         fem: &fem,
@@ -104,6 +204,7 @@ pub fn run(case_path: &Path, case: &Case, mut out: OutDir, json: bool) -> Result
         result: &result,
         stats: &stats,
         gravity: &gravity,
+        soil: &soil_report,
     };
     let summary = summary::summary(case_path, case, &run, &snaps);
     emit_summary(out, &summary, json, || summary::report(case, &run, &shown))?;

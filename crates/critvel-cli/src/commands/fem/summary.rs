@@ -8,8 +8,12 @@ use critvel_core::methods::fem::sleepers::SleeperKind;
 use critvel_core::methods::fem::track_model::TrackModel;
 use serde::Serialize;
 
+use critvel_core::methods::fem::stress::hooke;
+use critvel_core::physics::soil::strain::{deviator_q, mean_stress_p, octahedral_shear_strain};
+
 use super::snapshots::Snapshots;
-use super::{Run, RunStats};
+use super::soil::{mode_name, LayerIterationJson};
+use super::{Run, RunStats, SoilReport};
 use crate::case::Case;
 
 /// The largest downward value and the largest rise of a history (m, >= 0).
@@ -78,6 +82,49 @@ pub(super) struct FemSummary<'a> {
     /// The time of the contour figure (s); null when the run ends before it.
     pub contour_time: Option<f64>,
     pub mesh_resolution: ResolutionJson,
+    /// The stress points, the largest strains with depth; null when nothing was recorded.
+    pub soil: Option<SoilJson<'a>>,
+    /// The equivalent-linear iteration; null for a linear soil.
+    pub equivalent_linear: Option<EquivalentLinearJson<'a>>,
+}
+
+/// The soil's records: per stress point its largest stress increments (Pa, compression +)
+/// and strain; the largest octahedral strain under the rail per layer (over the measured zone).
+#[derive(Serialize)]
+pub(super) struct SoilJson<'a> {
+    pub stress_points: Vec<StressPointJson<'a>>,
+    pub max_octahedral_strain_by_layer: Vec<LayerStrainJson>,
+}
+
+#[derive(Serialize)]
+pub(super) struct StressPointJson<'a> {
+    pub name: &'a str,
+    pub position: [f64; 3],
+    /// The centre of the element that records it (m).
+    pub element_centre: [f64; 3],
+    pub max_p: f64,
+    pub max_q: f64,
+    pub max_octahedral_strain: f64,
+}
+
+#[derive(Serialize)]
+pub(super) struct LayerStrainJson {
+    pub layer: String,
+    pub under_rail: f64,
+    pub under_centre: f64,
+}
+
+/// The iteration: mode, whether it converged, runs made, and per run and layer its summary.
+#[derive(Serialize)]
+pub(super) struct EquivalentLinearJson<'a> {
+    pub mode: &'static str,
+    pub converged: bool,
+    pub iterations: usize,
+    pub tolerance: f64,
+    pub strain_ratio: f64,
+    /// The last run's values per layer.
+    pub layers: Vec<&'a LayerIterationJson>,
+    pub history: &'a [LayerIterationJson],
 }
 
 /// Elements along x, y and z, and the node count.
@@ -159,6 +206,7 @@ pub(super) fn summary<'a>(
         result,
         stats,
         gravity,
+        soil: soil_report,
     } = *run;
     let soil = model.track.soil();
     let g = soil.grid();
@@ -212,7 +260,7 @@ pub(super) fn summary<'a>(
             SleeperKind::Embedded => "embedded",
             SleeperKind::Flexible => "flexible",
         }),
-        wall_time: stats.setup + stats.stepping,
+        wall_time: stats.total,
         setup_time: stats.setup,
         stepping_time: stats.stepping,
         element_updates_per_second: updates_per_second(model, result, stats),
@@ -255,7 +303,73 @@ pub(super) fn summary<'a>(
             max_frequency: fem.run.max_frequency,
             elements_per_wavelength: fem.run.elements_per_wavelength,
         },
+        soil: soil_json(soil_report),
+        equivalent_linear: soil_report.equivalent_linear.as_ref().map(|(o, rows)| {
+            let last = o.result.iterations.len();
+            EquivalentLinearJson {
+                mode: mode_name(o.mode),
+                converged: o.result.converged,
+                iterations: last,
+                tolerance: fem
+                    .run
+                    .equivalent_linear
+                    .map_or(0.0, |e| e.settings.tolerance),
+                strain_ratio: fem
+                    .run
+                    .equivalent_linear
+                    .map_or(0.0, |e| e.settings.strain_ratio),
+                layers: rows.iter().filter(|r| r.iteration == last).collect(),
+                history: rows,
+            }
+        }),
     }
+}
+
+/// The stress points' peaks and the strains by layer; None when nothing was recorded.
+fn soil_json(report: &SoilReport) -> Option<SoilJson<'_>> {
+    let r = &report.record;
+    if r.points.is_empty() && report.depth.is_empty() {
+        return None;
+    }
+    let stress_points = r
+        .points
+        .iter()
+        .map(|p| {
+            let mut peaks = (0.0_f64, 0.0_f64, 0.0_f64);
+            for e in &p.strains {
+                let s = hooke(*e, p.moduli.0, p.moduli.1);
+                peaks.0 = peaks.0.max(mean_stress_p(s));
+                peaks.1 = peaks.1.max(deviator_q(s));
+                peaks.2 = peaks.2.max(octahedral_shear_strain(*e));
+            }
+            StressPointJson {
+                name: &p.name,
+                position: p.position,
+                element_centre: p.centre,
+                max_p: peaks.0,
+                max_q: peaks.1,
+                max_octahedral_strain: peaks.2,
+            }
+        })
+        .collect();
+    let mut by_layer: Vec<LayerStrainJson> = Vec::new();
+    for row in &report.depth {
+        match by_layer.iter_mut().find(|l| l.layer == row.layer) {
+            Some(l) => {
+                l.under_rail = l.under_rail.max(row.under_rail);
+                l.under_centre = l.under_centre.max(row.under_centre);
+            }
+            None => by_layer.push(LayerStrainJson {
+                layer: row.layer.clone(),
+                under_rail: row.under_rail,
+                under_centre: row.under_centre,
+            }),
+        }
+    }
+    Some(SoilJson {
+        stress_points,
+        max_octahedral_strain_by_layer: by_layer,
+    })
 }
 
 pub(super) fn report(case: &Case, run: &Run, out: &Path) -> String {
@@ -265,6 +379,7 @@ pub(super) fn report(case: &Case, run: &Run, out: &Path) -> String {
         result,
         stats,
         gravity,
+        soil: soil_report,
     } = run;
     let soil = model.track.soil();
     let g = soil.grid();
@@ -348,10 +463,55 @@ pub(super) fn report(case: &Case, run: &Run, out: &Path) -> String {
     let memory = stats.peak_memory.map_or(String::new(), |b| {
         format!(", peak memory {:.0} MB", b as f64 / 1e6)
     });
+    if let Some((o, rows)) = &soil_report.equivalent_linear {
+        let last = o.result.iterations.len();
+        let _ = writeln!(
+            s,
+            "  equivalent-linear soil ({} mode): {} after {last} runs",
+            mode_name(o.mode),
+            if o.result.converged {
+                "converged"
+            } else {
+                "NOT converged (max_iterations reached; the last run's moduli are reported)"
+            }
+        );
+        for r in rows.iter().filter(|r| r.iteration == last) {
+            let _ = writeln!(
+                s,
+                "    {}: G/G_max {:.3} ({:.3} to {:.3}), damping {:.3}, largest octahedral strain {:.3e}, change {:.1} %",
+                r.layer,
+                r.g_ratio,
+                r.g_ratio_min,
+                r.g_ratio_max,
+                r.damping_ratio,
+                r.max_octahedral_strain,
+                100.0 * r.change
+            );
+        }
+    }
+    if let Some(soil) = soil_json(soil_report) {
+        for p in &soil.stress_points {
+            let _ = writeln!(
+                s,
+                "  stress point {}: largest dp {:.2} kPa, dq {:.2} kPa, octahedral strain {:.3e}",
+                p.name,
+                p.max_p / 1e3,
+                p.max_q / 1e3,
+                p.max_octahedral_strain
+            );
+        }
+        for l in &soil.max_octahedral_strain_by_layer {
+            let _ = writeln!(
+                s,
+                "  largest octahedral strain in {}: {:.3e} under the rail, {:.3e} under the centre",
+                l.layer, l.under_rail, l.under_centre
+            );
+        }
+    }
     let _ = writeln!(
         s,
-        "  wall time {:.1} s (set-up {:.1} s), {:.2e} element updates/s on {} threads{memory}",
-        stats.setup + stats.stepping,
+        "  wall time {:.1} s (last run: set-up {:.1} s), {:.2e} element updates/s on {} threads{memory}",
+        stats.total,
         stats.setup,
         updates_per_second(model, result, stats),
         rayon::current_num_threads()

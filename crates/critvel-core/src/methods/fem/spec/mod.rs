@@ -446,14 +446,17 @@ impl FemRun {
         Ok((pass.model, pass.result))
     }
 
-    /// The recorder of the soil outputs on `model` (built from this run); errors are
-    /// located in `fem`.
+    /// The recorder of the soil outputs on `model` (built from this run); errors name the
+    /// case file's keys (`fem.stress_points.<name>.z`).
     pub fn recorder(&self, model: &TrackModel) -> Result<SoilRecorder, FemError> {
         let mut spec = self.soil.clone();
         spec.every = self.strain_every.unwrap_or_else(|| {
             default_sampling(model.track.soil().time_step(), self.max_frequency)
         });
-        SoilRecorder::new(spec, model).map_err(|e| FemError::from(e).within("fem"))
+        SoilRecorder::new(spec, model).map_err(|mut e| {
+            e.name = format!("fem.{}", e.name);
+            FemError::from(e)
+        })
     }
 
     /// [`FemRun::run`] with the soil's records.
