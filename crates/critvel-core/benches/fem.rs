@@ -1,6 +1,8 @@
 //! Timing of the explicit finite-element kernel (docs/performance.md): one central-difference
 //! step of a 60 x 20 x 25 element block (30 000 hexahedra, Rayleigh damping, absorbing sides),
-//! reported as element updates per second; run with RAYON_NUM_THREADS=1 for one core.
+//! reported as element updates per second, and one sample of every element's octahedral strain
+//! (the soil recorder's maxima, `soil_strain_sample_30k_hex`) on the same block; run with
+//! RAYON_NUM_THREADS=1 for one core.
 //!
 //! Run with `cargo bench -p critvel-core --bench fem`.
 
@@ -8,6 +10,7 @@ use std::hint::black_box;
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use critvel_core::methods::fem::grid::{Axis, Grid};
+use critvel_core::methods::fem::soil_record::{SoilRecordSpec, SoilRecorder};
 use critvel_core::methods::fem::{Explicit, Face, Faces, FemMaterial, Model};
 use critvel_core::physics::soil::Material;
 
@@ -40,6 +43,19 @@ fn benches(c: &mut Criterion) {
         b.iter(|| {
             solver.step(|t, f| f[3 * load_node + 2] = 1e4 * (t * 50.0).sin());
             black_box(solver.displacements()[3 * load_node + 2])
+        })
+    });
+    let spec = SoilRecordSpec {
+        element_maxima: true,
+        every: 1,
+        record_every: 1,
+        ..SoilRecordSpec::default()
+    };
+    let mut recorder = SoilRecorder::new(spec, &solver).unwrap();
+    group.bench_function("soil_strain_sample_30k_hex", |b| {
+        b.iter(|| {
+            recorder.sample_maxima(&solver);
+            black_box(&recorder);
         })
     });
     group.finish();

@@ -96,7 +96,7 @@ fn one_pass(fem: &FemCase, run: &FemRun, dir: &Path, label: &str) -> Result<(Fem
         run.record_every,
         |m, step| {
             snaps.after_step(m, step);
-            recorder.after_step(m, step);
+            recorder.after_step(m.track.soil(), step);
             if step.is_multiple_of(16) {
                 progress.inc(16);
             }

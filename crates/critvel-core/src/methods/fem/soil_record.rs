@@ -14,7 +14,7 @@ use rayon::prelude::*;
 use super::grid::Grid;
 use super::receivers::locate_on;
 use super::stress::centre_strain;
-use super::track_model::TrackModel;
+use super::explicit::Explicit;
 use crate::error::ParameterError;
 use crate::physics::soil::strain::octahedral_shear_strain;
 
@@ -94,7 +94,8 @@ pub struct SoilRecord {
     pub along_column: Option<usize>,
 }
 
-/// Records a run: call [`SoilRecorder::after_step`] after every soil step.
+/// Records a run: call [`SoilRecorder::after_step`] after every soil step with the model's
+/// soil ([`super::coupled::CoupledTrack::soil`]).
 pub struct SoilRecorder {
     spec: SoilRecordSpec,
     /// The element rows (j, k) of the lines.
@@ -127,11 +128,10 @@ pub fn measured_elements(grid: &Grid, length: f64, ramp: f64) -> std::ops::Range
 }
 
 impl SoilRecorder {
-    /// The recorder of `spec` on `model`: every point located in a solid element; errors name
+    /// The recorder of `spec` on the model's soil: every point located in a solid element; errors name
     /// `stress_points.<name>.x` (or y, z) for a point outside the mesh or in void, and
     /// `strains.depths[n]` / `strains.y` for a line outside it.
-    pub fn new(spec: SoilRecordSpec, model: &TrackModel) -> Result<Self, ParameterError> {
-        let soil = model.track.soil();
+    pub fn new(spec: SoilRecordSpec, soil: &Explicit) -> Result<Self, ParameterError> {
         let g = soil.grid();
         let span = |nodes: &[f64]| {
             format!(
@@ -211,7 +211,7 @@ impl SoilRecorder {
             spec,
             along_rows,
         };
-        recorder.sample_points(model);
+        recorder.sample_points(soil);
         Ok(recorder)
     }
 
@@ -221,21 +221,21 @@ impl SoilRecorder {
     }
 
     /// Records what is due after soil step `step` (1-based, as [`super::passage::run`] counts).
-    pub fn after_step(&mut self, model: &TrackModel, step: u64) {
+    pub fn after_step(&mut self, soil: &Explicit, step: u64) {
         if self.is_idle() {
             return;
         }
         let every = |n: usize| step.is_multiple_of(n.max(1) as u64);
         if !self.record.points.is_empty() && every(self.spec.record_every) {
-            self.sample_points(model);
+            self.sample_points(soil);
         }
         if self.spec.element_maxima && every(self.spec.every) {
-            self.sample_maxima(model);
+            self.sample_maxima(soil);
         }
         if let Some(a) = &self.spec.along {
-            let (t, _) = model.track.soil().time();
+            let (t, _) = soil.time();
             if self.record.along_time.is_none() && t >= a.time {
-                self.take_lines(model, a.depths.clone());
+                self.take_lines(soil, a.depths.clone());
             }
         }
     }
@@ -245,8 +245,7 @@ impl SoilRecorder {
         self.record
     }
 
-    fn sample_points(&mut self, model: &TrackModel) {
-        let soil = model.track.soil();
+    fn sample_points(&mut self, soil: &Explicit) {
         let (g, u) = (soil.grid(), soil.displacements());
         self.record.times.push(soil.time().0);
         for p in &mut self.record.points {
@@ -255,9 +254,9 @@ impl SoilRecorder {
         }
     }
 
-    /// The running maxima, element planes in parallel (each plane's maxima are its own).
-    fn sample_maxima(&mut self, model: &TrackModel) {
-        let soil = model.track.soil();
+    /// Samples the running maxima now (what [`Self::after_step`] does every `every` steps),
+    /// element planes in parallel (each plane's maxima are its own).
+    pub fn sample_maxima(&mut self, soil: &Explicit) {
         let (g, u) = (soil.grid(), soil.displacements());
         let [ex, ey, _] = g.shape();
         self.record
@@ -278,8 +277,7 @@ impl SoilRecorder {
             });
     }
 
-    fn take_lines(&mut self, model: &TrackModel, depths: Vec<f64>) {
-        let soil = model.track.soil();
+    fn take_lines(&mut self, soil: &Explicit, depths: Vec<f64>) {
         let (g, u) = (soil.grid(), soil.displacements());
         let x = g.x.nodes();
         let z = g.z.nodes();

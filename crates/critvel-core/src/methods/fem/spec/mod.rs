@@ -453,7 +453,7 @@ impl FemRun {
         spec.every = self.strain_every.unwrap_or_else(|| {
             default_sampling(model.track.soil().time_step(), self.max_frequency)
         });
-        SoilRecorder::new(spec, model).map_err(|mut e| {
+        SoilRecorder::new(spec, model.track.soil()).map_err(|mut e| {
             e.name = format!("fem.{}", e.name);
             FemError::from(e)
         })
@@ -472,7 +472,7 @@ impl FemRun {
             &probes,
             self.record_every,
             |m, step| {
-                recorder.after_step(m, step);
+                recorder.after_step(m.track.soil(), step);
                 observer(m, step);
             },
         )?;

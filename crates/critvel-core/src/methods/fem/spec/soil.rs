@@ -114,7 +114,8 @@ pub(super) fn record_spec(
 
 /// Each layer's small-strain damping ratio for the iteration: a layer with a modulus curve
 /// must give its damping as a ratio (the damping curve sets the ratio, and the Rayleigh
-/// coefficients follow it through eq. 6.8-6.9); others report 0 (they stay as given).
+/// coefficients follow it through eq. 6.8-6.9; an undamped layer, alpha = beta = 0, starts
+/// from the ratio 0); others report 0 (they stay as given).
 pub(super) fn layer_damping(spec: &FemSpec) -> Result<Vec<f64>, FemError> {
     spec.layers
         .iter()
@@ -122,6 +123,7 @@ pub(super) fn layer_damping(spec: &FemSpec) -> Result<Vec<f64>, FemError> {
         .map(|(i, l)| match (&l.modulus_curve, l.material.damping) {
             (None, _) => Ok(0.0),
             (Some(_), Damping::Ratio(xi)) => Ok(xi),
+            (Some(_), Damping::Rayleigh { alpha, beta }) if alpha == 0.0 && beta == 0.0 => Ok(0.0),
             (Some(_), Damping::Rayleigh { .. }) => Err(FemError::input(
                 format!("fem.layers[{}].modulus_curve", i + 1),
                 "needs the layer's damping as a ratio (damping), not rayleigh_alpha and rayleigh_beta: the damping curve sets the ratio and the Rayleigh coefficients follow it (eq. 6.8-6.9)",
