@@ -146,7 +146,7 @@ impl RailBeam {
     }
 
     /// The Euler-Bernoulli element stiffness (DOFs w1, theta1, w2, theta2).
-    fn element_stiffness(&self) -> [[f64; 4]; 4] {
+    pub(crate) fn element_stiffness(&self) -> [[f64; 4]; 4] {
         let (l, e) = (self.h, self.ei / self.h.powi(3));
         [
             [12.0 * e, 6.0 * l * e, -12.0 * e, 6.0 * l * e],

@@ -11,10 +11,10 @@
 
 use rayon::prelude::*;
 
+use super::explicit::Explicit;
 use super::grid::Grid;
 use super::receivers::locate_on;
 use super::stress::centre_strain;
-use super::explicit::Explicit;
 use crate::error::ParameterError;
 use crate::physics::soil::strain::octahedral_shear_strain;
 

@@ -40,59 +40,22 @@ pub fn solve_static(
     };
     let mut diag = model.stiffness_diagonal();
     free(&mut diag);
-    let mut r = load.to_vec();
-    free(&mut r);
-    let norm_f = dot(&r, &r).sqrt();
-    let mut u = vec![0.0; load.len()];
-    if norm_f == 0.0 {
-        return Ok(StaticSolution {
-            displacement: u,
-            iterations: 0,
-            residual: 0.0,
-        });
-    }
-    let precondition = |r: &[f64]| -> Vec<f64> {
-        r.iter()
-            .zip(&diag)
-            .map(|(x, d)| if *d > 0.0 { x / d } else { 0.0 })
-            .collect()
-    };
-    let mut z = precondition(&r);
-    free(&mut z);
-    let mut p = z.clone();
-    let mut rz = dot(&r, &z);
-    let mut full = vec![0.0; load.len()];
-    for it in 1..=max_iterations {
-        full.copy_from_slice(&p);
+    let mut b = load.to_vec();
+    free(&mut b);
+    let apply = |p: &[f64]| -> Vec<f64> {
+        let mut full = p.to_vec();
         model.expand_bodies(&mut full);
         let mut kp = model.stiffness_times(&full);
         free(&mut kp);
-        let step = rz / dot(&p, &kp);
-        for i in 0..u.len() {
-            u[i] += step * p[i];
-            r[i] -= step * kp[i];
-        }
-        let residual = dot(&r, &r).sqrt() / norm_f;
-        if residual <= tolerance {
-            model.expand_bodies(&mut u);
-            return Ok(StaticSolution {
-                displacement: u,
-                iterations: it,
-                residual,
-            });
-        }
-        z = precondition(&r);
-        free(&mut z);
-        let rz_new = dot(&r, &z);
-        let ratio = rz_new / rz;
-        rz = rz_new;
-        for (pi, zi) in p.iter_mut().zip(&z) {
-            *pi = zi + ratio * *pi;
-        }
-    }
-    Err(FemError::NotConverged {
-        iterations: max_iterations,
-        residual: dot(&r, &r).sqrt() / norm_f,
+        kp
+    };
+    let (mut u, iterations, residual) =
+        conjugate_gradients(&apply, &diag, &b, tolerance, max_iterations)?;
+    model.expand_bodies(&mut u);
+    Ok(StaticSolution {
+        displacement: u,
+        iterations,
+        residual,
     })
 }
 
@@ -145,6 +108,171 @@ pub fn self_weight(model: &TrackModel, tolerance: f64) -> Result<SelfWeight, Fem
         rail,
         iterations: s.iterations,
         residual: s.residual,
+    })
+}
+
+/// The rail's static deflection line under a unit load.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RailInfluence {
+    /// The rail node under the load.
+    pub node: usize,
+    /// Deflection of every rail node (m per N, downward positive).
+    pub deflection: Vec<f64>,
+    pub iterations: usize,
+    pub residual: f64,
+}
+
+impl RailInfluence {
+    /// The largest static deflection (m) of the loaded node as the `wheels` ((distance behind
+    /// the front, m; load, N) each) pass over it, at every position of the front on the rail
+    /// node grid (spacing `h`, m): by Maxwell's reciprocity the node's deflection under a load at
+    /// x equals the deflection at x under a load at the node, so it is the largest
+    /// sum_i P_i w(x_i) of the deflection line w over the train's positions (zero beyond the
+    /// rail). The quasi-static reference of a DAF: the train at a speed that excites no inertia.
+    pub fn quasi_static_peak(&self, h: f64, wheels: &[(f64, f64)]) -> f64 {
+        let n = self.deflection.len();
+        let at = |x: f64| {
+            let r = x / h;
+            if r < 0.0 || r > (n - 1) as f64 {
+                return 0.0;
+            }
+            let i = (r.floor() as usize).min(n - 2);
+            let t = r - i as f64;
+            (1.0 - t) * self.deflection[i] + t * self.deflection[i + 1]
+        };
+        let reach = wheels.iter().map(|w| w.0).fold(0.0, f64::max);
+        let steps = ((n - 1) as f64 + reach / h).ceil() as usize;
+        (0..=steps)
+            .map(|s| {
+                let front = s as f64 * h;
+                wheels.iter().map(|&(a, p)| p * at(front - a)).sum::<f64>()
+            })
+            .fold(0.0, f64::max)
+    }
+}
+
+/// The rail's static deflection line under a unit downward force on rail node `node`, the rail
+/// on its railpads on the hexahedral model (bodies and constraints honoured): conjugate
+/// gradients with a Jacobi preconditioner on the coupled stiffness, the soil's coordinates then
+/// the rail's (w, theta per node), to the relative residual `tolerance`.
+pub fn rail_influence(
+    model: &TrackModel,
+    node: usize,
+    tolerance: f64,
+) -> Result<RailInfluence, FemError> {
+    let soil = model.track.soil();
+    let rail = model.track.rail();
+    let pads = model.track.pads();
+    let ns = soil.displacements().len();
+    let nr = rail.deflections().len();
+    let ke = rail.element_stiffness();
+    let supports: Vec<Vec<(usize, f64)>> = pads.iter().map(|p| p.support.dofs(soil)).collect();
+    let free = |v: &mut [f64]| {
+        let (s, _) = v.split_at_mut(ns);
+        for (x, &fixed) in s.iter_mut().zip(soil.constrained()) {
+            if fixed {
+                *x = 0.0;
+            }
+        }
+        soil.reduce_bodies(s);
+    };
+    // A x: the soil's K, the rail's beam elements, each pad k (w - s) between them.
+    let apply = |x: &[f64]| -> Vec<f64> {
+        let mut full = x[..ns].to_vec();
+        soil.expand_bodies(&mut full);
+        let mut y = soil.stiffness_times(&full);
+        y.resize(ns + 2 * nr, 0.0);
+        let r = &x[ns..];
+        for e in 0..nr - 1 {
+            let u = [r[2 * e], r[2 * e + 1], r[2 * e + 2], r[2 * e + 3]];
+            for (row, k) in ke.iter().enumerate() {
+                y[ns + 2 * e + row] += (0..4).map(|c| k[c] * u[c]).sum::<f64>();
+            }
+        }
+        for (p, dofs) in pads.iter().zip(&supports) {
+            let s: f64 = dofs.iter().map(|&(d, w)| w * full[d]).sum();
+            let stretch = p.stiffness * (r[2 * p.rail_node] - s);
+            y[ns + 2 * p.rail_node] += stretch;
+            for &(d, w) in dofs {
+                y[d] -= w * stretch;
+            }
+        }
+        free(&mut y);
+        y
+    };
+    let mut diag = soil.stiffness_diagonal();
+    diag.resize(ns + 2 * nr, 0.0);
+    for e in 0..nr - 1 {
+        for row in 0..4 {
+            diag[ns + 2 * e + row] += ke[row][row];
+        }
+    }
+    for (p, dofs) in pads.iter().zip(&supports) {
+        diag[ns + 2 * p.rail_node] += p.stiffness;
+        for &(d, w) in dofs {
+            diag[d] += w * w * p.stiffness;
+        }
+    }
+    free(&mut diag);
+    let mut load = vec![0.0; ns + 2 * nr];
+    load[ns + 2 * node] = 1.0;
+    let (x, iterations, residual) = conjugate_gradients(&apply, &diag, &load, tolerance, 100_000)?;
+    let deflection = (0..nr).map(|i| x[ns + 2 * i]).collect();
+    Ok(RailInfluence {
+        node,
+        deflection,
+        iterations,
+        residual,
+    })
+}
+
+/// Preconditioned conjugate gradients for A x = b (A through `apply`, which returns A x on the
+/// free coordinates; `diag` its diagonal there, 0 on constrained ones): x, the iterations and
+/// the relative residual; [`FemError::NotConverged`] after `max_iterations`.
+fn conjugate_gradients(
+    apply: &impl Fn(&[f64]) -> Vec<f64>,
+    diag: &[f64],
+    b: &[f64],
+    tolerance: f64,
+    max_iterations: usize,
+) -> Result<(Vec<f64>, usize, f64), FemError> {
+    let precondition = |r: &[f64]| -> Vec<f64> {
+        r.iter()
+            .zip(diag)
+            .map(|(x, d)| if *d > 0.0 { x / d } else { 0.0 })
+            .collect()
+    };
+    let norm_b = dot(b, b).sqrt();
+    let mut x = vec![0.0; b.len()];
+    if norm_b == 0.0 {
+        return Ok((x, 0, 0.0));
+    }
+    let mut r = b.to_vec();
+    let mut z = precondition(&r);
+    let mut p = z.clone();
+    let mut rz = dot(&r, &z);
+    for it in 1..=max_iterations {
+        let ap = apply(&p);
+        let step = rz / dot(&p, &ap);
+        for i in 0..x.len() {
+            x[i] += step * p[i];
+            r[i] -= step * ap[i];
+        }
+        let residual = dot(&r, &r).sqrt() / norm_b;
+        if residual <= tolerance {
+            return Ok((x, it, residual));
+        }
+        z = precondition(&r);
+        let rz_new = dot(&r, &z);
+        let ratio = rz_new / rz;
+        rz = rz_new;
+        for (pi, zi) in p.iter_mut().zip(&z) {
+            *pi = zi + ratio * *pi;
+        }
+    }
+    Err(FemError::NotConverged {
+        iterations: max_iterations,
+        residual: dot(&r, &r).sqrt() / norm_b,
     })
 }
 
