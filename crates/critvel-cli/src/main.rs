@@ -114,7 +114,17 @@ enum Command {
     /// rail_history.png/svg, surface_contour.png/svg (the ground-surface field at
     /// [fem.output] contour_time, the Mach cone), and for ParaView (VTK rectilinear grids)
     /// surface.pvd with surface/*.vtr every [fem.output] surface_every steps, volume_*.vtr at
-    /// volume_times and gravity.vtr with [fem] gravity.
+    /// volume_times and gravity.vtr with [fem] gravity. In the soil: [[fem.stress_points]]
+    /// (name, position) write stress_points.csv (stresses compression positive, strains, p, q,
+    /// octahedral strain), stress_paths.png/svg and stress_histories.png/svg; [fem.strains]
+    /// writes strains_along.csv/png at its depths, strains_depth.csv/png and soil.vtr (the
+    /// largest octahedral strain per element). [fem.equivalent_linear] (mode "layer" or
+    /// "element") iterates the layers that name a modulus_curve ([[modulus_curves]]) to their
+    /// strain-compatible moduli and damping (eq. 6.19) and writes equivalent_linear.csv. With
+    /// [fem] speeds = [...] instead of speed, each speed runs in its own speed-<v>/ folder and
+    /// the top folder gets peaks.csv (speed,max_downward,max_upward,daf: the DAF over the
+    /// quasi-static deflection of the rail's static line), peaks.png/svg (with the critvel daf
+    /// curve of the same case when it holds [[soil.layers]], [track] and [daf]) and summary.json.
     Fem(CommonArgs),
 }
 

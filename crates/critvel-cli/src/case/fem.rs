@@ -14,6 +14,7 @@ use critvel_core::methods::fem::spec::{
 };
 use critvel_core::methods::fem::{Face, StiffnessDamping};
 use critvel_core::physics::soil::strain::DEFAULT_STRAIN_RATIO;
+use critvel_core::physics::train::Train;
 use serde::{Deserialize, Serialize};
 
 use super::{curves, daf::train, Case};
@@ -23,7 +24,9 @@ use super::{curves, daf::train, Case};
 #[derive(Debug, Clone, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct FemSection {
-    pub speed: f64,
+    pub speed: Option<f64>,
+    /// Several speeds (m/s), strictly increasing, instead of `speed`.
+    pub speeds: Option<Vec<f64>>,
     pub duration: Option<f64>,
     pub start: Option<f64>,
     pub lead_in: Option<f64>,
@@ -271,12 +274,57 @@ fn choice<T: Copy>(key: &str, given: Option<&str>, default: T, choices: &[(&str,
         })
 }
 
-/// Builds the `critvel fem` case: maps `[fem]` onto [`FemSpec`] and validates it with the
-/// case's train.
-pub fn fem_case(case: &Case) -> Result<FemCase> {
+/// The `critvel fem` cases: one per speed (`speed`, or each of `speeds`, in increasing order),
+/// each [`FemSpec`] validated with the case's train.
+pub fn fem_cases(case: &Case) -> Result<Vec<FemCase>> {
     let f = case.raw.fem.as_ref().ok_or_else(|| {
         anyhow!("critvel fem needs a [fem] table (speed, [fem.mesh], [[fem.layers]], [fem.rail], [fem.railpads]); see docs/case-files.md")
     })?;
+    let speeds = match (f.speed, f.speeds.as_deref()) {
+        (Some(_), Some(_)) => {
+            bail!("fem: give either speed (one run) or speeds (a list), not both")
+        }
+        (None, None) => {
+            bail!("fem.speed is missing: give the train speed (m/s), or speeds = [...] for several")
+        }
+        (Some(v), None) => vec![v],
+        (None, Some([])) => bail!("fem.speeds is empty: give at least one speed (m/s)"),
+        (None, Some(list)) => {
+            for (i, &v) in list.iter().enumerate() {
+                if !(v.is_finite() && v > 0.0) {
+                    bail!(
+                        "fem.speeds[{}] = {v}: must be a finite number > 0 (m/s)",
+                        i + 1
+                    );
+                }
+                if i > 0 && v <= list[i - 1] {
+                    bail!(
+                        "fem.speeds[{}] = {v}: the speeds must increase (the one before is {})",
+                        i + 1,
+                        list[i - 1]
+                    );
+                }
+            }
+            list.to_vec()
+        }
+    };
+    let (spec, train, train_label) = fem_spec(case, f)?;
+    speeds
+        .into_iter()
+        .map(|v| {
+            let mut spec = spec.clone();
+            spec.speed = v;
+            Ok(FemCase {
+                title: case.raw.title.clone(),
+                train_label: train_label.clone(),
+                run: spec.validate(&train)?,
+            })
+        })
+        .collect()
+}
+
+/// `[fem]` mapped onto [`FemSpec`] (its speed still to be set), with the case's train.
+fn fem_spec(case: &Case, f: &FemSection) -> Result<(FemSpec, Train, String)> {
     let damping_frequencies = match f.damping_frequencies.as_deref() {
         None => None,
         Some(&[a, b]) => Some([a, b]),
@@ -353,7 +401,7 @@ pub fn fem_case(case: &Case) -> Result<FemCase> {
     };
     let out = f.output.clone().unwrap_or_default();
     let spec = FemSpec {
-        speed: f.speed,
+        speed: f.speed.unwrap_or(0.0),
         duration: f.duration,
         start: f.start,
         lead_in: f.lead_in,
@@ -423,11 +471,7 @@ pub fn fem_case(case: &Case) -> Result<FemCase> {
         },
     };
     let (train, train_label) = train(case, "fem")?;
-    Ok(FemCase {
-        title: case.raw.title.clone(),
-        train_label,
-        run: spec.validate(&train)?,
-    })
+    Ok((spec, train, train_label))
 }
 
 /// `[fem.equivalent_linear]` validated (errors name its keys).

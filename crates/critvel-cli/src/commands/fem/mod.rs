@@ -7,6 +7,7 @@
 mod figures;
 mod snapshots;
 mod soil;
+mod speeds;
 mod summary;
 
 use std::path::Path;
@@ -20,10 +21,11 @@ use critvel_core::methods::fem::spec::{FemPass, FemRun};
 use critvel_core::methods::fem::statics::{self, SelfWeight};
 use critvel_core::methods::fem::track_model::TrackModel;
 
-use crate::case::fem::{fem_case, FemCase};
+use crate::case::fem::{fem_cases, FemCase};
 use crate::case::Case;
 use crate::output::csv_file::CsvFile;
 use crate::output::emit_summary;
+use crate::output::finite::{first_non_finite, NumericalFailure};
 use crate::output::out_dir::OutDir;
 use crate::progress::Progress;
 use snapshots::Snapshots;
@@ -119,13 +121,15 @@ fn one_pass(fem: &FemCase, run: &FemRun, dir: &Path, label: &str) -> Result<(Fem
     ))
 }
 
-/// Runs the 3D model on `case`, writes the outputs into `out` and prints the report (or the
+/// Runs the 3D model on `case` (each of `speeds` in a subfolder of its own, with peaks.csv
+/// and the figure at the top), writes the outputs into `out` and prints the report (or the
 /// JSON summary when `json` is set).
 pub fn run(case_path: &Path, case: &Case, mut out: OutDir, json: bool) -> Result<()> {
     let start = Instant::now();
-    let fem = fem_case(case)?;
-    // Check the model and its soil records before anything is written.
-    {
+    let several = case.raw.fem.as_ref().is_some_and(|f| f.speeds.is_some());
+    let cases = fem_cases(case)?;
+    // Check the models and their soil records before anything is written.
+    for fem in &cases {
         let (model, _) = fem.run.build()?;
         fem.run.recorder(&model)?;
     }
@@ -133,24 +137,50 @@ pub fn run(case_path: &Path, case: &Case, mut out: OutDir, json: bool) -> Result
     // only once everything is written.
     let shown = out.shown().to_path_buf();
     let dir = out.create()?;
+    if !several {
+        let one = run_speed(case_path, case, &cases[0], &dir, &shown, "fem", start)?;
+        return emit_summary(out, &one.summary, json, || one.report);
+    }
+    speeds::run(case_path, case, &cases, out, &dir, &shown, json, start)
+}
+
+/// One speed's run: its summary (checked finite) and text report, and its peaks.
+pub(super) struct SpeedRun {
+    pub summary: serde_json::Value,
+    pub report: String,
+    pub max_downward: f64,
+    pub max_upward: f64,
+    /// With the iteration: whether it converged, and the runs it made.
+    pub iterations: Option<(bool, usize)>,
+}
+
+/// Runs `fem` (one speed, the equivalent-linear iteration when asked) writing every output
+/// but summary.json into `dir`; `label` heads the progress bars.
+pub(super) fn run_speed(
+    case_path: &Path,
+    case: &Case,
+    fem: &FemCase,
+    dir: &Path,
+    shown: &Path,
+    label: &str,
+    start: Instant,
+) -> Result<SpeedRun> {
     let (last, extras, eql) = match fem.run.equivalent_linear {
         None => {
-            let (pass, extras) = one_pass(&fem, &fem.run, &dir, "fem")?;
+            let (pass, extras) = one_pass(fem, &fem.run, dir, label)?;
             (pass, extras, None)
         }
         Some(e) => {
             let most = e.settings.max_iterations;
             // The driver keeps the last run's model; its snapshots (written over the earlier
             // runs' files) and the rest are kept here.
-            let mut kept = None;
+            let mut kept: Option<Extras> = None;
             let (pass, outcome) = fem.run.run_equivalent_linear(|run, n| -> Result<FemPass> {
-                let label = format!("fem, equivalent-linear run {n} (at most {most})");
-                let (pass, extras) = one_pass(&fem, run, &dir, &label)?;
-                // The earlier run's snapshot writer finishes before the next one's files.
-                if let Some(mut old) = kept.replace(extras) {
-                    let old: &mut Extras = &mut old;
-                    old.snaps.finish(&fem, &pass.model)?;
-                }
+                // The earlier run's snapshot writer finishes before the next run starts.
+                drop(kept.take());
+                let label = format!("{label}, equivalent-linear run {n} (at most {most})");
+                let (pass, extras) = one_pass(fem, run, dir, &label)?;
+                kept = Some(extras);
                 Ok(pass)
             })?;
             (pass, kept.expect("at least one run"), Some(outcome))
@@ -167,26 +197,26 @@ pub fn run(case_path: &Path, case: &Case, mut out: OutDir, json: bool) -> Result
         setup,
         stepping,
     } = extras;
-    receivers_csv(&dir.join("receivers.csv"), &fem, &result)?;
+    receivers_csv(&dir.join("receivers.csv"), fem, &result)?;
     envelope_csv(&dir.join("envelope.csv"), &model, &result)?;
-    figures::rail_history(&fem, &result, &dir)?;
+    figures::rail_history(fem, &result, dir)?;
     let gravity_stress = gravity
         .as_ref()
         .map(|g| soil::gravity_stresses(&record, &model, &g.displacement));
-    soil::stress_points(&dir, &fem, &record, gravity_stress.as_deref())?;
-    soil::strains_along(&dir, &fem, &record)?;
-    let depth = soil::depth_profile(&fem, &model, &record);
-    soil::strains_depth(&dir, &fem, &depth)?;
-    soil::soil_volume(&dir, &model, &record, eql.as_ref())?;
+    soil::stress_points(dir, fem, &record, gravity_stress.as_deref())?;
+    soil::strains_along(dir, fem, &record)?;
+    let depth = soil::depth_profile(fem, &model, &record);
+    soil::strains_depth(dir, fem, &depth)?;
+    soil::soil_volume(dir, &model, &record, eql.as_ref())?;
     let equivalent_linear = match eql {
         None => None,
         Some(outcome) => {
-            let rows = soil::iteration_rows(&fem, &outcome);
-            soil::equivalent_linear_csv(&dir, &rows)?;
+            let rows = soil::iteration_rows(fem, &outcome);
+            soil::equivalent_linear_csv(dir, &rows)?;
             Some((outcome, rows))
         }
     };
-    snaps.finish(&fem, &model)?;
+    snaps.finish(fem, &model)?;
     let stats = RunStats {
         setup,
         stepping,
@@ -199,7 +229,7 @@ pub fn run(case_path: &Path, case: &Case, mut out: OutDir, json: bool) -> Result
         equivalent_linear,
     };
     let run = Run {
-        fem: &fem,
+        fem,
         model: &model,
         result: &result,
         stats: &stats,
@@ -207,8 +237,19 @@ pub fn run(case_path: &Path, case: &Case, mut out: OutDir, json: bool) -> Result
         soil: &soil_report,
     };
     let summary = summary::summary(case_path, case, &run, &snaps);
-    emit_summary(out, &summary, json, || summary::report(case, &run, &shown))?;
-    Ok(())
+    if let Some(at) = first_non_finite(&summary) {
+        return Err(NumericalFailure(format!("summary.json: {at}")).into());
+    }
+    Ok(SpeedRun {
+        summary: serde_json::to_value(&summary)?,
+        report: summary::report(case, &run, shown),
+        max_downward: result.max_downward,
+        max_upward: result.max_upward,
+        iterations: soil_report
+            .equivalent_linear
+            .as_ref()
+            .map(|(o, _)| (o.result.converged, o.result.iterations.len())),
+    })
 }
 
 /// `receivers.csv`, wide format: the time (s), then one column `<name>_m` per receiver (its

@@ -1,0 +1,331 @@
+//! `critvel fem` with `[fem] speeds`: every speed run in a subfolder of its own (`speed-<v>`,
+//! with its own equivalent-linear iteration, since the strains depend on the speed), then at the
+//! top peaks.csv (the columns of `critvel daf`), peaks.png/svg (thesis fig. 6.20: with the
+//! `critvel daf` curve of the same case beside it when the case holds its tables) and
+//! summary.json.
+//!
+//! The DAF of a speed is its largest rail deflection over the quasi-static one: the largest
+//! static deflection of the rail's middle node as the train's wheels pass over it
+//! ([`statics::RailInfluence::quasi_static_peak`]), on the model of the first speed with the
+//! small-strain soil (as `critvel daf` keeps the small-strain moduli for its reference).
+
+use std::path::Path;
+use std::time::Instant;
+
+use anyhow::{anyhow, Context, Result};
+use critvel_core::methods::fem::statics;
+use plotters::style::RGBColor;
+use serde::Serialize;
+
+use super::{run_speed, SpeedRun};
+use crate::case::daf::daf_case;
+use crate::case::fem::FemCase;
+use crate::case::Case;
+use crate::output::csv_file::CsvFile;
+use crate::output::out_dir::OutDir;
+use crate::output::plot::{Curve, LineChart, Marker};
+use crate::output::{emit_summary, write_file};
+
+const DOWN: RGBColor = RGBColor(0, 70, 160);
+const UP: RGBColor = RGBColor(200, 90, 0);
+
+/// One speed of the curve.
+#[derive(Serialize)]
+struct SpeedJson {
+    /// m/s.
+    speed: f64,
+    /// The speed's output folder (relative to the top one).
+    folder: String,
+    /// The rail's largest deflection and rise (m) and the DAF.
+    max_downward: f64,
+    max_upward: f64,
+    daf: f64,
+    /// With the iteration: whether it converged and its runs; null for a linear soil.
+    equivalent_linear_converged: Option<bool>,
+    equivalent_linear_iterations: Option<usize>,
+}
+
+/// A `critvel daf` peak of the same case (m/s, m, m).
+#[derive(Serialize)]
+struct SemiAnalyticalJson {
+    speed: f64,
+    max_downward: f64,
+    max_upward: f64,
+}
+
+/// summary.json of a curve: SI units.
+#[derive(Serialize)]
+struct CurveSummary<'a> {
+    title: &'a Option<String>,
+    case: String,
+    method: &'static str,
+    train: &'a str,
+    /// The quasi-static reference (m): the largest static deflection of the rail's middle node
+    /// under the passing train, and the conjugate-gradient iterations of its line.
+    quasi_static_max_downward: f64,
+    quasi_static_iterations: usize,
+    speeds: Vec<SpeedJson>,
+    /// `critvel daf` of the same case, when it holds the tables; null otherwise.
+    semi_analytical: Option<Vec<SemiAnalyticalJson>>,
+    /// Why the semi-analytical curve is missing, when the case has a [daf] table but it
+    /// could not be computed.
+    semi_analytical_error: Option<String>,
+    wall_time: f64,
+}
+
+/// Runs every case (one per speed) into its subfolder of `dir` and writes the curve.
+#[allow(clippy::too_many_arguments)]
+pub(super) fn run(
+    case_path: &Path,
+    case: &Case,
+    cases: &[FemCase],
+    out: OutDir,
+    dir: &Path,
+    shown: &Path,
+    json: bool,
+    start: Instant,
+) -> Result<()> {
+    let first = &cases[0];
+    let (model, _) = first.run.build()?;
+    let rail = model.track.rail();
+    let node = (rail.deflections().len() - 1) / 2;
+    let line = statics::rail_influence(&model, node, 1e-8)
+        .map_err(|e| anyhow!("the quasi-static reference (the rail's static line): {e}"))?;
+    let reference = line.quasi_static_peak(rail.element_length(), &first.run.passage.wheels);
+    drop(model);
+    let mut speeds = Vec::new();
+    let mut reports = Vec::new();
+    for (i, fem) in cases.iter().enumerate() {
+        let v = fem.run.passage.speed;
+        let folder = format!("speed-{v}");
+        let sub = dir.join(&folder);
+        std::fs::create_dir_all(&sub)
+            .with_context(|| format!("cannot create output folder {}", sub.display()))?;
+        let label = format!("fem, speed {} of {} ({v} m/s)", i + 1, cases.len());
+        let SpeedRun {
+            summary,
+            report,
+            max_downward,
+            max_upward,
+            iterations,
+        } = run_speed(
+            case_path,
+            case,
+            fem,
+            &sub,
+            &shown.join(&folder),
+            &label,
+            Instant::now(),
+        )?;
+        write_file(
+            &sub.join("summary.json"),
+            &serde_json::to_string_pretty(&summary)?,
+        )?;
+        reports.push(report);
+        speeds.push(SpeedJson {
+            speed: v,
+            folder,
+            max_downward,
+            max_upward,
+            daf: max_downward / reference,
+            equivalent_linear_converged: iterations.map(|i| i.0),
+            equivalent_linear_iterations: iterations.map(|i| i.1),
+        });
+    }
+    let (semi, semi_error) = match semi_analytical(case) {
+        None => (None, None),
+        Some(Ok(s)) => (Some(s), None),
+        Some(Err(e)) => (None, Some(format!("{e:#}"))),
+    };
+    peaks_csv(dir, &speeds)?;
+    figure(dir, first, &speeds, semi.as_deref())?;
+    let summary = CurveSummary {
+        title: &case.raw.title,
+        case: case_path.display().to_string(),
+        method: "3D finite elements, explicit (thesis ch. 6): a DAF curve over several speeds",
+        train: &first.train_label,
+        quasi_static_max_downward: reference,
+        quasi_static_iterations: line.iterations,
+        speeds,
+        semi_analytical: semi,
+        semi_analytical_error: semi_error,
+        wall_time: start.elapsed().as_secs_f64(),
+    };
+    emit_summary(out, &summary, json, || report(&summary, &reports, shown))
+}
+
+/// `critvel daf`'s peaks of the same case when it holds `[daf]` with a soil and a track: None
+/// when it does not, the error when they cannot be computed.
+fn semi_analytical(case: &Case) -> Option<Result<Vec<SemiAnalyticalJson>>> {
+    if case.raw.daf.is_none() || case.profile.is_none() || case.tracks.is_empty() {
+        return None;
+    }
+    Some((|| {
+        let daf = daf_case(case)?;
+        let curve = daf.run.run(&|| {}).map_err(|e| anyhow!("daf: {e}"))?;
+        let mut rows: Vec<SemiAnalyticalJson> = curve
+            .speeds
+            .iter()
+            .map(|r| SemiAnalyticalJson {
+                speed: r.speed,
+                max_downward: r.max_downward,
+                max_upward: r.max_upward,
+            })
+            .collect();
+        rows.sort_by(|a, b| a.speed.total_cmp(&b.speed));
+        Ok(rows)
+    })())
+}
+
+/// `peaks.csv`: speed (m/s), max_downward and max_upward (m), daf, as `critvel daf` writes it.
+fn peaks_csv(dir: &Path, speeds: &[SpeedJson]) -> Result<()> {
+    let mut csv = CsvFile::create(
+        &dir.join("peaks.csv"),
+        ["speed", "max_downward", "max_upward", "daf"],
+    )?;
+    for s in speeds {
+        csv.row([
+            s.speed.to_string(),
+            format!("{:.6e}", s.max_downward),
+            format!("{:.6e}", s.max_upward),
+            format!("{:.5}", s.daf),
+        ])?;
+    }
+    csv.finish()
+}
+
+/// `peaks.png/svg`: the rail's largest settlement and uplift (mm) against speed, the 3D points
+/// joined, the semi-analytical curve of the same case dashed (fig. 6.20).
+fn figure(
+    dir: &Path,
+    first: &FemCase,
+    speeds: &[SpeedJson],
+    semi: Option<&[SemiAnalyticalJson]>,
+) -> Result<()> {
+    let mm = 1e3;
+    let mut lo = speeds[0].speed;
+    let mut hi = speeds[speeds.len() - 1].speed;
+    let mut top = speeds
+        .iter()
+        .map(|s| s.max_downward.max(s.max_upward))
+        .fold(0.0, f64::max);
+    if let Some(semi) = semi {
+        for r in semi {
+            lo = lo.min(r.speed);
+            hi = hi.max(r.speed);
+            top = top.max(r.max_downward.max(r.max_upward));
+        }
+    }
+    let span = (hi - lo).max(1.0);
+    let eql = if first.run.equivalent_linear.is_some() {
+        ", equivalent-linear soil"
+    } else {
+        ""
+    };
+    let mut curves = vec![
+        Curve {
+            label: format!("3D: settlement{eql}"),
+            points: speeds
+                .iter()
+                .map(|s| (s.speed, Some(s.max_downward * mm)))
+                .collect(),
+            color: DOWN,
+            dashed: false,
+            width: 3,
+        },
+        Curve {
+            label: format!("3D: uplift{eql}"),
+            points: speeds
+                .iter()
+                .map(|s| (s.speed, Some(s.max_upward * mm)))
+                .collect(),
+            color: UP,
+            dashed: false,
+            width: 3,
+        },
+    ];
+    if let Some(semi) = semi {
+        curves.push(Curve {
+            label: "semi-analytical (critvel daf): settlement".into(),
+            points: semi
+                .iter()
+                .map(|r| (r.speed, Some(r.max_downward * mm)))
+                .collect(),
+            color: DOWN,
+            dashed: true,
+            width: 2,
+        });
+        curves.push(Curve {
+            label: "semi-analytical (critvel daf): uplift".into(),
+            points: semi
+                .iter()
+                .map(|r| (r.speed, Some(r.max_upward * mm)))
+                .collect(),
+            color: UP,
+            dashed: true,
+            width: 2,
+        });
+    }
+    let peak = speeds
+        .iter()
+        .max_by(|a, b| a.max_downward.total_cmp(&b.max_downward))
+        .expect("at least one speed");
+    LineChart {
+        title: format!(
+            "{}: rail peaks against speed (3D)",
+            first.title.as_deref().unwrap_or("critvel fem")
+        ),
+        x_label: "train speed (m/s)".into(),
+        y_label: "rail displacement (mm)".into(),
+        x_range: (lo - 0.03 * span, hi + 0.03 * span),
+        y_range: (0.0, 1.12 * top * mm),
+        curves,
+        levels: vec![],
+        markers: vec![Marker {
+            label: format!("{:.1} mm at {} m/s", peak.max_downward * mm, peak.speed),
+            x: peak.speed,
+            y: peak.max_downward * mm,
+        }],
+        legend_upper: true,
+    }
+    .write(&dir.join("peaks.png"), &dir.join("peaks.svg"))
+}
+
+fn report(summary: &CurveSummary, reports: &[String], shown: &Path) -> String {
+    use std::fmt::Write as _;
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "critvel fem: {} speeds; quasi-static rail deflection {:.3} mm",
+        summary.speeds.len(),
+        summary.quasi_static_max_downward * 1e3
+    );
+    for r in &summary.speeds {
+        let eql = match (
+            r.equivalent_linear_converged,
+            r.equivalent_linear_iterations,
+        ) {
+            (Some(true), Some(n)) => format!(", equivalent-linear: converged in {n} runs"),
+            (Some(false), Some(n)) => format!(", equivalent-linear: NOT converged after {n} runs"),
+            _ => String::new(),
+        };
+        let _ = writeln!(
+            s,
+            "  {:>6} m/s: down {:.3} mm, up {:.3} mm, DAF {:.3}{eql} ({}/)",
+            r.speed,
+            r.max_downward * 1e3,
+            r.max_upward * 1e3,
+            r.daf,
+            r.folder
+        );
+    }
+    if let Some(e) = &summary.semi_analytical_error {
+        let _ = writeln!(s, "  semi-analytical curve not drawn: {e}");
+    }
+    for r in reports {
+        s.push('\n');
+        s.push_str(r);
+    }
+    let _ = writeln!(s, "\noutputs in {}", shown.display());
+    s
+}
