@@ -3,8 +3,8 @@
 //! the passage, and the octahedral strain along the track at chosen depths at one instant.
 //!
 //! Strains are recovered at element centres ([`super::stress`]). The per-element maximum is
-//! sampled every [`SoilRecordSpec::every`] soil steps, not every step: the sweep costs about a
-//! third of an element update per element, and a sinusoid of frequency f sampled every
+//! sampled every [`SoilRecordSpec::every`] soil steps, not every step (one sample costs a
+//! fraction of a step, docs/performance.md), and a sinusoid of frequency f sampled every
 //! Delta t shows at least cos(pi f Delta t) of its peak; the default interval of
 //! [`default_sampling`] keeps that above 99.7 % up to the mesh's highest resolved frequency.
 //! Nothing here runs when nothing is asked ([`SoilRecorder::is_idle`]).
@@ -16,7 +16,9 @@ use super::grid::Grid;
 use super::receivers::locate_on;
 use super::stress::centre_strain;
 use crate::error::ParameterError;
-use crate::physics::soil::strain::octahedral_shear_strain;
+use crate::physics::soil::strain::{
+    octahedral_from_invariant, octahedral_invariant, octahedral_shear_strain,
+};
 
 /// The strain along the track at one instant (fig. 7.6).
 #[derive(Debug, Clone, PartialEq)]
@@ -98,6 +100,9 @@ pub struct SoilRecord {
 /// soil ([`super::coupled::CoupledTrack::soil`]).
 pub struct SoilRecorder {
     spec: SoilRecordSpec,
+    /// Whether each element is solid (not void), and 1 / (4 h) of each element size along x.
+    solid: Vec<bool>,
+    quarter_inverse_x: Vec<f64>,
     /// The element rows (j, k) of the lines.
     along_rows: Vec<(usize, usize)>,
     record: SoilRecord,
@@ -197,7 +202,13 @@ impl SoilRecorder {
                 along_rows.push((j, k));
             }
         }
+        let solid = (0..g.element_count())
+            .map(|e| soil.element_moduli(e).is_some())
+            .collect();
+        let quarter_inverse_x = (0..g.x.elements()).map(|i| 0.25 / g.x.size(i)).collect();
         let mut recorder = Self {
+            solid,
+            quarter_inverse_x,
             record: SoilRecord {
                 element_max: if spec.element_maxima {
                     vec![0.0; g.element_count()]
@@ -240,8 +251,11 @@ impl SoilRecorder {
         }
     }
 
-    /// The record.
-    pub fn finish(self) -> SoilRecord {
+    /// The record (the maxima as octahedral strains).
+    pub fn finish(mut self) -> SoilRecord {
+        for m in &mut self.record.element_max {
+            *m = octahedral_from_invariant(*m);
+        }
         self.record
     }
 
@@ -255,23 +269,62 @@ impl SoilRecorder {
     }
 
     /// Samples the running maxima now (what [`Self::after_step`] does every `every` steps),
-    /// element planes in parallel (each plane's maxima are its own).
+    /// element planes in parallel (each plane's maxima are its own). The centre gradients come
+    /// from the four node lines of each row (du/dx_d = (1 / 4 h_d) times the sum of the four
+    /// differences across d, [`super::stress`]), and the maxima are kept as the invariant Q
+    /// under the square root of the octahedral strain, converted in [`Self::finish`].
     pub fn sample_maxima(&mut self, soil: &Explicit) {
         let (g, u) = (soil.grid(), soil.displacements());
         let [ex, ey, _] = g.shape();
+        let nx = g.x.nodes().len();
+        let (solid, cx) = (&self.solid, &self.quarter_inverse_x);
         self.record
             .element_max
             .par_chunks_mut(ex * ey)
             .enumerate()
             .for_each(|(k, plane)| {
+                let cz = 0.25 / g.z.size(k);
                 for j in 0..ey {
-                    for i in 0..ex {
-                        let e = g.element(i, j, k);
-                        if soil.element_moduli(e).is_some() {
-                            let gamma = octahedral_shear_strain(centre_strain(g, u, i, j, k));
-                            let m = &mut plane[i + ex * j];
-                            *m = m.max(gamma);
+                    let cy = 0.25 / g.y.size(j);
+                    let line = |dj: usize, dk: usize| {
+                        let n = g.node(0, j + dj, k + dk);
+                        &u[3 * n..3 * (n + nx)]
+                    };
+                    let (l00, l10, l01, l11) = (line(0, 0), line(1, 0), line(0, 1), line(1, 1));
+                    let first = g.element(0, j, k);
+                    let row = &mut plane[ex * j..ex * (j + 1)];
+                    for (i, m) in row.iter_mut().enumerate() {
+                        if !solid[first + i] {
+                            continue;
                         }
+                        let mut d = [[0.0; 3]; 3];
+                        for (c, dc) in d.iter_mut().enumerate() {
+                            let (a, b) = (3 * i + c, 3 * (i + 1) + c);
+                            dc[0] = cx[i]
+                                * ((l00[b] - l00[a])
+                                    + (l10[b] - l10[a])
+                                    + (l01[b] - l01[a])
+                                    + (l11[b] - l11[a]));
+                            dc[1] = cy
+                                * ((l10[a] - l00[a])
+                                    + (l10[b] - l00[b])
+                                    + (l11[a] - l01[a])
+                                    + (l11[b] - l01[b]));
+                            dc[2] = cz
+                                * ((l01[a] - l00[a])
+                                    + (l01[b] - l00[b])
+                                    + (l11[a] - l10[a])
+                                    + (l11[b] - l10[b]));
+                        }
+                        let eps = [
+                            d[0][0],
+                            d[1][1],
+                            d[2][2],
+                            d[0][1] + d[1][0],
+                            d[1][2] + d[2][1],
+                            d[2][0] + d[0][2],
+                        ];
+                        *m = m.max(octahedral_invariant(eps));
                     }
                 }
             });
@@ -304,5 +357,67 @@ impl SoilRecorder {
                     .collect(),
             })
             .collect();
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::methods::fem::grid::{Axis, Grid};
+    use crate::methods::fem::model::{Face, Faces, FemMaterial, Model, VOID};
+    use crate::physics::soil::Material;
+
+    #[test]
+    fn the_row_sweep_equals_the_element_strains_and_skips_void() {
+        let grid = Grid {
+            x: Axis::new(vec![0.0, 0.3, 0.5, 1.1, 1.4]).unwrap(),
+            y: Axis::new(vec![0.0, 0.25, 0.7, 1.0]).unwrap(),
+            z: Axis::new(vec![0.0, 0.2, 0.6]).unwrap(),
+        };
+        let n = grid.element_count();
+        let mut element_material = vec![0; n];
+        element_material[grid.element(2, 1, 0)] = VOID;
+        let model = Model {
+            grid: grid.clone(),
+            materials: vec![FemMaterial::undamped(
+                Material::new(30e6, 0.3, 1800.0, 0.0).unwrap(),
+            )],
+            element_material,
+            faces: Faces::all(Face::Free),
+        };
+        let mut soil = Explicit::new(&model, 0.9).unwrap();
+        // A field that is not linear (every element a different strain).
+        let u: Vec<f64> = (0..3 * grid.node_count())
+            .map(|d| 1e-4 * ((d as f64 * 0.37).sin() + 0.3 * (d as f64 * 1.3).cos()))
+            .collect();
+        soil.set_displacements(&u);
+        let spec = SoilRecordSpec {
+            element_maxima: true,
+            every: 1,
+            record_every: 1,
+            ..SoilRecordSpec::default()
+        };
+        let mut recorder = SoilRecorder::new(spec, &soil).unwrap();
+        recorder.sample_maxima(&soil);
+        let record = recorder.finish();
+        let u = soil.displacements();
+        let [ex, ey, ez] = grid.shape();
+        for k in 0..ez {
+            for j in 0..ey {
+                for i in 0..ex {
+                    let e = grid.element(i, j, k);
+                    let expected = if (i, j, k) == (2, 1, 0) {
+                        0.0
+                    } else {
+                        octahedral_shear_strain(centre_strain(&grid, u, i, j, k))
+                    };
+                    let got = record.element_max[e];
+                    assert!(
+                        (got - expected).abs() <= 1e-12 * expected.max(1e-9),
+                        "{i} {j} {k}: {got} vs {expected}"
+                    );
+                }
+            }
+        }
     }
 }

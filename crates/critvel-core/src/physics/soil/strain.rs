@@ -31,10 +31,23 @@ pub const DEFAULT_STRAIN_RATIO: f64 = 0.65;
 /// e_2 = -gamma/2). It agrees with the invariant above only for pure shear in its own axes
 /// (both give 0.816 gamma), so the invariant is used here; [`effective_strain`] then applies R.
 pub fn octahedral_shear_strain(eps: [f64; 6]) -> f64 {
+    octahedral_from_invariant(octahedral_invariant(eps))
+}
+
+/// The invariant under the square root of [`octahedral_shear_strain`],
+/// Q = (e_xx - e_yy)^2 + (e_yy - e_zz)^2 + (e_zz - e_xx)^2 + (3/2) (g_xy^2 + g_yz^2 + g_zx^2),
+/// which increases with gamma_oct: the largest strain of a history is that of its largest Q
+/// (no square root per sample).
+pub fn octahedral_invariant(eps: [f64; 6]) -> f64 {
     let [exx, eyy, ezz, gxy, gyz, gzx] = eps;
     let normal = (exx - eyy).powi(2) + (eyy - ezz).powi(2) + (ezz - exx).powi(2);
     let shear = gxy * gxy + gyz * gyz + gzx * gzx;
-    2.0 / 3.0 * (normal + 1.5 * shear).sqrt()
+    normal + 1.5 * shear
+}
+
+/// gamma_oct = (2/3) sqrt(Q) of the invariant Q of [`octahedral_invariant`].
+pub fn octahedral_from_invariant(q: f64) -> f64 {
+    2.0 / 3.0 * q.sqrt()
 }
 
 /// The effective shear strain gamma_eff = R gamma_oct,max (thesis eq. 6.19, with the invariant
