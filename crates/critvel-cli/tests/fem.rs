@@ -676,7 +676,9 @@ fn every_fem_example_builds_and_starts() {
         if path.extension().is_none_or(|e| e != "toml") || !text.contains("\n[fem]") {
             continue;
         }
-        // A few steps: no duration, snapshot or contour time of the full run.
+        // A few steps: no duration, snapshot or contour time of the full run; a list of
+        // speeds cut to its first (each speed is a run of its own).
+        let mut table = String::new();
         let short: String = text
             .lines()
             .filter(|l| {
@@ -685,8 +687,14 @@ fn every_fem_example_builds_and_starts() {
                     .any(|k| l.starts_with(k))
             })
             .map(|l| {
+                if l.starts_with('[') {
+                    table = l.split('#').next().unwrap().trim().to_string();
+                }
                 if l == "[fem]" {
                     "[fem]\nduration = 0.001\n".to_string()
+                } else if table == "[fem]" && l.starts_with("speeds") {
+                    let first = l.split(['[', ',']).nth(1).unwrap().trim();
+                    format!("speed = {first}\n")
                 } else {
                     format!("{l}\n")
                 }
