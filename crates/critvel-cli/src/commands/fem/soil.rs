@@ -395,6 +395,10 @@ pub(in crate::commands) struct LayerIterationJson {
     pub damping_ratio: f64,
     /// The largest relative change of G/G_max the run proposes.
     pub change: f64,
+    /// The highest frequency (Hz) the mesh resolves in the layer at the run's smallest
+    /// G/G_max (the resolution rule of `fem.max_frequency` with `elements_per_wavelength`:
+    /// the shear wavelength shrinks as sqrt(G/G_max)).
+    pub resolved_frequency: f64,
 }
 
 /// Per run and layer, the iteration's summary (`equivalent_linear.csv` and summary.json).
@@ -414,6 +418,18 @@ pub(super) fn iteration_rows(
                 .collect();
             let count = chosen.len() as f64;
             let g = |p: usize| it.states[p].modulus_factor;
+            let g_min = chosen.iter().map(|&p| g(p)).fold(f64::INFINITY, f64::min);
+            let mesh = &fem.run.spec.mesh;
+            let size = [
+                mesh.layers[layer].element_size,
+                mesh.x_element,
+                mesh.y_element,
+                mesh.y_element_max,
+            ]
+            .into_iter()
+            .fold(0.0, f64::max);
+            let shear_speed =
+                fem.run.spec.materials[layer].elastic.shear_wave_speed() * g_min.sqrt();
             rows.push(LayerIterationJson {
                 iteration: n + 1,
                 layer: fem.run.layer_names[layer].clone(),
@@ -427,13 +443,14 @@ pub(super) fn iteration_rows(
                     .map(|&p| it.layers[p].effective_strain)
                     .fold(0.0, f64::max),
                 g_ratio: chosen.iter().map(|&p| g(p)).sum::<f64>() / count,
-                g_ratio_min: chosen.iter().map(|&p| g(p)).fold(f64::INFINITY, f64::min),
+                g_ratio_min: g_min,
                 g_ratio_max: chosen.iter().map(|&p| g(p)).fold(0.0, f64::max),
                 damping_ratio: chosen.iter().map(|&p| it.states[p].damping).sum::<f64>() / count,
                 change: chosen
                     .iter()
                     .map(|&p| it.layers[p].change)
                     .fold(0.0, f64::max),
+                resolved_frequency: shear_speed / (fem.run.elements_per_wavelength * size),
             });
         }
     }

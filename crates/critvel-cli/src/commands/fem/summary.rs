@@ -487,6 +487,13 @@ pub(super) fn report(case: &Case, run: &Run, out: &Path) -> String {
                 r.max_octahedral_strain,
                 100.0 * r.change
             );
+            if r.resolved_frequency < fem.run.max_frequency {
+                let _ = writeln!(
+                    s,
+                    "    warning: softened, {} is resolved only up to {:.1} Hz (fem.max_frequency = {} Hz): refine its elements for a result to that frequency",
+                    r.layer, r.resolved_frequency, fem.run.max_frequency
+                );
+            }
         }
     }
     if let Some(soil) = soil_json(soil_report) {
