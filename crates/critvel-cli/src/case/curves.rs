@@ -4,7 +4,9 @@
 
 use anyhow::{anyhow, bail, Result};
 use critvel_core::error::ParameterError;
+use critvel_core::methods::equivalent_linear::EquivalentLinearSettings;
 use critvel_core::physics::soil::modulus_reduction::{DarendeliInputs, ModulusCurve};
+use critvel_core::physics::soil::strain::DEFAULT_STRAIN_RATIO;
 use serde::{Deserialize, Serialize};
 
 /// One `[[modulus_curves]]` entry, as written in the case file.
@@ -105,6 +107,22 @@ pub fn modulus_curves(entries: &[ModulusCurveEntry]) -> Result<Vec<(String, Modu
         curves.push((entry.name.clone(), parsed));
     }
     Ok(curves)
+}
+
+/// The iteration's settings of `[<table>]` (`daf.equivalent_linear` or
+/// `fem.equivalent_linear`), each key at its default where not given; errors name the table.
+pub fn iteration_settings(
+    table: &str,
+    tolerance: Option<f64>,
+    max_iterations: Option<usize>,
+    strain_ratio: Option<f64>,
+) -> Result<EquivalentLinearSettings> {
+    EquivalentLinearSettings::new(
+        tolerance.unwrap_or(EquivalentLinearSettings::DEFAULT_TOLERANCE),
+        max_iterations.unwrap_or(EquivalentLinearSettings::DEFAULT_MAX_ITERATIONS),
+        strain_ratio.unwrap_or(DEFAULT_STRAIN_RATIO),
+    )
+    .map_err(|err| anyhow!("{}", err.within(table)))
 }
 
 /// The curve named `name` among `curves` (from [`modulus_curves`]); the error names `key` (the

@@ -2,17 +2,15 @@
 //! `[foundation]` and the train keys of `[train]`, mapped onto the core's `DafSpec`.
 
 use anyhow::{anyhow, bail, Result};
-use critvel_core::methods::equivalent_linear::EquivalentLinearSettings;
 use critvel_core::methods::semi_analytical::equivalent_linear::DafEquivalentLinear;
 use critvel_core::methods::semi_analytical::spec::{DafRun, DafSpec, Ground, ModulusFactors};
 use critvel_core::physics::foundation::WinklerFoundation;
-use critvel_core::physics::soil::strain::DEFAULT_STRAIN_RATIO;
 use critvel_core::physics::soil::strip_field::FieldPoint;
 use critvel_core::physics::soil::Profile;
 use critvel_core::physics::train::{Axle, Train};
 use serde::{Deserialize, Serialize};
 
-use super::{positive, Case, NamedTrack};
+use super::{curves, positive, Case, NamedTrack};
 
 /// `[daf]`: the speeds and the numerical settings.
 #[derive(Debug, Clone, Deserialize, Serialize)]
@@ -302,14 +300,12 @@ fn equivalent_linear(case: &Case, section: &DafSection) -> Result<Option<DafEqui
         }
         return Ok(None);
     };
-    let settings = EquivalentLinearSettings::new(
-        e.tolerance
-            .unwrap_or(EquivalentLinearSettings::DEFAULT_TOLERANCE),
-        e.max_iterations
-            .unwrap_or(EquivalentLinearSettings::DEFAULT_MAX_ITERATIONS),
-        e.strain_ratio.unwrap_or(DEFAULT_STRAIN_RATIO),
-    )
-    .map_err(|err| anyhow!("{}", err.within("daf.equivalent_linear")))?;
+    let settings = curves::iteration_settings(
+        "daf.equivalent_linear",
+        e.tolerance,
+        e.max_iterations,
+        e.strain_ratio,
+    )?;
     Ok(Some(DafEquivalentLinear {
         settings,
         curves: case.layer_curves.clone(),

@@ -4,7 +4,6 @@
 //! documented in `docs/case-files.md`.
 
 use anyhow::{anyhow, bail, Result};
-use critvel_core::methods::equivalent_linear::EquivalentLinearSettings;
 use critvel_core::methods::fem::equivalent_linear::{EquivalentLinearMode, FemEquivalentLinear};
 use critvel_core::methods::fem::receivers::Receiver;
 use critvel_core::methods::fem::sleepers::SleeperKind;
@@ -13,7 +12,6 @@ use critvel_core::methods::fem::spec::{
     RailpadKeys, SleeperKeys, SoilOutputKeys, StrainKeys, VehicleKeys,
 };
 use critvel_core::methods::fem::{Face, StiffnessDamping};
-use critvel_core::physics::soil::strain::DEFAULT_STRAIN_RATIO;
 use critvel_core::physics::train::Train;
 use serde::{Deserialize, Serialize};
 
@@ -476,14 +474,12 @@ fn fem_spec(case: &Case, f: &FemSection) -> Result<(FemSpec, Train, String)> {
 
 /// `[fem.equivalent_linear]` validated (errors name its keys).
 fn equivalent_linear(e: &FemEquivalentLinearSection) -> Result<FemEquivalentLinear> {
-    let settings = EquivalentLinearSettings::new(
-        e.tolerance
-            .unwrap_or(EquivalentLinearSettings::DEFAULT_TOLERANCE),
-        e.max_iterations
-            .unwrap_or(EquivalentLinearSettings::DEFAULT_MAX_ITERATIONS),
-        e.strain_ratio.unwrap_or(DEFAULT_STRAIN_RATIO),
-    )
-    .map_err(|err| anyhow!("{}", err.within("fem.equivalent_linear")))?;
+    let settings = curves::iteration_settings(
+        "fem.equivalent_linear",
+        e.tolerance,
+        e.max_iterations,
+        e.strain_ratio,
+    )?;
     let mode = choice(
         "fem.equivalent_linear.mode",
         e.mode.as_deref(),
