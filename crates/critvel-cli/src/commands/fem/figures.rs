@@ -12,7 +12,8 @@ use plotters::style::RGBColor;
 use crate::case::fem::FemCase;
 use crate::output::plot::{Curve, LineChart};
 
-const COLORS: [RGBColor; 6] = [
+/// The curves' colours, in order.
+pub(super) const COLORS: [RGBColor; 6] = [
     RGBColor(0, 70, 160),
     RGBColor(200, 90, 0),
     RGBColor(0, 130, 60),

@@ -18,22 +18,13 @@ use critvel_core::methods::fem::soil_record::{measured_elements, PointRecord, So
 use critvel_core::methods::fem::stress::{centre_strain, hooke};
 use critvel_core::methods::fem::track_model::TrackModel;
 use critvel_core::physics::soil::strain::{deviator_q, mean_stress_p, octahedral_shear_strain};
-use plotters::style::RGBColor;
 use serde::Serialize;
 
+use super::figures::COLORS;
 use crate::case::fem::FemCase;
 use crate::output::csv_file::CsvFile;
 use crate::output::plot::{Curve, LineChart};
 use crate::output::vtk::{self, Field};
-
-const COLORS: [RGBColor; 6] = [
-    RGBColor(0, 70, 160),
-    RGBColor(200, 90, 0),
-    RGBColor(0, 130, 60),
-    RGBColor(150, 0, 120),
-    RGBColor(90, 90, 90),
-    RGBColor(180, 20, 20),
-];
 
 /// The stress (Pa, compression positive) of a point at sample `n`.
 fn stress(p: &PointRecord, n: usize) -> [f64; 6] {
