@@ -165,6 +165,12 @@ fn bad_soil_input_names_the_key() {
         ),
         &["fem.stress_points.deep.z", "9", "outside the model"],
     );
+    // Air beside the ballast: a point there has no stress.
+    let void = format!(
+        "{case}\n[[fem.regions]]\nname = \"air\"\nmin = [0.0, 2.0, 0.0]\nmax = [12.0, 6.0, 0.6]\nvoid = true\n"
+    )
+    .replace("position = [6.15, 0.125, 2.3]", "position = [6.15, 4.0, 0.3]");
+    expect_error(&void, &["fem.stress_points.deep.z", "void"]);
     expect_error(
         &case.replace("name = \"deep\"", "name = \"under sleeper\""),
         &["fem.stress_points[2].name", "used twice"],
