@@ -36,6 +36,7 @@ fn spec(ground: Profile, speeds: Vec<f64>, eql: Option<DafEquivalentLinear>) -> 
         modulus_factors: Vec::new(),
         equivalent_linear: eql,
         receivers: Vec::new(),
+        field: None,
     }
 }
 

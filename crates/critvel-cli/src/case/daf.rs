@@ -3,6 +3,7 @@
 
 use anyhow::{anyhow, bail, Result};
 use critvel_core::methods::semi_analytical::equivalent_linear::DafEquivalentLinear;
+use critvel_core::methods::semi_analytical::field::{FieldPlane, Plane};
 use critvel_core::methods::semi_analytical::spec::{DafRun, DafSpec, Ground, ModulusFactors};
 use critvel_core::physics::foundation::WinklerFoundation;
 use critvel_core::physics::soil::strip_field::FieldPoint;
@@ -34,6 +35,24 @@ pub struct DafSection {
     pub equivalent_linear: Option<EquivalentLinearSection>,
     /// Points of the ground whose displacement histories are written.
     pub receivers: Option<Vec<ReceiverEntry>>,
+    /// The ground's displacement on a plane at one speed.
+    pub field: Option<FieldSection>,
+}
+
+/// `[daf.field]`: [`FieldPlane`].
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct FieldSection {
+    /// m/s, one of `speeds`.
+    pub speed: f64,
+    /// "surface" (default) or "section".
+    pub plane: Option<String>,
+    /// m across (surface, default 20) or in depth (section, default 15).
+    pub extent: Option<f64>,
+    /// Points across or in depth (default 41).
+    pub count: Option<usize>,
+    /// [lowest, highest] m ahead of the train's front (default: the whole window).
+    pub x_range: Option<[f64; 2]>,
 }
 
 /// `[daf.equivalent_linear]`.
@@ -159,6 +178,7 @@ pub fn daf_case(case: &Case) -> Result<DafCase> {
             .collect(),
         equivalent_linear: equivalent_linear(case, section)?,
         receivers: receivers(section)?,
+        field: section.field.as_ref().map(field).transpose()?,
     };
     let run = spec.validate()?;
     let mut warnings = Vec::new();
@@ -313,6 +333,25 @@ fn equivalent_linear(case: &Case, section: &DafSection) -> Result<Option<DafEqui
             .depths_per_layer
             .unwrap_or(DafEquivalentLinear::DEFAULT_DEPTHS_PER_LAYER),
     }))
+}
+
+/// `[daf.field]` as the core's plane (its rules checked there).
+fn field(f: &FieldSection) -> Result<FieldPlane> {
+    let plane = match f.plane.as_deref() {
+        None | Some("surface") => Plane::Surface {
+            y_max: f.extent.unwrap_or(20.0),
+        },
+        Some("section") => Plane::Section {
+            depth: f.extent.unwrap_or(15.0),
+        },
+        Some(other) => bail!("daf.field.plane = \"{other}\": must be \"surface\" or \"section\""),
+    };
+    Ok(FieldPlane {
+        speed: f.speed,
+        plane,
+        count: f.count.unwrap_or(41),
+        x_range: f.x_range.map(|[a, b]| (a, b)),
+    })
 }
 
 /// `[[daf.receivers]]`: names unique and usable as CSV column names.

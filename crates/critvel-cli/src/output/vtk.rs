@@ -104,6 +104,38 @@ pub fn write_plane(
     write_piece(path, &piece)
 }
 
+/// Writes one vertical plane y = `y` (a section along the track) as a rectilinear grid (.vtr) of
+/// zero thickness (extent 0..0 in y), with point fields given for that plane only ((nx+1)*(nz+1)
+/// points, x fastest, depths increasing), vertical axis up as in [`write_volume`].
+pub fn write_section(
+    path: &Path,
+    x: &[f64],
+    y: f64,
+    z: &[f64],
+    point_fields: &[Field],
+) -> Result<()> {
+    check_axis(path, "x", x)?;
+    check_axis(path, "z", z)?;
+    if !y.is_finite() {
+        bail!("{}: section position {y} is not finite", path.display());
+    }
+    let y = [y];
+    let piece = Piece {
+        extent: [x.len() - 1, 0, z.len() - 1],
+        point_data: reversed(
+            fields(path, "point", x.len() * z.len(), point_fields)?,
+            x.len(),
+        ),
+        cell_data: Vec::new(),
+        coordinates: [
+            Array::float("x", 1, Data::Values(x)),
+            Array::float("y", 1, Data::Values(&y)),
+            Array::float("z", 1, Data::Elevations(z)),
+        ],
+    };
+    write_piece(path, &piece)
+}
+
 /// Writes a ParaView collection (.pvd) listing (time, file name relative to the .pvd) pairs, so
 /// ParaView plays a time series.
 pub fn write_collection(path: &Path, entries: &[(f64, String)]) -> Result<()> {

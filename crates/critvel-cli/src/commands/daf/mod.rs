@@ -4,6 +4,7 @@
 //! [`run`] computes and writes histories.csv, peaks.csv, summary.json ([`summary`]) and the
 //! figures ([`figures`]).
 
+mod field;
 mod figures;
 mod summary;
 
@@ -56,6 +57,9 @@ pub fn run(case_path: &Path, case: &Case, mut out: OutDir, json: bool) -> Result
     }
     if !curve.ground.is_empty() {
         ground_csv(&dir.join("ground_histories.csv"), &daf, &curve)?;
+    }
+    if let Some(f) = &curve.field {
+        field::write(case, &daf, f, &dir)?;
     }
     figures::histories(&daf, &curve, &dir)?;
     figures::peaks(case, &daf, &curve, &method_one, &dir)?;

@@ -44,6 +44,7 @@
 //! ```
 
 pub mod equivalent_linear;
+pub mod field;
 pub mod grid;
 pub mod ground;
 mod ray_table;
@@ -153,6 +154,8 @@ pub struct DafCurve {
     pub equivalent_linear: Vec<SpeedEquivalentLinear>,
     /// With ground receivers: their histories per speed, in the order given (else empty).
     pub ground: Vec<GroundResponse>,
+    /// With `[daf.field]`: the ground's displacement on its plane.
+    pub field: Option<field::PlaneField>,
 }
 
 impl DafCurve {
@@ -265,6 +268,7 @@ pub fn daf_curve(
         speeds,
         equivalent_linear: Vec::new(),
         ground: Vec::new(),
+        field: None,
     })
 }
 

@@ -27,6 +27,7 @@
 //!     modulus_factors: Vec::new(),
 //!     equivalent_linear: None,
 //!     receivers: Vec::new(),
+//!     field: None,
 //! };
 //! let curve = spec.validate()?.run(&|| {})?;
 //! assert!(curve.daf()[1] > curve.daf()[0]); // closer to the critical speed, 104 m/s
@@ -37,6 +38,7 @@ use super::grid::{automatic_grid, GridOverrides};
 use rayon::prelude::*;
 
 use super::equivalent_linear::{equivalent_linear_curve, softened, DafEquivalentLinear};
+use super::field::{plane_field, FieldPlane};
 use super::ground::ground_response;
 use super::{
     daf_curve, finite, respond, DafCurve, SemiAnalyticalError, SpeedCase, QUASI_STATIC_SPEED,
@@ -93,6 +95,8 @@ pub struct DafSpec {
     pub equivalent_linear: Option<DafEquivalentLinear>,
     /// Soil only: points of the ground whose displacement histories are wanted.
     pub receivers: Vec<FieldPoint>,
+    /// Soil only: the ground's displacement on a plane at one of the speeds.
+    pub field: Option<FieldPlane>,
 }
 
 /// A validated DAF curve: the track, the train, the grounds per speed and the grid.
@@ -119,6 +123,8 @@ pub struct DafRun {
     pub equivalent_linear: Option<DafEquivalentLinear>,
     /// The ground receivers.
     pub receivers: Vec<FieldPoint>,
+    /// The field plane, and the index of its speed among `cases`.
+    pub field: Option<(FieldPlane, usize)>,
 }
 
 impl DafSpec {
@@ -218,7 +224,35 @@ impl DafSpec {
             },
             equivalent_linear: self.equivalent_linear.clone(),
             receivers: self.receivers.clone(),
+            field: self.field_speed()?,
         })
+    }
+
+    /// `[daf.field]`: on a soil only, its keys valid, its speed one of `speeds`: the plane and
+    /// that speed's index.
+    fn field_speed(&self) -> Result<Option<(FieldPlane, usize)>, SemiAnalyticalError> {
+        let Some(plane) = self.field else {
+            return Ok(None);
+        };
+        if matches!(self.ground, Ground::Winkler(_)) {
+            return Err(input(
+                "daf.field",
+                "is a plane of a soil; a Winkler bed has none",
+            ));
+        }
+        plane.validate()?;
+        match self.speeds.iter().position(|&v| v == plane.speed) {
+            Some(i) => Ok(Some((plane, i))),
+            None => Err(ParameterError::new(
+                "daf.field.speed",
+                plane.speed,
+                format!(
+                    "must be one of daf.speeds ({:?} m/s): the field is that speed's ground",
+                    self.speeds
+                ),
+            )
+            .into()),
+        }
     }
 
     /// `[daf.equivalent_linear]` and `[[daf.receivers]]`: on a soil only, the iteration not
@@ -412,27 +446,14 @@ impl DafRun {
             )?,
         };
         if !self.receivers.is_empty() {
-            curve.ground = self
-                .cases
-                .par_iter()
-                .enumerate()
-                .map(|(i, c)| {
-                    let foundation = match (curve.equivalent_linear.get(i), &self.profile) {
-                        (Some(e), Some(p)) => soil(
-                            &softened(p, &e.result.states)?,
-                            self.contact_half_width.expect("a soil has a strip"),
-                            self.layers_per_wavelength,
-                        )?,
-                        _ => c.foundation.clone(),
-                    };
-                    let Foundation::Soil(s) = foundation else {
-                        unreachable!("receivers are refused on a Winkler bed");
-                    };
+            curve.ground = (0..self.cases.len())
+                .into_par_iter()
+                .map(|i| {
                     ground_response(
                         &self.track,
                         &self.train,
-                        &s,
-                        c.speed,
+                        &self.ground_of(&curve, i)?,
+                        self.cases[i].speed,
                         self.grid,
                         &self.receivers,
                         false,
@@ -440,7 +461,38 @@ impl DafRun {
                 })
                 .collect::<Result<_, _>>()?;
         }
+        if let Some((plane, i)) = &self.field {
+            curve.field = Some(plane_field(
+                &self.track,
+                &self.train,
+                &self.ground_of(&curve, *i)?,
+                self.grid,
+                plane,
+            )?);
+        }
         Ok(curve)
+    }
+}
+
+impl DafRun {
+    /// The soil of speed `i` as the curve ran it: softened to its equivalent-linear moduli
+    /// when iterated, else the speed's own.
+    fn ground_of(&self, curve: &DafCurve, i: usize) -> Result<SoilFoundation, SemiAnalyticalError> {
+        let foundation = match (curve.equivalent_linear.get(i), &self.profile) {
+            (Some(e), Some(p)) => soil(
+                &softened(p, &e.result.states)?,
+                self.contact_half_width.expect("a soil has a strip"),
+                self.layers_per_wavelength,
+            )?,
+            _ => self.cases[i].foundation.clone(),
+        };
+        match foundation {
+            Foundation::Soil(s) => Ok(s),
+            Foundation::Winkler(_) => Err(input(
+                "daf.receivers",
+                "are points of a soil; a Winkler bed has none",
+            )),
+        }
     }
 }
 
@@ -457,6 +509,7 @@ fn reference_only(
         speeds: Vec::new(),
         equivalent_linear: Vec::new(),
         ground: Vec::new(),
+        field: None,
     })
 }
 
