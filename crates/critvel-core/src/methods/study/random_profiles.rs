@@ -149,7 +149,11 @@ impl ProfileDistribution {
             .collect()
     }
 
-    fn sample(&self, seed: u64, index: usize) -> Result<Sample, StudyError> {
+    /// Profile `index` of the set drawn from `seed`: the same as `generate(count, seed)[index]`
+    /// for any `count > index` (its own stream), so that any subset of a study can be drawn
+    /// on its own (a partition of a distributed study). Does not validate the parameters
+    /// ([`Self::validate`]).
+    pub fn sample(&self, seed: u64, index: usize) -> Result<Sample, StudyError> {
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
         rng.set_stream(index as u64);
         let mut rejected = Vec::new();

@@ -118,22 +118,28 @@ impl StochasticSite {
         self.validate()?;
         (0..count)
             .into_par_iter()
-            .map(|i| {
-                let mut rng = ChaCha8Rng::seed_from_u64(seed);
-                rng.set_stream(i as u64);
-                let mut rejected = Vec::new();
-                while rejected.len() < MAX_DRAWS {
-                    match self.draw(&mut rng) {
-                        Some(profile) => return Ok(Sample { profile, rejected }),
-                        None => rejected.push(super::random_profiles::Rejection::Inadmissible),
-                    }
-                }
-                Err(StudyError::NoAdmissibleProfile {
-                    sample: i,
-                    tries: MAX_DRAWS,
-                })
-            })
+            .map(|i| self.sample(seed, i))
             .collect()
+    }
+
+    /// Profile `index` of the set drawn from `seed`: the same as `generate(count, seed)[index]`
+    /// for any `count > index` (its own stream), so that any subset of a study can be drawn
+    /// on its own (a partition of a distributed study). Does not validate the site
+    /// ([`Self::validate`]).
+    pub fn sample(&self, seed: u64, index: usize) -> Result<Sample, StudyError> {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        rng.set_stream(index as u64);
+        let mut rejected = Vec::new();
+        while rejected.len() < MAX_DRAWS {
+            match self.draw(&mut rng) {
+                Some(profile) => return Ok(Sample { profile, rejected }),
+                None => rejected.push(super::random_profiles::Rejection::Inadmissible),
+            }
+        }
+        Err(StudyError::NoAdmissibleProfile {
+            sample: index,
+            tries: MAX_DRAWS,
+        })
     }
 
     /// Correlated standard normals for one property over the layers.
