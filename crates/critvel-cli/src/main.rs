@@ -8,25 +8,19 @@
 //! whether or not sites fail: failures are results.
 //!
 //! `--out` is replaced as a whole: a run writes into `<out>.partial-<pid>` beside it and renames
-//! that over `--out` once every file is written ([`output::out_dir`]); a failed run leaves the
+//! that over `--out` once every file is written ([`critvel_cli::output::out_dir`]); a failed run leaves the
 //! previous `--out` untouched.
 // The subcommands' doc comments are their `--help` text, where `[track]` names a case-file
 // table, not a Rust item, and `<case file stem>` a placeholder, not HTML.
 #![allow(rustdoc::broken_intra_doc_links, rustdoc::invalid_html_tags)]
 
-mod case;
-mod commands;
-mod output;
-mod progress;
-
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::process::ExitCode;
 
 use clap::{Args, Parser, Subcommand};
-
-use output::finite::NumericalFailure;
-use output::out_dir::OutDir;
-use output::{eprint_line, StdoutClosed};
+use critvel_cli::output::finite::NumericalFailure;
+use critvel_cli::output::{eprint_line, StdoutClosed};
+use critvel_cli::Outcome;
 
 /// Critical velocity of high-speed railway lines: how fast a train may run over a given track and
 /// ground before the ground "breaks the sound barrier".
@@ -132,63 +126,25 @@ struct CommonArgs {
     json: bool,
 }
 
-fn out_dir(args: &CommonArgs) -> PathBuf {
-    args.out.clone().unwrap_or_else(|| {
-        let stem = args
-            .case
-            .file_stem()
-            .map_or("case".into(), |s| s.to_string_lossy().into_owned());
-        Path::new("out").join(stem)
-    })
-}
-
-/// The output folder of a run of `case`: checked (it may be replaced as a whole, and holds
-/// none of the run's inputs) before anything is computed or written.
-fn prepare(args: &CommonArgs, case: &case::Case) -> anyhow::Result<OutDir> {
-    OutDir::prepare(&out_dir(args), &case.input_files(&args.case))
-}
-
 fn run(cli: Cli) -> anyhow::Result<ExitCode> {
-    match cli.command {
-        Command::Speed(args) => {
-            let case = case::Case::load(&args.case)?;
-            let out = prepare(&args, &case)?;
-            let outcome = commands::speed::run(&args.case, &case, out, args.json)?;
-            Ok(match outcome {
-                commands::speed::Outcome::Found => ExitCode::SUCCESS,
-                commands::speed::Outcome::NoCrossing => {
-                    eprint_line(
-                        "critvel: no critical speed found (see the message above / in summary.json)",
-                    );
-                    ExitCode::from(3)
-                }
-            })
-        }
-        Command::Study(args) => {
-            let case = case::Case::load(&args.case)?;
-            let out = prepare(&args, &case)?;
-            commands::study::run(&args.case, &case, out, args.json)?;
-            Ok(ExitCode::SUCCESS)
-        }
-        Command::Daf(args) => {
-            let case = case::Case::load(&args.case)?;
-            let out = prepare(&args, &case)?;
-            commands::daf::run(&args.case, &case, out, args.json)?;
-            Ok(ExitCode::SUCCESS)
-        }
-        Command::Fem(args) => {
-            let case = case::Case::load(&args.case)?;
-            let out = prepare(&args, &case)?;
-            commands::fem::run(&args.case, &case, out, args.json)?;
-            Ok(ExitCode::SUCCESS)
-        }
-        Command::Screen(args) => {
-            let case = case::Case::load(&args.case)?;
-            let out = prepare(&args, &case)?;
-            commands::screen::run(&args.case, &case, out, args.json)?;
-            Ok(ExitCode::SUCCESS)
-        }
-    }
+    let (command, args) = match cli.command {
+        Command::Speed(args) => (critvel_cli::Subcommand::Speed, args),
+        Command::Screen(args) => (critvel_cli::Subcommand::Screen, args),
+        Command::Study(args) => (critvel_cli::Subcommand::Study, args),
+        Command::Daf(args) => (critvel_cli::Subcommand::Daf, args),
+        Command::Fem(args) => (critvel_cli::Subcommand::Fem, args),
+    };
+    Ok(
+        match critvel_cli::run(command, &args.case, args.out.as_deref(), args.json)? {
+            Outcome::Done => ExitCode::SUCCESS,
+            Outcome::NoCrossing => {
+                eprint_line(
+                    "critvel: no critical speed found (see the message above / in summary.json)",
+                );
+                ExitCode::from(3)
+            }
+        },
+    )
 }
 
 fn main() -> ExitCode {

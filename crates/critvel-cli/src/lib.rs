@@ -1,0 +1,100 @@
+//! The `critvel` command as a library: case files ([`case`]), the subcommands ([`commands`]),
+//! their outputs ([`output`]) and progress reporting ([`progress`]). The `critvel` binary parses
+//! its command line and calls [`run`]; the Python package calls the same [`run`] for
+//! `critvel.run(...)`, so a case file gives the same outputs from either.
+//!
+//! Exit codes are the binary's business; [`run`] returns an [`Outcome`] and typed errors in the
+//! `anyhow` chain ([`output::finite::NumericalFailure`], [`output::StdoutClosed`]).
+
+pub mod case;
+pub mod commands;
+pub mod output;
+pub mod progress;
+
+use std::path::{Path, PathBuf};
+
+use output::out_dir::OutDir;
+
+/// A subcommand of `critvel`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Subcommand {
+    /// `critvel speed`: the dispersion method (thesis ch. 4).
+    Speed,
+    /// `critvel screen`: many sites along a line (thesis §4.5).
+    Screen,
+    /// `critvel study`: random profiles and sweeps (thesis §4.4).
+    Study,
+    /// `critvel daf`: the semi-analytical moving train (thesis ch. 5).
+    Daf,
+    /// `critvel fem`: the 3D finite-element model (thesis ch. 6).
+    Fem,
+}
+
+impl Subcommand {
+    /// Every subcommand, in the order `critvel --help` lists them.
+    pub const ALL: [Self; 5] = [Self::Speed, Self::Screen, Self::Study, Self::Daf, Self::Fem];
+
+    /// The name on the command line (`speed`, `screen`, ...).
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Speed => "speed",
+            Self::Screen => "screen",
+            Self::Study => "study",
+            Self::Daf => "daf",
+            Self::Fem => "fem",
+        }
+    }
+
+    /// The subcommand called `name`, if there is one.
+    pub fn from_name(name: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|c| c.name() == name)
+    }
+}
+
+/// How a run that did not fail came out.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Outcome {
+    /// Every output written.
+    Done,
+    /// `speed` only: the curves do not cross in the frequency range (outputs written; the
+    /// binary exits with 3).
+    NoCrossing,
+}
+
+/// The output folder of a run of `case` when none is given: `out/<case file stem>/`.
+pub fn default_out(case: &Path) -> PathBuf {
+    let stem = case
+        .file_stem()
+        .map_or("case".into(), |s| s.to_string_lossy().into_owned());
+    Path::new("out").join(stem)
+}
+
+/// Runs `command` on the case file at `case_path`: reads and validates the case, checks the
+/// output folder `out` ([`default_out`] when `None`) before anything is computed, computes,
+/// writes every output into it (replacing it as a whole) and prints the text report on stdout,
+/// or the summary JSON when `json` is set.
+pub fn run(
+    command: Subcommand,
+    case_path: &Path,
+    out: Option<&Path>,
+    json: bool,
+) -> anyhow::Result<Outcome> {
+    let case = case::Case::load(case_path)?;
+    let out = OutDir::prepare(
+        &out.map_or_else(|| default_out(case_path), Path::to_path_buf),
+        &case.input_files(case_path),
+    )?;
+    match command {
+        Subcommand::Speed => {
+            return Ok(match commands::speed::run(case_path, &case, out, json)? {
+                commands::speed::Outcome::Found => Outcome::Done,
+                commands::speed::Outcome::NoCrossing => Outcome::NoCrossing,
+            })
+        }
+        Subcommand::Screen => commands::screen::run(case_path, &case, out, json)?,
+        Subcommand::Study => commands::study::run(case_path, &case, out, json)?,
+        Subcommand::Daf => commands::daf::run(case_path, &case, out, json)?,
+        Subcommand::Fem => commands::fem::run(case_path, &case, out, json)?,
+    }
+    Ok(Outcome::Done)
+}
