@@ -7,6 +7,7 @@ pub mod out_dir;
 pub mod plot;
 pub mod vtk;
 
+use std::cell::RefCell;
 use std::io::Write;
 use std::path::Path;
 
@@ -83,9 +84,49 @@ impl std::fmt::Display for StdoutClosed {
 
 impl std::error::Error for StdoutClosed {}
 
+/// What the runs inside [`captured`] printed on this thread.
+#[derive(Debug, Clone, Default, PartialEq, Eq)]
+pub struct Captured {
+    /// Everything [`print_stdout`] was given (the report, or the summary JSON).
+    pub stdout: String,
+    /// The lines [`eprint_line`] was given (warnings), in order.
+    pub stderr: Vec<String>,
+}
+
+thread_local! {
+    static CAPTURE: RefCell<Option<Captured>> = const { RefCell::new(None) };
+}
+
+/// Runs `f` with [`print_stdout`] and [`eprint_line`] on this thread collecting their text
+/// instead of writing it (for callers that are not a terminal program: the Python package);
+/// returns what `f` returned and what it printed. Nested calls are not supported: the inner
+/// one takes the text.
+pub fn captured<R>(f: impl FnOnce() -> R) -> (R, Captured) {
+    struct Stop;
+    impl Drop for Stop {
+        fn drop(&mut self) {
+            CAPTURE.with(|c| c.borrow_mut().take());
+        }
+    }
+    CAPTURE.with(|c| *c.borrow_mut() = Some(Captured::default()));
+    let stop = Stop;
+    let r = f();
+    let text = CAPTURE.with(|c| c.borrow_mut().take()).unwrap_or_default();
+    drop(stop);
+    (r, text)
+}
+
+/// Appends to the capture of [`captured`]: `Some(())` when one is running on this thread.
+fn capture(add: impl FnOnce(&mut Captured)) -> Option<()> {
+    CAPTURE.with(|c| c.borrow_mut().as_mut().map(add))
+}
+
 /// Writes `text` on stdout and flushes it: a broken pipe is [`StdoutClosed`], any other failure
 /// (a full disk) an error saying so.
 pub fn print_stdout(text: &str) -> Result<()> {
+    if capture(|c| c.stdout.push_str(text)).is_some() {
+        return Ok(());
+    }
     let mut stdout = std::io::stdout().lock();
     match stdout
         .write_all(text.as_bytes())
@@ -100,5 +141,31 @@ pub fn print_stdout(text: &str) -> Result<()> {
 /// Writes one line on stderr (a warning, an error), ignoring a failure to write it: there is
 /// nowhere left to report that.
 pub fn eprint_line(line: &str) {
+    if capture(|c| c.stderr.push(line.to_string())).is_some() {
+        return;
+    }
     let _ = writeln!(std::io::stderr().lock(), "{line}");
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn captured_text_is_not_printed_and_the_capture_ends_with_the_call() {
+        let (r, text) = captured(|| {
+            print_stdout("report\n").unwrap();
+            eprint_line("warning: w");
+            7
+        });
+        assert_eq!(r, 7);
+        assert_eq!(
+            text,
+            Captured {
+                stdout: "report\n".to_string(),
+                stderr: vec!["warning: w".to_string()],
+            }
+        );
+        assert!(capture(|_| ()).is_none());
+    }
 }
