@@ -30,8 +30,8 @@ pub struct Site {
 }
 
 /// Which column gives the layer stiffness.
-#[derive(Debug, Clone, Copy)]
-enum Stiffness {
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Stiffness {
     /// `youngs_modulus`, Pa.
     YoungsModulus,
     /// `shear_wave_speed`, m/s.
@@ -105,10 +105,27 @@ impl Columns {
     }
 }
 
+/// Where a layer row came from, for messages: a line of a sites file or a row of a table
+/// (counted from 0, as `DataFrame.iloc` does).
+#[derive(Debug, Clone, Copy)]
+enum Place {
+    Line(u64),
+    Row(usize),
+}
+
+impl std::fmt::Display for Place {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Self::Line(n) => write!(f, "line {n}"),
+            Self::Row(n) => write!(f, "row {n}"),
+        }
+    }
+}
+
 /// One layer row, parsed but not yet checked physically.
 struct Row {
-    /// Line in the file.
-    line: u64,
+    /// Where it is.
+    place: Place,
     layer: u32,
     /// m; `None` for the half-space.
     thickness: Option<f64>,
@@ -178,10 +195,7 @@ fn parse(input: impl std::io::Read) -> Result<Vec<Site>> {
         .from_reader(input);
     let header = reader.headers().map_err(csv_error)?.clone();
     let columns = Columns::from_header(&header)?;
-    let mut sites: Vec<Site> = Vec::new();
-    // Site id -> line of its first row, to catch a site split in two blocks.
-    let mut first_line: HashMap<String, u64> = HashMap::new();
-    let mut current: Option<(String, Vec<Row>)> = None;
+    let mut sites = Grouping::new(columns.stiffness.0);
     for record in reader.records() {
         let record = record.map_err(csv_error)?;
         let cells = Cells {
@@ -194,12 +208,149 @@ fn parse(input: impl std::io::Read) -> Result<Vec<Site>> {
             return Err(cells.error(columns.site_id, "empty: every row needs its site_id"));
         }
         let row = parse_row(&cells, &columns)?;
-        match &mut current {
+        let column = |name: &str| match name {
+            "layer" => columns.layer,
+            "chainage" => columns.chainage.expect("chainage is a column"),
+            _ => columns.site_id,
+        };
+        sites.push(id, row, columns.chainage.is_some(), &|name, what| {
+            cells.error(column(name), what)
+        })?;
+    }
+    sites.finish("the file has a header but no rows")
+}
+
+/// A sites table held in memory (the columns of a data frame): one entry per layer row, in the
+/// order and with the meaning of the sites file's columns; NaN where the file would have an
+/// empty cell.
+#[derive(Debug, Clone, Copy)]
+pub struct SiteColumns<'a> {
+    pub site_id: &'a [String],
+    /// Layer numbers, 1, 2, ... from the top of each site (whole numbers).
+    pub layer: &'a [f64],
+    /// m; NaN for the half-space.
+    pub thickness: &'a [f64],
+    /// What `stiffness_values` are: Young's moduli (Pa) or shear-wave speeds (m/s).
+    pub stiffness: Stiffness,
+    pub stiffness_values: &'a [f64],
+    pub poisson_ratio: &'a [f64],
+    /// kg/m3.
+    pub density: &'a [f64],
+    /// m, on the first row of each site (NaN or the same value on its other rows).
+    pub chainage: Option<&'a [f64]>,
+    /// Hysteretic damping ratio (-), NaN for 0.
+    pub damping: Option<&'a [f64]>,
+}
+
+/// The sites of a table, by the rules of the sites file; errors name the row (from 0) and
+/// the column, and a site whose values are not physical is invalid as in a file.
+pub fn from_columns(c: &SiteColumns<'_>) -> Result<Vec<Site>> {
+    let n = c.site_id.len();
+    let stiffness_name = match c.stiffness {
+        Stiffness::YoungsModulus => "youngs_modulus",
+        Stiffness::ShearWaveSpeed => "shear_wave_speed",
+    };
+    let columns = [
+        ("layer", Some(c.layer)),
+        ("thickness", Some(c.thickness)),
+        (stiffness_name, Some(c.stiffness_values)),
+        ("poisson_ratio", Some(c.poisson_ratio)),
+        ("density", Some(c.density)),
+        ("chainage", c.chainage),
+        ("damping", c.damping),
+    ];
+    for (name, column) in columns {
+        if let Some(values) = column.filter(|v| v.len() != n) {
+            bail!(
+                "column {name} has {} rows, column site_id {n}: give every column one value per row",
+                values.len()
+            );
+        }
+    }
+    let mut sites = Grouping::new(c.stiffness);
+    for i in 0..n {
+        let error = |column: &str, what: &str| anyhow!("row {i}, column {column}: {what}");
+        let optional = |column: &str, v: f64| {
+            if v.is_nan() {
+                Ok(None)
+            } else if v.is_finite() {
+                Ok(Some(v))
+            } else {
+                Err(error(column, &format!("{v} is not a finite number")))
+            }
+        };
+        let number = |column: &str, v: f64| {
+            optional(column, v)?.ok_or_else(|| error(column, "empty: a number is required"))
+        };
+        let id = c.site_id[i].as_str();
+        if id.is_empty() {
+            return Err(error("site_id", "empty: every row needs its site_id"));
+        }
+        let l = c.layer[i];
+        if !(l.fract() == 0.0 && (1.0..=f64::from(u32::MAX)).contains(&l)) {
+            return Err(error(
+                "layer",
+                &format!("{l} is not a layer number (1, 2, ... from the top)"),
+            ));
+        }
+        let row = Row {
+            place: Place::Row(i),
+            layer: l as u32,
+            thickness: optional("thickness", c.thickness[i])?,
+            stiffness: number(stiffness_name, c.stiffness_values[i])?,
+            poisson_ratio: number("poisson_ratio", c.poisson_ratio[i])?,
+            density: number("density", c.density[i])?,
+            damping: match c.damping {
+                Some(d) => optional("damping", d[i])?.unwrap_or(0.0),
+                None => 0.0,
+            },
+            chainage: match c.chainage {
+                Some(ch) => optional("chainage", ch[i])?,
+                None => None,
+            },
+        };
+        sites.push(id, row, c.chainage.is_some(), &error)?;
+    }
+    sites.finish("the table has no rows")
+}
+
+/// The rows of a sites table, grouped into sites as they come, with the rules of the sites
+/// file: a site's rows consecutive, its layers numbered 1, 2, ... from the top, one chainage.
+struct Grouping {
+    /// What the stiffness values are.
+    stiffness: Stiffness,
+    sites: Vec<Site>,
+    /// Site id -> where its first row is, to catch a site split in two blocks.
+    first: HashMap<String, Place>,
+    current: Option<(String, Vec<Row>)>,
+}
+
+impl Grouping {
+    fn new(stiffness: Stiffness) -> Self {
+        Self {
+            stiffness,
+            sites: Vec::new(),
+            first: HashMap::new(),
+            current: None,
+        }
+    }
+
+    /// Adds the row of site `id`; `error(column, what)` makes the error for a column
+    /// (`site_id`, `layer` or `chainage`) of this row. `chainage` tells whether the table has
+    /// a chainage column.
+    fn push(
+        &mut self,
+        id: &str,
+        row: Row,
+        chainage: bool,
+        error: &dyn Fn(&str, &str) -> anyhow::Error,
+    ) -> Result<()> {
+        match &mut self.current {
             Some((cur, rows)) if cur == id => {
                 let last = rows.last().expect("a site has a row");
-                if row.layer - 1 != last.layer {
-                    return Err(cells.error(
-                        columns.layer,
+                if row.layer != last.layer + 1 {
+                    return Err(error(
+                        "layer",
                         &format!(
                             "layer {} follows layer {} of site \"{id}\": number the layers of a \
                              site 1, 2, 3, ... from the top",
@@ -209,12 +360,12 @@ fn parse(input: impl std::io::Read) -> Result<Vec<Site>> {
                 }
                 if let (Some(c), Some(first)) = (row.chainage, rows[0].chainage) {
                     if c != first {
-                        return Err(cells.error(
-                            columns.chainage.expect("chainage is a column"),
+                        return Err(error(
+                            "chainage",
                             &format!(
                                 "{c} differs from {first} on the first row of site \"{id}\" \
-                                 (line {}): a site has one chainage",
-                                rows[0].line
+                                 ({}): a site has one chainage",
+                                rows[0].place
                             ),
                         ));
                     }
@@ -222,44 +373,54 @@ fn parse(input: impl std::io::Read) -> Result<Vec<Site>> {
                 rows.push(row);
             }
             _ => {
-                if let Some(&line) = first_line.get(id) {
-                    return Err(cells.error(
-                        columns.site_id,
+                if let Some(&place) = self.first.get(id) {
+                    return Err(error(
+                        "site_id",
                         &format!(
                             "site \"{id}\" continues here after other sites (its rows start at \
-                             line {line}): the rows of a site must be consecutive"
+                             {place}): the rows of a site must be consecutive"
                         ),
                     ));
                 }
                 if row.layer != 1 {
-                    return Err(cells.error(
-                        columns.layer,
+                    return Err(error(
+                        "layer",
                         &format!(
                             "site \"{id}\" starts with layer {}: its first row is layer 1 (the top)",
                             row.layer
                         ),
                     ));
                 }
-                if let (Some(i), None) = (columns.chainage, row.chainage) {
-                    return Err(cells.error(
-                        i,
+                if chainage && row.chainage.is_none() {
+                    return Err(error(
+                        "chainage",
                         &format!("empty on the first row of site \"{id}\": give its chainage (m)"),
                     ));
                 }
-                first_line.insert(id.to_string(), row.line);
-                if let Some((cur, rows)) = current.replace((id.to_string(), vec![row])) {
-                    sites.push(site(cur, &rows, columns.stiffness.0));
+                self.first.insert(id.to_string(), row.place);
+                if let Some((cur, rows)) = self.current.replace((id.to_string(), vec![row])) {
+                    self.close(cur, &rows);
                 }
             }
         }
+        Ok(())
     }
-    if let Some((cur, rows)) = current {
-        sites.push(site(cur, &rows, columns.stiffness.0));
+
+    /// The site of a site's rows.
+    fn close(&mut self, id: String, rows: &[Row]) {
+        self.sites.push(site(id, rows, self.stiffness));
     }
-    if sites.is_empty() {
-        bail!("no sites: the file has a header but no rows");
+
+    /// Every site, in order; an error saying `empty` when there is none.
+    fn finish(mut self, empty: &str) -> Result<Vec<Site>> {
+        if let Some((cur, rows)) = self.current.take() {
+            self.close(cur, &rows);
+        }
+        if self.sites.is_empty() {
+            bail!("no sites: {empty}");
+        }
+        Ok(self.sites)
     }
-    Ok(sites)
 }
 
 fn parse_row(cells: &Cells<'_>, columns: &Columns) -> Result<Row> {
@@ -275,7 +436,7 @@ fn parse_row(cells: &Cells<'_>, columns: &Columns) -> Result<Row> {
             )
         })?;
     Ok(Row {
-        line: cells.line,
+        place: Place::Line(cells.line),
         layer,
         thickness: cells.optional(columns.thickness)?,
         stiffness: cells.number(columns.stiffness.1)?,
@@ -305,7 +466,7 @@ fn profile(rows: &[Row], stiffness: Stiffness) -> Result<Profile, String> {
     let n = rows.len();
     let mut layers = Vec::with_capacity(n);
     for (i, r) in rows.iter().enumerate() {
-        let loc = format!("layer {} (line {})", r.layer, r.line);
+        let loc = format!("layer {} ({})", r.layer, r.place);
         let material = match stiffness {
             Stiffness::YoungsModulus => {
                 Material::new(r.stiffness, r.poisson_ratio, r.density, r.damping)
@@ -364,6 +525,69 @@ mod tests {
 
     fn error(text: &str) -> String {
         format!("{:#}", parse_str(text).unwrap_err())
+    }
+
+    fn table<'a>(
+        ids: &'a [String],
+        layer: &'a [f64],
+        thickness: &'a [f64],
+        e: &'a [f64],
+        nu: &'a [f64],
+        rho: &'a [f64],
+    ) -> SiteColumns<'a> {
+        SiteColumns {
+            site_id: ids,
+            layer,
+            thickness,
+            stiffness: Stiffness::YoungsModulus,
+            stiffness_values: e,
+            poisson_ratio: nu,
+            density: rho,
+            chainage: None,
+            damping: None,
+        }
+    }
+
+    #[test]
+    fn a_table_follows_the_rules_of_the_file_and_names_rows() {
+        let ids: Vec<String> = ["A", "A", "B"].map(String::from).to_vec();
+        let nan = f64::NAN;
+        let (e, rho) = ([30e6, 75e6, 75e6], [2000.0; 3]);
+        let sites = from_columns(&table(
+            &ids,
+            &[1.0, 2.0, 1.0],
+            &[2.0, nan, nan],
+            &e,
+            &[0.35, 0.4, 0.5],
+            &rho,
+        ))
+        .unwrap();
+        assert_eq!(sites.len(), 2);
+        assert_eq!(sites[0].soil.as_ref().unwrap().layers().len(), 1);
+        let b = sites[1].soil.as_ref().unwrap_err();
+        assert!(b.contains("layer 1 (row 2): poisson_ratio = 0.5"), "{b}");
+        let e3 = |layer: &[f64], nu: &[f64]| {
+            format!(
+                "{:#}",
+                from_columns(&table(&ids, layer, &[2.0, nan, nan], &e, nu, &rho)).unwrap_err()
+            )
+        };
+        let nu = [0.35, 0.4, 0.4];
+        assert!(e3(&[1.0, 3.0, 1.0], &nu).contains("row 1, column layer: layer 3 follows layer 1"));
+        assert!(
+            e3(&[1.0, 1.5, 1.0], &nu).contains("row 1, column layer: 1.5 is not a layer number")
+        );
+        assert!(
+            e3(&[1.0, 2.0, 1.0], &[0.35, nan, 0.4]).contains("row 1, column poisson_ratio: empty")
+        );
+        let short = format!(
+            "{:#}",
+            from_columns(&table(&ids, &[1.0], &[2.0, nan, nan], &e, &nu, &rho)).unwrap_err()
+        );
+        assert!(
+            short.contains("column layer has 1 rows, column site_id 3"),
+            "{short}"
+        );
     }
 
     /// Found by fuzzing: `nan` parsed as a number and reached screening.csv as a chainage.
