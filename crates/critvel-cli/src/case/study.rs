@@ -84,7 +84,8 @@ impl PropertyEntry {
 }
 
 impl SiteSection {
-    fn resolve(&self) -> Result<StochasticSite> {
+    /// The validated stochastic site; errors name the key (`study.site.layers[2].density`).
+    pub fn resolve(&self) -> Result<StochasticSite> {
         let n = self.layers.len();
         if n == 0 {
             bail!("study.site.layers is empty: give at least the half-space");

@@ -4,7 +4,7 @@
 //! [`sites`] reads the sites file, [`compute`] runs the sites in parallel; [`summary`] builds
 //! `summary.json`, [`report`] the text report and [`figure`] the plot along the line.
 
-mod compute;
+pub mod compute;
 mod figure;
 mod report;
 mod summary;

@@ -5,7 +5,7 @@
 
 mod figure;
 mod report;
-pub(crate) mod summary;
+pub mod summary;
 
 use std::path::Path;
 use std::time::Instant;

@@ -326,7 +326,7 @@ pub(super) fn summary<'a>(
 }
 
 /// Numerical conditions the user must know about (not errors: the outputs are still valid).
-pub(crate) fn warnings(r: &DispersionResult) -> Vec<String> {
+pub fn warnings(r: &DispersionResult) -> Vec<String> {
     let mut w = Vec::new();
     let untrapped = r.untrapped_frequencies();
     if let (Some(a), Some(b)) = (untrapped.first(), untrapped.last()) {
@@ -381,7 +381,7 @@ fn fmt_range(v: Option<(f64, f64)>) -> String {
     v.map_or("none".into(), |(a, b)| format!("{a:.1}-{b:.1} m/s"))
 }
 
-pub(crate) fn no_crossing_message(r: &DispersionResult) -> String {
+pub fn no_crossing_message(r: &DispersionResult) -> String {
     let track = range(r.track.iter().filter_map(|t| t[0]));
     let soil = range(r.soil[0].iter().flatten().copied());
     format!(
