@@ -1,0 +1,85 @@
+//! `run`: any case file through its `critvel` subcommand, outputs and all, from Python.
+
+use std::path::PathBuf;
+
+use critvel_cli::case::Case;
+use critvel_cli::output::captured;
+use critvel_cli::{Outcome, Subcommand};
+use pyo3::prelude::*;
+
+use crate::errors;
+use crate::watch::{watched, ProgressArg};
+
+/// The subcommand a case file is for: the one whose section it has (`[fem]`, `[daf]` or
+/// `[foundation]`, `[screen]`, `[study]`), `speed` when it has none of them.
+fn subcommand_of(case: &Case) -> PyResult<Subcommand> {
+    let raw = &case.raw;
+    let sections = [
+        (raw.fem.is_some(), Subcommand::Fem),
+        (
+            raw.daf.is_some() || raw.foundation.is_some(),
+            Subcommand::Daf,
+        ),
+        (raw.screen.is_some(), Subcommand::Screen),
+        (raw.study.is_some(), Subcommand::Study),
+    ];
+    let found: Vec<Subcommand> = sections
+        .iter()
+        .filter(|(has, _)| *has)
+        .map(|(_, c)| *c)
+        .collect();
+    match found.as_slice() {
+        [] => Ok(Subcommand::Speed),
+        [one] => Ok(*one),
+        many => Err(errors::input(format!(
+            "the case file has the sections of {}: give command=",
+            many.iter()
+                .map(|c| c.name())
+                .collect::<Vec<_>>()
+                .join(" and ")
+        ))),
+    }
+}
+
+/// Runs the case file `case` through `critvel COMMAND` (`command`: "speed", "screen",
+/// "study", "daf" or "fem"; by default the one the case file's sections call for) and writes
+/// every output into `out` (default `out/<case file stem>/`, relative to the current folder),
+/// replacing it as a whole, as `critvel COMMAND case --out out` does. Returns the run's
+/// `summary.json` as a dict. Warnings go to Python's `warnings`; `progress` as everywhere.
+/// Ctrl-C stops the run at its next progress point (a site, a profile, a speed, 16 time
+/// steps of `fem`) and leaves `out` as it was.
+#[pyfunction]
+#[pyo3(signature = (case, out=None, *, command=None, progress=ProgressArg::default()))]
+pub fn run<'py>(
+    py: Python<'py>,
+    case: PathBuf,
+    out: Option<PathBuf>,
+    command: Option<&str>,
+    progress: ProgressArg,
+) -> PyResult<Bound<'py, PyAny>> {
+    let command = match command {
+        Some(name) => Subcommand::from_name(name).ok_or_else(|| {
+            let names: Vec<&str> = Subcommand::ALL.iter().map(|c| c.name()).collect();
+            errors::input(format!(
+                "command = \"{name}\": must be one of {}",
+                names.join(", ")
+            ))
+        })?,
+        None => {
+            let path = case.clone();
+            let loaded = py.detach(move || Case::load(&path));
+            subcommand_of(&loaded.map_err(|e| errors::command(&e))?)?
+        }
+    };
+    let (outcome, printed) = watched(py, progress, move |_| {
+        captured(|| critvel_cli::run(command, &case, out.as_deref(), true))
+    })?;
+    let warn = py.import("warnings")?.getattr("warn")?;
+    for line in &printed.stderr {
+        warn.call1((line.trim_start_matches("warning: "),))?;
+    }
+    if outcome.map_err(|e| errors::command(&e))? == Outcome::NoCrossing {
+        warn.call1(("critvel speed: no critical speed found (see the summary's message)",))?;
+    }
+    py.import("json")?.call_method1("loads", (printed.stdout,))
+}

@@ -1,0 +1,166 @@
+//! `study`: random profiles (thesis §4.4) or a stochastic site through one or more tracks.
+//! Profile i is drawn from its own stream (seed, i), so any subset of the sample indices gives
+//! the same profiles as the whole study: the partitions of a Dask computation agree with the
+//! serial run bit for bit.
+
+use critvel_cli::case::study::SiteSection;
+use critvel_cli::progress::Progress;
+use critvel_core::methods::dispersion::DispersionOptions;
+use critvel_core::methods::study::random_profiles::{ProfileDistribution, Sample};
+use critvel_core::methods::study::stochastic_site::StochasticSite;
+use critvel_core::methods::study::{critical_speeds, StudyError};
+use critvel_core::physics::soil::dispersion::ModeSearch;
+use critvel_core::physics::track::Track;
+use numpy::{PyArray1, PyReadonlyArray1};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use rayon::prelude::*;
+
+use crate::inputs::{self, Floats};
+use crate::watch::{watched, ProgressArg};
+use crate::{errors, track};
+
+/// Samples computed between two progress points.
+const CHUNK: usize = 64;
+
+/// Where the profiles come from.
+enum Source {
+    Thesis(ProfileDistribution),
+    Site(StochasticSite),
+}
+
+impl Source {
+    fn sample(&self, seed: u64, index: usize) -> Result<Sample, StudyError> {
+        match self {
+            Self::Thesis(d) => d.sample(seed, index),
+            Self::Site(s) => s.sample(seed, index),
+        }
+    }
+}
+
+/// The study of `tracks` (`(name, track)` pairs) over the profiles `samples` (indices; or
+/// 0..count) drawn from `seed`: the thesis' random profiles, or the stochastic site `site`
+/// (the JSON of a case file's `[study.site]`). One row per sample and track (sample by sample,
+/// tracks in order): `sample`, `track`, `critical_speed` (m/s), `critical_frequency` (Hz),
+/// `reason` (None, or why there is no critical speed), `layers` (finite layers of the profile)
+/// and `rejected` (draws rejected before it).
+#[pyfunction]
+#[pyo3(signature = (tracks, *, count=None, samples=None, seed=42, site=None, frequencies=None, formulation="fast-delta", progress=ProgressArg::default()))]
+#[allow(clippy::too_many_arguments)]
+pub fn study_profiles<'py>(
+    py: Python<'py>,
+    tracks: Vec<(String, Bound<'py, PyAny>)>,
+    count: Option<usize>,
+    samples: Option<PyReadonlyArray1<'py, i64>>,
+    seed: u64,
+    site: Option<&str>,
+    frequencies: Option<Floats<'py>>,
+    formulation: &str,
+    progress: ProgressArg,
+) -> PyResult<Bound<'py, PyDict>> {
+    let indices: Vec<usize> = match (count, &samples) {
+        (Some(_), Some(_)) => return Err(errors::input("give either count or samples, not both")),
+        (Some(n), None) if !(1..=1_000_000).contains(&n) => {
+            return Err(errors::input(format!(
+                "count = {n}: must be between 1 and 1000000"
+            )))
+        }
+        (Some(n), None) => (0..n).collect(),
+        (None, Some(s)) => s
+            .as_array()
+            .iter()
+            .map(|&i| {
+                usize::try_from(i).map_err(|_| {
+                    errors::input(format!("samples: {i} is not a sample index (>= 0)"))
+                })
+            })
+            .collect::<PyResult<_>>()?,
+        (None, None) => (0..1000).collect(),
+    };
+    let source = match site {
+        None => Source::Thesis(ProfileDistribution::default()),
+        Some(json) => {
+            let section: SiteSection = serde_json::from_str(json)
+                .map_err(|e| errors::input(format!("study.site: {e}")))?;
+            Source::Site(section.resolve().map_err(|e| errors::command(&e))?)
+        }
+    };
+    let names: Vec<String> = tracks.iter().map(|(n, _)| n.clone()).collect();
+    let tracks: Vec<Track> = tracks
+        .iter()
+        .map(|(_, t)| Ok(track::extract(t)?.1))
+        .collect::<PyResult<_>>()?;
+    if tracks.is_empty() {
+        return Err(errors::input("give at least one track"));
+    }
+    let options = DispersionOptions {
+        search: ModeSearch {
+            modes: 1,
+            ..Default::default()
+        },
+        formulation: inputs::formulation(formulation)?,
+    };
+    let frequencies = inputs::frequencies(frequencies.as_ref())?;
+    let computed = watched(py, progress, |_| {
+        let p = Progress::new(indices.len() as u64, "study");
+        let mut rows = Vec::with_capacity(indices.len());
+        for chunk in indices.chunks(CHUNK) {
+            let drawn: Vec<Sample> = chunk
+                .par_iter()
+                .map(|&i| source.sample(seed, i))
+                .collect::<Result<_, _>>()?;
+            let profiles: Vec<_> = drawn.iter().map(|s| s.profile.clone()).collect();
+            let by_track = critical_speeds(&profiles, &tracks, &frequencies, &options);
+            for (k, s) in drawn.iter().enumerate() {
+                rows.push((
+                    s.profile.layers().len(),
+                    s.rejected.len(),
+                    by_track.iter().map(|t| t[k].clone()).collect::<Vec<_>>(),
+                ));
+            }
+            p.inc(chunk.len() as u64);
+        }
+        Ok::<_, StudyError>(rows)
+    })?
+    .map_err(|e| errors::study(&e))?;
+
+    let n = computed.len() * names.len();
+    let (mut sample, mut track, mut speed, mut frequency, mut reason, mut layers, mut rejected) = (
+        Vec::with_capacity(n),
+        Vec::with_capacity(n),
+        Vec::with_capacity(n),
+        Vec::with_capacity(n),
+        Vec::with_capacity(n),
+        Vec::with_capacity(n),
+        Vec::with_capacity(n),
+    );
+    for (&index, (nl, nr, outcomes)) in indices.iter().zip(&computed) {
+        for (name, o) in names.iter().zip(outcomes) {
+            sample.push(index as i64);
+            track.push(name.as_str());
+            layers.push(*nl as i64);
+            rejected.push(*nr as i64);
+            match o {
+                Ok(c) => {
+                    speed.push(c.speed);
+                    frequency.push(c.frequency);
+                    reason.push(None);
+                }
+                Err(e) => {
+                    speed.push(f64::NAN);
+                    frequency.push(f64::NAN);
+                    reason.push(Some(e.to_string()));
+                }
+            }
+        }
+    }
+    let table = PyDict::new(py);
+    table.set_item("sample", PyArray1::from_vec(py, sample))?;
+    table.set_item("track", track)?;
+    table.set_item("critical_speed", PyArray1::from_vec(py, speed))?;
+    table.set_item("critical_frequency", PyArray1::from_vec(py, frequency))?;
+    table.set_item("reason", reason)?;
+    table.set_item("layers", PyArray1::from_vec(py, layers))?;
+    table.set_item("rejected", PyArray1::from_vec(py, rejected))?;
+    Ok(table)
+}

@@ -1,0 +1,223 @@
+//! Long computations off the interpreter's thread: the work runs on its own thread without the
+//! GIL while the calling thread checks for Ctrl-C (`PyErr::check_signals`) and shows the
+//! progress every 100 ms. Ctrl-C sets a flag that the work sees at its next progress point
+//! (each site, profile, speed or 16 time steps): it unwinds from there, its output folder is
+//! removed as a failed run's is, and the call raises `KeyboardInterrupt`.
+
+use std::io::Write as _;
+use std::panic::{catch_unwind, resume_unwind, AssertUnwindSafe};
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+use std::sync::{Arc, Condvar, Mutex};
+use std::time::{Duration, Instant};
+
+use critvel_cli::progress::{observed, Observer};
+use pyo3::prelude::*;
+
+/// How often the calling thread looks for Ctrl-C and redraws the progress.
+const TICK: Duration = Duration::from_millis(100);
+/// Runs shorter than this show no progress (as the command line's bars).
+const QUIET: Duration = Duration::from_secs(1);
+
+/// The unwinding payload of a cancelled run.
+struct Cancelled;
+
+/// The state of a run, shared by the work and the calling thread.
+#[derive(Default)]
+pub struct Watch {
+    cancelled: AtomicBool,
+    label: Mutex<String>,
+    total: AtomicU64,
+    done: AtomicU64,
+    /// Whether the work has returned (or unwound), and its signal.
+    finished: Mutex<bool>,
+    finish: Condvar,
+}
+
+impl Watch {
+    /// Unwinds out of the work if the run was cancelled (a progress point).
+    pub fn check(&self) {
+        if self.cancelled.load(Ordering::Relaxed) {
+            resume_unwind(Box::new(Cancelled));
+        }
+    }
+
+    /// Marks the work finished and wakes the calling thread.
+    fn set_finished(&self) {
+        if let Ok(mut f) = self.finished.lock() {
+            *f = true;
+        }
+        self.finish.notify_all();
+    }
+
+    /// Waits up to `timeout` for the work to finish; whether it has.
+    fn wait_finished(&self, timeout: Duration) -> bool {
+        match self.finished.lock() {
+            Ok(f) => self
+                .finish
+                .wait_timeout_while(f, timeout, |done| !*done)
+                .map_or(true, |(done, _)| *done),
+            Err(_) => true,
+        }
+    }
+
+    fn snapshot(&self) -> (String, u64, u64) {
+        let label = self.label.lock().map(|l| l.clone()).unwrap_or_default();
+        (
+            label,
+            self.done.load(Ordering::Relaxed),
+            self.total.load(Ordering::Relaxed),
+        )
+    }
+}
+
+impl Observer for Watch {
+    fn start(&self, label: &str, total: u64) {
+        if let Ok(mut l) = self.label.lock() {
+            *l = label.to_string();
+        }
+        self.total.store(total, Ordering::Relaxed);
+        self.done.store(0, Ordering::Relaxed);
+        self.check();
+    }
+
+    fn advance(&self, steps: u64) {
+        self.done.fetch_add(steps, Ordering::Relaxed);
+        self.check();
+    }
+}
+
+/// The `progress` argument: `True` (the default) a line on `sys.stderr` once a run has lasted
+/// a second, `False` or `None` nothing, a callable `f(label, done, total)` called every 100 ms.
+#[derive(FromPyObject)]
+pub enum ProgressArg {
+    Flag(bool),
+    Callback(Py<PyAny>),
+}
+
+impl Default for ProgressArg {
+    fn default() -> Self {
+        Self::Flag(true)
+    }
+}
+
+/// Where the progress goes.
+enum Show {
+    Nowhere,
+    Stderr { drawn: bool },
+    Callback(Py<PyAny>),
+}
+
+impl Show {
+    fn from(py: Python<'_>, progress: ProgressArg) -> PyResult<Self> {
+        Ok(match progress {
+            ProgressArg::Flag(true) => Self::Stderr { drawn: false },
+            ProgressArg::Flag(false) => Self::Nowhere,
+            ProgressArg::Callback(f) if f.is_none(py) => Self::Nowhere,
+            ProgressArg::Callback(f) if f.bind(py).is_callable() => Self::Callback(f),
+            ProgressArg::Callback(f) => {
+                return Err(pyo3::exceptions::PyTypeError::new_err(format!(
+                    "progress is True, False, None or a callable f(label, done, total), not {}",
+                    f.bind(py).get_type().name()?
+                )))
+            }
+        })
+    }
+
+    fn draw(&mut self, py: Python<'_>, watch: &Watch, elapsed: Duration) -> PyResult<()> {
+        let (label, done, total) = watch.snapshot();
+        if label.is_empty() {
+            // No run has started yet (reading the case, building a model).
+            return Ok(());
+        }
+        match self {
+            Self::Nowhere => Ok(()),
+            Self::Callback(f) => f.call1(py, (label, done, total)).map(drop),
+            Self::Stderr { drawn } => {
+                if elapsed < QUIET {
+                    return Ok(());
+                }
+                *drawn = true;
+                let width = 30;
+                let filled = (done.min(total) * width).checked_div(total).unwrap_or(0) as usize;
+                let bar = format!(
+                    "{}{}",
+                    "=".repeat(filled),
+                    " ".repeat(width as usize - filled)
+                );
+                let line = format!(
+                    "\r{label} [{bar}] {done}/{total} {:.0} s",
+                    elapsed.as_secs_f64()
+                );
+                write_stderr(py, &line)
+            }
+        }
+    }
+
+    /// Clears the progress line.
+    fn clear(&self, py: Python<'_>) -> PyResult<()> {
+        match self {
+            Self::Stderr { drawn: true } => write_stderr(py, &format!("\r{:79}\r", "")),
+            _ => Ok(()),
+        }
+    }
+}
+
+/// Writes `text` on Python's `sys.stderr` (a notebook shows it) and flushes it.
+fn write_stderr(py: Python<'_>, text: &str) -> PyResult<()> {
+    let stderr = py.import("sys")?.getattr("stderr")?;
+    if stderr.is_none() {
+        return Ok(());
+    }
+    stderr.call_method1("write", (text,))?;
+    stderr.call_method0("flush")?;
+    let _ = std::io::stderr().flush();
+    Ok(())
+}
+
+/// Runs `work` on its own thread without the GIL, with every progress of the command line's
+/// layer (and the work's own [`Watch::check`] points) reported to the calling thread, which
+/// shows it as `progress` says and stops the work on Ctrl-C or when the progress callback
+/// raises (that exception is raised then).
+pub fn watched<R: Send>(
+    py: Python<'_>,
+    progress: ProgressArg,
+    work: impl FnOnce(&Watch) -> R + Send,
+) -> PyResult<R> {
+    let mut show = Show::from(py, progress)?;
+    let watch = Arc::new(Watch::default());
+    let start = Instant::now();
+    std::thread::scope(|s| {
+        let w = watch.clone();
+        let handle = s.spawn(move || {
+            let observer: Arc<dyn Observer> = w.clone();
+            let r = catch_unwind(AssertUnwindSafe(|| observed(observer, || work(&w))));
+            w.set_finished();
+            r
+        });
+        let mut raised: Option<PyErr> = None;
+        loop {
+            if py.detach(|| watch.wait_finished(TICK)) {
+                break;
+            }
+            if raised.is_some() {
+                continue;
+            }
+            let checked = py
+                .check_signals()
+                .and_then(|()| show.draw(py, &watch, start.elapsed()));
+            if let Err(e) = checked {
+                watch.cancelled.store(true, Ordering::Relaxed);
+                raised = Some(e);
+            }
+        }
+        let outcome = handle
+            .join()
+            .unwrap_or_else(|payload| resume_unwind(payload));
+        show.clear(py)?;
+        match (outcome, raised) {
+            (_, Some(e)) => Err(e),
+            (Ok(r), None) => Ok(r),
+            (Err(payload), None) => resume_unwind(payload),
+        }
+    })
+}

@@ -1,0 +1,98 @@
+"""Case files through their subcommands (``critvel.run``): the summary as a dict, the outputs
+written as by the command line, the progress reported, and Ctrl-C stopping a 3D run cleanly
+with the output folder left as it was."""
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import textwrap
+import time
+
+import pytest
+
+import critvel
+
+
+def short_fem(examples, tmp_path, duration):
+    """examples/fem-quick.toml with a shorter passage (s)."""
+    text = (examples / "fem-quick.toml").read_text()
+    case = tmp_path / "fem.toml"
+    case.write_text(text.replace("[fem]\n", f"[fem]\nduration = {duration}\n", 1))
+    return case
+
+
+def test_speed_returns_its_summary_and_writes_its_outputs(examples, tmp_path):
+    out = tmp_path / "speed"
+    summary = critvel.run(examples / "profile3-ballasted.toml", out=out)
+    assert summary["tool"]["command"] == "speed"
+    assert json.loads((out / "summary.json").read_text()) == summary
+    assert (out / "dispersion.csv").is_file() and (out / "dispersion.png").is_file()
+    assert abs(critvel.speed(examples / "profile3-ballasted.toml").critical_speed / 78.22 - 1) < 2e-3
+
+
+def test_every_subcommand_is_found_from_the_case(examples, tmp_path):
+    seen = []
+    screen = critvel.run(examples / "screen-line.toml", out=tmp_path / "screen",
+                         progress=lambda label, done, total: seen.append((label, done, total)))
+    assert screen["tool"]["command"] == "screen"
+    assert (tmp_path / "screen" / "screening.csv").is_file()
+    study = critvel.run(examples / "study-site.toml", out=tmp_path / "study", progress=False)
+    assert study["tool"]["command"] == "study"
+    daf = critvel.run(examples / "winkler-beam.toml", out=tmp_path / "daf", progress=False)
+    # daf and fem summaries name no tool: their own keys tell them.
+    assert "wavenumber_grid" in daf and (tmp_path / "daf" / "peaks.csv").is_file()
+
+
+def test_fem_runs_with_its_progress(examples, tmp_path):
+    seen = []
+    summary = critvel.run(short_fem(examples, tmp_path, 0.1), out=tmp_path / "fem",
+                          progress=lambda label, done, total: seen.append((label, done, total)))
+    assert summary["steps"] > 0 and summary["max_downward"] > 0
+    assert (tmp_path / "fem" / "receivers.csv").is_file()
+    if seen:  # reported every 100 ms: a run shorter than that reports nothing
+        assert all(label == "fem" and total >= summary["steps"] - 16 for label, _, total in seen)
+
+
+CHILD = textwrap.dedent(
+    """
+    import os, sys, time
+    import critvel
+    case, out = sys.argv[1], sys.argv[2]
+    def progress(label, done, total):
+        if done > 0:
+            print("running", flush=True)
+    start = time.time()
+    try:
+        critvel.run(case, out=out, progress=progress)
+    except KeyboardInterrupt:
+        left = [n for n in os.listdir(os.path.dirname(out)) if n.startswith(os.path.basename(out))]
+        print("interrupted", left, flush=True)
+        sys.exit(0)
+    print("finished", flush=True)
+    sys.exit(1)
+    """
+)
+
+
+def test_ctrl_c_stops_a_fem_run_and_leaves_no_output(examples, tmp_path):
+    case = short_fem(examples, tmp_path, 5.0)  # minutes of stepping if not stopped
+    out = tmp_path / "out"
+    child = subprocess.Popen([sys.executable, "-c", CHILD, str(case), str(out)],
+                             stdout=subprocess.PIPE, text=True)
+    try:
+        assert child.stdout.readline().strip() == "running"
+        sent = time.monotonic()
+        child.send_signal(signal.SIGINT)
+        last = ""
+        for line in child.stdout:
+            last = line.strip()
+        child.wait(timeout=60)
+        stopped_after = time.monotonic() - sent
+    finally:
+        child.kill()
+    assert last == "interrupted []", last
+    assert child.returncode == 0
+    assert stopped_after < 10, stopped_after
+    assert not out.exists()
