@@ -57,8 +57,11 @@ def test_fem_runs_with_its_progress(examples, tmp_path):
 
 CHILD = textwrap.dedent(
     """
-    import os, sys, time
+    import os, signal, sys, time
     import critvel
+    # Ctrl-C raises KeyboardInterrupt even where the run was started with SIGINT ignored (a
+    # background job), as in an interactive session.
+    signal.signal(signal.SIGINT, signal.default_int_handler)
     case, out = sys.argv[1], sys.argv[2]
     def progress(label, done, total):
         if done > 0:
