@@ -103,7 +103,8 @@ impl DafResult {
 /// (thesis ch. 5). The numerical keys of a case file's `[daf]`, with its defaults (None):
 /// `layers_per_wavelength` (8), `contact_half_width` (m; b alpha of a ballasted track),
 /// `window_length` (m) and `max_wavenumber` (rad/m) of the grid (automatic). The speeds run
-/// in parallel; `progress` as for `run`.
+/// in parallel; `progress` as for `run`. Equivalent-linear soil, modulus factors, ground
+/// receivers and fields are keys of a case file: `run` computes them.
 #[pyfunction]
 #[pyo3(signature = (ground, track, *, speeds, train=None, layers_per_wavelength=None, contact_half_width=None, window_length=None, max_wavenumber=None, progress=ProgressArg::default()))]
 #[allow(clippy::too_many_arguments)]
@@ -140,6 +141,7 @@ pub fn daf(
         modulus_factors: Vec::new(),
         equivalent_linear: None,
         receivers: Vec::new(),
+        field: None,
     };
     let run = spec.validate().map_err(|e| errors::semi_analytical(&e))?;
     let curve = watched(py, progress, move |_| {

@@ -4,23 +4,27 @@
 //! documented in `docs/case-files.md`.
 
 use anyhow::{anyhow, bail, Result};
+use critvel_core::methods::fem::equivalent_linear::{EquivalentLinearMode, FemEquivalentLinear};
 use critvel_core::methods::fem::receivers::Receiver;
 use critvel_core::methods::fem::sleepers::SleeperKind;
 use critvel_core::methods::fem::spec::{
     Damping, FemLayer, FemRegion, FemRun, FemSpec, MaterialSpec, MeshKeys, OutputKeys, RailKeys,
-    RailpadKeys, SleeperKeys, VehicleKeys,
+    RailpadKeys, SleeperKeys, SoilOutputKeys, StrainKeys, VehicleKeys,
 };
 use critvel_core::methods::fem::{Face, StiffnessDamping};
+use critvel_core::physics::train::Train;
 use serde::{Deserialize, Serialize};
 
-use super::{daf::train, Case};
+use super::{curves, daf::train, Case};
 
 /// `[fem]` as written; each key is the field of the same name of [`FemSpec`], which documents
 /// its meaning, units and default (and docs/case-files.md).
 #[derive(Debug, Clone, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct FemSection {
-    pub speed: f64,
+    pub speed: Option<f64>,
+    /// Several speeds (m/s), strictly increasing, instead of `speed`.
+    pub speeds: Option<Vec<f64>>,
     pub duration: Option<f64>,
     pub start: Option<f64>,
     pub lead_in: Option<f64>,
@@ -46,6 +50,40 @@ pub struct FemSection {
     pub vehicles: Option<VehicleKeys>,
     pub receivers: Option<Vec<ReceiverEntry>>,
     pub output: Option<OutputSection>,
+    pub stress_points: Option<Vec<StressPointEntry>>,
+    pub strains: Option<StrainSection>,
+    pub equivalent_linear: Option<FemEquivalentLinearSection>,
+}
+
+/// One `[[fem.stress_points]]` entry: the element containing `position` records its stress
+/// and strain history.
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct StressPointEntry {
+    pub name: String,
+    /// [x, y, z] (m): along the track, from its centre, depth below the top of the model.
+    pub position: [f64; 3],
+}
+
+/// `[fem.strains]`: [`StrainKeys`].
+#[derive(Debug, Clone, Default, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct StrainSection {
+    pub depths: Option<Vec<f64>>,
+    pub y: Option<f64>,
+    pub time: Option<f64>,
+    pub every: Option<usize>,
+}
+
+/// `[fem.equivalent_linear]`: tolerance, max_iterations and strain_ratio as in
+/// `[daf.equivalent_linear]`, and the mode ("layer", the default, or "element").
+#[derive(Debug, Clone, Default, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct FemEquivalentLinearSection {
+    pub tolerance: Option<f64>,
+    pub max_iterations: Option<usize>,
+    pub strain_ratio: Option<f64>,
+    pub mode: Option<String>,
 }
 
 /// A material: elastic constants and damping (a ratio, or Rayleigh alpha and beta).
@@ -74,6 +112,9 @@ pub struct FemLayerEntry {
     pub thickness: Option<f64>,
     /// Largest element size in the layer (m).
     pub element_size: f64,
+    /// The `[[modulus_curves]]` entry of the layer for `[fem.equivalent_linear]`; a layer
+    /// given by `soil` takes that layer's curve unless this names another.
+    pub modulus_curve: Option<String>,
     #[serde(flatten)]
     pub material: MaterialKeys,
 }
@@ -159,6 +200,12 @@ fn material(loc: &str, keys: &MaterialKeys) -> Result<MaterialSpec> {
 /// The layer entry at `loc`, its material and thickness from the `[[soil.layers]]` entry it
 /// names (`soil`) where it does not give them.
 fn layer(case: &Case, loc: &str, l: &FemLayerEntry) -> Result<FemLayer> {
+    let named_curve = match &l.modulus_curve {
+        Some(name) => {
+            Some(curves::curve(&case.curves, name, &format!("{loc}.modulus_curve"))?.clone())
+        }
+        None => None,
+    };
     let Some(name) = &l.soil else {
         let thickness = l
             .thickness
@@ -168,6 +215,7 @@ fn layer(case: &Case, loc: &str, l: &FemLayerEntry) -> Result<FemLayer> {
             thickness,
             element_size: l.element_size,
             material: material(loc, &l.material)?,
+            modulus_curve: named_curve,
         });
     };
     let entries = case
@@ -205,6 +253,7 @@ fn layer(case: &Case, loc: &str, l: &FemLayerEntry) -> Result<FemLayer> {
         thickness,
         element_size: l.element_size,
         material: material(loc, &keys)?,
+        modulus_curve: named_curve.or_else(|| case.layer_curves.get(index).cloned().flatten()),
     })
 }
 
@@ -223,12 +272,57 @@ fn choice<T: Copy>(key: &str, given: Option<&str>, default: T, choices: &[(&str,
         })
 }
 
-/// Builds the `critvel fem` case: maps `[fem]` onto [`FemSpec`] and validates it with the
-/// case's train.
-pub fn fem_case(case: &Case) -> Result<FemCase> {
+/// The `critvel fem` cases: one per speed (`speed`, or each of `speeds`, in increasing order),
+/// each [`FemSpec`] validated with the case's train.
+pub fn fem_cases(case: &Case) -> Result<Vec<FemCase>> {
     let f = case.raw.fem.as_ref().ok_or_else(|| {
         anyhow!("critvel fem needs a [fem] table (speed, [fem.mesh], [[fem.layers]], [fem.rail], [fem.railpads]); see docs/case-files.md")
     })?;
+    let speeds = match (f.speed, f.speeds.as_deref()) {
+        (Some(_), Some(_)) => {
+            bail!("fem: give either speed (one run) or speeds (a list), not both")
+        }
+        (None, None) => {
+            bail!("fem.speed is missing: give the train speed (m/s), or speeds = [...] for several")
+        }
+        (Some(v), None) => vec![v],
+        (None, Some([])) => bail!("fem.speeds is empty: give at least one speed (m/s)"),
+        (None, Some(list)) => {
+            for (i, &v) in list.iter().enumerate() {
+                if !(v.is_finite() && v > 0.0) {
+                    bail!(
+                        "fem.speeds[{}] = {v}: must be a finite number > 0 (m/s)",
+                        i + 1
+                    );
+                }
+                if i > 0 && v <= list[i - 1] {
+                    bail!(
+                        "fem.speeds[{}] = {v}: the speeds must increase (the one before is {})",
+                        i + 1,
+                        list[i - 1]
+                    );
+                }
+            }
+            list.to_vec()
+        }
+    };
+    let (spec, train, train_label) = fem_spec(case, f)?;
+    speeds
+        .into_iter()
+        .map(|v| {
+            let mut spec = spec.clone();
+            spec.speed = v;
+            Ok(FemCase {
+                title: case.raw.title.clone(),
+                train_label: train_label.clone(),
+                run: spec.validate(&train)?,
+            })
+        })
+        .collect()
+}
+
+/// `[fem]` mapped onto [`FemSpec`] (its speed still to be set), with the case's train.
+fn fem_spec(case: &Case, f: &FemSection) -> Result<(FemSpec, Train, String)> {
     let damping_frequencies = match f.damping_frequencies.as_deref() {
         None => None,
         Some(&[a, b]) => Some([a, b]),
@@ -305,7 +399,7 @@ pub fn fem_case(case: &Case) -> Result<FemCase> {
     };
     let out = f.output.clone().unwrap_or_default();
     let spec = FemSpec {
-        speed: f.speed,
+        speed: f.speed.unwrap_or(0.0),
         duration: f.duration,
         start: f.start,
         lead_in: f.lead_in,
@@ -355,13 +449,47 @@ pub fn fem_case(case: &Case) -> Result<FemCase> {
             volume_times: out.volume_times.unwrap_or_default(),
             contour_time: out.contour_time,
         },
+        soil: SoilOutputKeys {
+            stress_points: f
+                .stress_points
+                .iter()
+                .flatten()
+                .map(|p| (p.name.clone(), p.position))
+                .collect(),
+            strains: f.strains.as_ref().map(|s| StrainKeys {
+                depths: s.depths.clone().unwrap_or_default(),
+                y: s.y,
+                time: s.time,
+                every: s.every,
+            }),
+        },
+        equivalent_linear: match &f.equivalent_linear {
+            None => None,
+            Some(e) => Some(equivalent_linear(e)?),
+        },
     };
     let (train, train_label) = train(case, "fem")?;
-    Ok(FemCase {
-        title: case.raw.title.clone(),
-        train_label,
-        run: spec.validate(&train)?,
-    })
+    Ok((spec, train, train_label))
+}
+
+/// `[fem.equivalent_linear]` validated (errors name its keys).
+fn equivalent_linear(e: &FemEquivalentLinearSection) -> Result<FemEquivalentLinear> {
+    let settings = curves::iteration_settings(
+        "fem.equivalent_linear",
+        e.tolerance,
+        e.max_iterations,
+        e.strain_ratio,
+    )?;
+    let mode = choice(
+        "fem.equivalent_linear.mode",
+        e.mode.as_deref(),
+        EquivalentLinearMode::Layer,
+        &[
+            ("layer", EquivalentLinearMode::Layer),
+            ("element", EquivalentLinearMode::Element),
+        ],
+    )?;
+    Ok(FemEquivalentLinear { settings, mode })
 }
 
 /// One receiver entry at `loc`: its name and where it reads.

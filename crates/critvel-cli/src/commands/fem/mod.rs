@@ -6,53 +6,73 @@
 
 mod figures;
 mod snapshots;
+mod soil;
+mod speeds;
 mod summary;
 
 use std::path::Path;
 use std::time::Instant;
 
 use anyhow::{anyhow, Result};
+use critvel_core::methods::fem::equivalent_linear::FemEquivalentLinearResult;
 use critvel_core::methods::fem::passage::{self, PassageResult};
+use critvel_core::methods::fem::soil_record::SoilRecord;
+use critvel_core::methods::fem::spec::{FemPass, FemRun};
 use critvel_core::methods::fem::statics::{self, SelfWeight};
 use critvel_core::methods::fem::track_model::TrackModel;
 
-use crate::case::fem::{fem_case, FemCase};
+use crate::case::fem::{fem_cases, FemCase};
 use crate::case::Case;
 use crate::output::csv_file::CsvFile;
 use crate::output::emit_summary;
+use crate::output::finite::{first_non_finite, NumericalFailure};
 use crate::output::out_dir::OutDir;
 use crate::progress::Progress;
 use snapshots::Snapshots;
 
 /// Everything a summary reports on.
-pub(crate) struct Run<'a> {
+pub(super) struct Run<'a> {
     pub fem: &'a FemCase,
     pub model: &'a TrackModel,
     pub result: &'a PassageResult,
     pub stats: &'a RunStats,
     pub gravity: &'a Option<SelfWeight>,
+    pub soil: &'a SoilReport,
 }
 
 /// What the run measured besides the passage itself.
-pub(crate) struct RunStats {
-    /// Seconds: building the model, and the time loop alone.
+pub(super) struct RunStats {
+    /// Seconds: building the model, and the time loop alone (of the last run of the
+    /// equivalent-linear iteration), and the whole command.
     pub setup: f64,
     pub stepping: f64,
+    pub total: f64,
     /// Peak resident memory of the process (bytes), where the OS reports it.
     pub peak_memory: Option<u64>,
 }
 
-/// Runs the 3D model on `case`, writes the outputs into `out` and prints the report (or the
-/// JSON summary when `json` is set).
-pub fn run(case_path: &Path, case: &Case, mut out: OutDir, json: bool) -> Result<()> {
+/// The soil's records and the iteration, as the summary reports them.
+pub(super) struct SoilReport {
+    pub record: SoilRecord,
+    pub depth: Vec<soil::DepthRow>,
+    pub equivalent_linear: Option<(FemEquivalentLinearResult, Vec<soil::LayerIterationJson>)>,
+}
+
+/// One passage of `run` (the case's, or a run of the equivalent-linear iteration): the model
+/// built, the self-weight state when asked, the snapshots written into `dir`, the soil
+/// recorded; `label` heads the progress bar.
+struct Extras {
+    snaps: Snapshots,
+    gravity: Option<SelfWeight>,
+    setup: f64,
+    stepping: f64,
+}
+
+fn one_pass(fem: &FemCase, run: &FemRun, dir: &Path, label: &str) -> Result<(FemPass, Extras)> {
     let start = Instant::now();
-    let fem = fem_case(case)?;
-    let (mut model, probes) = fem.run.build()?;
-    // Snapshots are written during the run: into the run's own folder, which replaces --out
-    // only once everything is written.
-    let shown = out.shown().to_path_buf();
-    let dir = out.create()?;
-    let gravity = if fem.run.gravity {
+    let (mut model, probes) = run.build()?;
+    let mut recorder = run.recorder(&model)?;
+    let gravity = if run.gravity {
         Some(
             statics::self_weight(&model, 1e-8)
                 .map_err(|e| anyhow!("the self-weight state: {e}"))?,
@@ -61,24 +81,24 @@ pub fn run(case_path: &Path, case: &Case, mut out: OutDir, json: bool) -> Result
         None
     };
     let mut snaps = Snapshots::new(
-        &fem,
+        fem,
         &model,
-        &dir,
+        dir,
         gravity.as_ref().map(|s| s.displacement.as_slice()),
     )?;
     let setup = start.elapsed().as_secs_f64();
-
     let dt = model.track.soil().time_step();
-    let total = (fem.run.passage.duration / dt).ceil() as u64;
-    let progress = Progress::new(total, "fem");
+    let total = (run.passage.duration / dt).ceil() as u64;
+    let progress = Progress::new(total, label);
     let stepping = Instant::now();
     let result = passage::run(
         &mut model,
-        &fem.run.passage,
+        &run.passage,
         &probes,
-        fem.run.record_every,
+        run.record_every,
         |m, step| {
             snaps.after_step(m, step);
+            recorder.after_step(m.track.soil(), step);
             if step.is_multiple_of(16) {
                 progress.inc(16);
             }
@@ -86,28 +106,150 @@ pub fn run(case_path: &Path, case: &Case, mut out: OutDir, json: bool) -> Result
     );
     progress.finish();
     let result = result.map_err(|e| anyhow!("{e}"))?;
-    let stepping = stepping.elapsed().as_secs_f64();
+    Ok((
+        FemPass {
+            model,
+            result,
+            record: recorder.finish(),
+        },
+        Extras {
+            snaps,
+            gravity,
+            setup,
+            stepping: stepping.elapsed().as_secs_f64(),
+        },
+    ))
+}
 
-    // While the writer finishes the last snapshots.
-    receivers_csv(&dir.join("receivers.csv"), &fem, &result)?;
+/// Runs the 3D model on `case` (each of `speeds` in a subfolder of its own, with peaks.csv
+/// and the figure at the top), writes the outputs into `out` and prints the report (or the
+/// JSON summary when `json` is set).
+pub fn run(case_path: &Path, case: &Case, mut out: OutDir, json: bool) -> Result<()> {
+    let start = Instant::now();
+    let several = case.raw.fem.as_ref().is_some_and(|f| f.speeds.is_some());
+    let cases = fem_cases(case)?;
+    // Check the models and their soil records before anything is written.
+    for fem in &cases {
+        let (model, _) = fem.run.build()?;
+        fem.run.recorder(&model)?;
+    }
+    // Snapshots are written during the run: into the run's own folder, which replaces --out
+    // only once everything is written.
+    let shown = out.shown().to_path_buf();
+    let dir = out.create()?;
+    if !several {
+        let one = run_speed(case_path, case, &cases[0], &dir, &shown, "fem", start)?;
+        return emit_summary(out, &one.summary, json, || one.report);
+    }
+    speeds::run(case_path, case, &cases, out, &dir, &shown, json, start)
+}
+
+/// One speed's run: its summary (checked finite) and text report, and its peaks.
+pub(super) struct SpeedRun {
+    pub summary: serde_json::Value,
+    pub report: String,
+    pub max_downward: f64,
+    pub max_upward: f64,
+    /// With the iteration: whether it converged, and the runs it made.
+    pub iterations: Option<(bool, usize)>,
+}
+
+/// Runs `fem` (one speed, the equivalent-linear iteration when asked) writing every output
+/// but summary.json into `dir`; `label` heads the progress bars.
+pub(super) fn run_speed(
+    case_path: &Path,
+    case: &Case,
+    fem: &FemCase,
+    dir: &Path,
+    shown: &Path,
+    label: &str,
+    start: Instant,
+) -> Result<SpeedRun> {
+    let (last, extras, eql) = match fem.run.equivalent_linear {
+        None => {
+            let (pass, extras) = one_pass(fem, &fem.run, dir, label)?;
+            (pass, extras, None)
+        }
+        Some(e) => {
+            let most = e.settings.max_iterations;
+            // The driver keeps the last run's model; its snapshots (written over the earlier
+            // runs' files) and the rest are kept here.
+            let mut kept: Option<Extras> = None;
+            let (pass, outcome) = fem.run.run_equivalent_linear(|run, n| -> Result<FemPass> {
+                // The earlier run's snapshot writer finishes before the next run starts.
+                drop(kept.take());
+                let label = format!("{label}, equivalent-linear run {n} (at most {most})");
+                let (pass, extras) = one_pass(fem, run, dir, &label)?;
+                kept = Some(extras);
+                Ok(pass)
+            })?;
+            (pass, kept.expect("at least one run"), Some(outcome))
+        }
+    };
+    let FemPass {
+        model,
+        result,
+        record,
+    } = last;
+    let Extras {
+        mut snaps,
+        gravity,
+        setup,
+        stepping,
+    } = extras;
+    receivers_csv(&dir.join("receivers.csv"), fem, &result)?;
     envelope_csv(&dir.join("envelope.csv"), &model, &result)?;
-    figures::rail_history(&fem, &result, &dir)?;
-    snaps.finish(&fem, &model)?;
+    figures::rail_history(fem, &result, dir)?;
+    let gravity_stress = gravity
+        .as_ref()
+        .map(|g| soil::gravity_stresses(&record, &model, &g.displacement));
+    soil::stress_points(dir, fem, &record, gravity_stress.as_deref())?;
+    soil::strains_along(dir, fem, &record)?;
+    let depth = soil::depth_profile(fem, &model, &record);
+    soil::strains_depth(dir, fem, &depth)?;
+    soil::soil_volume(dir, &model, &record, eql.as_ref())?;
+    let equivalent_linear = match eql {
+        None => None,
+        Some(outcome) => {
+            let rows = soil::iteration_rows(fem, &outcome);
+            soil::equivalent_linear_csv(dir, &rows)?;
+            Some((outcome, rows))
+        }
+    };
+    snaps.finish(fem, &model)?;
     let stats = RunStats {
         setup,
         stepping,
+        total: start.elapsed().as_secs_f64(),
         peak_memory: peak_memory(),
     };
+    let soil_report = SoilReport {
+        record,
+        depth,
+        equivalent_linear,
+    };
     let run = Run {
-        fem: &fem,
+        fem,
         model: &model,
         result: &result,
         stats: &stats,
         gravity: &gravity,
+        soil: &soil_report,
     };
     let summary = summary::summary(case_path, case, &run, &snaps);
-    emit_summary(out, &summary, json, || summary::report(case, &run, &shown))?;
-    Ok(())
+    if let Some(at) = first_non_finite(&summary) {
+        return Err(NumericalFailure(format!("summary.json: {at}")).into());
+    }
+    Ok(SpeedRun {
+        summary: serde_json::to_value(&summary)?,
+        report: summary::report(case, &run, shown),
+        max_downward: result.max_downward,
+        max_upward: result.max_upward,
+        iterations: soil_report
+            .equivalent_linear
+            .as_ref()
+            .map(|(o, _)| (o.result.converged, o.result.iterations.len())),
+    })
 }
 
 /// `receivers.csv`, wide format: the time (s), then one column `<name>_m` per receiver (its
