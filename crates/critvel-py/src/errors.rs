@@ -5,6 +5,8 @@
 
 use critvel_cli::output::finite::NumericalFailure;
 use critvel_core::methods::dispersion::DispersionError;
+use critvel_core::methods::fem::passage::Diverged;
+use critvel_core::methods::fem::FemError;
 use critvel_core::methods::semi_analytical::SemiAnalyticalError;
 use critvel_core::methods::study::StudyError;
 use critvel_core::ParameterError;
@@ -94,7 +96,7 @@ pub fn in_table(e: &anyhow::Error, location: &str) -> PyErr {
 /// An error of the command-line layer (case files, output folders, the subcommands), with the
 /// message `critvel` prints (`{e:#}`): a file that cannot be read is `OSError`
 /// (`FileNotFoundError` when missing), a result that is not finite or a typed numerical failure
-/// of the core [`NumericalError`], anything else `ValueError` (carrying the parameter when a
+/// of the core (a diverged 3D run among them) [`NumericalError`], anything else `ValueError` (carrying the parameter when a
 /// [`ParameterError`] is in the chain).
 pub fn command(e: &anyhow::Error) -> PyErr {
     let message = format!("{e:#}");
@@ -113,6 +115,11 @@ pub fn command(e: &anyhow::Error) -> PyErr {
             || matches!(
                 cause.downcast_ref::<SemiAnalyticalError>(),
                 Some(SemiAnalyticalError::NotFinite { .. })
+            )
+            || cause.is::<Diverged>()
+            || matches!(
+                cause.downcast_ref::<FemError>(),
+                Some(FemError::Diverged(_) | FemError::NotConverged { .. })
             );
         if numerical {
             return NumericalError::new_err(message);

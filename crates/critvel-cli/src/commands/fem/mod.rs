@@ -105,7 +105,8 @@ fn one_pass(fem: &FemCase, run: &FemRun, dir: &Path, label: &str) -> Result<(Fem
         },
     );
     progress.finish();
-    let result = result.map_err(|e| anyhow!("{e}"))?;
+    // Typed (the message is its own): callers tell a numerical failure from bad input.
+    let result = result.map_err(anyhow::Error::new)?;
     Ok((
         FemPass {
             model,
