@@ -20,7 +20,7 @@ fn expect_error(case_text: &str, needles: &[&str]) {
 #[test]
 fn poisson_ratio_of_one_half_or_more() {
     let c = profile3_case().replace("poisson_ratio = 0.40", "poisson_ratio = 0.5");
-    expect_error(&c, &["soil.layers[3]", "poisson_ratio = 0.5", "< 0.5"]);
+    expect_error(&c, &["soil.layers[3]", "poisson_ratio = 0.5", "0 to 0.499"]);
     let c = profile3_case().replacen("poisson_ratio = 0.35", "poisson_ratio = 0.7", 1);
     expect_error(&c, &["soil.layers[1]", "poisson_ratio = 0.7"]);
 }
@@ -33,7 +33,7 @@ fn negative_or_zero_modulus_thickness_density() {
     );
     expect_error(
         &profile3_case().replace("youngs_modulus = 40e6", "youngs_modulus = 0.0"),
-        &["youngs_modulus = 0", "> 0"],
+        &["youngs_modulus = 0", "1000 to 1e12 Pa"],
     );
     expect_error(
         &profile3_case().replace("thickness = 4.0", "thickness = 0.0"),
@@ -267,7 +267,7 @@ fn beam_track_keys() {
     );
     expect_error(
         &with_track(&format!("{BEAM}foundation_stiffness = -1.0\n")),
-        &["track: foundation_stiffness = -1", ">= 0"],
+        &["track.foundation_stiffness = -1", "0 to 1e12 N/m per m"],
     );
     expect_error(
         &profile3_case().replace("kind = \"ballasted\"", "kind = \"floating\""),
@@ -282,14 +282,14 @@ fn ballast_damping_range_and_kind() {
             "ballast_alpha = 0.5",
             "ballast_alpha = 0.5\nballast_damping = 0.7",
         ),
-        &["track: ballast_damping = 0.7", "< 0.5"],
+        &["track.ballast_damping = 0.7", "0 to 0.5"],
     );
     expect_error(
         &profile3_case().replace(
             "ballast_alpha = 0.5",
             "ballast_alpha = 0.5\nballast_damping = -0.1",
         ),
-        &["track: ballast_damping = -0.1", ">= 0"],
+        &["track.ballast_damping = -0.1", "0 to 0.5"],
     );
     expect_error(
         &with_track(&format!("{LAYERED_SLAB}ballast_damping = 0.05\n")),
@@ -301,7 +301,7 @@ fn ballast_damping_range_and_kind() {
 fn slab_layers_entries_and_exclusions() {
     expect_error(
         &with_track(&LAYERED_SLAB.replace("height = 0.33", "height = -0.33")),
-        &["track.slab_layers[2].height = -0.33", "> 0"],
+        &["track.slab_layers[2].height = -0.33", "0.01 to 10 m"],
     );
     expect_error(
         &with_track(&LAYERED_SLAB.replace("youngs_modulus = 34e9", "youngs_modulus = nan")),

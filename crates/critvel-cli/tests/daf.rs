@@ -313,11 +313,11 @@ fn speeds_empty_zero_or_negative() {
     );
     expect_error(
         &edit(&winkler(), SPEEDS, "speeds = [20.0, 0.0]"),
-        &["daf.speeds[2] = 0", "> 0"],
+        &["daf.speeds[2] = 0", "0.1 to 1000 m/s"],
     );
     expect_error(
         &edit(&winkler(), SPEEDS, "speeds = [20.0, -5.0, 40.0]"),
-        &["daf.speeds[2] = -5", "> 0"],
+        &["daf.speeds[2] = -5", "0.1 to 1000 m/s"],
     );
     expect_error(
         &edit(&winkler(), SPEEDS, "speeds = [20.0, nan]"),
@@ -341,7 +341,7 @@ fn train_axles_empty_or_nan_load() {
     );
     expect_error(
         &edit(&winkler(), "load = 1e5", "load = nan"),
-        &["train.axles[1].load = NaN", "> 0"],
+        &["train.axles[1].load = NaN", "1 to 1e7 N"],
     );
     expect_error(
         &edit(
@@ -349,7 +349,7 @@ fn train_axles_empty_or_nan_load() {
             axles,
             "axles = [{ position = 0.0, load = 1e5 }, { position = -2.0, load = 1e5 }]",
         ),
-        &["train.axles[2].position = -2", ">= 0"],
+        &["train.axles[2].position = -2", "0 to 10000 m"],
     );
 }
 
@@ -381,16 +381,16 @@ fn train_builtin_and_axles() {
 fn layers_per_wavelength_out_of_range() {
     expect_error(
         &edit(&soil(), "[daf]\n", "[daf]\nlayers_per_wavelength = 2.0\n"),
-        &["layers_per_wavelength = 2", "between 4 and 20"],
+        &["layers_per_wavelength = 2", "4 to 20"],
     );
     // On a Winkler bed there are no thin layers: the key is an error, not ignored.
     expect_error(
         &edit(
             &winkler(),
             "[daf]\n",
-            "[daf]\nlayers_per_wavelength = 2.0\n",
+            "[daf]\nlayers_per_wavelength = 8.0\n",
         ),
-        &["daf.layers_per_wavelength = 2", "Winkler"],
+        &["daf.layers_per_wavelength = 8", "Winkler"],
     );
 }
 
@@ -410,7 +410,7 @@ fn grid_too_coarse_for_the_x2000() {
             "[daf]\n",
             "[daf]\nwindow_length = -400.0\n",
         ),
-        &["window_length = -400", "> 0"],
+        &["window_length = -400", "10 to 1e5 m"],
     );
 }
 
@@ -435,7 +435,7 @@ fn ground_both_or_neither() {
 fn foundation_keys() {
     expect_error(
         &edit(&winkler(), "stiffness = 4e7", "stiffness = -1"),
-        &["foundation", "stiffness = -1", "> 0"],
+        &["foundation.stiffness = -1", "1 to 1e12"],
     );
     expect_error(
         &edit(&winkler(), "stiffness = 4e7\n", ""),
@@ -490,20 +490,29 @@ fn beam_on_a_soil_needs_a_contact_half_width() {
     );
     expect_error(
         &edit(&soil(), "[daf]\n", "[daf]\ncontact_half_width = 0.0\n"),
-        &["daf.contact_half_width = 0", "> 0"],
+        &["daf.contact_half_width = 0", "0.001 to 50 m"],
     );
 }
 
 #[test]
 fn grid_too_large_or_undamped_bed_at_its_critical_speed() {
-    // An FFT grid beyond 2^22 points is refused, naming the key (no overflow, no abort).
+    // An FFT grid beyond 2^22 points is refused, naming the key (no overflow, no abort);
+    // a wavenumber far outside its range is refused as such.
+    expect_error(
+        &edit(
+            &winkler_x2000(),
+            "[daf]\n",
+            "[daf]\nmax_wavenumber = 1000.0\nwindow_length = 1e5\n",
+        ),
+        &["max_wavenumber = 1000", "FFT points"],
+    );
     expect_error(
         &edit(
             &winkler_x2000(),
             "[daf]\n",
             "[daf]\nmax_wavenumber = 1e300\n",
         ),
-        &["max_wavenumber = 1000", "FFT points"],
+        &["daf.max_wavenumber = 1e300", "0.01 to 1000 rad/m"],
     );
     // An undamped beam on a Winkler bed has no steady response at or above c_cr.
     let c_cr = winkler_critical_speed();

@@ -449,7 +449,7 @@ fn receiver_outside_the_mesh() {
             "kind = \"rail\"\nx = 6.0",
             "kind = \"rail\"\nx = -1.0",
         ),
-        &["receivers.rail.x = -1", "outside"],
+        &["fem.receivers[1].x = -1", "0 to 1e5 m"],
     );
 }
 

@@ -204,10 +204,10 @@ fn bad_soil_input_names_the_key() {
     );
     expect_error(
         &case.replace("depths = [0.7, 2.0]", "depths = [0.7, 2.0]\nevery = 0"),
-        &["fem.strains.every", "at least 1"],
+        &["fem.strains.every = 0", "1 to 1e9"],
     );
     expect_error(
         &case.replace("mode = \"layer\"", "mode = \"layer\"\ntolerance = -0.1"),
-        &["fem.equivalent_linear: tolerance", "-0.1"],
+        &["fem.equivalent_linear.tolerance = -0.1", "1e-6 to 1"],
     );
 }

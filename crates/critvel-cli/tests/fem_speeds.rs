@@ -134,7 +134,10 @@ fn bad_speed_lists_name_the_key() {
         speeds_case("[20.0, 10.0]"),
         &["fem.speeds[2] = 10", "increase"],
     );
-    check(speeds_case("[20.0, -1.0]"), &["fem.speeds[2] = -1", "> 0"]);
+    check(
+        speeds_case("[20.0, -1.0]"),
+        &["fem.speeds[2] = -1", "0.1 to 1000 m/s"],
+    );
     check(
         speeds_case("[20.0]").replace("speeds = [20.0]", "speeds = [20.0]\nspeed = 20.0"),
         &["either speed", "or speeds"],

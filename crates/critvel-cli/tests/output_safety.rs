@@ -187,7 +187,7 @@ fn a_second_run_replaces_the_folder_whole() {
 }
 
 #[test]
-fn a_non_finite_result_is_a_numerical_failure_that_leaves_the_previous_outputs() {
+fn inputs_that_made_a_nan_are_refused_by_their_range_and_leave_the_previous_outputs() {
     let dir = scratch("safety-non-finite");
     let out = dir.join("out");
     let o = critvel(&["speed", PROFILE3, "--out", out.to_str().unwrap()]);
@@ -196,10 +196,19 @@ fn a_non_finite_result_is_a_numerical_failure_that_leaves_the_previous_outputs()
         .into_iter()
         .map(|n| (n.clone(), read(&out.join(n))))
         .collect();
-    // Inputs that made the DAF NaN (written as NaN in peaks.csv, exit 0, before).
-    for (from, to) in [
-        ("rail_mass = 610.0 ", "rail_mass = 1e300 "),
-        ("load = 100e3", "load = 5e-324"),
+    // Inputs that made the DAF NaN (written as NaN in peaks.csv with exit 0, before the
+    // output layer refused non-finite numbers with exit 4): now outside their keys' ranges.
+    for (from, to, key) in [
+        (
+            "rail_mass = 610.0 ",
+            "rail_mass = 1e300 ",
+            "track.rail_mass = 1e300",
+        ),
+        (
+            "load = 100e3",
+            "load = 5e-324",
+            "train.axles[1].load = 5e-324",
+        ),
     ] {
         let case = dir.join("nan.toml");
         std::fs::write(&case, winkler(from, to)).unwrap();
@@ -210,10 +219,9 @@ fn a_non_finite_result_is_a_numerical_failure_that_leaves_the_previous_outputs()
             out.to_str().unwrap(),
         ]);
         let err = stderr(&o);
-        assert_eq!(o.status.code(), Some(4), "{to}: {err}");
+        assert_eq!(o.status.code(), Some(1), "{to}: {err}");
         assert!(!err.contains("panicked"), "{err}");
-        assert!(err.starts_with("error: numerical failure: "), "{err}");
-        assert!(err.contains("peaks.csv: column daf, row 1: NaN"), "{err}");
+        assert!(err.contains(&format!("{key}: outside the range")), "{err}");
         assert!(stdout(&o).is_empty());
         let after: Vec<(String, Vec<u8>)> = names(&out)
             .into_iter()

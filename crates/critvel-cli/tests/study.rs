@@ -128,7 +128,7 @@ fn bad_study_input_is_an_error() {
                 "values = [0.2, 0.3, 0.4, 0.45, 0.49]",
                 "values = [0.2, 0.5]",
             ),
-            "poisson_ratio = 0.5",
+            "study.sweep[3].values[2] = 0.5: outside the range critvel accepts, 0 to 0.499",
         ),
     ] {
         let path = dir.join("case.toml");

@@ -58,7 +58,7 @@ def test_case_files_give_the_command_lines_errors(tmp_path, examples):
     )
     case = tmp_path / "bad.toml"
     case.write_text(text)
-    with pytest.raises(ValueError, match=r"soil\.layers\[1\]: poisson_ratio = 0\.5") as e:
+    with pytest.raises(ValueError, match=r"soil\.layers\[1\]\.poisson_ratio = 0\.5: outside the range") as e:
         critvel.speed(case)
     assert e.value.value == 0.5
     with pytest.raises(ValueError, match="soil.layers"):

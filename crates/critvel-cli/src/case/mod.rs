@@ -7,6 +7,7 @@ pub mod daf;
 pub mod fem;
 pub mod grid;
 pub mod limited;
+pub mod ranges;
 pub mod screen;
 pub mod sites;
 
@@ -287,6 +288,7 @@ impl Case {
                 None => anyhow!("{}", message.trim_end()),
             }
         })?;
+        ranges::check(text)?;
         let soil = raw.soil.as_ref();
         let profile = match soil.map(|s| s.layers.as_slice()) {
             Some(layers) if !layers.is_empty() => Some(profile(layers)?),

@@ -467,6 +467,7 @@ fn profile(rows: &[Row], stiffness: Stiffness) -> Result<Profile, String> {
     let mut layers = Vec::with_capacity(n);
     for (i, r) in rows.iter().enumerate() {
         let loc = format!("layer {} ({})", r.layer, r.place);
+        in_ranges(r, stiffness, &loc)?;
         let material = match stiffness {
             Stiffness::YoungsModulus => {
                 Material::new(r.stiffness, r.poisson_ratio, r.density, r.damping)
@@ -496,6 +497,32 @@ fn profile(rows: &[Row], stiffness: Stiffness) -> Result<Profile, String> {
         }
     }
     unreachable!("the last row returns")
+}
+
+/// Checks a row's numbers against the ranges of the `[[soil.layers]]` keys of the same names
+/// (docs/input-ranges.md).
+fn in_ranges(r: &Row, stiffness: Stiffness, loc: &str) -> Result<(), String> {
+    let stiffness_column = match stiffness {
+        Stiffness::YoungsModulus => "youngs_modulus",
+        Stiffness::ShearWaveSpeed => "shear_wave_speed",
+    };
+    let columns = [
+        ("thickness", r.thickness),
+        (stiffness_column, Some(r.stiffness)),
+        ("poisson_ratio", Some(r.poisson_ratio)),
+        ("density", Some(r.density)),
+        ("damping", Some(r.damping)),
+    ];
+    for (column, value) in columns {
+        let range = super::ranges::of(&format!("soil.layers[].{column}"))
+            .expect("every sites column is a soil.layers key with a range");
+        if let Some(v) = value {
+            range
+                .check(&format!("{loc}: {column}"), v)
+                .map_err(|e| e.to_string())?;
+        }
+    }
+    Ok(())
 }
 
 /// A CSV syntax error, with its line.

@@ -193,6 +193,20 @@ impl StudySection {
                 count: s.count,
             };
             let mut values = grid(&key, &keys, &SWEEP_GRID)?;
+            // The swept key's own range (docs/input-ranges.md) holds for every value.
+            let range = if s.parameter == SOIL_POISSON {
+                super::ranges::of("soil.layers[].poisson_ratio")
+            } else {
+                super::ranges::track_key(&s.parameter)
+            }
+            .expect("every sweepable key has a range");
+            for (j, v) in values.iter().enumerate() {
+                let name = match &s.values {
+                    Some(_) => format!("{key}.values[{}]", j + 1),
+                    None => format!("{key} point {} ({})", j + 1, s.parameter),
+                };
+                range.check(&name, *v)?;
+            }
             if s.values.is_none() {
                 // A range's points rounded to 12 significant digits: 0.3, not
                 // 0.30000000000000004 (in results.csv, the summary and the plots).

@@ -1,0 +1,650 @@
+//! The physically meaningful range of every numeric case-file key, enforced when the case file
+//! is read: a value outside it is refused with the key, the value and the range, before any
+//! computation. Inside the ranges every command either gives a finite result, reports a
+//! numerical failure, or (for the largest models) refuses by its cost estimate; outside them
+//! no method is trusted. The table is docs/input-ranges.md ([`markdown`] writes it; a test
+//! keeps the two equal).
+//!
+//! The ranges are wider than any railway case needs (a soil of 1 kPa to 1 TPa, layers of 1 mm
+//! to 1 km, speeds to 1 000 m/s) and narrow enough to keep the numbers representable: the
+//! fuzzed values that broke the methods (1e-300, 1e300, 2^63-1) all lie far outside.
+//! The requirements that are not a range (`poisson_ratio` < 0.5, `min` < `max`, a layer
+//! inside the mesh) stay with the keys' own checks.
+
+use anyhow::Result;
+use critvel_core::ParameterError;
+
+/// The closed interval a key's value must lie in.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Range {
+    pub min: f64,
+    pub max: f64,
+    /// SI unit as docs/case-files.md writes it ("-" for a pure number).
+    pub unit: &'static str,
+}
+
+const fn r(min: f64, max: f64, unit: &'static str) -> Range {
+    Range { min, max, unit }
+}
+
+/// The values a key takes: one range for every number under it, or (arrays of pairs such as
+/// `g_ratio = [[strain, ratio], ...]`) one range per position in the innermost array.
+#[derive(Debug, Clone, Copy)]
+pub enum Values {
+    All(Range),
+    Columns(&'static [Range]),
+    /// A sweep's values: the range of the key its `parameter` names (checked where the sweep
+    /// is read, which knows the parameter).
+    Swept,
+}
+
+// Quantities shared by several keys.
+const MODULUS: Range = r(1e3, 1e12, "Pa");
+const SHEAR_WAVE_SPEED: Range = r(1.0, 1e4, "m/s");
+const POISSON: Range = r(0.0, 0.499, "-");
+const DENSITY: Range = r(1.0, 3e4, "kg/m3");
+const HYSTERETIC_DAMPING: Range = r(0.0, 0.5, "-");
+const LAYER_THICKNESS: Range = r(1e-3, 1e3, "m");
+const BENDING_STIFFNESS: Range = r(1.0, 1e12, "N m2");
+const MASS_PER_LENGTH: Range = r(0.1, 1e5, "kg/m");
+const STIFFNESS_PER_LENGTH: Range = r(0.0, 1e12, "N/m per m");
+const DAMPING_PER_LENGTH: Range = r(0.0, 1e9, "N s/m per m");
+const TRACK_LENGTH: Range = r(1e-3, 50.0, "m");
+const SPEED: Range = r(0.1, 1e3, "m/s");
+const SPEED_KMH: Range = r(0.36, 3.6e3, "km/h");
+const FREQUENCY: Range = r(1e-3, 1e4, "Hz");
+const POINT_COUNT: Range = r(2.0, 1e5, "-");
+const POSITION: Range = r(-1e5, 1e5, "m");
+const DISTANCE: Range = r(0.0, 1e5, "m");
+const TIME: Range = r(0.0, 1e3, "s");
+const STEP_COUNT: Range = r(1.0, 1e9, "-");
+const TOLERANCE: Range = r(1e-6, 1.0, "-");
+const ITERATIONS: Range = r(1.0, 100.0, "-");
+const STRAIN_RATIO: Range = r(0.01, 1.0, "-");
+const STRAIN: Range = r(1e-8, 1.0, "-");
+const RATIO: Range = r(0.0, 1.0, "-");
+const FEM_SIZE: Range = r(1e-3, 1e4, "m");
+const ELEMENT_SIZE: Range = r(1e-3, 1e3, "m");
+const MASS: Range = r(0.1, 1e6, "kg");
+const SPRING: Range = r(1.0, 1e12, "N/m");
+const DASHPOT: Range = r(0.0, 1e9, "N s/m");
+
+/// The track keys (`[track]` and every `[[tracks]]` entry), also the ranges of the sweeps that
+/// name them.
+const TRACK: &[(&str, Values)] = &[
+    ("rail_bending_stiffness", Values::All(BENDING_STIFFNESS)),
+    ("rail_mass", Values::All(MASS_PER_LENGTH)),
+    ("railpad_stiffness", Values::All(STIFFNESS_PER_LENGTH)),
+    ("railpad_damping", Values::All(DAMPING_PER_LENGTH)),
+    ("half_width", Values::All(r(0.05, 50.0, "m"))),
+    ("foundation_stiffness", Values::All(STIFFNESS_PER_LENGTH)),
+    ("sleeper_mass", Values::All(MASS_PER_LENGTH)),
+    ("ballast_height", Values::All(r(0.01, 10.0, "m"))),
+    ("ballast_youngs_modulus", Values::All(MODULUS)),
+    ("ballast_density", Values::All(DENSITY)),
+    ("ballast_alpha", Values::All(r(0.1, 10.0, "-"))),
+    ("ballast_damping", Values::All(HYSTERETIC_DAMPING)),
+    ("slab_height", Values::All(r(0.01, 10.0, "m"))),
+    ("slab_youngs_modulus", Values::All(MODULUS)),
+    ("slab_density", Values::All(DENSITY)),
+    ("slab_bending_stiffness", Values::All(BENDING_STIFFNESS)),
+    ("slab_mass", Values::All(MASS_PER_LENGTH)),
+    ("slab_layers[].height", Values::All(r(0.01, 10.0, "m"))),
+    ("slab_layers[].youngs_modulus", Values::All(MODULUS)),
+    ("slab_layers[].density", Values::All(DENSITY)),
+];
+
+/// Every other numeric key, by its path: `[]` stands for any entry of an array (of tables or
+/// of numbers).
+const KEYS: &[(&str, Values)] = &[
+    ("line_speed", Values::All(SPEED)),
+    ("line_speed_kmh", Values::All(SPEED_KMH)),
+    // [soil]
+    ("soil.modes", Values::All(r(1.0, 20.0, "-"))),
+    ("soil.layers[].thickness", Values::All(LAYER_THICKNESS)),
+    ("soil.layers[].youngs_modulus", Values::All(MODULUS)),
+    (
+        "soil.layers[].shear_wave_speed",
+        Values::All(SHEAR_WAVE_SPEED),
+    ),
+    ("soil.layers[].poisson_ratio", Values::All(POISSON)),
+    ("soil.layers[].density", Values::All(DENSITY)),
+    ("soil.layers[].damping", Values::All(HYSTERETIC_DAMPING)),
+    // [frequencies]
+    ("frequencies.min", Values::All(FREQUENCY)),
+    ("frequencies.max", Values::All(FREQUENCY)),
+    ("frequencies.count", Values::All(POINT_COUNT)),
+    ("frequencies.values[]", Values::All(FREQUENCY)),
+    // [train]
+    ("train.bogie_spacing", Values::All(r(0.5, 100.0, "m"))),
+    ("train.coach_length", Values::All(r(1.0, 100.0, "m"))),
+    ("train.axles[].position", Values::All(r(0.0, 1e4, "m"))),
+    ("train.axles[].load", Values::All(r(1.0, 1e7, "N"))),
+    // [study]
+    ("study.count", Values::All(r(1.0, 1e6, "-"))),
+    ("study.seed", Values::All(r(0.0, i64::MAX as f64, "-"))),
+    ("study.sweep[].values[]", Values::Swept),
+    ("study.sweep[].min", Values::Swept),
+    ("study.sweep[].max", Values::Swept),
+    ("study.sweep[].count", Values::All(POINT_COUNT)),
+    ("study.site.correlation", Values::All(RATIO)),
+    (
+        "study.site.layers[].thickness",
+        Values::All(LAYER_THICKNESS),
+    ),
+    (
+        "study.site.layers[].thickness.mean",
+        Values::All(LAYER_THICKNESS),
+    ),
+    (
+        "study.site.layers[].thickness.sd",
+        Values::All(r(0.0, 1e3, "m")),
+    ),
+    ("study.site.layers[].youngs_modulus", Values::All(MODULUS)),
+    (
+        "study.site.layers[].youngs_modulus.mean",
+        Values::All(MODULUS),
+    ),
+    (
+        "study.site.layers[].youngs_modulus.sd",
+        Values::All(r(0.0, 1e12, "Pa")),
+    ),
+    ("study.site.layers[].poisson_ratio", Values::All(POISSON)),
+    (
+        "study.site.layers[].poisson_ratio.mean",
+        Values::All(POISSON),
+    ),
+    (
+        "study.site.layers[].poisson_ratio.sd",
+        Values::All(r(0.0, 0.5, "-")),
+    ),
+    ("study.site.layers[].density", Values::All(DENSITY)),
+    ("study.site.layers[].density.mean", Values::All(DENSITY)),
+    (
+        "study.site.layers[].density.sd",
+        Values::All(r(0.0, 3e4, "kg/m3")),
+    ),
+    // [screen]
+    ("screen.line_speed", Values::All(SPEED)),
+    ("screen.line_speed_kmh", Values::All(SPEED_KMH)),
+    // [daf]
+    ("daf.speeds[]", Values::All(SPEED)),
+    ("daf.plot_speeds[]", Values::All(SPEED)),
+    ("daf.layers_per_wavelength", Values::All(r(4.0, 20.0, "-"))),
+    ("daf.contact_half_width", Values::All(TRACK_LENGTH)),
+    ("daf.window_length", Values::All(r(10.0, 1e5, "m"))),
+    ("daf.max_wavenumber", Values::All(r(1e-2, 1e3, "rad/m"))),
+    (
+        "daf.modulus_factors[].from_speed",
+        Values::All(r(0.0, 1e3, "m/s")),
+    ),
+    (
+        "daf.modulus_factors[].factors[]",
+        Values::All(r(1e-3, 1e3, "-")),
+    ),
+    ("daf.equivalent_linear.tolerance", Values::All(TOLERANCE)),
+    (
+        "daf.equivalent_linear.max_iterations",
+        Values::All(ITERATIONS),
+    ),
+    (
+        "daf.equivalent_linear.strain_ratio",
+        Values::All(STRAIN_RATIO),
+    ),
+    (
+        "daf.equivalent_linear.depths_per_layer",
+        Values::All(r(1.0, 50.0, "-")),
+    ),
+    ("daf.receivers[].y", Values::All(r(-1e3, 1e3, "m"))),
+    ("daf.receivers[].z", Values::All(r(0.0, 1e3, "m"))),
+    ("daf.field.speed", Values::All(SPEED)),
+    ("daf.field.extent", Values::All(r(0.1, 1e3, "m"))),
+    ("daf.field.count", Values::All(r(2.0, 201.0, "-"))),
+    ("daf.field.x_range[]", Values::All(POSITION)),
+    // [foundation]
+    (
+        "foundation.stiffness",
+        Values::All(r(1.0, 1e12, "N/m per m")),
+    ),
+    (
+        "foundation.viscous_damping",
+        Values::All(DAMPING_PER_LENGTH),
+    ),
+    // [[modulus_curves]]
+    (
+        "modulus_curves[].g_ratio[][]",
+        Values::Columns(&[STRAIN, RATIO]),
+    ),
+    (
+        "modulus_curves[].damping_ratio[][]",
+        Values::Columns(&[STRAIN, HYSTERETIC_DAMPING]),
+    ),
+    ("modulus_curves[].reference_strain", Values::All(STRAIN)),
+    (
+        "modulus_curves[].max_damping",
+        Values::All(HYSTERETIC_DAMPING),
+    ),
+    (
+        "modulus_curves[].plasticity_index",
+        Values::All(r(0.0, 300.0, "%")),
+    ),
+    ("modulus_curves[].ocr", Values::All(r(1.0, 100.0, "-"))),
+    (
+        "modulus_curves[].mean_effective_stress",
+        Values::All(r(1.0, 1e8, "Pa")),
+    ),
+    (
+        "modulus_curves[].frequency",
+        Values::All(r(0.033, 1e4, "Hz")),
+    ),
+    ("modulus_curves[].cycles", Values::All(r(1.0, 1e7, "-"))),
+    // [fem]
+    ("fem.speed", Values::All(SPEED)),
+    ("fem.speeds[]", Values::All(SPEED)),
+    ("fem.duration", Values::All(r(1e-4, 1e3, "s"))),
+    ("fem.start", Values::All(r(-1e5, 0.0, "m"))),
+    ("fem.lead_in", Values::All(r(0.0, 1e4, "m"))),
+    ("fem.safety", Values::All(r(0.01, 1.0, "-"))),
+    ("fem.substeps", Values::All(r(1.0, 1e4, "-"))),
+    ("fem.time_step", Values::All(r(1e-9, 1.0, "s"))),
+    ("fem.damping_frequencies[]", Values::All(FREQUENCY)),
+    ("fem.max_frequency", Values::All(r(0.1, 1e4, "Hz"))),
+    (
+        "fem.elements_per_wavelength",
+        Values::All(r(1.0, 100.0, "-")),
+    ),
+    ("fem.record_every", Values::All(STEP_COUNT)),
+    ("fem.mesh.length", Values::All(FEM_SIZE)),
+    ("fem.mesh.width", Values::All(FEM_SIZE)),
+    ("fem.mesh.x_element", Values::All(ELEMENT_SIZE)),
+    ("fem.mesh.y_element", Values::All(ELEMENT_SIZE)),
+    ("fem.mesh.fine_width", Values::All(FEM_SIZE)),
+    ("fem.mesh.y_element_max", Values::All(ELEMENT_SIZE)),
+    ("fem.mesh.stretch", Values::All(r(1.0, 3.0, "-"))),
+    ("fem.layers[].thickness", Values::All(LAYER_THICKNESS)),
+    ("fem.layers[].element_size", Values::All(ELEMENT_SIZE)),
+    ("fem.layers[].youngs_modulus", Values::All(MODULUS)),
+    ("fem.layers[].poisson_ratio", Values::All(POISSON)),
+    ("fem.layers[].density", Values::All(DENSITY)),
+    ("fem.layers[].damping", Values::All(RATIO)),
+    (
+        "fem.layers[].rayleigh_alpha",
+        Values::All(r(0.0, 1e4, "1/s")),
+    ),
+    ("fem.layers[].rayleigh_beta", Values::All(r(0.0, 1.0, "s"))),
+    ("fem.regions[].min[]", Values::All(POSITION)),
+    ("fem.regions[].max[]", Values::All(POSITION)),
+    ("fem.regions[].youngs_modulus", Values::All(MODULUS)),
+    ("fem.regions[].poisson_ratio", Values::All(POISSON)),
+    ("fem.regions[].density", Values::All(DENSITY)),
+    ("fem.regions[].damping", Values::All(RATIO)),
+    (
+        "fem.regions[].rayleigh_alpha",
+        Values::All(r(0.0, 1e4, "1/s")),
+    ),
+    ("fem.regions[].rayleigh_beta", Values::All(r(0.0, 1.0, "s"))),
+    ("fem.rail.bending_stiffness", Values::All(BENDING_STIFFNESS)),
+    ("fem.rail.mass", Values::All(MASS_PER_LENGTH)),
+    ("fem.rail.element_length", Values::All(ELEMENT_SIZE)),
+    ("fem.rail.y", Values::All(r(0.0, 100.0, "m"))),
+    ("fem.railpads.stiffness", Values::All(SPRING)),
+    ("fem.railpads.damping", Values::All(DASHPOT)),
+    ("fem.railpads.spacing", Values::All(r(0.05, 10.0, "m"))),
+    ("fem.railpads.first", Values::All(DISTANCE)),
+    ("fem.sleepers.width", Values::All(r(0.01, 10.0, "m"))),
+    ("fem.sleepers.half_length", Values::All(r(0.01, 100.0, "m"))),
+    ("fem.sleepers.height", Values::All(r(0.01, 10.0, "m"))),
+    ("fem.sleepers.mass", Values::All(MASS)),
+    ("fem.vehicles.bogie_mass", Values::All(MASS)),
+    ("fem.vehicles.wheel_mass", Values::All(MASS)),
+    ("fem.vehicles.primary_stiffness", Values::All(SPRING)),
+    ("fem.vehicles.primary_damping", Values::All(DASHPOT)),
+    ("fem.vehicles.secondary_stiffness", Values::All(SPRING)),
+    ("fem.vehicles.secondary_damping", Values::All(DASHPOT)),
+    ("fem.vehicles.hertz", Values::All(r(1e6, 1e13, "N/m^1.5"))),
+    ("fem.receivers[].x", Values::All(DISTANCE)),
+    ("fem.receivers[].y", Values::All(DISTANCE)),
+    ("fem.receivers[].z", Values::All(DISTANCE)),
+    ("fem.output.surface_every", Values::All(r(0.0, 1e9, "-"))),
+    ("fem.output.volume_times[]", Values::All(TIME)),
+    ("fem.output.contour_time", Values::All(TIME)),
+    ("fem.stress_points[].position[]", Values::All(POSITION)),
+    ("fem.strains.depths[]", Values::All(DISTANCE)),
+    ("fem.strains.y", Values::All(POSITION)),
+    ("fem.strains.time", Values::All(TIME)),
+    ("fem.strains.every", Values::All(STEP_COUNT)),
+    ("fem.equivalent_linear.tolerance", Values::All(TOLERANCE)),
+    (
+        "fem.equivalent_linear.max_iterations",
+        Values::All(ITERATIONS),
+    ),
+    (
+        "fem.equivalent_linear.strain_ratio",
+        Values::All(STRAIN_RATIO),
+    ),
+];
+
+/// The entry of `pattern` (as the tables write it), if there is one.
+fn entry(pattern: &str) -> Option<Values> {
+    if let Some(track_key) = pattern.strip_prefix("track.") {
+        return TRACK.iter().find(|(k, _)| *k == track_key).map(|(_, v)| *v);
+    }
+    KEYS.iter().find(|(k, _)| *k == pattern).map(|(_, v)| *v)
+}
+
+/// The range of the numeric `[track]` key `key` (a sweep's `parameter`).
+pub fn track_key(key: &str) -> Option<Range> {
+    match entry(&format!("track.{key}")) {
+        Some(Values::All(range)) => Some(range),
+        _ => None,
+    }
+}
+
+/// The range of the key `pattern` (`soil.layers[].density`), for values read from elsewhere
+/// than the case file (a sites file's columns, a sweep's values).
+pub fn of(pattern: &str) -> Option<Range> {
+    match entry(pattern) {
+        Some(Values::All(range)) => Some(range),
+        _ => None,
+    }
+}
+
+impl Range {
+    /// Checks `value` of the key `key` (as the user reads it, `soil.layers[2].density`).
+    pub fn check(&self, key: &str, value: f64) -> Result<()> {
+        if value.is_nan() || value < self.min || value > self.max {
+            // Typed, so that the Python package raises it with its key and value.
+            return Err(ParameterError::new(
+                key,
+                value,
+                format!(
+                    "outside the range critvel accepts, {} to {}{} (docs/input-ranges.md)",
+                    Bound(self.min),
+                    Bound(self.max),
+                    self.unit_suffix()
+                ),
+            )
+            .into());
+        }
+        Ok(())
+    }
+
+    fn unit_suffix(&self) -> String {
+        match self.unit {
+            "-" => String::new(),
+            unit => format!(" {unit}"),
+        }
+    }
+}
+
+/// A range's bound as the table writes it: `1000`, `0.001`, `1e12` (scientific from 1e5 on
+/// and below 1e-3).
+struct Bound(f64);
+
+impl std::fmt::Display for Bound {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let v = self.0;
+        if v != 0.0 && !(1e-3..1e5).contains(&v.abs()) {
+            write!(f, "{v:e}")
+        } else {
+            write!(f, "{v}")
+        }
+    }
+}
+
+/// One step of the path to a value: a key, or an array entry (counted from 0).
+enum Step<'a> {
+    Key(&'a str),
+    Index(usize),
+}
+
+/// The key as messages write it (`soil.layers[2].density`, entries counted from 1) and as the
+/// tables write it (`soil.layers[].density`, `tracks[]` read as `track`).
+fn names(path: &[Step]) -> (String, String) {
+    let (mut shown, mut pattern) = (String::new(), String::new());
+    for step in path {
+        match step {
+            Step::Key(key) => {
+                if !shown.is_empty() {
+                    shown.push('.');
+                    pattern.push('.');
+                }
+                shown.push_str(key);
+                pattern.push_str(key);
+            }
+            Step::Index(i) => {
+                shown.push_str(&format!("[{}]", i + 1));
+                pattern.push_str("[]");
+            }
+        }
+    }
+    if let Some(rest) = pattern.strip_prefix("tracks[]") {
+        pattern = format!("track{rest}");
+    }
+    (shown, pattern)
+}
+
+/// Checks every number of the case file `text` (already known to parse) against its range.
+/// A number whose key has no entry is left to the key's own checks (an unknown key is refused
+/// when the file is read; the tests keep every known key in the tables).
+pub fn check(text: &str) -> Result<()> {
+    let Ok(table) = text.parse::<toml::Table>() else {
+        return Ok(());
+    };
+    let mut path = Vec::new();
+    for (key, value) in &table {
+        path.push(Step::Key(key));
+        check_value(value, &mut path, &mut |_, _| {})?;
+        path.pop();
+    }
+    Ok(())
+}
+
+/// Every numeric key of the case file `text` as the tables write it, each with whether the
+/// tables have an entry for it (for the test that keeps the tables complete).
+#[cfg(test)]
+fn numeric_keys(text: &str) -> Vec<(String, bool)> {
+    let table: toml::Table = text.parse().expect("a valid case file");
+    let mut found = Vec::new();
+    let mut path = Vec::new();
+    for (key, value) in &table {
+        path.push(Step::Key(key));
+        // Only the keys are collected: a value out of range is not this function's business.
+        let _ = check_value(value, &mut path, &mut |pattern, known| {
+            found.push((pattern.to_string(), known));
+        });
+        path.pop();
+    }
+    found
+}
+
+/// Checks the numbers under `value` at `path`, telling `seen` each numeric key's pattern and
+/// whether it has an entry.
+fn check_value<'a>(
+    value: &'a toml::Value,
+    path: &mut Vec<Step<'a>>,
+    seen: &mut dyn FnMut(&str, bool),
+) -> Result<()> {
+    match value {
+        toml::Value::Table(table) => {
+            for (key, inner) in table {
+                path.push(Step::Key(key));
+                check_value(inner, path, seen)?;
+                path.pop();
+            }
+        }
+        toml::Value::Array(array) => {
+            for (i, inner) in array.iter().enumerate() {
+                path.push(Step::Index(i));
+                check_value(inner, path, seen)?;
+                path.pop();
+            }
+        }
+        toml::Value::Integer(_) | toml::Value::Float(_) => {
+            let number = match value {
+                toml::Value::Integer(i) => *i as f64,
+                toml::Value::Float(f) => *f,
+                _ => unreachable!("matched a number"),
+            };
+            let (shown, pattern) = names(path);
+            let range = match entry(&pattern) {
+                Some(Values::All(range)) => Some(range),
+                Some(Values::Columns(columns)) => match path.last() {
+                    Some(Step::Index(i)) => columns.get(*i).copied(),
+                    _ => None,
+                },
+                Some(Values::Swept) | None => None,
+            };
+            seen(&pattern, entry(&pattern).is_some());
+            if let Some(range) = range {
+                range.check(&shown, number)?;
+            }
+        }
+        _ => {}
+    }
+    Ok(())
+}
+
+/// docs/input-ranges.md: the tables as Markdown.
+pub fn markdown() -> String {
+    let mut text = String::from(
+        "# Input ranges\n\n\
+         <!-- Written by `crates/critvel-cli/src/case/ranges.rs` (`markdown`); the test \
+         `docs_input_ranges_md_is_the_table` keeps this file equal to it: regenerate with \
+         `CRITVEL_WRITE_DOCS=1 cargo test -p critvel-cli docs_input_ranges`. -->\n\n\
+         Every numeric key of a case file must lie in the closed range below; a value outside \
+         is refused when the file is read, with the key, the value and the range \
+         (exit code 1). The ranges are those of a physically meaningful railway case, widened \
+         generously; inside them every command gives a finite result, reports a numerical \
+         failure, or refuses a run its cost estimate finds too large (see \
+         [case-files.md](case-files.md#cost-limits)). The keys' own rules (for example \
+         `poisson_ratio` < 0.5, `min` < `max`, a point inside the mesh) apply as well; \
+         docs/case-files.md gives them.\n\n\
+         `[]` stands for every entry of an array; `[[a, b], ...]` tables give one range per \
+         column. The `[track]` keys apply to every `[[tracks]]` entry and to the values of a \
+         `[[study.sweep]]` that names them; `soil.poisson_ratio` sweeps take \
+         `soil.layers[].poisson_ratio`'s. The sites and profiles files' columns take the \
+         `soil.layers[]` ranges.\n\n\
+         | key | unit | min | max |\n|---|---|---|---|\n",
+    );
+    let row = |key: &str, unit: &str, min: &str, max: &str| {
+        format!("| `{key}` | {unit} | {min} | {max} |\n")
+    };
+    let ranged = |key: &str, range: &Range| {
+        row(
+            key,
+            range.unit,
+            &Bound(range.min).to_string(),
+            &Bound(range.max).to_string(),
+        )
+    };
+    for (key, values) in TRACK
+        .iter()
+        .map(|(k, v)| (format!("track.{k}"), v))
+        .chain(KEYS.iter().map(|(k, v)| (k.to_string(), v)))
+    {
+        match values {
+            Values::All(range) => text.push_str(&ranged(&key, range)),
+            Values::Columns(columns) => {
+                for (i, range) in columns.iter().enumerate() {
+                    text.push_str(&ranged(&format!("{key} column {}", i + 1), range));
+                }
+            }
+            Values::Swept => {
+                let same = "the swept key's";
+                text.push_str(&row(&key, same, same, same));
+            }
+        }
+    }
+    text
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every example's numeric keys have a range, and every example lies inside its ranges.
+    #[test]
+    fn every_numeric_key_of_the_examples_has_a_range() {
+        let folder = concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples");
+        let mut checked = 0;
+        for file in std::fs::read_dir(folder).unwrap() {
+            let path = file.unwrap().path();
+            if path.extension().is_some_and(|e| e == "toml") {
+                let text = std::fs::read_to_string(&path).unwrap();
+                for (key, known) in numeric_keys(&text) {
+                    assert!(known, "{}: {key} has no range", path.display());
+                    checked += 1;
+                }
+                check(&text).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+            }
+        }
+        assert!(checked > 500, "only {checked} numbers checked");
+    }
+
+    #[test]
+    fn a_value_outside_its_range_names_the_key_the_value_and_the_range() {
+        let text = "[[soil.layers]]\nthickness = 2.0\nyoungs_modulus = 1e7\npoisson_ratio = 0.3\n\
+                    density = 1800.0\n[[soil.layers]]\nyoungs_modulus = 1e-300\n\
+                    poisson_ratio = 0.3\ndensity = 1800.0\n";
+        let message = check(text).unwrap_err().to_string();
+        assert_eq!(
+            message,
+            "soil.layers[2].youngs_modulus = 1e-300: outside the range critvel accepts, \
+             1000 to 1e12 Pa (docs/input-ranges.md)"
+        );
+        let tracks = "[[tracks]]\nkind = \"slab\"\nslab_layers = [{ height = 0.3, \
+                      youngs_modulus = 3e10, density = 1e300 }]\n";
+        let message = check(tracks).unwrap_err().to_string();
+        assert!(
+            message.starts_with("tracks[1].slab_layers[1].density = 1e300: outside"),
+            "{message}"
+        );
+        let curve = "[[modulus_curves]]\nname = \"c\"\nmodel = \"table\"\n\
+                     g_ratio = [[1e-6, 1.0], [1e-3, 1.5]]\n";
+        let message = check(curve).unwrap_err().to_string();
+        assert!(
+            message.starts_with(
+                "modulus_curves[1].g_ratio[2][2] = 1.5: outside the range critvel accepts, 0 to 1"
+            ),
+            "{message}"
+        );
+        let count = "[study]\ncount = 9223372036854775807\n";
+        assert!(check(count)
+            .unwrap_err()
+            .to_string()
+            .contains("study.count"));
+        assert!(check("[fem]\nspeed = nan\n").is_err());
+    }
+
+    #[test]
+    fn the_bounds_themselves_are_accepted() {
+        for (_, values) in TRACK.iter().chain(KEYS) {
+            let ranges: Vec<Range> = match values {
+                Values::All(range) => vec![*range],
+                Values::Columns(columns) => columns.to_vec(),
+                Values::Swept => Vec::new(),
+            };
+            for range in ranges {
+                assert!(range.min <= range.max);
+                range.check("key", range.min).unwrap();
+                range.check("key", range.max).unwrap();
+                assert!(range.check("key", range.max * 1.001 + 1e-300).is_err());
+            }
+        }
+    }
+
+    #[test]
+    fn docs_input_ranges_md_is_the_table() {
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../docs/input-ranges.md");
+        if std::env::var_os("CRITVEL_WRITE_DOCS").is_some() {
+            std::fs::write(path, markdown()).unwrap();
+        }
+        let written = std::fs::read_to_string(path).unwrap_or_default();
+        assert!(
+            written == markdown(),
+            "docs/input-ranges.md differs from the tables of case/ranges.rs: regenerate it with \
+             CRITVEL_WRITE_DOCS=1 cargo test -p critvel-cli docs_input_ranges"
+        );
+    }
+}
