@@ -11,6 +11,7 @@
 //! `RailBeam::support_nodes`). Moving point loads are distributed to
 //! the nodes of the element they stand on by the Hermite shape functions.
 
+use super::state::{StateError, StateReader, StateWriter};
 use crate::error::{non_negative, positive, ParameterError};
 use crate::numerics::symmetric_eigen::largest_generalized_eigenvalue_bound;
 
@@ -233,6 +234,25 @@ impl RailBeam {
             }
         }
         (kinetic, strain)
+    }
+
+    /// Saves what a step changes: deflections (m), rotations (rad), their rates (m/s, rad/s)
+    /// and the clock (s).
+    pub(crate) fn save_state(&self, w: &mut StateWriter) {
+        for v in [&self.w, &self.th, &self.vw, &self.vth] {
+            w.f64s(v);
+        }
+        w.f64(self.time);
+    }
+
+    /// Restores a state saved by [`Self::save_state`] on the same beam.
+    pub(crate) fn load_state(&mut self, r: &mut StateReader) -> Result<(), StateError> {
+        r.f64s_into("the rail's deflections", &mut self.w)?;
+        r.f64s_into("the rail's rotations", &mut self.th)?;
+        r.f64s_into("the rail's deflection rates", &mut self.vw)?;
+        r.f64s_into("the rail's rotation rates", &mut self.vth)?;
+        self.time = r.f64("the rail's time")?;
+        Ok(())
     }
 
     /// Sets the time step (s); an error above the stable step.

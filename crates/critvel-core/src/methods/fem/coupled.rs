@@ -29,6 +29,7 @@
 use super::beam::RailBeam;
 use super::error::FemError;
 use super::explicit::Explicit;
+use super::state::{StateError, StateReader, StateWriter};
 use crate::error::ParameterError;
 
 /// What a railpad rests on.
@@ -268,6 +269,19 @@ impl CoupledTrack {
             .sum();
         let (rail_kinetic, rail_strain) = self.rail.energy();
         (kinetic + rail_kinetic, strain + rail_strain + pads)
+    }
+
+    /// Saves what a step changes: the soil's and the rail's motion (the pads' supports are
+    /// nodes of the soil; the substeps' scratch is rebuilt every step).
+    pub fn save_state(&self, w: &mut StateWriter) {
+        self.soil.save_state(w);
+        self.rail.save_state(w);
+    }
+
+    /// Restores a state saved by [`Self::save_state`] on the same model.
+    pub fn load_state(&mut self, r: &mut StateReader) -> Result<(), StateError> {
+        self.soil.load_state(r)?;
+        self.rail.load_state(r)
     }
 
     /// The railpads.

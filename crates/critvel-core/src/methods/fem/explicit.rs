@@ -29,6 +29,7 @@ use super::grid::Grid;
 use super::kernel::{ElementKernel, Fields};
 use super::model::Model;
 use super::stability::stable_step;
+use super::state::{StateError, StateReader, StateWriter};
 use crate::error::ParameterError;
 
 /// The explicit solver state.
@@ -167,6 +168,24 @@ impl Explicit {
     /// Time reached (s) and steps taken.
     pub fn time(&self) -> (f64, u64) {
         (self.time, self.steps)
+    }
+
+    /// Saves what a step changes: displacements (m), velocities (m/s), the clock (s) and the
+    /// steps taken (the force vector is all zero between steps).
+    pub(crate) fn save_state(&self, w: &mut StateWriter) {
+        w.f64s(&self.u);
+        w.f64s(&self.v);
+        w.f64(self.time);
+        w.u64(self.steps);
+    }
+
+    /// Restores a state saved by [`Self::save_state`] on the same model.
+    pub(crate) fn load_state(&mut self, r: &mut StateReader) -> Result<(), StateError> {
+        r.f64s_into("the soil's displacements", &mut self.u)?;
+        r.f64s_into("the soil's velocities", &mut self.v)?;
+        self.time = r.f64("the soil's time")?;
+        self.steps = r.u64("the soil's steps")?;
+        Ok(())
     }
 
     /// The grid.

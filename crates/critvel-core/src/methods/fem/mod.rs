@@ -20,7 +20,8 @@
 //!   (the train's passage and the energy balance) and [`receivers`] (where histories are read);
 //! - the **soil's response**: [`stress`] (strain and stress recovered in the elements),
 //!   [`soil_record`] (stress points, the largest octahedral strains, strains along the track)
-//!   and [`equivalent_linear`] (the soil's moduli and damping iterated to the strains, §6.5.1).
+//!   and [`equivalent_linear`] (the soil's moduli and damping iterated to the strains, §6.5.1);
+//! - [`state`]: a run's evolving state as bytes, for checkpoints that continue a run bit for bit.
 
 pub mod beam;
 mod boundaries;
@@ -41,6 +42,7 @@ pub mod sleepers;
 pub mod soil_record;
 pub mod spec;
 mod stability;
+pub mod state;
 pub mod statics;
 pub mod stress;
 pub mod track_model;

@@ -12,6 +12,7 @@
 
 use super::beam::RailBeam;
 use super::receivers::Probe;
+use super::state::{StateError, StateReader, StateWriter};
 use super::track_model::TrackModel;
 use super::vehicle::{QuarterCar, QuarterCarState};
 use crate::error::{non_negative, positive, ParameterError};
@@ -204,7 +205,8 @@ const UNSTABLE: f64 = 1.0;
 
 /// Runs the passage, reading the probes every `record_every` soil steps (and at t = 0), and
 /// calling `observer(model, step)` after every step (snapshots, progress). Stops with
-/// [`Diverged`] if the rail's deflection exceeds 1 m or is not finite.
+/// [`Diverged`] if the rail's deflection exceeds 1 m or is not finite. The loop of
+/// [`PassageRun`], which a caller drives itself to stop between steps.
 pub fn run(
     model: &mut TrackModel,
     passage: &Passage,
@@ -212,42 +214,119 @@ pub fn run(
     record_every: usize,
     mut observer: impl FnMut(&TrackModel, u64),
 ) -> Result<PassageResult, Diverged> {
-    let length = model.track.rail().length();
-    let dt = model.track.soil().time_step();
-    let steps = (passage.duration / dt).ceil() as u64;
-    let record_every = record_every.max(1) as u64;
-    let mut result = PassageResult {
-        times: vec![0.0],
-        histories: probes.iter().map(|p| vec![p.read(model)]).collect(),
-        max_downward: 0.0,
-        max_downward_x: 0.0,
-        max_upward: 0.0,
-        max_upward_x: 0.0,
-        envelope: vec![(0.0, 0.0); model.track.rail().deflections().len()],
-        steps,
-        energy: EnergyBalance::default(),
-        contact: None,
-    };
-    // The rail nodes of the middle half, outside the ramps.
-    let h = model.track.rail().element_length();
-    let zone = (
-        ((0.25 * length).max(passage.ramp) / h).ceil() as usize,
-        ((0.75 * length).min(length - passage.ramp) / h).floor() as usize,
-    );
-    let mut work = 0.0;
-    let mut states: Vec<QuarterCarState> = passage
-        .vehicles
-        .iter()
-        .map(|q| q.at_rest(0.0, 0.0))
-        .collect();
-    let mut contact = (f64::INFINITY, 0.0_f64);
-    for step in 1..=steps {
+    let mut pass = PassageRun::new(model, passage, probes, record_every);
+    while !pass.is_done() {
+        pass.step(model)?;
+        observer(model, pass.steps().0);
+    }
+    Ok(pass.finish(model))
+}
+
+/// A passage in progress, one soil step at a time: the caller may stop between steps, finish
+/// with what has been computed ([`PassageRun::finish`]), or save the state
+/// ([`PassageRun::save_state`] with the model's,
+/// [`super::coupled::CoupledTrack::save_state`]) and continue later from it, bit for bit.
+pub struct PassageRun<'a> {
+    passage: &'a Passage,
+    probes: &'a [Probe],
+    record_every: u64,
+    /// The model's length (m) and its rail element (m), and the rail nodes of the middle half
+    /// outside the ramps (first, last).
+    length: f64,
+    h: f64,
+    zone: (usize, usize),
+    /// Soil steps taken and planned.
+    step: u64,
+    steps: u64,
+    /// The result so far (its energy and contact filled by [`PassageRun::finish`]).
+    result: PassageResult,
+    /// Work done by the loads so far (J).
+    work: f64,
+    states: Vec<QuarterCarState>,
+    /// The smallest and largest contact force (N) of a wheel fully on the model so far.
+    contact: (f64, f64),
+}
+
+impl<'a> PassageRun<'a> {
+    /// The passage over `model` at rest, the probes read at t = 0.
+    pub fn new(
+        model: &TrackModel,
+        passage: &'a Passage,
+        probes: &'a [Probe],
+        record_every: usize,
+    ) -> Self {
+        let length = model.track.rail().length();
+        let dt = model.track.soil().time_step();
+        let steps = (passage.duration / dt).ceil() as u64;
+        let h = model.track.rail().element_length();
+        Self {
+            passage,
+            probes,
+            record_every: record_every.max(1) as u64,
+            length,
+            h,
+            zone: (
+                ((0.25 * length).max(passage.ramp) / h).ceil() as usize,
+                ((0.75 * length).min(length - passage.ramp) / h).floor() as usize,
+            ),
+            step: 0,
+            steps,
+            result: PassageResult {
+                times: vec![0.0],
+                histories: probes.iter().map(|p| vec![p.read(model)]).collect(),
+                max_downward: 0.0,
+                max_downward_x: 0.0,
+                max_upward: 0.0,
+                max_upward_x: 0.0,
+                envelope: vec![(0.0, 0.0); model.track.rail().deflections().len()],
+                steps,
+                energy: EnergyBalance::default(),
+                contact: None,
+            },
+            work: 0.0,
+            states: passage
+                .vehicles
+                .iter()
+                .map(|q| q.at_rest(0.0, 0.0))
+                .collect(),
+            contact: (f64::INFINITY, 0.0),
+        }
+    }
+
+    /// Soil steps taken and planned (the duration over the step, rounded up).
+    pub fn steps(&self) -> (u64, u64) {
+        (self.step, self.steps)
+    }
+
+    /// Whether every planned step is taken.
+    pub fn is_done(&self) -> bool {
+        self.step >= self.steps
+    }
+
+    /// One soil step of `model` (the one [`PassageRun::new`] was given, or one restored to
+    /// this run's state): the loads, the envelope and peaks, the receivers when due.
+    /// [`Diverged`] if the rail's deflection exceeds 1 m or is not finite.
+    pub fn step(&mut self, model: &mut TrackModel) -> Result<(), Diverged> {
+        self.step += 1;
+        let step = self.step;
+        let Self {
+            passage,
+            length,
+            work,
+            states,
+            contact,
+            ..
+        } = self;
+        let (passage, length) = (*passage, *length);
         model.track.step(|t, rail: &RailBeam, out| {
             let dt = rail.time_steps().1;
             if passage.vehicles.is_empty() {
                 passage.loads(t, length, out);
             } else {
-                for ((x, q), state) in passage.positions(t).zip(&passage.vehicles).zip(&mut states)
+                for ((x, q), state) in passage
+                    .positions(t)
+                    .zip(&passage.vehicles)
+                    .zip(&mut *states)
                 {
                     let share = passage.share(x, length);
                     let under = if share > 0.0 {
@@ -260,15 +339,16 @@ pub fn run(
                         out.push((x, share * force));
                     }
                     if share == 1.0 {
-                        contact = (contact.0.min(force), contact.1.max(force));
+                        *contact = (contact.0.min(force), contact.1.max(force));
                     }
                 }
             }
-            work += out
+            *work += out
                 .iter()
                 .map(|&(x, p)| p * rail.motion_at(x).1 * dt)
                 .sum::<f64>();
         });
+        let result = &mut self.result;
         let w = model.track.rail().deflections();
         let mut largest: f64 = 0.0;
         let mut finite = true;
@@ -285,32 +365,235 @@ pub fn run(
                 deflection: largest,
             });
         }
+        let zone = self.zone;
         for (i, &wi) in w.iter().enumerate().take(zone.1 + 1).skip(zone.0) {
             if wi > result.max_downward {
                 result.max_downward = wi;
-                result.max_downward_x = i as f64 * h;
+                result.max_downward_x = i as f64 * self.h;
             }
             if -wi > result.max_upward {
                 result.max_upward = -wi;
-                result.max_upward_x = i as f64 * h;
+                result.max_upward_x = i as f64 * self.h;
             }
         }
-        if step.is_multiple_of(record_every) {
+        if step.is_multiple_of(self.record_every) {
             result.times.push(model.track.soil().time().0);
-            for (p, hist) in probes.iter().zip(&mut result.histories) {
+            for (p, hist) in self.probes.iter().zip(&mut result.histories) {
                 hist.push(p.read(model));
             }
         }
-        observer(model, step);
+        Ok(())
     }
-    let (kinetic, strain) = model.track.energy();
-    result.energy = EnergyBalance {
-        work,
-        kinetic,
-        strain,
+
+    /// The result of the steps taken (all of them, or those before a stop): `steps` is the
+    /// number taken, the energy balance that of `model` now.
+    pub fn finish(self, model: &TrackModel) -> PassageResult {
+        let mut result = self.result;
+        let (kinetic, strain) = model.track.energy();
+        result.energy = EnergyBalance {
+            work: self.work,
+            kinetic,
+            strain,
+        };
+        result.steps = self.step;
+        if !self.passage.vehicles.is_empty() && self.contact.0.is_finite() {
+            result.contact = Some(self.contact);
+        }
+        result
+    }
+
+    /// Saves the passage's state (the steps taken, the result so far, the work, the quarter
+    /// cars and the contact extrema); the model's is saved apart.
+    pub fn save_state(&self, w: &mut StateWriter) {
+        let r = &self.result;
+        w.u64(self.step);
+        w.u64(self.steps);
+        w.f64s(&r.times);
+        w.u64(r.histories.len() as u64);
+        for h in &r.histories {
+            w.f64s(h);
+        }
+        for v in [
+            r.max_downward,
+            r.max_downward_x,
+            r.max_upward,
+            r.max_upward_x,
+        ] {
+            w.f64(v);
+        }
+        let envelope: Vec<f64> = r.envelope.iter().flat_map(|&(d, u)| [d, u]).collect();
+        w.f64s(&envelope);
+        w.f64(self.work);
+        w.u64(self.states.len() as u64);
+        for s in &self.states {
+            for &x in s.u.iter().chain(&s.v) {
+                w.f64(x);
+            }
+        }
+        w.f64(self.contact.0);
+        w.f64(self.contact.1);
+    }
+
+    /// Restores a state saved by [`Self::save_state`] for the same passage on the same model.
+    pub fn load_state(&mut self, r: &mut StateReader) -> Result<(), StateError> {
+        let step = r.u64("the steps taken")?;
+        let steps = r.u64("the steps planned")?;
+        if steps != self.steps || step > steps {
+            return Err(StateError(format!(
+                "the state is at step {step} of {steps}, this run has {} steps",
+                self.steps
+            )));
+        }
+        let times = r.f64s("the receivers' times")?;
+        r.count("receivers", self.probes.len())?;
+        let mut histories = Vec::with_capacity(self.probes.len());
+        for _ in 0..self.probes.len() {
+            let h = r.f64s("a receiver's history")?;
+            if h.len() != times.len() {
+                return Err(StateError(format!(
+                    "a receiver's history has {} samples for {} times",
+                    h.len(),
+                    times.len()
+                )));
+            }
+            histories.push(h);
+        }
+        let result = &mut self.result;
+        result.max_downward = r.f64("the peaks")?;
+        result.max_downward_x = r.f64("the peaks")?;
+        result.max_upward = r.f64("the peaks")?;
+        result.max_upward_x = r.f64("the peaks")?;
+        let mut envelope = vec![0.0; 2 * result.envelope.len()];
+        r.f64s_into("the rail's envelope", &mut envelope)?;
+        for (e, c) in result.envelope.iter_mut().zip(envelope.chunks_exact(2)) {
+            *e = (c[0], c[1]);
+        }
+        result.times = times;
+        result.histories = histories;
+        self.work = r.f64("the work of the loads")?;
+        r.count("quarter cars", self.states.len())?;
+        for s in &mut self.states {
+            for x in s.u.iter_mut().chain(&mut s.v) {
+                *x = r.f64("a quarter car's motion")?;
+            }
+        }
+        self.contact = (r.f64("the contact forces")?, r.f64("the contact forces")?);
+        self.step = step;
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::methods::fem::spec::{
+        FemLayer, FemSpec, MaterialSpec, MeshKeys, RailKeys, RailpadKeys, StrainKeys, VehicleKeys,
+        VehiclePreset,
     };
-    if !passage.vehicles.is_empty() && contact.0.is_finite() {
-        result.contact = Some(contact);
+    use crate::methods::fem::state::StateReader;
+    use crate::physics::train::{Axle, Train};
+
+    #[test]
+    fn a_run_stopped_saved_and_continued_on_a_fresh_model_equals_one_that_never_stopped() {
+        // Quarter cars (their states and contact extrema), a stress point and the strain maxima
+        // (the recorder's state) on a small model; stopped at a step that is no multiple of the
+        // sampling, so every counter's phase matters.
+        let soil = |e: f64| MaterialSpec {
+            youngs_modulus: e,
+            poisson_ratio: 0.3,
+            density: 1800.0,
+            damping: Default::default(),
+        };
+        let mut spec = FemSpec::new(
+            30.0,
+            MeshKeys::new(6.0, 3.0, 0.3, 0.25),
+            vec![
+                FemLayer::new(0.6, 0.3, soil(150e6)),
+                FemLayer::new(1.5, 0.5, soil(60e6)),
+            ],
+            RailKeys::new(6.4e6, 60.0),
+            RailpadKeys::new(200e6),
+        );
+        spec.duration = Some(0.06);
+        spec.max_frequency = Some(5.0);
+        spec.record_every = Some(3);
+        spec.lead_in = Some(1.0);
+        spec.vehicles = Some(VehicleKeys {
+            preset: Some(VehiclePreset::X2000),
+            ..Default::default()
+        });
+        spec.soil.stress_points = vec![("p".into(), [3.0, 0.5, 1.0])];
+        spec.soil.strains = Some(StrainKeys {
+            depths: vec![0.7],
+            y: None,
+            time: Some(0.02),
+            every: Some(2),
+        });
+        let train = Train::new(vec![Axle {
+            position: 0.0,
+            load: 180e3,
+        }])
+        .unwrap();
+        let run = spec.validate(&train).unwrap();
+        let whole = run.run_recorded(|_, _| {}).unwrap();
+
+        let (mut model, probes) = run.build().unwrap();
+        let mut recorder = run.recorder(&model).unwrap();
+        let mut pass = PassageRun::new(&model, &run.passage, &probes, run.record_every);
+        let stop = (pass.steps().1 / 2..)
+            .find(|s| s % 2 != 0 && s % 3 != 0)
+            .unwrap();
+        while pass.steps().0 < stop {
+            pass.step(&mut model).unwrap();
+            recorder.after_step(model.track.soil(), pass.steps().0);
+        }
+        let mut w = StateWriter::new();
+        model.track.save_state(&mut w);
+        pass.save_state(&mut w);
+        recorder.save_state(&mut w);
+        let bytes = w.into_bytes();
+        drop((model, pass, recorder));
+
+        let (mut model, probes) = run.build().unwrap();
+        let mut recorder = run.recorder(&model).unwrap();
+        let mut pass = PassageRun::new(&model, &run.passage, &probes, run.record_every);
+        let mut r = StateReader::new(&bytes);
+        model.track.load_state(&mut r).unwrap();
+        pass.load_state(&mut r).unwrap();
+        recorder.load_state(&mut r).unwrap();
+        r.finish().unwrap();
+        while !pass.is_done() {
+            pass.step(&mut model).unwrap();
+            recorder.after_step(model.track.soil(), pass.steps().0);
+        }
+        let result = pass.finish(&model);
+        let record = recorder.finish();
+        // Bit for bit: compared through the bits, so that even NaN would have to match.
+        let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        assert_eq!(format!("{result:?}"), format!("{:?}", whole.result));
+        assert!(result.contact.is_some());
+        assert_eq!(bits(&result.times), bits(&whole.result.times));
+        assert_eq!(
+            bits(model.track.soil().displacements()),
+            bits(whole.model.track.soil().displacements())
+        );
+        assert_eq!(
+            bits(model.track.rail().deflections()),
+            bits(whole.model.track.rail().deflections())
+        );
+        assert_eq!(bits(&record.element_max), bits(&whole.record.element_max));
+        assert_eq!(format!("{record:?}"), format!("{:?}", whole.record));
+        assert!(!record.along.is_empty() && !record.points[0].strains.is_empty());
+
+        // A state of another model is refused, naming what differs.
+        let mut other = spec.clone();
+        other.mesh.length = 6.6;
+        let other = other.validate(&train).unwrap();
+        let (mut model, _) = other.build().unwrap();
+        let e = model
+            .track
+            .load_state(&mut StateReader::new(&bytes))
+            .unwrap_err();
+        assert!(e.0.contains("the soil's displacements"), "{e}");
     }
-    Ok(result)
 }

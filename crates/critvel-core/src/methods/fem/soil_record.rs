@@ -14,6 +14,7 @@ use rayon::prelude::*;
 use super::explicit::Explicit;
 use super::grid::Grid;
 use super::receivers::locate_on;
+use super::state::{StateError, StateReader, StateWriter};
 use super::stress::centre_strain;
 use crate::error::ParameterError;
 use crate::physics::soil::strain::{
@@ -249,6 +250,84 @@ impl SoilRecorder {
                 self.take_lines(soil, a.depths.clone());
             }
         }
+    }
+
+    /// Saves what has been recorded so far (the points' samples, the running maxima, the
+    /// lines once taken).
+    pub fn save_state(&self, w: &mut StateWriter) {
+        let r = &self.record;
+        w.f64s(&r.times);
+        w.u64(r.points.len() as u64);
+        for p in &r.points {
+            let flat: Vec<f64> = p.strains.iter().flatten().copied().collect();
+            w.f64s(&flat);
+        }
+        w.f64s(&r.element_max);
+        match r.along_time {
+            None => w.u64(0),
+            Some(t) => {
+                w.u64(1);
+                w.f64(t);
+            }
+        }
+        w.u64(r.along.len() as u64);
+        for line in &r.along {
+            w.f64(line.depth);
+            w.f64(line.element_depth);
+            w.f64s(&line.x);
+            w.f64s(&line.strain);
+        }
+    }
+
+    /// Restores a record saved by [`Self::save_state`] of the same recorder.
+    pub fn load_state(&mut self, r: &mut StateReader) -> Result<(), StateError> {
+        let times = r.f64s("the stress points' times")?;
+        let points = self.record.points.len();
+        r.count("stress points", points)?;
+        let mut strains = Vec::with_capacity(points);
+        for _ in 0..points {
+            let flat = r.f64s("a stress point's strains")?;
+            if flat.len() != 6 * times.len() {
+                return Err(StateError(format!(
+                    "a stress point holds {} numbers for {} times",
+                    flat.len(),
+                    times.len()
+                )));
+            }
+            strains.push(
+                flat.chunks_exact(6)
+                    .map(|c| std::array::from_fn(|i| c[i]))
+                    .collect(),
+            );
+        }
+        let record = &mut self.record;
+        r.f64s_into("the elements' maxima", &mut record.element_max)?;
+        record.along_time = match r.u64("the lines' instant")? {
+            0 => None,
+            _ => Some(r.f64("the lines' instant")?),
+        };
+        let lines = r.u64("the lines")?;
+        if lines != 0 && lines != self.along_rows.len() as u64 {
+            return Err(StateError(format!(
+                "the state holds {lines} lines along the track, this run has {}",
+                self.along_rows.len()
+            )));
+        }
+        record.along = (0..lines)
+            .map(|_| {
+                Ok(AlongLine {
+                    depth: r.f64("a line's depth")?,
+                    element_depth: r.f64("a line's depth")?,
+                    x: r.f64s("a line's positions")?,
+                    strain: r.f64s("a line's strains")?,
+                })
+            })
+            .collect::<Result<_, StateError>>()?;
+        record.times = times;
+        for (p, s) in record.points.iter_mut().zip(strains) {
+            p.strains = s;
+        }
+        Ok(())
     }
 
     /// The record (the maxima as octahedral strains).
