@@ -8,6 +8,7 @@
 
 pub mod case;
 pub mod commands;
+pub mod interrupt;
 pub mod output;
 pub mod progress;
 
@@ -59,6 +60,10 @@ pub enum Outcome {
     /// `speed` only: the curves do not cross in the frequency range (outputs written; the
     /// binary exits with 3).
     NoCrossing,
+    /// `fem` only: stopped by Ctrl-C or SIGTERM ([`interrupt`]) before the end; the outputs so
+    /// far are written, marked as partial, with the checkpoint to resume from (the binary exits
+    /// with [`interrupt::EXIT_CODE`]).
+    Interrupted,
 }
 
 /// The output folder of a run of `case` when none is given: `out/<case file stem>/`.
@@ -72,13 +77,21 @@ pub fn default_out(case: &Path) -> PathBuf {
 /// Runs `command` on the case file at `case_path`: reads and validates the case, checks the
 /// output folder `out` ([`default_out`] when `None`) before anything is computed, computes,
 /// writes every output into it (replacing it as a whole) and prints the text report on stdout,
-/// or the summary JSON when `json` is set.
+/// or the summary JSON when `json` is set. `resume` (`fem` only) is the folder of an
+/// interrupted run whose checkpoint the run continues from.
 pub fn run(
     command: Subcommand,
     case_path: &Path,
     out: Option<&Path>,
     json: bool,
+    resume: Option<&Path>,
 ) -> anyhow::Result<Outcome> {
+    if resume.is_some() && command != Subcommand::Fem {
+        anyhow::bail!(
+            "--resume continues an interrupted critvel fem run; {} has no checkpoints",
+            command.name()
+        );
+    }
     let case = case::Case::load(case_path)?;
     let out = OutDir::prepare(
         &out.map_or_else(|| default_out(case_path), Path::to_path_buf),
@@ -94,7 +107,7 @@ pub fn run(
         Subcommand::Screen => commands::screen::run(case_path, &case, out, json)?,
         Subcommand::Study => commands::study::run(case_path, &case, out, json)?,
         Subcommand::Daf => commands::daf::run(case_path, &case, out, json)?,
-        Subcommand::Fem => commands::fem::run(case_path, &case, out, json)?,
+        Subcommand::Fem => return commands::fem::run(case_path, &case, out, json, resume),
     }
     Ok(Outcome::Done)
 }

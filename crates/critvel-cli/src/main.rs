@@ -4,7 +4,9 @@
 //! outputs are written by then); 1 invalid input or I/O error (a full disk, stdout included);
 //! 2 usage error (from clap); 3 the computation ran but found no critical speed (outputs are
 //! still written); 4 numerical failure: a result that is not finite (NaN, infinity) reached an
-//! output, and no output folder is written. `screen` exits with 0 once every site is computed,
+//! output, and no output folder is written; 130 `fem` stopped by Ctrl-C or SIGTERM (128 + SIGINT,
+//! what a shell reports for a process that SIGINT ends): the outputs so far are written into
+//! `--out`, marked `"complete": false`, with `checkpoint.bin` for `--resume`. `screen` exits with 0 once every site is computed,
 //! whether or not sites fail: failures are results.
 //!
 //! `--out` is replaced as a whole: a run writes into `<out>.partial-<pid>` beside it and renames
@@ -17,7 +19,9 @@
 use std::path::PathBuf;
 use std::process::ExitCode;
 
+use anyhow::anyhow;
 use clap::{Args, Parser, Subcommand};
+use critvel_cli::interrupt;
 use critvel_cli::output::finite::NumericalFailure;
 use critvel_cli::output::{eprint_line, StdoutClosed};
 use critvel_cli::Outcome;
@@ -29,7 +33,8 @@ use critvel_cli::Outcome;
 /// its outputs (CSV, JSON, PNG/SVG) into --out, which it replaces as a whole once every file is
 /// written (a failed run leaves it as it was). Exit codes: 0 success, 1 invalid input or I/O
 /// error, 2 bad command line, 3 no critical speed found (speed; outputs written), 4 numerical
-/// failure (a result that is not finite; nothing written).
+/// failure (a result that is not finite; nothing written), 130 fem interrupted by Ctrl-C or
+/// SIGTERM (the outputs so far written, marked partial; resume with --resume).
 #[derive(Parser)]
 #[command(name = "critvel", version, about, long_about)]
 struct Cli {
@@ -119,7 +124,27 @@ enum Command {
     /// the top folder gets peaks.csv (speed,max_downward,max_upward,daf: the DAF over the
     /// quasi-static deflection of the rail's static line), peaks.png/svg (with the critvel daf
     /// curve of the same case when it holds [[soil.layers]], [track] and [daf]) and summary.json.
-    Fem(CommonArgs),
+    ///
+    /// Ctrl-C (or SIGTERM) stops the run at the next step and writes the outputs computed so
+    /// far into --out, summary.json marked "complete": false with the reason in "partial", and
+    /// checkpoint.bin, the run's whole state; the exit code is 130 (a second Ctrl-C stops at
+    /// once, leaving <out>.partial-<pid>). A run also writes checkpoint.bin into its folder every
+    /// [fem] checkpoint_minutes of stepping (default 10: shorter runs write none). --resume DIR
+    /// continues such a run (DIR: an interrupted --out, or the <out>.partial-<pid> of a killed
+    /// one) with the same case file to the result an uninterrupted run gives, bit for bit; a
+    /// single speed without [fem.equivalent_linear] only.
+    Fem(FemArgs),
+}
+
+#[derive(Args)]
+struct FemArgs {
+    #[command(flatten)]
+    common: CommonArgs,
+    /// Continue the run whose checkpoint.bin is in DIR (an interrupted --out folder, or a
+    /// killed run's <out>.partial-<pid>), from the same case file; the outputs go to --out as
+    /// usual (DIR may be --out itself).
+    #[arg(long, value_name = "DIR")]
+    resume: Option<PathBuf>,
 }
 
 #[derive(Args)]
@@ -137,24 +162,37 @@ struct CommonArgs {
 }
 
 fn run(cli: Cli) -> anyhow::Result<ExitCode> {
-    let (command, args) = match cli.command {
-        Command::Speed(args) => (critvel_cli::Subcommand::Speed, args),
-        Command::Screen(args) => (critvel_cli::Subcommand::Screen, args),
-        Command::Study(args) => (critvel_cli::Subcommand::Study, args),
-        Command::Daf(args) => (critvel_cli::Subcommand::Daf, args),
-        Command::Fem(args) => (critvel_cli::Subcommand::Fem, args),
+    let (command, args, resume) = match cli.command {
+        Command::Speed(args) => (critvel_cli::Subcommand::Speed, args, None),
+        Command::Screen(args) => (critvel_cli::Subcommand::Screen, args, None),
+        Command::Study(args) => (critvel_cli::Subcommand::Study, args, None),
+        Command::Daf(args) => (critvel_cli::Subcommand::Daf, args, None),
+        Command::Fem(FemArgs { common, resume }) => {
+            // Only the 3D run has step boundaries to stop at; the others end at once.
+            interrupt::install().map_err(|e| anyhow!("cannot handle Ctrl-C: {e}"))?;
+            (critvel_cli::Subcommand::Fem, common, resume)
+        }
     };
-    Ok(
-        match critvel_cli::run(command, &args.case, args.out.as_deref(), args.json)? {
-            Outcome::Done => ExitCode::SUCCESS,
-            Outcome::NoCrossing => {
-                eprint_line(
-                    "critvel: no critical speed found (see the message above / in summary.json)",
-                );
-                ExitCode::from(3)
-            }
-        },
-    )
+    let outcome = critvel_cli::run(
+        command,
+        &args.case,
+        args.out.as_deref(),
+        args.json,
+        resume.as_deref(),
+    )?;
+    Ok(match outcome {
+        Outcome::Done => ExitCode::SUCCESS,
+        Outcome::NoCrossing => {
+            eprint_line(
+                "critvel: no critical speed found (see the message above / in summary.json)",
+            );
+            ExitCode::from(3)
+        }
+        Outcome::Interrupted => {
+            eprint_line("critvel: interrupted: the outputs so far are written, marked partial (summary.json: \"complete\": false); continue with --resume");
+            ExitCode::from(interrupt::EXIT_CODE)
+        }
+    })
 }
 
 fn main() -> ExitCode {

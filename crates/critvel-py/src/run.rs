@@ -72,7 +72,7 @@ pub fn run<'py>(
         }
     };
     let (outcome, printed) = watched(py, progress, move |_| {
-        captured(|| critvel_cli::run(command, &case, out.as_deref(), true))
+        captured(|| critvel_cli::run(command, &case, out.as_deref(), true, None))
     })?;
     let warn = py.import("warnings")?.getattr("warn")?;
     for line in &printed.stderr {

@@ -39,6 +39,10 @@ pub struct FemSection {
     pub elements_per_wavelength: Option<f64>,
     pub record_every: Option<usize>,
     pub gravity: Option<bool>,
+    /// Wall-clock minutes between checkpoints (`checkpoint.bin`, for `--resume`), > 0;
+    /// default [`DEFAULT_CHECKPOINT_MINUTES`]. Not part of the run's physics: a run resumes
+    /// whatever it is.
+    pub checkpoint_minutes: Option<f64>,
     pub mesh: MeshKeys,
     pub layers: Vec<FemLayerEntry>,
     pub regions: Option<Vec<RegionEntry>>,
@@ -167,12 +171,18 @@ pub struct OutputSection {
     pub contour_time: Option<f64>,
 }
 
+/// The default of `[fem] checkpoint_minutes`: a run shorter than this writes no checkpoint
+/// (it costs nothing), a longer one writes one every 10 minutes of its time loop.
+pub const DEFAULT_CHECKPOINT_MINUTES: f64 = 10.0;
+
 /// A `critvel fem` case: the validated run and what the reports add.
 pub struct FemCase {
     /// The case's title.
     pub title: Option<String>,
     pub train_label: String,
     pub run: FemRun,
+    /// Wall-clock seconds of the time loop between checkpoints.
+    pub checkpoint_every: f64,
 }
 
 /// The material of `keys` at `loc`: the three elastic keys required, a damping ratio or
@@ -306,6 +316,10 @@ pub fn fem_cases(case: &Case) -> Result<Vec<FemCase>> {
             list.to_vec()
         }
     };
+    let minutes = f.checkpoint_minutes.unwrap_or(DEFAULT_CHECKPOINT_MINUTES);
+    if !(minutes.is_finite() && minutes > 0.0) {
+        bail!("fem.checkpoint_minutes = {minutes}: must be a number of minutes > 0 (fractions allowed)");
+    }
     let (spec, train, train_label) = fem_spec(case, f)?;
     speeds
         .into_iter()
@@ -316,6 +330,7 @@ pub fn fem_cases(case: &Case) -> Result<Vec<FemCase>> {
                 title: case.raw.title.clone(),
                 train_label: train_label.clone(),
                 run: spec.validate(&train)?,
+                checkpoint_every: 60.0 * minutes,
             })
         })
         .collect()

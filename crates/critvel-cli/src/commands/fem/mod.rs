@@ -2,8 +2,11 @@
 //! train (thesis ch. 6): builds the mesh from the case file, runs the passage with explicit
 //! time integration and writes receivers.csv, envelope.csv, VTK snapshots ([`snapshots`], by a
 //! writer thread beside the time loop),
-//! the figures ([`figures`]) and summary.json ([`summary`]).
+//! the figures ([`figures`]) and summary.json ([`summary`]). Ctrl-C stops the time loop at a
+//! step boundary and the outputs so far are written, marked partial, with a checkpoint
+//! ([`checkpoint`]) that `--resume` continues from.
 
+mod checkpoint;
 mod figures;
 mod snapshots;
 mod soil;
@@ -13,9 +16,9 @@ mod summary;
 use std::path::Path;
 use std::time::Instant;
 
-use anyhow::{anyhow, Result};
+use anyhow::{anyhow, bail, Result};
 use critvel_core::methods::fem::equivalent_linear::FemEquivalentLinearResult;
-use critvel_core::methods::fem::passage::{self, PassageResult};
+use critvel_core::methods::fem::passage::{PassageResult, PassageRun};
 use critvel_core::methods::fem::soil_record::SoilRecord;
 use critvel_core::methods::fem::spec::{FemPass, FemRun};
 use critvel_core::methods::fem::statics::{self, SelfWeight};
@@ -28,6 +31,8 @@ use crate::output::emit_summary;
 use crate::output::finite::{first_non_finite, NumericalFailure};
 use crate::output::out_dir::OutDir;
 use crate::progress::Progress;
+use crate::Outcome;
+use checkpoint::{Control, Saved};
 use snapshots::Snapshots;
 
 /// Everything a summary reports on.
@@ -38,6 +43,10 @@ pub(super) struct Run<'a> {
     pub stats: &'a RunStats,
     pub gravity: &'a Option<SelfWeight>,
     pub soil: &'a SoilReport,
+    /// Why the run stopped before its end (Ctrl-C), when it did, and whether it wrote a
+    /// checkpoint to resume from.
+    pub partial: Option<&'a str>,
+    pub resumable: bool,
 }
 
 /// What the run measured besides the passage itself.
@@ -47,6 +56,9 @@ pub(super) struct RunStats {
     pub setup: f64,
     pub stepping: f64,
     pub total: f64,
+    /// Soil steps the time loop took in this process (a resumed run: those after the
+    /// checkpoint), for the speed.
+    pub stepped: u64,
     /// Peak resident memory of the process (bytes), where the OS reports it.
     pub peak_memory: Option<u64>,
 }
@@ -59,16 +71,35 @@ pub(super) struct SoilReport {
 }
 
 /// One passage of `run` (the case's, or a run of the equivalent-linear iteration): the model
-/// built, the self-weight state when asked, the snapshots written into `dir`, the soil
-/// recorded; `label` heads the progress bar.
+/// built (restored from a checkpoint when `checkpoints` resumes one), the self-weight state
+/// when asked, the snapshots written into `dir`, the soil recorded, checkpoints written unless
+/// `checkpoints` is off;
+/// `label` heads the progress bar. Ctrl-C stops it after the step in progress.
 struct Extras {
     snaps: Snapshots,
     gravity: Option<SelfWeight>,
     setup: f64,
     stepping: f64,
+    stepped: u64,
+    /// Why the passage stopped before its end, when it did.
+    partial: Option<String>,
 }
 
-fn one_pass(fem: &FemCase, run: &FemRun, dir: &Path, label: &str) -> Result<(FemPass, Extras)> {
+/// Whether a run writes checkpoints, and the one it continues from.
+#[derive(Clone, Copy)]
+enum Checkpoints<'a> {
+    Off,
+    On,
+    Resume(&'a Saved),
+}
+
+fn one_pass(
+    fem: &FemCase,
+    run: &FemRun,
+    dir: &Path,
+    label: &str,
+    checkpoints: Checkpoints,
+) -> Result<(FemPass, Extras)> {
     let start = Instant::now();
     let (mut model, probes) = run.build()?;
     let mut recorder = run.recorder(&model)?;
@@ -80,33 +111,57 @@ fn one_pass(fem: &FemCase, run: &FemRun, dir: &Path, label: &str) -> Result<(Fem
     } else {
         None
     };
-    let mut snaps = Snapshots::new(
-        fem,
-        &model,
-        dir,
-        gravity.as_ref().map(|s| s.displacement.as_slice()),
-    )?;
+    let mut pass = PassageRun::new(&model, &run.passage, &probes, run.record_every);
+    let mut snaps = match checkpoints {
+        Checkpoints::Off | Checkpoints::On => Snapshots::new(
+            fem,
+            &model,
+            dir,
+            gravity.as_ref().map(|s| s.displacement.as_slice()),
+        )?,
+        Checkpoints::Resume(saved) => {
+            let mut snaps = Snapshots::resumed(fem, &model, dir)?;
+            saved.restore(&mut model, &mut pass, &mut recorder, &mut snaps)?;
+            snaps
+        }
+    };
     let setup = start.elapsed().as_secs_f64();
-    let dt = model.track.soil().time_step();
-    let total = (run.passage.duration / dt).ceil() as u64;
+    let (first, total) = pass.steps();
     let progress = Progress::new(total, label);
+    progress.inc(first);
+    let mut control = Control::new(fem, !matches!(checkpoints, Checkpoints::Off))?;
     let stepping = Instant::now();
-    let result = passage::run(
-        &mut model,
-        &run.passage,
-        &probes,
-        run.record_every,
-        |m, step| {
-            snaps.after_step(m, step);
-            recorder.after_step(m.track.soil(), step);
-            if step.is_multiple_of(16) {
-                progress.inc(16);
+    let mut partial = None;
+    while !pass.is_done() {
+        if let Err(e) = pass.step(&mut model) {
+            progress.finish();
+            // Typed (the message is its own): callers tell a numerical failure from bad input.
+            return Err(anyhow::Error::new(e));
+        }
+        let step = pass.steps().0;
+        snaps.after_step(&model, step);
+        recorder.after_step(model.track.soil(), step);
+        if step.is_multiple_of(16) {
+            progress.inc(16);
+        }
+        if let Some(why) = control.stop(step) {
+            if control.enabled() {
+                checkpoint::write(dir, fem, &model, &pass, &recorder, &mut snaps)?;
             }
-        },
-    );
+            partial = Some(format!(
+                "{why} at soil step {step} of {total}, t = {:.4} s of {:.4} s",
+                model.track.soil().time().0,
+                run.passage.duration
+            ));
+            break;
+        }
+        if control.checkpoint_due() {
+            checkpoint::write(dir, fem, &model, &pass, &recorder, &mut snaps)?;
+        }
+    }
     progress.finish();
-    // Typed (the message is its own): callers tell a numerical failure from bad input.
-    let result = result.map_err(anyhow::Error::new)?;
+    let stepped = pass.steps().0 - first;
+    let result = pass.finish(&model);
     Ok((
         FemPass {
             model,
@@ -118,17 +173,37 @@ fn one_pass(fem: &FemCase, run: &FemRun, dir: &Path, label: &str) -> Result<(Fem
             gravity,
             setup,
             stepping: stepping.elapsed().as_secs_f64(),
+            stepped,
+            partial,
         },
     ))
 }
 
 /// Runs the 3D model on `case` (each of `speeds` in a subfolder of its own, with peaks.csv
-/// and the figure at the top), writes the outputs into `out` and prints the report (or the
-/// JSON summary when `json` is set).
-pub fn run(case_path: &Path, case: &Case, mut out: OutDir, json: bool) -> Result<()> {
+/// and the figure at the top), from the checkpoint in `resume` when given, writes the outputs
+/// into `out` and prints the report (or the JSON summary when `json` is set):
+/// [`Outcome::Interrupted`] when Ctrl-C stopped it (the outputs so far written, marked
+/// partial).
+pub fn run(
+    case_path: &Path,
+    case: &Case,
+    mut out: OutDir,
+    json: bool,
+    resume: Option<&Path>,
+) -> Result<Outcome> {
     let start = Instant::now();
     let several = case.raw.fem.as_ref().is_some_and(|f| f.speeds.is_some());
     let cases = fem_cases(case)?;
+    // Only a single-speed run on a linear soil writes checkpoints and resumes.
+    let resumable = !several && cases[0].run.equivalent_linear.is_none();
+    let saved = match resume {
+        None => None,
+        Some(_) if !resumable => bail!(
+            "--resume continues a single-speed run without [fem.equivalent_linear]; this case has {}: run it again from the start",
+            if several { "[fem] speeds" } else { "[fem.equivalent_linear]" }
+        ),
+        Some(from) => Some(Saved::read(from, &cases[0])?),
+    };
     // Check the models and their soil records before anything is written.
     for fem in &cases {
         let (model, _) = fem.run.build()?;
@@ -139,8 +214,28 @@ pub fn run(case_path: &Path, case: &Case, mut out: OutDir, json: bool) -> Result
     let shown = out.shown().to_path_buf();
     let dir = out.create()?;
     if !several {
-        let one = run_speed(case_path, case, &cases[0], &dir, &shown, "fem", start)?;
-        return emit_summary(out, &one.summary, json, || one.report);
+        let fem = &cases[0];
+        let checkpoints = match (&saved, resumable) {
+            (_, false) => Checkpoints::Off,
+            (None, true) => Checkpoints::On,
+            (Some(saved), true) => Checkpoints::Resume(saved),
+        };
+        let one = run_speed(
+            case_path,
+            case,
+            fem,
+            &dir,
+            &shown,
+            "fem",
+            start,
+            checkpoints,
+        )?;
+        let outcome = match one.partial {
+            None => Outcome::Done,
+            Some(_) => Outcome::Interrupted,
+        };
+        emit_summary(out, &one.summary, json, || one.report)?;
+        return Ok(outcome);
     }
     speeds::run(case_path, case, &cases, out, &dir, &shown, json, start)
 }
@@ -153,11 +248,16 @@ pub(super) struct SpeedRun {
     pub max_upward: f64,
     /// With the iteration: whether it converged, and the runs it made.
     pub iterations: Option<(bool, usize)>,
+    /// Why the run stopped before its end (Ctrl-C), when it did.
+    pub partial: Option<String>,
 }
 
 /// Runs `fem` (one speed, the equivalent-linear iteration when asked) writing every output
-/// but summary.json into `dir`; `label` heads the progress bars.
-pub(super) fn run_speed(
+/// but summary.json into `dir`, with `checkpoints` (a linear soil only; the iteration's runs
+/// write none); `label` heads the progress bars. Stopped by Ctrl-C, it writes the outputs so
+/// far.
+#[allow(clippy::too_many_arguments)]
+fn run_speed(
     case_path: &Path,
     case: &Case,
     fem: &FemCase,
@@ -165,26 +265,41 @@ pub(super) fn run_speed(
     shown: &Path,
     label: &str,
     start: Instant,
+    checkpoints: Checkpoints,
 ) -> Result<SpeedRun> {
     let (last, extras, eql) = match fem.run.equivalent_linear {
         None => {
-            let (pass, extras) = one_pass(fem, &fem.run, dir, label)?;
+            let (pass, extras) = one_pass(fem, &fem.run, dir, label, checkpoints)?;
             (pass, extras, None)
         }
         Some(e) => {
             let most = e.settings.max_iterations;
             // The driver keeps the last run's model; its snapshots (written over the earlier
-            // runs' files) and the rest are kept here.
+            // runs' files) and the rest are kept here. A run stopped by Ctrl-C ends the
+            // iteration: its pass is kept apart and the outputs are those of that run.
             let mut kept: Option<Extras> = None;
-            let (pass, outcome) = fem.run.run_equivalent_linear(|run, n| -> Result<FemPass> {
+            let mut stopped: Option<FemPass> = None;
+            let iterated = fem.run.run_equivalent_linear(|run, n| -> Result<FemPass> {
                 // The earlier run's snapshot writer finishes before the next run starts.
                 drop(kept.take());
                 let label = format!("{label}, equivalent-linear run {n} (at most {most})");
-                let (pass, extras) = one_pass(fem, run, dir, &label)?;
+                let (pass, mut extras) = one_pass(fem, run, dir, &label, Checkpoints::Off)?;
+                extras.partial = extras
+                    .partial
+                    .map(|why| format!("equivalent-linear run {n}: {why}"));
+                let partial = extras.partial.is_some();
                 kept = Some(extras);
+                if partial {
+                    stopped = Some(pass);
+                    bail!("stopped");
+                }
                 Ok(pass)
-            })?;
-            (pass, kept.expect("at least one run"), Some(outcome))
+            });
+            match (iterated, stopped) {
+                (Ok((pass, outcome)), _) => (pass, kept.expect("at least one run"), Some(outcome)),
+                (Err(_), Some(pass)) => (pass, kept.expect("the stopped run"), None),
+                (Err(e), None) => return Err(e),
+            }
         }
     };
     let FemPass {
@@ -197,7 +312,13 @@ pub(super) fn run_speed(
         gravity,
         setup,
         stepping,
+        stepped,
+        partial,
     } = extras;
+    if partial.is_none() {
+        // Nothing is left to resume.
+        checkpoint::remove(dir)?;
+    }
     receivers_csv(&dir.join("receivers.csv"), fem, &result)?;
     envelope_csv(&dir.join("envelope.csv"), &model, &result)?;
     figures::rail_history(fem, &result, dir)?;
@@ -222,6 +343,7 @@ pub(super) fn run_speed(
         setup,
         stepping,
         total: start.elapsed().as_secs_f64(),
+        stepped,
         peak_memory: peak_memory(),
     };
     let soil_report = SoilReport {
@@ -236,6 +358,8 @@ pub(super) fn run_speed(
         stats: &stats,
         gravity: &gravity,
         soil: &soil_report,
+        partial: partial.as_deref(),
+        resumable: !matches!(checkpoints, Checkpoints::Off),
     };
     let summary = summary::summary(case_path, case, &run, &snaps);
     if let Some(at) = first_non_finite(&summary) {
@@ -243,13 +367,14 @@ pub(super) fn run_speed(
     }
     Ok(SpeedRun {
         summary: serde_json::to_value(&summary)?,
-        report: summary::report(case, &run, shown),
+        report: summary::report(case_path, case, &run, shown),
         max_downward: result.max_downward,
         max_upward: result.max_upward,
         iterations: soil_report
             .equivalent_linear
             .as_ref()
             .map(|(o, _)| (o.result.converged, o.result.iterations.len())),
+        partial,
     })
 }
 

@@ -15,12 +15,13 @@
 
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::mpsc::{sync_channel, SyncSender};
+use std::sync::mpsc::{channel, sync_channel, Sender, SyncSender};
 use std::sync::Arc;
 use std::thread::JoinHandle;
 
-use anyhow::{anyhow, Context, Result};
+use anyhow::{anyhow, bail, Context, Result};
 use critvel_core::methods::fem::passage::Passage;
+use critvel_core::methods::fem::state::{StateReader, StateWriter};
 use critvel_core::methods::fem::track_model::TrackModel;
 use critvel_core::methods::fem::VOID;
 
@@ -68,6 +69,8 @@ enum Job {
         u: Vec<f64>,
         v: Option<Vec<f64>>,
     },
+    /// No file: answered once every snapshot before it is written ([`Writer::flush`]).
+    Flush(Sender<()>),
 }
 
 /// What the writer needs besides the snapshots: the grid and the fields that do not change.
@@ -145,6 +148,11 @@ impl Job {
                     }],
                 )
             }
+            Job::Flush(done) => {
+                // The sender waits for this answer or for the writer's end.
+                let _ = done.send(());
+                Ok(())
+            }
         }
     }
 }
@@ -208,6 +216,15 @@ impl Writer {
         }
     }
 
+    /// Waits until every snapshot sent so far is written (or the writer has failed, which
+    /// [`Writer::finish`] reports).
+    fn flush(&mut self) {
+        let (done, written) = channel();
+        self.send(Job::Flush(done));
+        // An error: the writer has gone or dropped the job after a failure.
+        let _ = written.recv();
+    }
+
     /// Waits until every snapshot is written: the first failure, if any.
     fn finish(&mut self) -> Result<()> {
         self.jobs = None;
@@ -237,6 +254,27 @@ impl Snapshots {
         out: &Path,
         gravity: Option<&[f64]>,
     ) -> Result<Self> {
+        let mut snaps = Self::start(fem, model, out)?;
+        if let Some(u) = gravity {
+            snaps.writer.send(Job::Volume {
+                path: out.join("gravity.vtr"),
+                u: u.to_vec(),
+                v: None,
+            });
+        }
+        // The state at t = 0 (at rest) opens the series.
+        snaps.after_step(model, 0);
+        Ok(snaps)
+    }
+
+    /// Starts the writer of a resumed run, whose earlier snapshots [`Snapshots::load_state`]
+    /// restores.
+    pub(super) fn resumed(fem: &FemCase, model: &TrackModel, out: &Path) -> Result<Self> {
+        Self::start(fem, model, out)
+    }
+
+    /// The writer, nothing taken yet.
+    fn start(fem: &FemCase, model: &TrackModel, out: &Path) -> Result<Self> {
         let soil = model.track.soil();
         let g = soil.grid();
         let (nx, ny, nz) = (g.x.nodes().len(), g.y.nodes().len(), g.z.nodes().len());
@@ -258,21 +296,14 @@ impl Snapshots {
             std::fs::create_dir_all(&dir)
                 .map_err(|e| anyhow!("cannot create output folder {}: {e}", dir.display()))?;
         }
-        let mut writer = Writer::start(Layout {
+        let writer = Writer::start(Layout {
             x: g.x.nodes().to_vec(),
             y: g.y.nodes().to_vec(),
             z: g.z.nodes().to_vec(),
             top_depth,
             material: model.element_material.clone(),
         })?;
-        if let Some(u) = gravity {
-            writer.send(Job::Volume {
-                path: out.join("gravity.vtr"),
-                u: u.to_vec(),
-                v: None,
-            });
-        }
-        let mut snaps = Self {
+        Ok(Self {
             out: out.to_path_buf(),
             surface_every,
             top,
@@ -283,10 +314,71 @@ impl Snapshots {
             contour: None,
             passage: fem.run.passage.clone(),
             writer,
+        })
+    }
+
+    /// Saves the snapshots taken so far (their times and files, the contour field), once
+    /// every file is written: a checkpoint never lists a file that is not on disk.
+    pub(super) fn save_state(&mut self, w: &mut StateWriter) {
+        self.writer.flush();
+        for list in [&self.series, &self.volumes] {
+            w.u64(list.len() as u64);
+            for (time, file) in list {
+                w.f64(*time);
+                w.str(file);
+            }
+        }
+        match &self.contour {
+            None => w.u64(0),
+            Some(c) => {
+                w.u64(1);
+                w.f64(c.time);
+                w.f64s(&c.values);
+            }
+        }
+    }
+
+    /// Restores the snapshots saved by [`Snapshots::save_state`] and copies their files (and
+    /// gravity.vtr, when there) from the folder `from` of the interrupted run.
+    pub(super) fn load_state(&mut self, r: &mut StateReader, from: &Path) -> Result<()> {
+        let mut lists = [Vec::new(), Vec::new()];
+        for list in &mut lists {
+            for _ in 0..r.u64("the snapshots")? {
+                list.push((r.f64("a snapshot's time")?, r.str("a snapshot's file")?));
+            }
+        }
+        self.contour = match r.u64("the contour field")? {
+            0 => None,
+            _ => Some(SurfaceField {
+                time: r.f64("the contour time")?,
+                values: r.f64s("the contour field")?,
+            }),
         };
-        // The state at t = 0 (at rest) opens the series.
-        snaps.after_step(model, 0);
-        Ok(snaps)
+        let [series, volumes] = lists;
+        let gravity = from
+            .join("gravity.vtr")
+            .is_file()
+            .then(|| "gravity.vtr".to_string());
+        for file in series.iter().chain(&volumes).map(|s| &s.1).chain(&gravity) {
+            // Files inside the folder only, whatever the checkpoint says.
+            if !Path::new(file)
+                .components()
+                .all(|c| matches!(c, std::path::Component::Normal(_)))
+            {
+                bail!("the checkpoint names a snapshot {file:?} outside its folder");
+            }
+            let (src, dst) = (from.join(file), self.out.join(file));
+            std::fs::copy(&src, &dst).with_context(|| {
+                format!(
+                    "cannot copy the snapshot {} into {}",
+                    src.display(),
+                    dst.display()
+                )
+            })?;
+        }
+        self.series = series;
+        self.volumes = volumes;
+        Ok(())
     }
 
     /// Takes the snapshots due after soil step `step`: copies the fields and hands them to the

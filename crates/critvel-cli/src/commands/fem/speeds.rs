@@ -8,6 +8,10 @@
 //! static deflection of the rail's middle node as the train's wheels pass over it
 //! ([`statics::RailInfluence::quasi_static_peak`]), on the model of the first speed with the
 //! small-strain soil (as `critvel daf` keeps the small-strain moduli for its reference).
+//!
+//! Ctrl-C stops the speed in progress: its folder gets its outputs so far (marked partial), the
+//! speeds after it are not run, and the top folder lists the speeds completed (the curve without
+//! the semi-analytical comparison); such a run is not resumed, only run again.
 
 use std::path::Path;
 use std::time::Instant;
@@ -17,7 +21,7 @@ use critvel_core::methods::fem::statics;
 use plotters::style::RGBColor;
 use serde::Serialize;
 
-use super::{run_speed, SpeedRun};
+use super::{run_speed, Checkpoints, SpeedRun};
 use crate::case::daf::daf_case;
 use crate::case::fem::FemCase;
 use crate::case::Case;
@@ -25,6 +29,7 @@ use crate::output::csv_file::CsvFile;
 use crate::output::out_dir::OutDir;
 use crate::output::plot::{Curve, LineChart, Marker};
 use crate::output::{emit_summary, write_file};
+use crate::Outcome;
 
 const DOWN: RGBColor = RGBColor(0, 70, 160);
 const UP: RGBColor = RGBColor(200, 90, 0);
@@ -64,6 +69,11 @@ struct CurveSummary<'a> {
     /// under the passing train, and the conjugate-gradient iterations of its line.
     quasi_static_max_downward: f64,
     quasi_static_iterations: usize,
+    /// Whether every speed ran to its end; false when Ctrl-C stopped one (`speeds` then lists
+    /// those completed before it).
+    complete: bool,
+    /// Which speed stopped, why and where; null for a complete run.
+    partial: Option<String>,
     speeds: Vec<SpeedJson>,
     /// `critvel daf` of the same case, when it holds the tables; null otherwise.
     semi_analytical: Option<Vec<SemiAnalyticalJson>>,
@@ -73,7 +83,8 @@ struct CurveSummary<'a> {
     wall_time: f64,
 }
 
-/// Runs every case (one per speed) into its subfolder of `dir` and writes the curve.
+/// Runs every case (one per speed) into its subfolder of `dir` and writes the curve;
+/// [`Outcome::Interrupted`] when Ctrl-C stopped a speed.
 #[allow(clippy::too_many_arguments)]
 pub(super) fn run(
     case_path: &Path,
@@ -84,7 +95,7 @@ pub(super) fn run(
     shown: &Path,
     json: bool,
     start: Instant,
-) -> Result<()> {
+) -> Result<Outcome> {
     let first = &cases[0];
     let (model, _) = first.run.build()?;
     let rail = model.track.rail();
@@ -95,6 +106,7 @@ pub(super) fn run(
     drop(model);
     let mut speeds = Vec::new();
     let mut reports = Vec::new();
+    let mut partial = None;
     for (i, fem) in cases.iter().enumerate() {
         let v = fem.run.passage.speed;
         let folder = format!("speed-{v}");
@@ -108,6 +120,7 @@ pub(super) fn run(
             max_downward,
             max_upward,
             iterations,
+            partial: stopped,
         } = run_speed(
             case_path,
             case,
@@ -116,12 +129,21 @@ pub(super) fn run(
             &shown.join(&folder),
             &label,
             Instant::now(),
+            Checkpoints::Off,
         )?;
         write_file(
             &sub.join("summary.json"),
             &serde_json::to_string_pretty(&summary)?,
         )?;
         reports.push(report);
+        if let Some(why) = stopped {
+            partial = Some(format!(
+                "speed {} of {} ({v} m/s): {why}",
+                i + 1,
+                cases.len()
+            ));
+            break;
+        }
         speeds.push(SpeedJson {
             speed: v,
             folder,
@@ -132,13 +154,19 @@ pub(super) fn run(
             equivalent_linear_iterations: iterations.map(|i| i.1),
         });
     }
-    let (semi, semi_error) = match semi_analytical(case) {
+    let (semi, semi_error) = match semi_analytical(case).filter(|_| partial.is_none()) {
         None => (None, None),
         Some(Ok(s)) => (Some(s), None),
         Some(Err(e)) => (None, Some(format!("{e:#}"))),
     };
     peaks_csv(dir, &speeds)?;
-    figure(dir, first, &speeds, semi.as_deref())?;
+    if !speeds.is_empty() {
+        figure(dir, first, &speeds, semi.as_deref())?;
+    }
+    let outcome = match partial {
+        None => Outcome::Done,
+        Some(_) => Outcome::Interrupted,
+    };
     let summary = CurveSummary {
         title: &case.raw.title,
         case: case_path.display().to_string(),
@@ -146,12 +174,15 @@ pub(super) fn run(
         train: &first.train_label,
         quasi_static_max_downward: reference,
         quasi_static_iterations: line.iterations,
+        complete: partial.is_none(),
+        partial,
         speeds,
         semi_analytical: semi,
         semi_analytical_error: semi_error,
         wall_time: start.elapsed().as_secs_f64(),
     };
-    emit_summary(out, &summary, json, || report(&summary, &reports, shown))
+    emit_summary(out, &summary, json, || report(&summary, &reports, shown))?;
+    Ok(outcome)
 }
 
 /// `critvel daf`'s peaks of the same case when it holds `[daf]` with a soil and a track: None
@@ -321,6 +352,12 @@ fn report(summary: &CurveSummary, reports: &[String], shown: &Path) -> String {
     }
     if let Some(e) = &summary.semi_analytical_error {
         let _ = writeln!(s, "  semi-analytical curve not drawn: {e}");
+    }
+    if let Some(why) = &summary.partial {
+        let _ = writeln!(
+            s,
+            "  PARTIAL: {why}: the speeds above are complete, the later ones not run (summary.json: \"complete\": false)"
+        );
     }
     for r in reports {
         s.push('\n');

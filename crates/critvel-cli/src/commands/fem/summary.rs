@@ -3,7 +3,6 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
-use critvel_core::methods::fem::passage::PassageResult;
 use critvel_core::methods::fem::sleepers::SleeperKind;
 use critvel_core::methods::fem::track_model::TrackModel;
 use serde::Serialize;
@@ -27,8 +26,8 @@ fn mean(v: &[f64]) -> f64 {
 }
 
 /// Soil element updates per second of the time loop.
-fn updates_per_second(model: &TrackModel, result: &PassageResult, stats: &RunStats) -> f64 {
-    model.elements as f64 * result.steps as f64 / stats.stepping.max(1e-9)
+fn updates_per_second(model: &TrackModel, stats: &RunStats) -> f64 {
+    model.elements as f64 * stats.stepped as f64 / stats.stepping.max(1e-9)
 }
 
 /// `summary.json` of `critvel fem`: SI units (m, s, N, J, bytes); displacements downward +.
@@ -38,6 +37,12 @@ pub(super) struct FemSummary<'a> {
     /// The case file, as given on the command line.
     pub case: String,
     pub method: &'static str,
+    /// Whether the run reached its end; false when Ctrl-C stopped it, the outputs then
+    /// holding the steps taken (`critvel fem --resume` continues it).
+    pub complete: bool,
+    /// Why and where it stopped ("interrupted by Ctrl-C or SIGTERM at soil step k of n, t =
+    /// ..."); null for a complete run.
+    pub partial: Option<&'a str>,
     /// How the train was given.
     pub train: &'a str,
     /// m/s.
@@ -207,6 +212,8 @@ pub(super) fn summary<'a>(
         stats,
         gravity,
         soil: soil_report,
+        partial,
+        ..
     } = *run;
     let soil = model.track.soil();
     let g = soil.grid();
@@ -236,6 +243,8 @@ pub(super) fn summary<'a>(
         title: &case.raw.title,
         case: case_path.display().to_string(),
         method: "3D finite elements, explicit (thesis ch. 6)",
+        complete: partial.is_none(),
+        partial,
         train: &fem.train_label,
         speed: fem.run.passage.speed,
         max_downward: result.max_downward,
@@ -263,7 +272,7 @@ pub(super) fn summary<'a>(
         wall_time: stats.total,
         setup_time: stats.setup,
         stepping_time: stats.stepping,
-        element_updates_per_second: updates_per_second(model, result, stats),
+        element_updates_per_second: updates_per_second(model, stats),
         threads: rayon::current_num_threads(),
         peak_memory_bytes: stats.peak_memory,
         energy: EnergyJson {
@@ -372,7 +381,7 @@ fn soil_json(report: &SoilReport) -> Option<SoilJson<'_>> {
     })
 }
 
-pub(super) fn report(case: &Case, run: &Run, out: &Path) -> String {
+pub(super) fn report(case_path: &Path, case: &Case, run: &Run, out: &Path) -> String {
     let Run {
         fem,
         model,
@@ -380,6 +389,8 @@ pub(super) fn report(case: &Case, run: &Run, out: &Path) -> String {
         stats,
         gravity,
         soil: soil_report,
+        partial,
+        resumable,
     } = run;
     let soil = model.track.soil();
     let g = soil.grid();
@@ -520,9 +531,23 @@ pub(super) fn report(case: &Case, run: &Run, out: &Path) -> String {
         "  wall time {:.1} s (last run: set-up {:.1} s), {:.2e} element updates/s on {} threads{memory}",
         stats.total,
         stats.setup,
-        updates_per_second(model, result, stats),
+        updates_per_second(model, stats),
         rayon::current_num_threads()
     );
+    if let Some(why) = partial {
+        let _ = writeln!(
+            s,
+            "  PARTIAL: {why}: the outputs hold the run so far (summary.json: \"complete\": false)"
+        );
+        if *resumable {
+            let _ = writeln!(
+                s,
+                "  continue it with: critvel fem {} --resume {}",
+                case_path.display(),
+                out.display()
+            );
+        }
+    }
     let _ = writeln!(s, "  outputs in {}", out.display());
     s
 }
