@@ -189,7 +189,7 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
             ExitCode::from(3)
         }
         Outcome::Interrupted => {
-            eprint_line("critvel: interrupted: the outputs so far are written, marked partial (summary.json: \"complete\": false); continue with --resume");
+            eprint_line("critvel: interrupted: the outputs so far are written, marked partial (summary.json: \"complete\": false)");
             ExitCode::from(interrupt::EXIT_CODE)
         }
     })
