@@ -246,5 +246,5 @@ fn resume_refuses_another_case_a_broken_checkpoint_and_several_speeds() {
         "checkpoint_minutes = 0\nspeed = 40.0",
     );
     let (_, o) = run_case("fem", &dir, &bad, false);
-    assert_input_error(&o, &["fem.checkpoint_minutes", "> 0"]);
+    assert_input_error(&o, &["fem.checkpoint_minutes = 0", "0.001 to 1e5 min"]);
 }

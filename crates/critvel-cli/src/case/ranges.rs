@@ -254,6 +254,7 @@ const KEYS: &[(&str, Values)] = &[
         Values::All(r(1.0, 100.0, "-")),
     ),
     ("fem.record_every", Values::All(STEP_COUNT)),
+    ("fem.checkpoint_minutes", Values::All(r(1e-3, 1e5, "min"))),
     ("fem.mesh.length", Values::All(FEM_SIZE)),
     ("fem.mesh.width", Values::All(FEM_SIZE)),
     ("fem.mesh.x_element", Values::All(ELEMENT_SIZE)),
