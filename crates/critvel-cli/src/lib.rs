@@ -8,6 +8,7 @@
 
 pub mod case;
 pub mod commands;
+pub mod cost;
 pub mod interrupt;
 pub mod output;
 pub mod progress;
@@ -74,18 +75,31 @@ pub fn default_out(case: &Path) -> PathBuf {
     Path::new("out").join(stem)
 }
 
+/// How [`run`] runs a case beyond the case file.
+#[derive(Debug, Clone, Default)]
+pub struct Options {
+    /// The output folder ([`default_out`] when `None`).
+    pub out: Option<PathBuf>,
+    /// Print the summary JSON instead of the text report.
+    pub json: bool,
+    /// `fem` only: the folder of an interrupted run whose checkpoint the run continues from.
+    pub resume: Option<PathBuf>,
+    /// What the run may cost ([`cost`]).
+    pub budget: cost::Budget,
+}
+
 /// Runs `command` on the case file at `case_path`: reads and validates the case, checks the
-/// output folder `out` ([`default_out`] when `None`) before anything is computed, computes,
-/// writes every output into it (replacing it as a whole) and prints the text report on stdout,
-/// or the summary JSON when `json` is set. `resume` (`fem` only) is the folder of an
-/// interrupted run whose checkpoint the run continues from.
-pub fn run(
-    command: Subcommand,
-    case_path: &Path,
-    out: Option<&Path>,
-    json: bool,
-    resume: Option<&Path>,
-) -> anyhow::Result<Outcome> {
+/// output folder (`options.out`, [`default_out`] when `None`) and the run's estimated cost
+/// before anything is computed, computes, writes every output into the folder (replacing it
+/// as a whole) and prints the text report on stdout, or the summary JSON with `options.json`.
+pub fn run(command: Subcommand, case_path: &Path, options: &Options) -> anyhow::Result<Outcome> {
+    let Options {
+        out,
+        json,
+        resume,
+        budget,
+    } = options;
+    let (json, resume) = (*json, resume.as_deref());
     if resume.is_some() && command != Subcommand::Fem {
         anyhow::bail!(
             "--resume continues an interrupted critvel fem run; {} has no checkpoints",
@@ -94,9 +108,10 @@ pub fn run(
     }
     let case = case::Case::load(case_path)?;
     let out = OutDir::prepare(
-        &out.map_or_else(|| default_out(case_path), Path::to_path_buf),
+        &out.clone().unwrap_or_else(|| default_out(case_path)),
         &case.input_files(case_path),
     )?;
+    cost::check(command, &case, *budget)?;
     match command {
         Subcommand::Speed => {
             return Ok(match commands::speed::run(case_path, &case, out, json)? {

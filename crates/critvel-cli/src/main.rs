@@ -159,6 +159,15 @@ struct CommonArgs {
     /// Print the summary JSON on stdout instead of the text report (nothing else on stdout).
     #[arg(long)]
     json: bool,
+    /// Refuse a run whose cost estimate (made before anything large is allocated: 3D
+    /// elements x steps, the semi-analytical thin-layer work, study profiles x variants)
+    /// exceeds this many minutes on this machine's cores.
+    #[arg(long, value_name = "MINUTES", default_value_t = critvel_cli::cost::DEFAULT_MAX_MINUTES)]
+    max_minutes: f64,
+    /// Run even when the cost estimate exceeds --max-minutes or the memory estimate the
+    /// machine's free memory.
+    #[arg(long)]
+    force: bool,
 }
 
 fn run(cli: Cli) -> anyhow::Result<ExitCode> {
@@ -173,13 +182,22 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
             (critvel_cli::Subcommand::Fem, common, resume)
         }
     };
-    let outcome = critvel_cli::run(
-        command,
-        &args.case,
-        args.out.as_deref(),
-        args.json,
-        resume.as_deref(),
-    )?;
+    if !(args.max_minutes > 0.0) {
+        anyhow::bail!(
+            "--max-minutes {}: must be a number of minutes > 0",
+            args.max_minutes
+        );
+    }
+    let options = critvel_cli::Options {
+        out: args.out,
+        json: args.json,
+        resume,
+        budget: critvel_cli::cost::Budget {
+            max_minutes: args.max_minutes,
+            force: args.force,
+        },
+    };
+    let outcome = critvel_cli::run(command, &args.case, &options)?;
     Ok(match outcome {
         Outcome::Done => ExitCode::SUCCESS,
         Outcome::NoCrossing => {

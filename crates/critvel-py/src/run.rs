@@ -72,7 +72,14 @@ pub fn run<'py>(
         }
     };
     let (outcome, printed) = watched(py, progress, move |_| {
-        captured(|| critvel_cli::run(command, &case, out.as_deref(), true, None))
+        captured(|| {
+            let options = critvel_cli::Options {
+                out,
+                json: true,
+                ..Default::default()
+            };
+            critvel_cli::run(command, &case, &options)
+        })
     })?;
     let warn = py.import("warnings")?.getattr("warn")?;
     for line in &printed.stderr {

@@ -74,7 +74,7 @@ const DASHPOT: Range = r(0.0, 1e9, "N s/m");
 const TRACK: &[(&str, Values)] = &[
     ("rail_bending_stiffness", Values::All(BENDING_STIFFNESS)),
     ("rail_mass", Values::All(MASS_PER_LENGTH)),
-    ("railpad_stiffness", Values::All(STIFFNESS_PER_LENGTH)),
+    ("railpad_stiffness", Values::All(r(1.0, 1e12, "N/m per m"))),
     ("railpad_damping", Values::All(DAMPING_PER_LENGTH)),
     ("half_width", Values::All(r(0.05, 50.0, "m"))),
     ("foundation_stiffness", Values::All(STIFFNESS_PER_LENGTH)),

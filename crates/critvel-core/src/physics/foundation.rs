@@ -5,7 +5,7 @@
 
 use num_complex::Complex64 as C64;
 
-use super::soil::equivalent_stiffness::equivalent_stiffness;
+use super::soil::equivalent_stiffness::{equivalent_stiffness, strip_panels};
 use super::soil::thin_layer::ThinLayerSoil;
 use crate::error::{non_negative, positive, ParameterError};
 
@@ -79,6 +79,22 @@ impl SoilFoundation {
         let (lo, hi) = (w / (1.1 * vs_max), w / (0.8 * vs_min));
         out.extend(std::iter::successors(Some(lo), |k| Some(k * 1.1)).take_while(|&k| k < hi));
         out
+    }
+
+    /// The work of one k_eq evaluation at (`k1` rad/m, `omega` rad/s), for cost estimates:
+    /// the panels of its k2 quadrature (eq. 4.3; each 15 points or more) and the thin
+    /// sublayers of one solve, the most over the quadrature's path (its start, its features
+    /// and its end). Their product is proportional to the run time within a factor of a few.
+    pub fn evaluation_work(&self, k1: f64, omega: f64) -> (usize, usize) {
+        let features = self.features(omega);
+        let (breaks, big) = strip_panels(k1, self.contact_half_width, &features, f64::INFINITY);
+        let sublayers = features
+            .iter()
+            .chain([k1, big].iter())
+            .map(|&k| self.soil.sublayer_count(k.max(k1), omega))
+            .max()
+            .unwrap_or(1);
+        (breaks.len() - 1, sublayers)
     }
 
     /// The thin-layer soil.

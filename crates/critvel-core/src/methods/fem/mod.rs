@@ -21,11 +21,13 @@
 //! - the **soil's response**: [`stress`] (strain and stress recovered in the elements),
 //!   [`soil_record`] (stress points, the largest octahedral strains, strains along the track)
 //!   and [`equivalent_linear`] (the soil's moduli and damping iterated to the strains, §6.5.1);
+//! - [`cost`]: what a run will cost (elements, steps, memory) before it is built;
 //! - [`state`]: a run's evolving state as bytes, for checkpoints that continue a run bit for bit.
 
 pub mod beam;
 mod boundaries;
 mod constraints;
+pub mod cost;
 pub mod coupled;
 pub mod equivalent_linear;
 mod error;

@@ -150,8 +150,11 @@ fn layout(spec: &TrackModelSpec) -> Result<Layout, FemError> {
     })
 }
 
-/// Builds the model: mesh, materials, sleepers, rail, railpads and the time steps.
-pub fn build(spec: &TrackModelSpec) -> Result<TrackModel, FemError> {
+/// The soil's model of `spec` (mesh, materials with the overrides applied, faces), with the
+/// pad positions and the embedded sleepers' elements of its layout.
+pub(super) fn soil_model(
+    spec: &TrackModelSpec,
+) -> Result<(Model, Vec<f64>, Vec<Vec<[usize; 3]>>), FemError> {
     let Layout {
         pad_x,
         grid,
@@ -162,9 +165,9 @@ pub fn build(spec: &TrackModelSpec) -> Result<TrackModel, FemError> {
     let element_material = apply_overrides(&spec.overrides, &mut materials, element_material)?;
     let side = spec.sides;
     let model = Model {
-        grid: grid.clone(),
+        grid,
         materials,
-        element_material: element_material.clone(),
+        element_material,
         faces: Faces {
             x_min: side,
             x_max: side,
@@ -174,6 +177,13 @@ pub fn build(spec: &TrackModelSpec) -> Result<TrackModel, FemError> {
             z_max: spec.base,
         },
     };
+    Ok((model, pad_x, sleeper_elements))
+}
+
+/// Builds the model: mesh, materials, sleepers, rail, railpads and the time steps.
+pub fn build(spec: &TrackModelSpec) -> Result<TrackModel, FemError> {
+    let (model, pad_x, sleeper_elements) = soil_model(spec)?;
+    let (grid, element_material) = (model.grid.clone(), model.element_material.clone());
     let mut soil = Explicit::new(&model, spec.safety)?;
     if let Some(dt) = spec.time_step {
         soil.set_time_step(dt)?;

@@ -474,7 +474,44 @@ impl DafRun {
     }
 }
 
+/// What a DAF run costs ([`DafRun::work`]).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct DafWork {
+    /// Sum over the speeds (and runs) of panels x sublayers of one evaluation.
+    pub total: f64,
+    /// The speed (m/s) whose evaluation costs most, its k2 panels and its sublayers.
+    pub speed: f64,
+    pub panels: usize,
+    pub sublayers: usize,
+}
+
 impl DafRun {
+    /// The work of the run, for cost estimates: per speed, the work of one k_eq evaluation
+    /// ([`SoilFoundation::evaluation_work`]) at the grid's largest wavenumber on the ray
+    /// omega = k1 c, where it is largest; an equivalent-linear speed counts `max_iterations`
+    /// runs, each 20 times a linear speed's (the strains at depth at strain accuracy: measured
+    /// on `examples/ledsgard-eql.toml`, 2.9 s per run and speed against 0.14 s). Nothing on a
+    /// Winkler bed, whose k_eq is a closed form.
+    pub fn work(&self) -> DafWork {
+        let k_max = self.grid.dk * (self.grid.n / 2) as f64;
+        let runs = self
+            .equivalent_linear
+            .as_ref()
+            .map_or(1.0, |e| 20.0 * e.settings.max_iterations as f64);
+        let mut work = DafWork::default();
+        for c in &self.cases {
+            if let Foundation::Soil(s) = &c.foundation {
+                let (panels, sublayers) = s.evaluation_work(k_max, c.speed * k_max);
+                let one = (panels * sublayers) as f64;
+                work.total += runs * one;
+                if one > (work.panels * work.sublayers) as f64 {
+                    (work.speed, work.panels, work.sublayers) = (c.speed, panels, sublayers);
+                }
+            }
+        }
+        work
+    }
+
     /// The soil of speed `i` as the curve ran it: softened to its equivalent-linear moduli
     /// when iterated, else the speed's own.
     fn ground_of(&self, curve: &DafCurve, i: usize) -> Result<SoilFoundation, SemiAnalyticalError> {

@@ -436,6 +436,18 @@ impl FemRun {
         Ok((model, probes))
     }
 
+    /// The cost of one passage of this run, and the most passages it may make (the
+    /// equivalent-linear iteration's `max_iterations`, else 1), estimated without building
+    /// the model.
+    pub fn cost(&self) -> Result<(super::cost::Cost, usize), FemError> {
+        let cost = super::cost::estimate(&self.spec, self.passage.duration)?;
+        let passes = self
+            .equivalent_linear
+            .as_ref()
+            .map_or(1, |e| e.settings.max_iterations);
+        Ok((cost, passes))
+    }
+
     /// Builds the model and runs the passage, calling `observer(model, step)` after every
     /// step; the model at the end and the passage's result.
     pub fn run(

@@ -177,6 +177,12 @@ impl ThinLayerSoil {
         (stack, termination)
     }
 
+    /// The number of thin sublayers of one solve at radial wavenumber `k` (rad/m) and angular
+    /// frequency `omega` (rad/s): the size of the stack the solve condenses (cost estimates).
+    pub fn sublayer_count(&self, k: f64, omega: f64) -> usize {
+        self.sublayers(k, omega, 0.0).0.iter().map(|s| s.2).sum()
+    }
+
     /// Vertical surface displacement under a unit vertical surface point load (m / N x m^2)
     /// at radial wavenumber `k` (rad/m, > 0; or 0 with omega != 0) and angular frequency
     /// `omega` (rad/s, any sign): compare [`crate::analytical::half_space_surface_green`].

@@ -1,0 +1,280 @@
+//! Cost estimates before a run: the time and memory a case will take, estimated from its
+//! sizes before anything large is allocated, and a clear refusal, naming the keys that drive
+//! it, when the time is beyond `--max-minutes` (default [`DEFAULT_MAX_MINUTES`]) or the
+//! memory beyond what the machine has free; `--force` runs it anyway. The rates are measured
+//! on the reference machine (docs/performance.md, "Cost estimates"); an estimate is good to a
+//! factor of a few, enough to tell an hour from a week.
+//!
+//! `speed` and `screen` need no estimate: their sizes are bounded by the input ranges (at most
+//! 100 000 frequencies and 20 modes) and by the sites file's size limit.
+
+use anyhow::{bail, Result};
+use critvel_core::methods::fem::cost::Cost;
+
+use crate::case::fem::fem_cases;
+use crate::case::{daf::daf_case, study::SOIL_POISSON, Case};
+use crate::Subcommand;
+
+/// Estimated minutes beyond which a run is refused unless `--force`.
+pub const DEFAULT_MAX_MINUTES: f64 = 60.0;
+
+/// The 3D kernel's element updates per second on one core: the thesis-sized Ledsgård run
+/// makes 6.98e9 updates in 214 s on two cores (16 M per second per core), rounded down.
+const ELEMENT_UPDATES_PER_CORE_SECOND: f64 = 15e6;
+
+/// Seconds of one core per unit of [`critvel_core::methods::semi_analytical::spec::DafWork`]
+/// (panels x sublayers of one k_eq evaluation per speed, which stands for the evaluations of
+/// the speed's ray table): `examples/ledsgard.toml` (30 speeds) measured 4.3 s on two cores.
+const DAF_CORE_SECONDS_PER_WORK: f64 = 2.2e-5;
+
+/// Seconds of one core per profile and frequency of the soil's dispersion curve, and per
+/// profile, frequency and track of the crossing (`examples/study-thesis.toml`: 1000 profiles
+/// on 11 soil sets, 58 variants, 200 frequencies in 1.9 s on two cores).
+const STUDY_CORE_SECONDS_PER_SOIL_POINT: f64 = 2e-6;
+const STUDY_CORE_SECONDS_PER_TRACK_POINT: f64 = 1e-7;
+
+/// Memory of one results row of a study (bytes, with its share of the outputs).
+const STUDY_BYTES_PER_ROW: f64 = 200.0;
+
+/// What may be spent on a run.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Budget {
+    /// Longest estimate (minutes) run without `force`.
+    pub max_minutes: f64,
+    /// Run whatever the estimates say.
+    pub force: bool,
+}
+
+impl Default for Budget {
+    fn default() -> Self {
+        Self {
+            max_minutes: DEFAULT_MAX_MINUTES,
+            force: false,
+        }
+    }
+}
+
+/// A run's estimated cost.
+struct Estimate {
+    /// Wall time (s) on this machine's cores.
+    seconds: f64,
+    /// Peak memory (bytes).
+    bytes: f64,
+    /// How the estimate is made up, with the numbers.
+    detail: String,
+    /// What to change to make it smaller: the keys that drive it.
+    keys: String,
+}
+
+/// Checks the estimated cost of running `command` on `case` against `budget`.
+pub fn check(command: Subcommand, case: &Case, budget: Budget) -> Result<()> {
+    if budget.force {
+        return Ok(());
+    }
+    let estimate = match command {
+        Subcommand::Fem => fem(case)?,
+        Subcommand::Daf => daf(case)?,
+        Subcommand::Study => study(case)?,
+        Subcommand::Speed | Subcommand::Screen => None,
+    };
+    let Some(e) = estimate else {
+        return Ok(());
+    };
+    if e.seconds > 60.0 * budget.max_minutes {
+        bail!(
+            "this run is estimated at {} ({}), more than --max-minutes {}: {}; or give --force \
+             to run it anyway (docs/case-files.md#cost-limits)",
+            duration(e.seconds),
+            e.detail,
+            budget.max_minutes,
+            e.keys
+        );
+    }
+    if let Some(free) = available_memory() {
+        if e.bytes > 0.9 * free {
+            bail!(
+                "this run needs about {} of memory ({}), more than the {} this machine has \
+                 free: {}; or give --force to try it anyway (docs/case-files.md#cost-limits)",
+                bytes(e.bytes),
+                e.detail,
+                bytes(free),
+                e.keys
+            );
+        }
+    }
+    Ok(())
+}
+
+fn cores() -> f64 {
+    rayon::current_num_threads().max(1) as f64
+}
+
+/// The 3D run: every speed, every run of its equivalent-linear iteration, elements x steps.
+fn fem(case: &Case) -> Result<Option<Estimate>> {
+    let cases = fem_cases(case)?;
+    let (mut updates, mut most_bytes, mut passes_total) = (0.0, 0.0_f64, 0);
+    // The largest passage, for the message.
+    let mut largest: Option<Cost> = None;
+    for fem in &cases {
+        let (cost, passes) = fem.run.cost()?;
+        updates += passes as f64 * cost.element_updates();
+        most_bytes = most_bytes.max(cost.bytes);
+        passes_total += passes;
+        if largest.is_none_or(|l| cost.element_updates() > l.element_updates()) {
+            largest = Some(cost);
+        }
+    }
+    let Some(cost) = largest else {
+        return Ok(None);
+    };
+    let seconds = updates / (ELEMENT_UPDATES_PER_CORE_SECOND * cores());
+    Ok(Some(Estimate {
+        seconds,
+        bytes: most_bytes,
+        detail: format!(
+            "{passes_total} passage{} of up to {} elements ({} along, {} across, {} deep) x \
+             {} soil steps of {} s, {} element updates at {} M per second on each of {} cores",
+            if passes_total == 1 { "" } else { "s" },
+            cost.elements,
+            cost.shape[0],
+            cost.shape[1],
+            cost.shape[2],
+            short(cost.steps),
+            short(cost.time_step),
+            short(updates),
+            ELEMENT_UPDATES_PER_CORE_SECOND / 1e6,
+            cores()
+        ),
+        keys: "larger elements (fem.mesh.x_element, fem.mesh.y_element, \
+               fem.layers[].element_size), a smaller model (fem.mesh.length, fem.mesh.width, \
+               fem.layers[].thickness), a shorter fem.duration, a longer step (the stiffest, \
+               lightest material sets it: youngs_modulus, density, poisson_ratio near 0.5) or \
+               fewer fem.speeds / fem.equivalent_linear.max_iterations"
+            .to_string(),
+    }))
+}
+
+/// The DAF curve: the work of its k_eq evaluations.
+fn daf(case: &Case) -> Result<Option<Estimate>> {
+    let daf = daf_case(case)?;
+    let work = daf.run.work();
+    if work.total == 0.0 {
+        return Ok(None);
+    }
+    let seconds = DAF_CORE_SECONDS_PER_WORK * work.total / cores();
+    Ok(Some(Estimate {
+        seconds,
+        bytes: 0.0,
+        detail: format!(
+            "{} speeds; the costliest, {} m/s, integrates k_eq over {} panels across the \
+             track, each solve with {} thin sublayers",
+            daf.run.cases.len(),
+            short(work.speed),
+            work.panels,
+            work.sublayers
+        ),
+        keys: "the sublayers grow with the thickness over the shear wavelength of each soil \
+               layer (soil.layers[].thickness, a low youngs_modulus or shear_wave_speed, \
+               daf.layers_per_wavelength), the panels with the contact strip's width \
+               (daf.contact_half_width, track.half_width x track.ballast_alpha) and the \
+               largest wavenumber (daf.max_wavenumber); the work with the number of daf.speeds \
+               and daf.equivalent_linear.max_iterations"
+            .to_string(),
+    }))
+}
+
+/// The study: every profile's dispersion curve on each soil set, and each variant's crossing.
+fn study(case: &Case) -> Result<Option<Estimate>> {
+    let Some(section) = &case.raw.study else {
+        return Ok(None);
+    };
+    if section.profiles.is_some() {
+        // The profiles come from a file whose size is limited (case::limited).
+        return Ok(None);
+    }
+    let study = section.resolve()?;
+    let (mut soil_sets, mut track_values) = (1.0, 0.0);
+    for sweep in &study.sweeps {
+        if sweep.parameter == SOIL_POISSON {
+            soil_sets += sweep.values.len() as f64;
+        } else {
+            track_values += sweep.values.len() as f64;
+        }
+    }
+    let tracks = case.tracks.len().max(1) as f64;
+    let variants = tracks * (soil_sets + track_values);
+    let profiles = study.count as f64;
+    let frequencies = case.frequencies.len() as f64;
+    let seconds = profiles
+        * frequencies
+        * (soil_sets * STUDY_CORE_SECONDS_PER_SOIL_POINT
+            + variants * STUDY_CORE_SECONDS_PER_TRACK_POINT)
+        / cores();
+    Ok(Some(Estimate {
+        seconds,
+        bytes: profiles * variants * STUDY_BYTES_PER_ROW,
+        detail: format!(
+            "{} profiles x {} variants = {} critical speeds on {} frequencies",
+            short(profiles),
+            short(variants),
+            short(profiles * variants),
+            short(frequencies)
+        ),
+        keys: "fewer profiles (study.count), sweep values ([[study.sweep]] values or count), \
+               tracks or frequencies (frequencies.count)"
+            .to_string(),
+    }))
+}
+
+/// Memory this machine has free (bytes), when it says (Linux: MemAvailable).
+fn available_memory() -> Option<f64> {
+    let text = std::fs::read_to_string("/proc/meminfo").ok()?;
+    let line = text.lines().find(|l| l.starts_with("MemAvailable:"))?;
+    let kib: f64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kib * 1024.0)
+}
+
+/// A number in short form: 3 significant digits.
+fn short(v: f64) -> String {
+    if v != 0.0 && !(1e-3..1e5).contains(&v.abs()) {
+        format!("{v:.2e}")
+    } else {
+        format!("{}", (v * 1000.0).round() / 1000.0)
+    }
+}
+
+/// A duration as a person reads it.
+fn duration(seconds: f64) -> String {
+    let (value, unit) = match seconds {
+        s if s < 120.0 => (s, "s"),
+        s if s < 7200.0 => (s / 60.0, "minutes"),
+        s if s < 2.0 * 86400.0 => (s / 3600.0, "hours"),
+        s if s < 2.0 * 365.0 * 86400.0 => (s / 86400.0, "days"),
+        s => (s / (365.0 * 86400.0), "years"),
+    };
+    format!("about {} {unit}", short((value * 10.0).round() / 10.0))
+}
+
+/// A memory size as a person reads it.
+fn bytes(b: f64) -> String {
+    if b >= 1e9 {
+        format!("{:.1} GB", b / 1e9)
+    } else {
+        format!("{:.0} MB", b / 1e6)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn durations_and_sizes_read_as_a_person_writes_them() {
+        assert_eq!(duration(30.0), "about 30 s");
+        assert_eq!(duration(3.0 * 3600.0), "about 3 hours");
+        assert_eq!(duration(3.0 * 86400.0), "about 3 days");
+        assert_eq!(duration(1e10), "about 317.1 years");
+        assert_eq!(bytes(2.7e9), "2.7 GB");
+        assert_eq!(short(6.98e9), "6.98e9");
+    }
+}
