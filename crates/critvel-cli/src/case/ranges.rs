@@ -43,7 +43,8 @@ const MODULUS: Range = r(1e3, 1e12, "Pa");
 const SHEAR_WAVE_SPEED: Range = r(1.0, 1e4, "m/s");
 const POISSON: Range = r(0.0, 0.499, "-");
 const DENSITY: Range = r(1.0, 3e4, "kg/m3");
-const HYSTERETIC_DAMPING: Range = r(0.0, 0.5, "-");
+const HYSTERETIC_DAMPING: Range = r(0.0, 0.49, "-");
+const FEM_DAMPING: Range = r(0.0, 0.5, "-");
 const LAYER_THICKNESS: Range = r(1e-3, 1e3, "m");
 const BENDING_STIFFNESS: Range = r(1.0, 1e12, "N m2");
 const MASS_PER_LENGTH: Range = r(0.1, 1e5, "kg/m");
@@ -267,7 +268,7 @@ const KEYS: &[(&str, Values)] = &[
     ("fem.layers[].youngs_modulus", Values::All(MODULUS)),
     ("fem.layers[].poisson_ratio", Values::All(POISSON)),
     ("fem.layers[].density", Values::All(DENSITY)),
-    ("fem.layers[].damping", Values::All(RATIO)),
+    ("fem.layers[].damping", Values::All(FEM_DAMPING)),
     (
         "fem.layers[].rayleigh_alpha",
         Values::All(r(0.0, 1e4, "1/s")),
@@ -278,7 +279,7 @@ const KEYS: &[(&str, Values)] = &[
     ("fem.regions[].youngs_modulus", Values::All(MODULUS)),
     ("fem.regions[].poisson_ratio", Values::All(POISSON)),
     ("fem.regions[].density", Values::All(DENSITY)),
-    ("fem.regions[].damping", Values::All(RATIO)),
+    ("fem.regions[].damping", Values::All(FEM_DAMPING)),
     (
         "fem.regions[].rayleigh_alpha",
         Values::All(r(0.0, 1e4, "1/s")),

@@ -39,7 +39,11 @@ fn in_item(item: &Item, span: &Range<usize>, path: &mut Vec<String>) -> bool {
     match item {
         Item::None => false,
         Item::Value(value) => in_value(value, span, path),
-        Item::Table(table) => in_table(table, span, path),
+        // A value written as a table of its own (`[study.site.layers.youngs_modulus]`): a
+        // type error starts at its header.
+        Item::Table(table) => {
+            in_table(table, span, path) || table.span().is_some_and(|t| t.start == span.start)
+        }
         Item::ArrayOfTables(tables) => tables.iter().enumerate().any(|(i, table)| {
             path.push(format!("[{}]", i + 1));
             let found = in_table(table, span, path);
@@ -98,6 +102,12 @@ mod tests {
             key_of(text, "\"tall\"").as_deref(),
             Some("track.ballast.height")
         );
-        assert_eq!(key_of(text, "[fem]"), None);
+        assert_eq!(key_of(text, "[fem]").as_deref(), Some("fem"));
+        let table = "[[study.site.layers]]\n[study.site.layers.youngs_modulus]\nmean = \"x\"\n";
+        let start = table.find("[study.site.layers.youngs_modulus]").unwrap();
+        assert_eq!(
+            key_at(table, &(start..table.len())).as_deref(),
+            Some("study.site.layers[1].youngs_modulus")
+        );
     }
 }
