@@ -22,6 +22,9 @@ pub const DEFAULT_MAX_MINUTES: f64 = 60.0;
 /// makes 6.98e9 updates in 214 s on two cores (16 M per second per core), rounded down.
 const ELEMENT_UPDATES_PER_CORE_SECOND: f64 = 15e6;
 
+/// The rail's element updates per second (one core: the rail steps on one thread).
+const RAIL_UPDATES_PER_SECOND: f64 = 1e8;
+
 /// Seconds of one core per unit of [`critvel_core::methods::semi_analytical::spec::DafWork`]
 /// (panels x sublayers of one k_eq evaluation per speed, which stands for the evaluations of
 /// the speed's ray table): `examples/ledsgard.toml` (30 speeds) measured 4.3 s on two cores.
@@ -112,12 +115,13 @@ fn cores() -> f64 {
 /// The 3D run: every speed, every run of its equivalent-linear iteration, elements x steps.
 fn fem(case: &Case) -> Result<Option<Estimate>> {
     let cases = fem_cases(case)?;
-    let (mut updates, mut most_bytes, mut passes_total) = (0.0, 0.0_f64, 0);
+    let (mut updates, mut rail, mut most_bytes, mut passes_total) = (0.0, 0.0, 0.0_f64, 0);
     // The largest passage, for the message.
     let mut largest: Option<Cost> = None;
     for fem in &cases {
         let (cost, passes) = fem.run.cost()?;
         updates += passes as f64 * cost.element_updates();
+        rail += passes as f64 * cost.rail_updates();
         most_bytes = most_bytes.max(cost.bytes);
         passes_total += passes;
         if largest.is_none_or(|l| cost.element_updates() > l.element_updates()) {
@@ -127,13 +131,15 @@ fn fem(case: &Case) -> Result<Option<Estimate>> {
     let Some(cost) = largest else {
         return Ok(None);
     };
-    let seconds = updates / (ELEMENT_UPDATES_PER_CORE_SECOND * cores());
+    let seconds =
+        updates / (ELEMENT_UPDATES_PER_CORE_SECOND * cores()) + rail / RAIL_UPDATES_PER_SECOND;
     Ok(Some(Estimate {
         seconds,
         bytes: most_bytes,
         detail: format!(
             "{passes_total} passage{} of up to {} elements ({} along, {} across, {} deep) x \
-             {} soil steps of {} s, {} element updates at {} M per second on each of {} cores",
+             {} soil steps of {} s, {} element updates at {} M per second on each of {} cores; \
+             the rail: {} elements x {} substeps per soil step",
             if passes_total == 1 { "" } else { "s" },
             cost.elements,
             cost.shape[0],
@@ -143,10 +149,12 @@ fn fem(case: &Case) -> Result<Option<Estimate>> {
             short(cost.time_step),
             short(updates),
             ELEMENT_UPDATES_PER_CORE_SECOND / 1e6,
-            cores()
+            cores(),
+            cost.rail_elements,
+            cost.substeps
         ),
         keys: "larger elements (fem.mesh.x_element, fem.mesh.y_element, \
-               fem.layers[].element_size), a smaller model (fem.mesh.length, fem.mesh.width, \
+               fem.layers[].element_size, fem.rail.element_length), a smaller model (fem.mesh.length, fem.mesh.width, \
                fem.layers[].thickness), a shorter fem.duration, a longer step (the stiffest, \
                lightest material sets it: youngs_modulus, density, poisson_ratio near 0.5) or \
                fewer fem.speeds / fem.equivalent_linear.max_iterations"

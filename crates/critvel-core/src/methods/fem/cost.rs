@@ -3,6 +3,7 @@
 //! steps of the passage, the element updates (elements x steps, the work of the time loop) and
 //! the memory. Callers refuse a run whose cost is beyond reason before anything is allocated.
 
+use super::beam::RailBeam;
 use super::kernel::ElementKernel;
 use super::stability::stable_step;
 use super::track_model::{soil_model, TrackModelSpec};
@@ -25,6 +26,10 @@ pub struct Cost {
     pub time_step: f64,
     /// Soil steps of the passage.
     pub steps: f64,
+    /// Rail elements and rail steps per soil step (the rail's step from its own bound with
+    /// the railpads and the wheels, their masses on the far side left out).
+    pub rail_elements: usize,
+    pub substeps: f64,
     /// Memory of the built model (bytes).
     pub bytes: f64,
 }
@@ -33,6 +38,11 @@ impl Cost {
     /// Element updates of the passage: elements x steps.
     pub fn element_updates(&self) -> f64 {
         self.elements as f64 * self.steps
+    }
+
+    /// Rail element updates of the passage: rail elements x substeps x steps.
+    pub fn rail_updates(&self) -> f64 {
+        self.rail_elements as f64 * self.substeps * self.steps
     }
 }
 
@@ -46,8 +56,32 @@ pub fn estimate(spec: &TrackModelSpec, duration: f64) -> Result<Cost, FemError> 
         // per element, the fields and masses it does not allocate are the rest.
         None => spec.safety * stable_step(&model, &ElementKernel::new(&model)),
     };
+    // The rail's step from a two-element probe of the same section (its bound does not
+    // depend on the number of elements).
+    let (r, p) = (&spec.rail, &spec.pads);
+    let mut probe = RailBeam::new(
+        2,
+        r.element_length,
+        r.bending_stiffness,
+        r.mass,
+        0.0,
+        0.0,
+        spec.safety,
+    )?;
+    probe.support_nodes(
+        p.stiffness + spec.wheel_stiffness,
+        p.damping,
+        (0.0, 0.0),
+        spec.safety,
+    );
+    let substeps = match spec.substeps {
+        Some(m) => m as f64,
+        None => (time_step / probe.time_steps().1).ceil().max(1.0),
+    };
     let grid = &model.grid;
     Ok(Cost {
+        rail_elements: (spec.mesh.length / r.element_length).floor() as usize,
+        substeps,
         elements: grid.element_count(),
         shape: grid.shape(),
         nodes: grid.node_count(),
