@@ -28,7 +28,7 @@ const RAIL_UPDATES_PER_SECOND: f64 = 1e8;
 /// Seconds of one core per unit of [`critvel_core::methods::semi_analytical::spec::DafWork`]
 /// (panels x sublayers of one k_eq evaluation per speed, which stands for the evaluations of
 /// the speed's ray table): `examples/ledsgard.toml` (30 speeds) measured 4.3 s on two cores.
-const DAF_CORE_SECONDS_PER_WORK: f64 = 2.2e-5;
+const DAF_CORE_SECONDS_PER_WORK: f64 = 3.3e-5;
 
 /// Seconds of one core per profile and frequency of the soil's dispersion curve, and per
 /// profile, frequency and track of the crossing (`examples/study-thesis.toml`: 1000 profiles

@@ -182,7 +182,7 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
             (critvel_cli::Subcommand::Fem, common, resume)
         }
     };
-    if !(args.max_minutes > 0.0) {
+    if args.max_minutes.is_nan() || args.max_minutes <= 0.0 {
         anyhow::bail!(
             "--max-minutes {}: must be a number of minutes > 0",
             args.max_minutes

@@ -282,14 +282,14 @@ fn ballast_damping_range_and_kind() {
             "ballast_alpha = 0.5",
             "ballast_alpha = 0.5\nballast_damping = 0.7",
         ),
-        &["track.ballast_damping = 0.7", "0 to 0.5"],
+        &["track.ballast_damping = 0.7", "0 to 0.49"],
     );
     expect_error(
         &profile3_case().replace(
             "ballast_alpha = 0.5",
             "ballast_alpha = 0.5\nballast_damping = -0.1",
         ),
-        &["track.ballast_damping = -0.1", "0 to 0.5"],
+        &["track.ballast_damping = -0.1", "0 to 0.49"],
     );
     expect_error(
         &with_track(&format!("{LAYERED_SLAB}ballast_damping = 0.05\n")),

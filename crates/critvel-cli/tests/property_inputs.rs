@@ -273,7 +273,7 @@ fn check_case(example: &str, seed: u64, dir: &Path, budget_minutes: f64) -> Opti
             if path.extension().is_some_and(|e| e == "csv" || e == "json") {
                 let body = std::fs::read_to_string(&path).unwrap();
                 let bad = body
-                    .split(|c: char| c == ',' || c == '\n' || c == ':' || c == '[' || c == ']')
+                    .split([',', '\n', ':', '[', ']'])
                     .map(str::trim)
                     // (A JSON null is an absent optional value: summary.json's NaN would be
                     // a null too, but the output layer refuses it before serde sees it.)

@@ -47,16 +47,25 @@ fn subcommand_of(case: &Case) -> PyResult<Subcommand> {
 /// replacing it as a whole, as `critvel COMMAND case --out out` does. Returns the run's
 /// `summary.json` as a dict. Warnings go to Python's `warnings`; `progress` as everywhere.
 /// Ctrl-C stops the run at its next progress point (a site, a profile, a speed, 16 time
-/// steps of `fem`) and leaves `out` as it was.
+/// steps of `fem`) and leaves `out` as it was. A run whose cost estimate exceeds
+/// `max_minutes` (default 60) is refused with a ValueError naming the keys that drive it,
+/// unless `force=True`, as `--max-minutes` and `--force` do.
 #[pyfunction]
-#[pyo3(signature = (case, out=None, *, command=None, progress=ProgressArg::default()))]
+#[pyo3(signature = (case, out=None, *, command=None, progress=ProgressArg::default(), max_minutes=critvel_cli::cost::DEFAULT_MAX_MINUTES, force=false))]
 pub fn run<'py>(
     py: Python<'py>,
     case: PathBuf,
     out: Option<PathBuf>,
     command: Option<&str>,
     progress: ProgressArg,
+    max_minutes: f64,
+    force: bool,
 ) -> PyResult<Bound<'py, PyAny>> {
+    if max_minutes.is_nan() || max_minutes <= 0.0 {
+        return Err(errors::input(format!(
+            "max_minutes = {max_minutes}: must be a number of minutes > 0"
+        )));
+    }
     let command = match command {
         Some(name) => Subcommand::from_name(name).ok_or_else(|| {
             let names: Vec<&str> = Subcommand::ALL.iter().map(|c| c.name()).collect();
@@ -76,7 +85,8 @@ pub fn run<'py>(
             let options = critvel_cli::Options {
                 out,
                 json: true,
-                ..Default::default()
+                resume: None,
+                budget: critvel_cli::cost::Budget { max_minutes, force },
             };
             critvel_cli::run(command, &case, &options)
         })

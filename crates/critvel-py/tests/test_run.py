@@ -40,6 +40,14 @@ def test_every_subcommand_is_found_from_the_case(examples, tmp_path):
     assert (tmp_path / "screen" / "screening.csv").is_file()
     study = critvel.run(examples / "study-site.toml", out=tmp_path / "study", progress=False)
     assert study["tool"]["command"] == "study"
+    # The cost budget of --max-minutes / --force.
+    with pytest.raises(ValueError, match="estimated at about"):
+        critvel.run(examples / "study-site.toml", out=tmp_path / "tiny", max_minutes=1e-6,
+                    progress=False)
+    assert not (tmp_path / "tiny").exists()
+    forced = critvel.run(examples / "study-site.toml", out=tmp_path / "forced",
+                         max_minutes=1e-6, force=True, progress=False)
+    assert forced["tool"]["command"] == "study"
     daf = critvel.run(examples / "winkler-beam.toml", out=tmp_path / "daf", progress=False)
     # daf and fem summaries name no tool: their own keys tell them.
     assert "wavenumber_grid" in daf and (tmp_path / "daf" / "peaks.csv").is_file()

@@ -254,4 +254,6 @@ def run(
     *,
     command: str | None = None,
     progress: Progress = True,
+    max_minutes: float = 60.0,
+    force: bool = False,
 ) -> dict[str, Any]: ...

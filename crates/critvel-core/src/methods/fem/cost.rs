@@ -48,7 +48,7 @@ impl Cost {
 
 /// The cost of a passage of `duration` (s) on the model of `spec`.
 pub fn estimate(spec: &TrackModelSpec, duration: f64) -> Result<Cost, FemError> {
-    let (model, _, _) = soil_model(spec)?;
+    let model = soil_model(spec)?.model;
     model.check()?;
     let time_step = match spec.time_step {
         Some(dt) => dt,

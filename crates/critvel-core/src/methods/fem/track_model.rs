@@ -150,11 +150,16 @@ fn layout(spec: &TrackModelSpec) -> Result<Layout, FemError> {
     })
 }
 
-/// The soil's model of `spec` (mesh, materials with the overrides applied, faces), with the
-/// pad positions and the embedded sleepers' elements of its layout.
-pub(super) fn soil_model(
-    spec: &TrackModelSpec,
-) -> Result<(Model, Vec<f64>, Vec<Vec<[usize; 3]>>), FemError> {
+/// The soil's model of a spec, with the pad positions and the embedded sleepers' elements of
+/// its layout.
+pub(super) struct SoilModel {
+    pub model: Model,
+    pub pad_x: Vec<f64>,
+    pub sleeper_elements: Vec<Vec<[usize; 3]>>,
+}
+
+/// The soil's model of `spec` (mesh, materials with the overrides applied, faces).
+pub(super) fn soil_model(spec: &TrackModelSpec) -> Result<SoilModel, FemError> {
     let Layout {
         pad_x,
         grid,
@@ -177,12 +182,20 @@ pub(super) fn soil_model(
             z_max: spec.base,
         },
     };
-    Ok((model, pad_x, sleeper_elements))
+    Ok(SoilModel {
+        model,
+        pad_x,
+        sleeper_elements,
+    })
 }
 
 /// Builds the model: mesh, materials, sleepers, rail, railpads and the time steps.
 pub fn build(spec: &TrackModelSpec) -> Result<TrackModel, FemError> {
-    let (model, pad_x, sleeper_elements) = soil_model(spec)?;
+    let SoilModel {
+        model,
+        pad_x,
+        sleeper_elements,
+    } = soil_model(spec)?;
     let (grid, element_material) = (model.grid.clone(), model.element_material.clone());
     let mut soil = Explicit::new(&model, spec.safety)?;
     if let Some(dt) = spec.time_step {
