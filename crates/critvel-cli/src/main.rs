@@ -29,9 +29,11 @@ use critvel_cli::Outcome;
 /// Critical velocity of high-speed railway lines: how fast a train may run over a given track and
 /// ground before the ground "breaks the sound barrier".
 ///
-/// Every subcommand reads a TOML case file in SI units (keys in docs/case-files.md) and writes
-/// its outputs (CSV, JSON, PNG/SVG) into --out, which it replaces as a whole once every file is
-/// written (a failed run leaves it as it was). Exit codes: 0 success, 1 invalid input or I/O
+/// Every subcommand reads a TOML case file in SI units (keys in docs/case-files.md, each
+/// numeric key within its range of docs/input-ranges.md), estimates the run's time and memory
+/// (refusing beyond --max-minutes or the free memory unless --force), and writes its outputs
+/// (CSV, JSON, PNG/SVG) into --out, which it replaces as a whole once every file is written (a
+/// failed run leaves it as it was). Exit codes: 0 success, 1 invalid input or I/O
 /// error, 2 bad command line, 3 no critical speed found (speed; outputs written), 4 numerical
 /// failure (a result that is not finite; nothing written), 130 fem interrupted by Ctrl-C or
 /// SIGTERM (the outputs so far written, marked partial; resume with --resume).

@@ -269,3 +269,35 @@ fn closed_passage_stores_the_work(kind: SleeperKind) {
         e.work
     );
 }
+
+/// The cost estimate made before the model is built has the built model's soil step, its
+/// element count and its rail substeps (the rail's bound without the far side of the pads,
+/// so at most the built model's).
+#[test]
+fn the_cost_estimate_has_the_built_models_step_and_size() {
+    use critvel_core::methods::fem::cost;
+    for kind in [SleeperKind::Embedded, SleeperKind::Flexible] {
+        let mut s = spec();
+        if let Some(sleepers) = &mut s.sleepers {
+            sleepers.kind = kind;
+        }
+        let estimate = cost::estimate(&s, 0.5).unwrap();
+        let model = track_model::build(&s).unwrap();
+        let dt = model.track.soil().time_step();
+        // The same bound from the same elements: equal but for the order of the pairs'
+        // floating-point minimum (1e-12 relative seen).
+        assert!(
+            (estimate.time_step / dt - 1.0).abs() < 1e-9,
+            "{kind:?}: {} vs {dt}",
+            estimate.time_step
+        );
+        assert_eq!(estimate.elements, model.elements);
+        assert!((estimate.steps - (0.5 / dt).ceil()).abs() <= 1.0);
+        let substeps = model.track.substeps() as f64;
+        assert!(
+            estimate.substeps <= substeps && estimate.substeps >= 0.5 * substeps,
+            "{kind:?}: {} estimated, {substeps} built",
+            estimate.substeps
+        );
+    }
+}

@@ -3,10 +3,9 @@
 //! steps of the passage, the element updates (elements x steps, the work of the time loop) and
 //! the memory. Callers refuse a run whose cost is beyond reason before anything is allocated.
 
-use super::beam::RailBeam;
 use super::kernel::ElementKernel;
 use super::stability::stable_step;
-use super::track_model::{soil_model, TrackModelSpec};
+use super::track_model::{rail_beam, soil_model, TrackModelSpec};
 use super::FemError;
 
 /// Memory of a built model per element (bytes): the thesis-sized Ledsgård model (236 973
@@ -59,15 +58,7 @@ pub fn estimate(spec: &TrackModelSpec, duration: f64) -> Result<Cost, FemError> 
     // The rail's step from a two-element probe of the same section (its bound does not
     // depend on the number of elements).
     let (r, p) = (&spec.rail, &spec.pads);
-    let mut probe = RailBeam::new(
-        2,
-        r.element_length,
-        r.bending_stiffness,
-        r.mass,
-        0.0,
-        0.0,
-        spec.safety,
-    )?;
+    let mut probe = rail_beam(spec, 2)?;
     probe.support_nodes(
         p.stiffness + spec.wheel_stiffness,
         p.damping,

@@ -380,6 +380,23 @@ fn pad_supports(
     Ok(supports)
 }
 
+/// The rail of `spec` as a free beam of `elements` elements (no bed, no pads yet).
+pub(super) fn rail_beam(
+    spec: &TrackModelSpec,
+    elements: usize,
+) -> Result<RailBeam, ParameterError> {
+    let r = &spec.rail;
+    RailBeam::new(
+        elements,
+        r.element_length,
+        r.bending_stiffness,
+        r.mass,
+        0.0,
+        0.0,
+        spec.safety,
+    )
+}
+
 /// The rail beam on its railpads and the number of rail substeps per soil step: the soil
 /// keeps its step; the rail takes the smallest number of equal substeps within its own
 /// stable step, unless the spec fixes the number.
@@ -393,15 +410,7 @@ fn rail_and_substeps(
     // The rail spans whole elements from x = 0, ending at most one element before the end
     // (where the loads have left through the lead-in).
     let rail_elements = (spec.mesh.length / r.element_length + 1e-9).floor() as usize;
-    let mut rail = RailBeam::new(
-        rail_elements,
-        r.element_length,
-        r.bending_stiffness,
-        r.mass,
-        0.0,
-        0.0,
-        spec.safety,
-    )?;
+    let mut rail = rail_beam(spec, rail_elements)?;
     // The railpads (and a wheel standing on a pad's node) stiffen the rail's nodes; the pads'
     // supports move with the rail's step as scalars (the sleeper, or the footprint's nodes
     // as one mass, `CoupledTrack`): the lightest of them bounds their side of the springs.
