@@ -85,22 +85,26 @@ pub fn check(command: Subcommand, case: &Case, budget: Budget) -> Result<()> {
     };
     if e.seconds > 60.0 * budget.max_minutes {
         bail!(
-            "this run is estimated at {} ({}), more than --max-minutes {}: {}; or give --force \
-             to run it anyway (docs/case-files.md#cost-limits)",
+            "this run is estimated at {}, more than --max-minutes {}\n  \
+             the estimate: {}\n  \
+             to make it smaller: {}\n  \
+             or give --force to run it anyway (docs/case-files.md#cost-limits)",
             duration(e.seconds),
-            e.detail,
             budget.max_minutes,
+            e.detail,
             e.keys
         );
     }
     if let Some(free) = available_memory() {
         if e.bytes > 0.9 * free {
             bail!(
-                "this run needs about {} of memory ({}), more than the {} this machine has \
-                 free: {}; or give --force to try it anyway (docs/case-files.md#cost-limits)",
+                "this run needs about {} of memory, more than the {} this machine has free\n  \
+                 the estimate: {}\n  \
+                 to make it smaller: {}\n  \
+                 or give --force to try it anyway (docs/case-files.md#cost-limits)",
                 bytes(e.bytes),
-                e.detail,
                 bytes(free),
+                e.detail,
                 e.keys
             );
         }
