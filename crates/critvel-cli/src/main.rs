@@ -29,14 +29,15 @@ use critvel_cli::Outcome;
 /// Critical velocity of high-speed railway lines: how fast a train may run over a given track and
 /// ground before the ground "breaks the sound barrier".
 ///
-/// Every subcommand reads a TOML case file in SI units (keys in docs/case-files.md, each
+/// Every subcommand but compare reads a TOML case file in SI units (keys in docs/case-files.md, each
 /// numeric key within its range of docs/input-ranges.md), estimates the run's time and memory
 /// (refusing beyond --max-minutes or the free memory unless --force), and writes its outputs
 /// (CSV, JSON, PNG/SVG) into --out, which it replaces as a whole once every file is written (a
 /// failed run leaves it as it was). Exit codes: 0 success, 1 invalid input or I/O
 /// error, 2 bad command line, 3 no critical speed found (speed; outputs written), 4 numerical
 /// failure (a result that is not finite; nothing written), 130 fem interrupted by Ctrl-C or
-/// SIGTERM (the outputs so far written, marked partial; resume with --resume).
+/// SIGTERM (the outputs so far written, marked partial; resume with --resume). compare reads
+/// the output folders of earlier fem or daf runs instead and writes their overlay and table.
 #[derive(Parser)]
 #[command(name = "critvel", version, about, long_about)]
 struct Cli {
@@ -136,6 +137,45 @@ enum Command {
     /// one) with the same case file to the result an uninterrupted run gives, bit for bit; a
     /// single speed without [fem.equivalent_linear] only.
     Fem(FemArgs),
+    /// Overlay and table of earlier fem or daf runs, read from their output folders.
+    ///
+    /// Reads the --out folders of earlier runs (it runs nothing), all of one kind, told by the
+    /// method of their summary.json: critvel fem at one speed, critvel fem over several speeds
+    /// ([fem] speeds) or critvel daf. The first folder is the reference. Single-speed fem
+    /// runs are compared at one receiver (--receiver; default the first folder's first
+    /// receiver on the rail), which every folder must have at the same kind of place: its
+    /// history from receivers.csv overlaid (mm, downward +, against time), its largest
+    /// settlement and uplift from that history. daf and fem speeds runs are compared by
+    /// peaks.csv: settlement (solid) and uplift (dashed) against speed overlaid, the largest of
+    /// each over all speeds and the speed where it occurs. Writes comparison.csv (run, folder,
+    /// max_downward_mm, max_upward_mm [with the speeds of each, m/s], and per value the change
+    /// against the first folder in mm and per cent: empty where the first is 0),
+    /// comparison.md (the same table in Markdown), comparison.png/svg and summary.json. The
+    /// runs are labelled by their case titles when all differ, else by their folder names.
+    /// Folders of different kinds, a missing folder, summary.json, receivers.csv or peaks.csv,
+    /// a receiver missing from a folder or at another kind of place, and a fem folder of an
+    /// interrupted run ("complete": false) are errors (exit code 1).
+    Compare(CompareArgs),
+}
+
+#[derive(Args)]
+struct CompareArgs {
+    /// The output folders of earlier critvel fem or daf runs, at least two, all of one kind;
+    /// the first is the reference of the changes.
+    #[arg(required = true, value_name = "FOLDER")]
+    folders: Vec<PathBuf>,
+    /// Output folder, replaced as a whole; refused if it is or holds one of the FOLDERs or
+    /// holds files that are not critvel outputs (a non-empty folder without summary.json).
+    #[arg(long, value_name = "DIR", default_value = critvel_cli::commands::compare::DEFAULT_OUT)]
+    out: PathBuf,
+    /// Single-speed fem runs: the receiver compared (a name of [[fem.receivers]], a
+    /// receivers.csv column without its _m) [default: the first folder's first receiver on
+    /// the rail].
+    #[arg(long, value_name = "NAME")]
+    receiver: Option<String>,
+    /// Print the summary JSON on stdout instead of the text report (nothing else on stdout).
+    #[arg(long)]
+    json: bool,
 }
 
 #[derive(Args)]
@@ -174,6 +214,15 @@ struct CommonArgs {
 
 fn run(cli: Cli) -> anyhow::Result<ExitCode> {
     let (command, args, resume) = match cli.command {
+        Command::Compare(args) => {
+            critvel_cli::commands::compare::run(&critvel_cli::commands::compare::Compare {
+                folders: args.folders,
+                out: args.out,
+                receiver: args.receiver,
+                json: args.json,
+            })?;
+            return Ok(ExitCode::SUCCESS);
+        }
         Command::Speed(args) => (critvel_cli::Subcommand::Speed, args, None),
         Command::Screen(args) => (critvel_cli::Subcommand::Screen, args, None),
         Command::Study(args) => (critvel_cli::Subcommand::Study, args, None),

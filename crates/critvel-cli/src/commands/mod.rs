@@ -1,5 +1,6 @@
 //! One module per subcommand.
 
+pub mod compare;
 pub mod daf;
 pub mod fem;
 pub mod screen;

@@ -64,6 +64,17 @@ fn backend_message(text: &str) -> String {
     }
 }
 
+/// The colours of a chart's curves, in order (one per receiver, one per compared run); a
+/// chart with more curves repeats them dashed.
+pub const COLORS: [RGBColor; 6] = [
+    RGBColor(0, 70, 160),
+    RGBColor(200, 90, 0),
+    RGBColor(0, 130, 60),
+    RGBColor(150, 0, 120),
+    RGBColor(90, 90, 90),
+    RGBColor(180, 20, 20),
+];
+
 /// One curve: points (x, y) with `None` gaps (drawn as breaks), a legend label and a style.
 pub struct Curve {
     pub label: String,

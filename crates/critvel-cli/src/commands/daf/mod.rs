@@ -26,6 +26,9 @@ use crate::output::out_dir::OutDir;
 use crate::output::{emit_summary, eprint_line};
 use crate::progress::Progress;
 
+/// The `method` of a `critvel daf` summary.json (what `critvel compare` tells its folders by).
+pub const METHOD: &str = "semi-analytical (thesis ch. 5)";
+
 /// The dispersion-method (ch. 4) critical speed and frequency of the same track and soil (for a
 /// beam on a Winkler bed, the closed form), for comparison: `Ok(None)` when the curves do not
 /// cross, `Err(reason)` when it does not apply.

@@ -204,7 +204,7 @@ pub(super) fn summary<'a>(
     DafSummary {
         title: &case.raw.title,
         case: case_path.display().to_string(),
-        method: "semi-analytical (thesis ch. 5)",
+        method: super::METHOD,
         speed_of_max_downward: down.speed,
         max_downward: down.max_downward,
         speed_of_max_upward: up.speed,

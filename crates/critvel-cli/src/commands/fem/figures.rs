@@ -7,20 +7,9 @@ use std::path::Path;
 use anyhow::Result;
 use critvel_core::methods::fem::passage::PassageResult;
 use critvel_core::methods::fem::receivers::Receiver;
-use plotters::style::RGBColor;
 
 use crate::case::fem::FemCase;
-use crate::output::plot::{Curve, LineChart};
-
-/// The curves' colours, in order.
-pub(super) const COLORS: [RGBColor; 6] = [
-    RGBColor(0, 70, 160),
-    RGBColor(200, 90, 0),
-    RGBColor(0, 130, 60),
-    RGBColor(150, 0, 120),
-    RGBColor(90, 90, 90),
-    RGBColor(180, 20, 20),
-];
+use crate::output::plot::{Curve, LineChart, COLORS};
 
 /// `rail_history.png/svg`: the rail and sleeper receivers (mm, downward +) against time, and
 /// the ground receivers in a second panel when there are any.

@@ -35,6 +35,16 @@ use crate::Outcome;
 use checkpoint::{Control, Saved};
 use snapshots::Snapshots;
 
+pub(crate) use summary::peaks;
+
+/// The `method` of a single-speed `critvel fem` summary.json (what `critvel compare` tells its
+/// folders by).
+pub const METHOD: &str = "3D finite elements, explicit (thesis ch. 6)";
+
+/// The `method` of the top summary.json of a `critvel fem` run with `[fem] speeds`.
+pub const SPEEDS_METHOD: &str =
+    "3D finite elements, explicit (thesis ch. 6): a DAF curve over several speeds";
+
 /// Everything a summary reports on.
 pub(super) struct Run<'a> {
     pub fem: &'a FemCase,

@@ -170,7 +170,7 @@ pub(super) fn run(
     let summary = CurveSummary {
         title: &case.raw.title,
         case: case_path.display().to_string(),
-        method: "3D finite elements, explicit (thesis ch. 6): a DAF curve over several speeds",
+        method: super::SPEEDS_METHOD,
         train: &first.train_label,
         quasi_static_max_downward: reference,
         quasi_static_iterations: line.iterations,

@@ -16,7 +16,7 @@ use super::{Run, RunStats, SoilReport};
 use crate::case::Case;
 
 /// The largest downward value and the largest rise of a history (m, >= 0).
-fn peaks(h: &[f64]) -> (f64, f64) {
+pub(crate) fn peaks(h: &[f64]) -> (f64, f64) {
     h.iter()
         .fold((0.0_f64, 0.0_f64), |(d, u), &v| (d.max(v), u.max(-v)))
 }
@@ -242,7 +242,7 @@ pub(super) fn summary<'a>(
     FemSummary {
         title: &case.raw.title,
         case: case_path.display().to_string(),
-        method: "3D finite elements, explicit (thesis ch. 6)",
+        method: super::METHOD,
         complete: partial.is_none(),
         partial,
         train: &fem.train_label,
