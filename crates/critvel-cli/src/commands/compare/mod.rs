@@ -106,7 +106,10 @@ pub fn run(args: &Compare) -> Result<()> {
             kind.describe()
         );
     }
-    let inputs: Vec<(&str, PathBuf)> = folders.iter().map(|f| ("folder", f.path.clone())).collect();
+    let inputs: Vec<(&str, PathBuf)> = folders
+        .iter()
+        .map(|f| ("compared folder", f.path.clone()))
+        .collect();
     let mut out = OutDir::prepare(&args.out, &inputs)?;
     let labels = labels(&folders);
     let (receiver, locations) = if kind.by_speed() {
