@@ -1,7 +1,9 @@
 //! The `critvel` command as a library: case files ([`case`]), the subcommands ([`commands`]),
 //! their outputs ([`output`]) and progress reporting ([`progress`]). The `critvel` binary parses
 //! its command line and calls [`run`]; the Python package calls the same [`run`] for
-//! `critvel.run(...)`, so a case file gives the same outputs from either.
+//! `critvel.run(...)`, so a case file gives the same outputs from either. `critvel compare`,
+//! which reads earlier runs' output folders instead of a case file, is
+//! [`commands::compare::run`] (not a [`Subcommand`], which are the commands of a case file).
 //!
 //! Exit codes are the binary's business; [`run`] returns an [`Outcome`] and typed errors in the
 //! `anyhow` chain ([`output::finite::NumericalFailure`], [`output::StdoutClosed`]).
