@@ -223,6 +223,14 @@ fn check_case(example: &str, seed: u64, dir: &Path, budget_minutes: f64) -> Opti
         .stderr(Stdio::piped())
         .spawn()
         .unwrap();
+    // Read stderr while the run goes on: a run that writes more than the pipe holds would
+    // otherwise wait on the pipe for ever.
+    let mut pipe = child.stderr.take().unwrap();
+    let reader = std::thread::spawn(move || {
+        let mut text = String::new();
+        let _ = std::io::Read::read_to_string(&mut pipe, &mut text);
+        text
+    });
     let status = loop {
         if let Some(status) = child.try_wait().unwrap() {
             break status;
@@ -230,12 +238,14 @@ fn check_case(example: &str, seed: u64, dir: &Path, budget_minutes: f64) -> Opti
         if start.elapsed() > bound {
             let _ = child.kill();
             let _ = child.wait();
-            return Some(format!("{what}: still running after {bound:?}"));
+            let err = reader.join().unwrap_or_default();
+            return Some(format!(
+                "{what}: still running after {bound:?}; stderr: {err}"
+            ));
         }
         std::thread::sleep(Duration::from_millis(20));
     };
-    let mut err = String::new();
-    std::io::Read::read_to_string(&mut child.stderr.take().unwrap(), &mut err).unwrap();
+    let err = reader.join().unwrap();
     let Some(code) = status.code() else {
         return Some(format!("{what}: killed by a signal: {err}"));
     };
