@@ -16,13 +16,12 @@ fn mutated(
     extra: &[&str],
 ) -> std::process::Output {
     let text = std::fs::read_to_string(repo_root().join("examples").join(example)).unwrap();
-    assert!(text.contains(from), "{example} has no {from:?}");
     let dir = scratch(&format!(
         "hostile-{}",
         common::fxhash(&format!("{example}{to}"))
     ));
     let case = dir.join("case.toml");
-    std::fs::write(&case, text.replacen(from, to, 1)).unwrap();
+    std::fs::write(&case, common::edit(&text, from, to)).unwrap();
     let out = dir.join("out");
     let mut args = vec![
         command,

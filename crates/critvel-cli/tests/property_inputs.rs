@@ -179,7 +179,13 @@ fn command_of(case: &toml::Value) -> &'static str {
 }
 
 /// One mutated case, run and checked; the failure message, if any.
-fn check_case(example: &str, seed: u64, dir: &Path, budget_minutes: f64) -> Option<String> {
+fn check_case(
+    example: &str,
+    seed: u64,
+    dir: &Path,
+    budget_minutes: f64,
+    ranges: &[(String, f64, f64)],
+) -> Option<String> {
     let mut random = Random(seed);
     let text = std::fs::read_to_string(repo_root().join("examples").join(example)).unwrap();
     let mut case: toml::Value = toml::from_str(&text).unwrap();
@@ -187,10 +193,10 @@ fn check_case(example: &str, seed: u64, dir: &Path, budget_minutes: f64) -> Opti
     numeric_leaves(&case, &mut Vec::new(), &mut leaves);
     let path = &leaves[random.below(leaves.len())];
     let key = pattern(path);
-    let range = ranges()
-        .into_iter()
+    let range = ranges
+        .iter()
         .find(|(k, _, _)| *k == key)
-        .map(|(_, a, b)| (a, b));
+        .map(|&(_, a, b)| (a, b));
     // An integer leaf (a count, a seed) takes integers inside its range.
     let mut node = &case;
     for step in path {
@@ -305,6 +311,7 @@ fn run_property_suite(examples: &[&str], cases: usize, time: Duration, budget: f
         dir.join("line-sites.csv"),
     )
     .unwrap();
+    let ranges = ranges();
     let start = Instant::now();
     let mut failures = Vec::new();
     let mut done = 0;
@@ -315,7 +322,7 @@ fn run_property_suite(examples: &[&str], cases: usize, time: Duration, budget: f
     while done < cases && start.elapsed() < time {
         let seed = base.wrapping_add(done as u64);
         let example = examples[Random(seed ^ 0xabcdef).below(examples.len())];
-        if let Some(failure) = check_case(example, seed, &dir, budget) {
+        if let Some(failure) = check_case(example, seed, &dir, budget, &ranges) {
             failures.push(failure);
         }
         done += 1;

@@ -489,7 +489,8 @@ fn check_value<'a>(
                 _ => unreachable!("matched a number"),
             };
             let (shown, pattern) = names(path);
-            let range = match entry(&pattern) {
+            let found = entry(&pattern);
+            let range = match found {
                 Some(Values::All(range)) => Some(range),
                 Some(Values::Columns(columns)) => match path.last() {
                     Some(Step::Index(i)) => columns.get(*i).copied(),
@@ -497,7 +498,7 @@ fn check_value<'a>(
                 },
                 Some(Values::Swept) | None => None,
             };
-            seen(&pattern, entry(&pattern).is_some());
+            seen(&pattern, found.is_some());
             if let Some(range) = range {
                 range.check(&shown, number)?;
             }
