@@ -274,3 +274,66 @@ fn a_daf_curve_on_a_very_soft_layer_is_refused_by_its_estimate() {
         ],
     );
 }
+
+/// The long property run's finding: an undamped soil layer above the half-space (Profile 3's
+/// top layer at `damping = 0`) ran for hours in the k2 quadrature of eq. 4.3, whose poles then
+/// lie on the real axis. It is refused at once, naming the layer; so is a curve whose damping
+/// can fall to 0. The undamped half-space stays allowed (its waves radiate).
+#[test]
+fn an_undamped_soil_layer_in_a_daf_curve_is_refused() {
+    let o = mutated(
+        "daf",
+        "profile3-daf-ballasted.toml",
+        "damping = 0.03 ",
+        "damping = 0.0 ",
+        &[],
+    );
+    assert_input_error(
+        &o,
+        &[
+            "soil.layers[1].damping = 0",
+            "at least 0.001",
+            "above the half-space",
+        ],
+    );
+    let o = mutated(
+        "daf",
+        "ledsgard-eql.toml",
+        "model = \"hyperbolic\"\nreference_strain = 4e-4\nmax_damping = 0.2",
+        "model = \"table\"\ng_ratio = [[1e-6, 1.0], [1e-3, 0.5]]\ndamping_ratio = [[1e-6, 0.0], [1e-3, 0.1]]",
+        &[],
+    );
+    assert_input_error(
+        &o,
+        &["soil.layers[1].modulus_curve = 0", "lowest damping ratio"],
+    );
+}
+
+/// The same Profile 3 curve with its half-space undamped runs, in about the time of the damped
+/// one: the half-space's waves radiate through the base of the thin-layer model.
+#[test]
+fn an_undamped_half_space_under_damped_layers_runs() {
+    let text = std::fs::read_to_string(repo_root().join("examples/profile3-daf-ballasted.toml"))
+        .unwrap()
+        .replace("speeds = [40.0, 42.0,", "speeds = [80.0] # ");
+    let half_space = text.rfind("damping = 0.03").unwrap();
+    let text = format!(
+        "{}damping = 0.0{}",
+        &text[..half_space],
+        &text[half_space + "damping = 0.03".len()..]
+    );
+    let dir = scratch("hostile-undamped-half-space");
+    let case = dir.join("case.toml");
+    std::fs::write(&case, text).unwrap();
+    let out = dir.join("out");
+    let o = critvel(&[
+        "daf",
+        case.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--max-minutes",
+        "1",
+    ]);
+    assert!(o.status.success(), "{}", common::stderr(&o));
+    assert!(out.join("peaks.csv").exists());
+}

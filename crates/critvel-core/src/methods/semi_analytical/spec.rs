@@ -168,6 +168,7 @@ impl DafSpec {
                 (Foundation::Winkler(*w), None)
             }
             Ground::Soil(p) => {
+                self.layers_damped(p)?;
                 let b = self.contact_half_width()?;
                 (soil(p, b, per_wavelength)?, Some(b))
             }
@@ -325,6 +326,32 @@ impl DafSpec {
                 "must be between 1 and 50",
             )
             .into());
+        }
+        Ok(())
+    }
+
+    /// Every soil layer above the half-space must be damped by at least
+    /// [`MIN_LAYER_DAMPING`], and so must every damping its equivalent-linear curve can give.
+    /// An undamped layer traps surface waves whose poles lie on the real wavenumber axis:
+    /// the k2 integral of eq. 4.3 then has no ordinary value, and its adaptive quadrature and
+    /// the ray table refine without end (a Profile 3 speed takes 0.4 s at 3 % damping in the
+    /// top layer, 5.8 s at 0.01 % and does not end at 0). The half-space may be undamped: its
+    /// waves radiate through the base of the thin-layer model.
+    fn layers_damped(&self, p: &Profile) -> Result<(), SemiAnalyticalError> {
+        for (i, (xi, lowest)) in layer_dampings(p, self.equivalent_linear.as_ref()).enumerate() {
+            if !(lowest >= MIN_LAYER_DAMPING) {
+                let (key, what) = if xi < MIN_LAYER_DAMPING {
+                    ("damping", "")
+                } else {
+                    ("modulus_curve", "its curve's lowest damping ratio; ")
+                };
+                return Err(ParameterError::new(
+                    &format!("soil.layers[{}].{key}", i + 1),
+                    lowest,
+                    format!("{what}the semi-analytical method needs a damping ratio of at least {MIN_LAYER_DAMPING} in every layer above the half-space (an undamped layer traps surface waves on the real wavenumber axis, where the integral of eq. 4.3 does not converge; soils have 0.01-0.05)"),
+                )
+                .into());
+            }
         }
         Ok(())
     }
@@ -498,11 +525,12 @@ impl DafRun {
             .equivalent_linear
             .as_ref()
             .map_or(1.0, |e| 20.0 * e.settings.max_iterations as f64);
+        let light = self.light_damping_factor();
         let mut work = DafWork::default();
         for c in &self.cases {
             if let Foundation::Soil(s) = &c.foundation {
                 let (panels, sublayers) = s.evaluation_work(k_max, c.speed * k_max);
-                let one = (panels * sublayers) as f64;
+                let one = light * (panels * sublayers) as f64;
                 work.total += runs * one;
                 if one > (work.panels * work.sublayers) as f64 {
                     (work.speed, work.panels, work.sublayers) = (c.speed, panels, sublayers);
@@ -510,6 +538,24 @@ impl DafRun {
             }
         }
         work
+    }
+
+    /// The growth of the work with light damping: the adaptive k2 quadrature (eq. 4.3)
+    /// resolves a ground pole of relative width about xi by halving panels, so its work grows
+    /// with ln(1 / xi) of the least damped layer above the half-space (its lowest curve damping
+    /// when iterated). Measured on Profile 3 with the top layer's xi from 0.03 down to 1e-4 (0.36,
+    /// 0.75, 1.81, 3.13, 4.67 and 5.77 s for one speed): 1 + 2.3 ln(0.03 / xi) below 0.03, an
+    /// upper bound at every point but the last (16 against 14 times).
+    fn light_damping_factor(&self) -> f64 {
+        const REFERENCE: f64 = 0.03;
+        let Some(p) = &self.profile else {
+            return 1.0;
+        };
+        let least = layer_dampings(p, self.equivalent_linear.as_ref())
+            .map(|(_, lowest)| lowest)
+            .fold(REFERENCE, f64::min)
+            .max(MIN_LAYER_DAMPING);
+        1.0 + 2.3 * (REFERENCE / least).ln()
     }
 
     /// The soil of speed `i` as the curve ran it: softened to its equivalent-linear moduli
@@ -558,6 +604,23 @@ fn input(key: impl Into<String>, rule: impl Into<String>) -> SemiAnalyticalError
 }
 
 /// The thin-layer ground of `profile` under a strip of half-width `b` (m).
+/// Per soil layer above the half-space, top first: its damping ratio and the lowest its
+/// equivalent-linear curve can give it (the same without a curve).
+fn layer_dampings<'a>(
+    p: &'a Profile,
+    eql: Option<&'a DafEquivalentLinear>,
+) -> impl Iterator<Item = (f64, f64)> + 'a {
+    p.layers().iter().enumerate().map(move |(i, l)| {
+        let xi = l.material.damping;
+        let curve = eql.and_then(|e| e.curves.get(i)).and_then(Option::as_ref);
+        (xi, curve.map_or(xi, |c| c.lowest_damping(xi)))
+    })
+}
+
+/// The least hysteretic damping ratio of a soil layer above the half-space in `critvel daf`
+/// (see [`DafSpec::validate`]).
+pub const MIN_LAYER_DAMPING: f64 = 1e-3;
+
 fn soil(profile: &Profile, b: f64, per_wavelength: f64) -> Result<Foundation, ParameterError> {
     let tls = ThinLayerSoil::new(profile, per_wavelength).map_err(|e| e.within("daf"))?;
     let s = SoilFoundation::new(tls, b).map_err(|e| e.within("daf"))?;

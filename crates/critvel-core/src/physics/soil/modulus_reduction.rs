@@ -335,6 +335,19 @@ impl ModulusCurve {
         }
     }
 
+    /// The least damping ratio the curve gives at any strain, for a layer whose own
+    /// small-strain damping is `small_strain_damping`: a table's smallest damping point (it
+    /// interpolates between them), the small-strain value of the models (their damping grows
+    /// with strain).
+    pub fn lowest_damping(&self, small_strain_damping: f64) -> f64 {
+        match &self.kind {
+            Kind::Table {
+                damping: Some(d), ..
+            } => d.iter().map(|p| p.1).fold(f64::INFINITY, f64::min),
+            _ => self.damping(0.0, small_strain_damping),
+        }
+    }
+
     /// The damping ratio xi (fraction, not percent) at the shear strain `gamma` (dimensionless,
     /// **not percent**), for a layer whose own small-strain damping is `small_strain_damping`.
     ///
