@@ -339,7 +339,7 @@ impl DafSpec {
     /// waves radiate through the base of the thin-layer model.
     fn layers_damped(&self, p: &Profile) -> Result<(), SemiAnalyticalError> {
         for (i, (xi, lowest)) in layer_dampings(p, self.equivalent_linear.as_ref()).enumerate() {
-            if !(lowest >= MIN_LAYER_DAMPING) {
+            if lowest < MIN_LAYER_DAMPING || lowest.is_nan() {
                 let (key, what) = if xi < MIN_LAYER_DAMPING {
                     ("damping", "")
                 } else {
