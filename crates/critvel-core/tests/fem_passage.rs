@@ -26,6 +26,7 @@ fn spec() -> TrackModelSpec {
             y_element: 0.25,
             y_element_max: 1.0,
             y_breaks: Vec::new(),
+            z_breaks: Vec::new(),
             stretch: 1.2,
             layers: vec![
                 LayerMesh {

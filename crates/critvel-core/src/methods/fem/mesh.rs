@@ -9,12 +9,15 @@
 //! - z (depth): layer by layer, top first; in each layer the elements start at the size of the
 //!   element above (or the layer's own `element_size` at the top), grow by `stretch` and never
 //!   exceed the layer's `element_size` (0.2 m track, 0.6 m soil in the thesis), with every layer
-//!   interface on a node.
+//!   interface and every `z_breaks` depth (the tops and feet of columns) on a node: a break
+//!   cuts its layer into two parts meshed alike.
 //!
 //! Materials: each element takes its layer's material, or that of the region (a box with its
 //! own material: sleepers, columns, slabs, transitions) that contains its centre. Regions may
 //! not overlap and must lie inside the mesh; along x their faces should fall on the uniform
-//! element edges (a sleeper of 0.2 m on 0.2 m elements), across they are nodes.
+//! element edges (a sleeper of 0.2 m on 0.2 m elements), across they are nodes. Columns
+//! ([`super::columns`]) are regions whose faces are nodes on all three axes: their layouts
+//! are checked to fall on the element edges along x, their depths are `z_breaks`.
 
 use super::grid::{Axis, Grid};
 use crate::error::{positive, ParameterError, Short};
@@ -57,6 +60,8 @@ pub struct MeshSpec {
     pub y_element_max: f64,
     /// Coordinates across that must be nodes (m), e.g. the rail.
     pub y_breaks: Vec<f64>,
+    /// Depths that must be nodes (m), e.g. the tops and feet of columns.
+    pub z_breaks: Vec<f64>,
     /// Geometric growth of the element size with depth and width (the thesis: 1.2).
     pub stretch: f64,
     pub layers: Vec<LayerMesh>,
@@ -247,18 +252,39 @@ fn depth(spec: &MeshSpec) -> Result<Axis, ParameterError> {
     let mut nodes = vec![0.0];
     let mut size: Option<f64> = None;
     let mut top = 0.0;
+    // The layers, each cut at the breaks inside it into parts meshed alike: (thickness,
+    // element size).
+    let mut parts = Vec::new();
     for (i, l) in spec.layers.iter().enumerate() {
         let loc = format!("layers[{}]", i + 1);
         positive("thickness", l.thickness).map_err(|e| e.within(&loc))?;
         positive("element_size", l.element_size).map_err(|e| e.within(&loc))?;
+        let bottom = top + l.thickness;
+        let mut cuts: Vec<f64> = spec
+            .z_breaks
+            .iter()
+            .copied()
+            .filter(|&z| z > top + 1e-9 && z < bottom - 1e-9)
+            .collect();
+        cuts.sort_by(f64::total_cmp);
+        cuts.dedup_by(|a, b| (*a - *b).abs() < 1e-9);
+        let mut from = top;
+        for z in cuts.into_iter().chain([bottom]) {
+            parts.push((z - from, l.element_size));
+            from = z;
+        }
+        top = bottom;
+    }
+    top = 0.0;
+    for (thickness, element_size) in parts {
         // Sizes growing from the one above, capped by the layer's.
         let mut sizes = Vec::new();
-        let mut h = size.map_or(l.element_size, |s| (s * spec.stretch).min(l.element_size));
+        let mut h = size.map_or(element_size, |s| (s * spec.stretch).min(element_size));
         let mut total = 0.0;
-        while total < l.thickness - 1e-9 {
+        while total < thickness - 1e-9 {
             sizes.push(h);
             total += h;
-            h = (h * spec.stretch).min(l.element_size);
+            h = (h * spec.stretch).min(element_size);
         }
         // Fit the layer exactly: drop an overshooting last element when the others, stretched
         // to fill the layer, stay within the layer's size; then scale.
@@ -268,22 +294,22 @@ fn depth(spec: &MeshSpec) -> Result<Axis, ParameterError> {
                 .iter()
                 .fold(0.0_f64, |a, &b| a.max(b));
             if rest > 0.0
-                && total - l.thickness > 0.5 * last
-                && largest * l.thickness / rest <= l.element_size * (1.0 + 1e-9)
+                && total - thickness > 0.5 * last
+                && largest * thickness / rest <= element_size * (1.0 + 1e-9)
             {
                 sizes.pop();
                 total = rest;
             }
         }
-        let scale = l.thickness / total;
+        let scale = thickness / total;
         let mut z = top;
         for s in &sizes {
             z += s * scale;
             nodes.push(z);
         }
         let n = nodes.len();
-        nodes[n - 1] = top + l.thickness;
-        top += l.thickness;
+        nodes[n - 1] = top + thickness;
+        top += thickness;
         size = sizes.last().map(|s| s * scale);
     }
     Axis::new(nodes)
@@ -335,6 +361,7 @@ mod tests {
             y_element_max: f64::INFINITY,
             y_element: 0.2,
             y_breaks: vec![0.75],
+            z_breaks: Vec::new(),
             stretch: 1.2,
             layers: vec![
                 LayerMesh {

@@ -4,7 +4,8 @@
 //! - the **model** a run works on: [`grid`] (structured grids of boxes with independently
 //!   graded axes), [`model`] (materials with Rayleigh damping, face conditions, void, the
 //!   model description the solver reads), [`mesh`] (the half-model mesh generator from layers
-//!   graded with depth and width, and box regions with their own material);
+//!   graded with depth and width, and box regions with their own material), [`columns`]
+//!   (ground-improvement column layouts as such regions, thesis §7.3.2);
 //! - the **solver**: [`hex8`] (the 8-node box element with incompatible modes and a projected
 //!   volumetric term: no shear locking in bending, no volumetric locking as nu -> 0.5),
 //!   `parity` (the box element's matrix in its parity basis: 8 blocks of 3 x 3), `kernel`
@@ -26,6 +27,7 @@
 
 pub mod beam;
 mod boundaries;
+pub mod columns;
 mod constraints;
 pub mod cost;
 pub mod coupled;

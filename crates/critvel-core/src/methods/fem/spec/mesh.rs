@@ -1,13 +1,16 @@
-//! The mesh of a 3D run from `[fem.mesh]`, `[[fem.layers]]` and `[[fem.regions]]`: each
-//! layer's and region's material checked against the resolution rule, the element along the
-//! track dividing the model's length, the grading between 1 and 3.
+//! The mesh of a 3D run from `[fem.mesh]`, `[[fem.layers]]`, `[[fem.regions]]` and
+//! `[[fem.columns]]`: each layer's, region's and column layout's material checked against the
+//! resolution rule, the column layouts placed as regions with every face on a node, the
+//! element along the track dividing the model's length, the grading between 1 and 3.
 
 use super::materials::resolves;
 use super::{finite, FemSpec};
 use crate::error::{positive, ParameterError};
+use crate::methods::fem::columns::{overlap, ColumnBounds};
 use crate::methods::fem::error::FemError;
 use crate::methods::fem::mesh::{LayerMesh, MeshSpec, Region};
 use crate::methods::fem::model::{FemMaterial, VOID};
+use crate::methods::fem::sleepers::SleeperKind;
 
 /// The mesh description and what it refers to.
 pub(super) struct MeshedLayers {
@@ -23,8 +26,9 @@ pub(super) struct MeshedLayers {
 pub(super) fn mesh_and_materials(
     spec: &FemSpec,
     frequencies: [f64; 2],
-    (max_frequency, per_wavelength): (f64, f64),
+    resolution: (f64, f64),
 ) -> Result<MeshedLayers, FemError> {
+    let (max_frequency, per_wavelength) = resolution;
     if spec.layers.is_empty() {
         return Err(FemError::input(
             "fem.layers",
@@ -96,6 +100,8 @@ pub(super) fn mesh_and_materials(
             material: index,
         });
     }
+    let (columns, z_breaks) = columns(spec, &mut materials, frequencies, resolution)?;
+    regions.extend(columns);
     let mesh = MeshSpec {
         length: positive("fem.mesh.length", m.length)?,
         x_element: positive("fem.mesh.x_element", m.x_element)?,
@@ -104,6 +110,7 @@ pub(super) fn mesh_and_materials(
         y_element: positive("fem.mesh.y_element", m.y_element)?,
         y_element_max: positive("fem.mesh.y_element_max", y_element_max)?,
         y_breaks: Vec::new(),
+        z_breaks,
         stretch: m.stretch.unwrap_or(1.2),
         layers,
         regions,
@@ -133,4 +140,97 @@ pub(super) fn mesh_and_materials(
         materials,
         layer_names,
     })
+}
+
+/// The regions of the column layouts (`[[fem.columns]]`), their materials appended to
+/// `materials`, and the depths of their heads and feet (nodes of the mesh). Each layout is
+/// placed by [`ColumnLayout::placed`](crate::methods::fem::columns::ColumnLayout::placed);
+/// its boxes must not overlap a `[[fem.regions]]` box or another layout's.
+fn columns(
+    spec: &FemSpec,
+    materials: &mut Vec<FemMaterial>,
+    frequencies: [f64; 2],
+    (max_frequency, per_wavelength): (f64, f64),
+) -> Result<(Vec<Region>, Vec<f64>), FemError> {
+    let m = &spec.mesh;
+    let fine_width = m.fine_width.unwrap_or(3.0).clamp(m.y_element, m.width);
+    let (track_half_width, sleeper_height) = match &spec.sleepers {
+        Some(s) => (
+            s.half_length,
+            match s.kind {
+                SleeperKind::Embedded => s.height.unwrap_or(0.0),
+                SleeperKind::Flexible => 0.0,
+            },
+        ),
+        None => (spec.rail.y.unwrap_or(0.75), 0.0),
+    };
+    let bounds = ColumnBounds {
+        length: m.length,
+        width: m.width,
+        depth: spec.layers.iter().map(|l| l.thickness).sum(),
+        x_element: m.x_element,
+        fine_width,
+        track_half_width,
+        sleeper_height,
+    };
+    let mut regions: Vec<(String, Region)> = Vec::new();
+    let mut z_breaks = Vec::new();
+    for (n, c) in spec.columns.iter().enumerate() {
+        let loc = format!("fem.columns[{}]", n + 1);
+        let name = c
+            .name
+            .clone()
+            .unwrap_or_else(|| format!("columns {}", n + 1));
+        let material = c
+            .material
+            .material(&loc, frequencies, spec.stiffness_damping)?;
+        let sizes = [
+            ("fem.mesh.x_element".to_string(), m.x_element),
+            ("fem.mesh.y_element".to_string(), m.y_element),
+        ];
+        resolves(&name, &material, &sizes, max_frequency, per_wavelength)?;
+        materials.push(material);
+        let index = (materials.len() - 1) as u16;
+        let boxes = c.layout.placed(&loc, &bounds)?;
+        for b in boxes {
+            let clash = spec
+                .regions
+                .iter()
+                .enumerate()
+                .find(|(_, r)| overlap((&b.min, &b.max), (&r.min, &r.max)))
+                .map(|(i, r)| {
+                    r.name
+                        .clone()
+                        .unwrap_or_else(|| format!("fem.regions[{}]", i + 1))
+                })
+                .or_else(|| {
+                    regions
+                        .iter()
+                        .find(|(_, r)| overlap((&b.min, &b.max), (&r.min, &r.max)))
+                        .map(|(owner, r)| format!("the {} ({owner})", r.name))
+                });
+            if let Some(other) = clash {
+                return Err(ParameterError::new(
+                    &format!("{loc}.{}", b.key),
+                    b.min[0],
+                    format!(
+                        "puts the {} (x = {:.3} to {:.3} m) over {other}: column layouts must not overlap each other or the regions",
+                        b.part, b.min[0], b.max[0]
+                    ),
+                )
+                .into());
+            }
+            z_breaks.extend([b.min[2], b.max[2]]);
+            regions.push((
+                loc.clone(),
+                Region {
+                    name: format!("{} of {name}", b.part),
+                    min: b.min,
+                    max: b.max,
+                    material: index,
+                },
+            ));
+        }
+    }
+    Ok((regions.into_iter().map(|(_, r)| r).collect(), z_breaks))
 }

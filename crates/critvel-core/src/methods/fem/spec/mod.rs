@@ -44,6 +44,7 @@ mod passage;
 mod soil;
 mod track;
 
+use super::columns::ColumnLayout;
 use super::equivalent_linear::FemEquivalentLinear;
 use super::error::FemError;
 use super::model::{Face, StiffnessDamping};
@@ -102,6 +103,8 @@ pub struct FemSpec {
     pub layers: Vec<FemLayer>,
     /// Box regions with their own material or void.
     pub regions: Vec<FemRegion>,
+    /// Ground-improvement column layouts (thesis §7.3.2), each made into box regions.
+    pub columns: Vec<FemColumns>,
     pub rail: RailKeys,
     pub railpads: RailpadKeys,
     /// The 2D track of the same site (`[track]` of `critvel daf`), whose rail and railpads
@@ -196,6 +199,18 @@ pub struct FemRegion {
     pub material: Option<MaterialSpec>,
 }
 
+/// One `[[fem.columns]]` entry: a layout of ground-improvement columns
+/// ([`ColumnLayout`]: ladder, grid or single, square columns of the round ones' area) and
+/// their material (the thesis' lime-cement columns: E 500 MPa, nu 0.49, rho 1900 kg/m3,
+/// §7.3.2).
+#[derive(Debug, Clone, PartialEq)]
+pub struct FemColumns {
+    /// For messages and reports (default `columns n`).
+    pub name: Option<String>,
+    pub layout: ColumnLayout,
+    pub material: MaterialSpec,
+}
+
 /// A validated 3D run: the model's description, the passage, the receivers and what to
 /// write.
 #[derive(Debug, Clone, PartialEq)]
@@ -275,6 +290,7 @@ impl FemSpec {
             mesh,
             layers,
             regions: Vec::new(),
+            columns: Vec::new(),
             rail,
             railpads,
             track: None,

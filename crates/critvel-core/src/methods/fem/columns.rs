@@ -1,0 +1,435 @@
+//! Ground-improvement columns (thesis §7.3.1-7.3.2): the lime-cement columns of Ledsgård in
+//! their ladder layout (fig. 7.10: two longitudinal walls of overlapping columns beside the
+//! track, transverse walls between them), a grid of separate columns, or a single column,
+//! turned into the box regions of the mesh ([`super::mesh::Region`]).
+//!
+//! A round column of diameter D becomes the square of equal area, side a = D sqrt(pi) / 2, on
+//! the structured mesh. The half model holds one longitudinal wall (the other is its mirror
+//! image in the symmetry plane y = 0) and the half of each transverse wall from y = 0 to the
+//! longitudinal wall's inner face.
+//!
+//! The overlap a layout intends, and the only one allowed: the columns of one longitudinal
+//! wall, `column_spacing` apart with `column_spacing` <= a, overlap (or touch) and form one
+//! strip a wide; the transverse walls end on the longitudinal wall's inner face. Every other
+//! pair of boxes (two deep columns, two transverse walls, two columns of a grid, two layouts,
+//! a layout and a `[[fem.regions]]` box or the sleepers) must not overlap.
+//!
+//! Every face of a column is a node of the mesh (docs/fem.md, "Ground-improvement columns"):
+//! along the track the faces must fall on the uniform element edges (multiples of
+//! `x_element`), across they must lie within `fine_width` (where every region face is a
+//! node), and in depth the mesh puts a node at every column's top and bottom.
+
+use crate::error::{positive, ParameterError, Short};
+
+/// The side (m) of the square of the same area as a round column of diameter `d` (m):
+/// pi d^2 / 4 = a^2.
+pub fn square_side(d: f64) -> f64 {
+    0.5 * d * std::f64::consts::PI.sqrt()
+}
+
+/// Where the columns of a layout stand (all lengths in m; x along the track from the model's
+/// start, y across from the track centre, depths below the columns' heads).
+#[derive(Debug, Clone, PartialEq)]
+pub enum ColumnPattern {
+    /// Fig. 7.10: a longitudinal wall of `count` overlapping columns whose centres are
+    /// `column_spacing` apart from x = `from`, its centre line at y = `wall_y`, `wall_depth`
+    /// deep, the first and every second column after it `deep_depth` deep; transverse walls
+    /// `transverse_depth` deep centred at x = `from` + n `transverse_spacing` (n = 0, 1, ...
+    /// up to the wall's last column), from the symmetry plane to the longitudinal wall.
+    Ladder {
+        wall_y: f64,
+        from: f64,
+        count: usize,
+        column_spacing: f64,
+        wall_depth: f64,
+        /// None: every column `wall_depth` deep.
+        deep_depth: Option<f64>,
+        transverse_spacing: f64,
+        transverse_depth: f64,
+    },
+    /// `count` x `y_count` separate columns `depth` deep, centres at x = `from` + i `spacing`
+    /// and y = `y_from` + j `y_spacing`.
+    Grid {
+        from: f64,
+        count: usize,
+        spacing: f64,
+        y_from: f64,
+        y_count: usize,
+        y_spacing: f64,
+        depth: f64,
+    },
+    /// One column centred at (x, y), `depth` deep.
+    Single { x: f64, y: f64, depth: f64 },
+}
+
+/// A layout of round columns of one diameter (m) with their heads at depth `top` (m below the
+/// top of the model).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ColumnLayout {
+    pub pattern: ColumnPattern,
+    pub diameter: f64,
+    pub top: f64,
+}
+
+/// One box of a layout: its corners (m) and the key whose value placed it along the track
+/// (for messages).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ColumnBox {
+    /// What the box is ("longitudinal wall", "deep column 3", ...).
+    pub part: String,
+    pub min: [f64; 3],
+    pub max: [f64; 3],
+    /// The key (without the layout's prefix) that set its position along the track.
+    pub key: &'static str,
+}
+
+/// What a layout must fit: the model and the track on it (m).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ColumnBounds {
+    /// The model's length, half width and depth.
+    pub length: f64,
+    pub width: f64,
+    pub depth: f64,
+    /// The uniform element along the track and the finely meshed width across.
+    pub x_element: f64,
+    pub fine_width: f64,
+    /// The track in plan (y from the centre): the sleepers' half length, or the rail's y
+    /// where there are no sleepers.
+    pub track_half_width: f64,
+    /// The depth of the sleepers' bottom (0 without embedded sleepers).
+    pub sleeper_height: f64,
+}
+
+/// A count of columns: at least 1.
+fn count(key: &str, n: usize) -> Result<usize, ParameterError> {
+    if n == 0 {
+        Err(ParameterError::new(key, 0.0, "must be at least 1"))
+    } else {
+        Ok(n)
+    }
+}
+
+/// A value that must be a finite number (a position, which may be 0).
+fn finite(key: &str, v: f64) -> Result<f64, ParameterError> {
+    if v.is_finite() {
+        Ok(v)
+    } else {
+        Err(ParameterError::new(key, v, "must be a finite number"))
+    }
+}
+
+impl ColumnLayout {
+    /// The boxes of the layout, each key checked (`loc` is the layout's key prefix, e.g.
+    /// `fem.columns[1]`): positive diameter, depths and spacings, whole counts, no overlap
+    /// beyond the one intended inside a longitudinal wall (module docs).
+    pub fn boxes(&self, loc: &str) -> Result<Vec<ColumnBox>, ParameterError> {
+        let key = |k: &str| format!("{loc}.{k}");
+        let d = positive(&key("diameter"), self.diameter)?;
+        let top = finite(&key("top"), self.top)?;
+        if top < 0.0 {
+            return Err(ParameterError::new(
+                &key("top"),
+                top,
+                "must be >= 0 (m below the top of the model)",
+            ));
+        }
+        let a = square_side(d);
+        let half = 0.5 * a;
+        let column = |part: String, x: f64, y: f64, depth: f64, key: &'static str| ColumnBox {
+            part,
+            min: [x - half, (y - half).max(0.0), top],
+            max: [x + half, y + half, top + depth],
+            key,
+        };
+        let mut boxes = Vec::new();
+        match self.pattern {
+            ColumnPattern::Ladder {
+                wall_y,
+                from,
+                count: n,
+                column_spacing,
+                wall_depth,
+                deep_depth,
+                transverse_spacing,
+                transverse_depth,
+            } => {
+                let wall_y = finite(&key("wall_y"), wall_y)?;
+                let from = finite(&key("from"), from)?;
+                let n = count(&key("count"), n)?;
+                let s = positive(&key("column_spacing"), column_spacing)?;
+                let wall_depth = positive(&key("wall_depth"), wall_depth)?;
+                let st = positive(&key("transverse_spacing"), transverse_spacing)?;
+                let transverse_depth = positive(&key("transverse_depth"), transverse_depth)?;
+                if s > a * (1.0 + 1e-9) {
+                    return Err(ParameterError::new(
+                        &key("column_spacing"),
+                        s,
+                        format!(
+                            "must be at most the columns' square side {} m (diameter {} m): the columns of a wall overlap or touch",
+                            Short(a),
+                            Short(d)
+                        ),
+                    ));
+                }
+                if wall_y - half <= 0.0 {
+                    return Err(ParameterError::new(
+                        &key("wall_y"),
+                        wall_y,
+                        format!(
+                            "must exceed half the columns' square side ({} m): the longitudinal wall stands beside the track, clear of the symmetry plane",
+                            Short(half)
+                        ),
+                    ));
+                }
+                if st < a * (1.0 - 1e-9) {
+                    return Err(ParameterError::new(
+                        &key("transverse_spacing"),
+                        st,
+                        format!(
+                            "must be at least the columns' square side {} m: transverse walls closer would overlap",
+                            Short(a)
+                        ),
+                    ));
+                }
+                let last = from + (n - 1) as f64 * s;
+                boxes.push(ColumnBox {
+                    part: "longitudinal wall".to_string(),
+                    min: [from - half, wall_y - half, top],
+                    max: [last + half, wall_y + half, top + wall_depth],
+                    key: "from",
+                });
+                if let Some(deep) = deep_depth {
+                    let deep = positive(&key("deep_depth"), deep)?;
+                    if deep < wall_depth {
+                        return Err(ParameterError::new(
+                            &key("deep_depth"),
+                            deep,
+                            format!("must be at least wall_depth = {} m", Short(wall_depth)),
+                        ));
+                    }
+                    if deep > wall_depth && n > 1 && 2.0 * s < a * (1.0 - 1e-9) {
+                        return Err(ParameterError::new(
+                            &key("column_spacing"),
+                            s,
+                            format!(
+                                "must be at least half the square side ({} m) with deep_depth: every second column goes deeper, and those would overlap below the wall",
+                                Short(half)
+                            ),
+                        ));
+                    }
+                    if deep > wall_depth {
+                        for i in (0..n).step_by(2) {
+                            let x = from + i as f64 * s;
+                            boxes.push(ColumnBox {
+                                part: format!("deep column {}", i + 1),
+                                min: [x - half, wall_y - half, top + wall_depth],
+                                max: [x + half, wall_y + half, top + deep],
+                                key: "column_spacing",
+                            });
+                        }
+                    }
+                }
+                let walls = ((last - from) / st + 1e-9).floor() as usize + 1;
+                for w in 0..walls {
+                    let x = from + w as f64 * st;
+                    boxes.push(ColumnBox {
+                        part: format!("transverse wall {}", w + 1),
+                        min: [x - half, 0.0, top],
+                        max: [x + half, wall_y - half, top + transverse_depth],
+                        key: "transverse_spacing",
+                    });
+                }
+            }
+            ColumnPattern::Grid {
+                from,
+                count: nx,
+                spacing,
+                y_from,
+                y_count,
+                y_spacing,
+                depth,
+            } => {
+                let from = finite(&key("from"), from)?;
+                let nx = count(&key("count"), nx)?;
+                let sx = positive(&key("spacing"), spacing)?;
+                let y_from = finite(&key("y_from"), y_from)?;
+                let ny = count(&key("y_count"), y_count)?;
+                let sy = positive(&key("y_spacing"), y_spacing)?;
+                let depth = positive(&key("depth"), depth)?;
+                for (k, s, n) in [("spacing", sx, nx), ("y_spacing", sy, ny)] {
+                    if n > 1 && s < a * (1.0 - 1e-9) {
+                        return Err(ParameterError::new(
+                            &key(k),
+                            s,
+                            format!(
+                                "must be at least the columns' square side {} m (diameter {} m): the columns of a grid do not overlap (a ladder makes walls of overlapping columns)",
+                                Short(a),
+                                Short(d)
+                            ),
+                        ));
+                    }
+                }
+                symmetry_plane(&key("y_from"), y_from, half)?;
+                for j in 0..ny {
+                    for i in 0..nx {
+                        let (x, y) = (from + i as f64 * sx, y_from + j as f64 * sy);
+                        let key = if i == 0 { "from" } else { "spacing" };
+                        boxes.push(column(
+                            format!("column ({}, {})", i + 1, j + 1),
+                            x,
+                            y,
+                            depth,
+                            key,
+                        ));
+                    }
+                }
+            }
+            ColumnPattern::Single { x, y, depth } => {
+                let x = finite(&key("x"), x)?;
+                let y = finite(&key("y"), y)?;
+                let depth = positive(&key("depth"), depth)?;
+                symmetry_plane(&key("y"), y, half)?;
+                boxes.push(column("column".to_string(), x, y, depth, "x"));
+            }
+        }
+        Ok(boxes)
+    }
+
+    /// The boxes of the layout (as [`Self::boxes`]) checked against the model and its track
+    /// (`bounds`): inside the model, every face a node (faces along the track on multiples of
+    /// the uniform `x_element`, faces across within `fine_width`), clear of the sleepers, and
+    /// a ladder's longitudinal wall beside the track (not under the sleepers or the rail).
+    pub fn placed(
+        &self,
+        loc: &str,
+        bounds: &ColumnBounds,
+    ) -> Result<Vec<ColumnBox>, ParameterError> {
+        let boxes = self.boxes(loc)?;
+        let key = |k: &str| format!("{loc}.{k}");
+        let a = square_side(self.diameter);
+        let h = bounds.x_element;
+        let whole = |v: f64| ((v / h).round() * h - v).abs() <= 1e-6 * h.max(1.0);
+        if !whole(a) {
+            let n = (a / h).round().max(1.0);
+            return Err(ParameterError::new(
+                &key("diameter"),
+                self.diameter,
+                format!(
+                    "gives square columns {} m wide (the area of the round ones), not a whole number of the {} m elements along the track (fem.mesh.x_element): every column face must be a node; diameter {} m gives {n} elements",
+                    Short(a),
+                    Short(h),
+                    Short(2.0 * n * h / std::f64::consts::PI.sqrt())
+                ),
+            ));
+        }
+        if let ColumnPattern::Ladder { wall_y, .. } = self.pattern {
+            let inner = wall_y - 0.5 * a;
+            if inner < bounds.track_half_width - 1e-9 {
+                return Err(ParameterError::new(
+                    &key("wall_y"),
+                    wall_y,
+                    format!(
+                        "puts the longitudinal wall's inner face at y = {} m, under the track (which reaches y = {} m: the sleepers' half length, or the rail): the longitudinal walls stand beside the track",
+                        Short(inner),
+                        Short(bounds.track_half_width)
+                    ),
+                ));
+            }
+        }
+        for b in &boxes {
+            let name = &b.part;
+            if b.min[0] < -1e-9 || b.max[0] > bounds.length + 1e-9 {
+                return Err(ParameterError::new(
+                    &key(b.key),
+                    b.min[0],
+                    format!(
+                        "puts the {name} at x = {} to {} m, outside the model's length (0 to {} m)",
+                        Short(b.min[0]),
+                        Short(b.max[0]),
+                        Short(bounds.length)
+                    ),
+                ));
+            }
+            for x in [b.min[0], b.max[0]] {
+                if !whole(x) {
+                    return Err(ParameterError::new(
+                        &key(b.key),
+                        x,
+                        format!(
+                            "puts a face of the {name} at x = {} m, off the {} m element edges along the track (fem.mesh.x_element): every column face must be a node",
+                            Short(x),
+                            Short(h)
+                        ),
+                    ));
+                }
+            }
+            if b.max[1] > bounds.fine_width + 1e-9 {
+                return Err(ParameterError::new(
+                    &key("diameter"),
+                    self.diameter,
+                    format!(
+                        "puts the {name} out to y = {} m, beyond fem.mesh.fine_width = {} m (where the faces across are nodes): widen fine_width or move the columns",
+                        Short(b.max[1]),
+                        Short(bounds.fine_width)
+                    ),
+                ));
+            }
+            if b.max[2] > bounds.depth + 1e-9 {
+                return Err(ParameterError::new(
+                    &key("top"),
+                    self.top,
+                    format!(
+                        "with the depths given puts the {name}'s foot at {} m, below the model's base ({} m)",
+                        Short(b.max[2]),
+                        Short(bounds.depth)
+                    ),
+                ));
+            }
+            if b.min[2] < bounds.sleeper_height - 1e-9 && b.min[1] < bounds.track_half_width {
+                return Err(ParameterError::new(
+                    &key("top"),
+                    self.top,
+                    format!(
+                        "puts the {name}'s head among the sleepers (they reach {} m deep and y = {} m across): the columns start below them",
+                        Short(bounds.sleeper_height),
+                        Short(bounds.track_half_width)
+                    ),
+                ));
+            }
+        }
+        Ok(boxes)
+    }
+}
+
+/// A column centred at y within `half` of the symmetry plane y = 0 would overlap its mirror
+/// image: it must stand on the plane (y = 0, half of it modelled) or clear of it.
+fn symmetry_plane(key: &str, y: f64, half: f64) -> Result<(), ParameterError> {
+    if y < 0.0 || (y > 0.0 && y < half * (1.0 - 1e-9)) {
+        return Err(ParameterError::new(
+            key,
+            y,
+            format!(
+                "must be 0 (a column on the symmetry plane, half of it in the half model) or at least half the square side, {} m: the column would overlap its mirror image",
+                Short(half)
+            ),
+        ));
+    }
+    Ok(())
+}
+
+/// Whether two boxes share volume (touching faces do not).
+pub fn overlap(a: (&[f64; 3], &[f64; 3]), b: (&[f64; 3], &[f64; 3])) -> bool {
+    (0..3).all(|i| a.0[i] < b.1[i] - 1e-9 && b.0[i] < a.1[i] - 1e-9)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_square_has_the_area_of_the_round_column() {
+        let d = 0.6;
+        let a = square_side(d);
+        assert!((a * a - std::f64::consts::PI * d * d / 4.0).abs() < 1e-15);
+    }
+}
