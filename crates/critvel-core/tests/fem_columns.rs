@@ -442,10 +442,16 @@ fn bad_layouts_are_refused_naming_the_key() {
             );
         }
     }
-    // Outside the model: beyond its end, below its base.
+    // Outside the model: before its start, beyond its end (the wall's five columns from
+    // x = 1.8 m end at 3.9 m: the count is too large there), below its base.
+    assert_eq!(
+        ladder_key(&set("from", 0.0)),
+        Err("fem.columns[1].from".into()),
+        "the wall starts at x = -0.3 m"
+    );
     assert_eq!(
         ladder_key(&set("from", 1.8)),
-        Err("fem.columns[1].from".into()),
+        Err("fem.columns[1].count".into()),
         "the wall reaches x = 3.9 m of a 3.6 m model"
     );
     assert_eq!(
@@ -505,7 +511,7 @@ fn layouts_overlapping_each_other_or_the_sleepers_are_refused() {
     ];
     let e = spec.validate(&one_axle()).unwrap_err().to_string();
     assert!(
-        e.starts_with("fem.columns[2].x = 1.2: puts the column") && e.contains("ladder"),
+        e.starts_with("fem.columns[2].x = 1.5: puts the column") && e.contains("ladder"),
         "{e}"
     );
     // A column whose head is among embedded sleepers (0.3 m high, 1.25 m long).

@@ -16,8 +16,9 @@
 //!
 //! Every face of a column is a node of the mesh (docs/fem.md, "Ground-improvement columns"):
 //! along the track the faces must fall on the uniform element edges (multiples of
-//! `x_element`), across they must lie within `fine_width` (where every region face is a
-//! node), and in depth the mesh puts a node at every column's top and bottom.
+//! `x_element`, within [`SNAP`], onto which they are put), across they must lie within
+//! `fine_width` (where every region face is a node), and in depth the mesh puts a node at
+//! every column's top and bottom.
 
 use crate::error::{positive, ParameterError, Short};
 
@@ -71,17 +72,24 @@ pub struct ColumnLayout {
     pub top: f64,
 }
 
-/// One box of a layout: its corners (m) and the key whose value placed it along the track
-/// (for messages).
+/// One box of a layout: its corners (m) and the keys whose values placed its faces along
+/// the track (for messages).
 #[derive(Debug, Clone, PartialEq)]
 pub struct ColumnBox {
     /// What the box is ("longitudinal wall", "deep column 3", ...).
     pub part: String,
     pub min: [f64; 3],
     pub max: [f64; 3],
-    /// The key (without the layout's prefix) that set its position along the track.
-    pub key: &'static str,
+    /// The key (without the layout's prefix) and its value that set the box's lower and its
+    /// upper face along the track.
+    pub along: [(&'static str, f64); 2],
 }
+
+/// How far (m) a column's square side, and then each face along the track, may lie from a
+/// whole number of elements and be put on it: 1 mm, so that a diameter written to three
+/// decimals (0.677 m for a 0.6 m square) places its columns, the area changing by at most
+/// 2 mm / a (0.3 % for a 0.6 m square).
+pub const SNAP: f64 = 1e-3;
 
 /// What a layout must fit: the model and the track on it (m).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -123,8 +131,14 @@ impl ColumnLayout {
     /// `fem.columns[1]`): positive diameter, depths and spacings, whole counts, no overlap
     /// beyond the one intended inside a longitudinal wall (module docs).
     pub fn boxes(&self, loc: &str) -> Result<Vec<ColumnBox>, ParameterError> {
+        let d = positive(&format!("{loc}.diameter"), self.diameter)?;
+        self.boxes_of_side(loc, square_side(d))
+    }
+
+    /// [`Self::boxes`] with square columns of side `a` (m).
+    fn boxes_of_side(&self, loc: &str, a: f64) -> Result<Vec<ColumnBox>, ParameterError> {
         let key = |k: &str| format!("{loc}.{k}");
-        let d = positive(&key("diameter"), self.diameter)?;
+        let d = self.diameter;
         let top = finite(&key("top"), self.top)?;
         if top < 0.0 {
             return Err(ParameterError::new(
@@ -133,13 +147,12 @@ impl ColumnLayout {
                 "must be >= 0 (m below the top of the model)",
             ));
         }
-        let a = square_side(d);
         let half = 0.5 * a;
-        let column = |part: String, x: f64, y: f64, depth: f64, key: &'static str| ColumnBox {
+        let column = |part: String, (x, y): (f64, f64), depth: f64, along| ColumnBox {
             part,
             min: [x - half, (y - half).max(0.0), top],
             max: [x + half, y + half, top + depth],
-            key,
+            along,
         };
         let mut boxes = Vec::new();
         match self.pattern {
@@ -196,7 +209,7 @@ impl ColumnLayout {
                     part: "longitudinal wall".to_string(),
                     min: [from - half, wall_y - half, top],
                     max: [last + half, wall_y + half, top + wall_depth],
-                    key: "from",
+                    along: [("from", from), ("count", n as f64)],
                 });
                 if let Some(deep) = deep_depth {
                     let deep = positive(&key("deep_depth"), deep)?;
@@ -224,7 +237,7 @@ impl ColumnLayout {
                                 part: format!("deep column {}", i + 1),
                                 min: [x - half, wall_y - half, top + wall_depth],
                                 max: [x + half, wall_y + half, top + deep],
-                                key: "column_spacing",
+                                along: [("column_spacing", s); 2],
                             });
                         }
                     }
@@ -236,7 +249,7 @@ impl ColumnLayout {
                         part: format!("transverse wall {}", w + 1),
                         min: [x - half, 0.0, top],
                         max: [x + half, wall_y - half, top + transverse_depth],
-                        key: "transverse_spacing",
+                        along: [("transverse_spacing", st); 2],
                     });
                 }
             }
@@ -273,13 +286,21 @@ impl ColumnLayout {
                 for j in 0..ny {
                     for i in 0..nx {
                         let (x, y) = (from + i as f64 * sx, y_from + j as f64 * sy);
-                        let key = if i == 0 { "from" } else { "spacing" };
+                        let lower = if i == 0 {
+                            ("from", from)
+                        } else {
+                            ("spacing", sx)
+                        };
+                        let upper = if i + 1 == nx && nx > 1 {
+                            ("count", nx as f64)
+                        } else {
+                            lower
+                        };
                         boxes.push(column(
                             format!("column ({}, {})", i + 1, j + 1),
-                            x,
-                            y,
+                            (x, y),
                             depth,
-                            key,
+                            [lower, upper],
                         ));
                     }
                 }
@@ -289,87 +310,101 @@ impl ColumnLayout {
                 let y = finite(&key("y"), y)?;
                 let depth = positive(&key("depth"), depth)?;
                 symmetry_plane(&key("y"), y, half)?;
-                boxes.push(column("column".to_string(), x, y, depth, "x"));
+                boxes.push(column("column".to_string(), (x, y), depth, [("x", x); 2]));
             }
         }
         Ok(boxes)
     }
 
     /// The boxes of the layout (as [`Self::boxes`]) checked against the model and its track
-    /// (`bounds`): inside the model, every face a node (faces along the track on multiples of
-    /// the uniform `x_element`, faces across within `fine_width`), clear of the sleepers, and
+    /// (`bounds`): inside the model, every face a node (faces along the track within [`SNAP`]
+    /// of a multiple of the uniform `x_element`, and put on it; faces across within
+    /// `fine_width`), clear of the sleepers, and
     /// a ladder's longitudinal wall beside the track (not under the sleepers or the rail).
     pub fn placed(
         &self,
         loc: &str,
         bounds: &ColumnBounds,
     ) -> Result<Vec<ColumnBox>, ParameterError> {
-        let boxes = self.boxes(loc)?;
         let key = |k: &str| format!("{loc}.{k}");
-        let a = square_side(self.diameter);
+        let d = positive(&key("diameter"), self.diameter)?;
         let h = bounds.x_element;
-        let whole = |v: f64| ((v / h).round() * h - v).abs() <= 1e-6 * h.max(1.0);
-        if !whole(a) {
+        // The element edge within SNAP of v, if any.
+        let edge = |v: f64| {
+            let e = (v / h).round() * h;
+            ((e - v).abs() <= SNAP).then_some(e)
+        };
+        let a = square_side(d);
+        let Some(side) = edge(a).filter(|&e| e > 0.0) else {
             let n = (a / h).round().max(1.0);
             return Err(ParameterError::new(
                 &key("diameter"),
                 self.diameter,
                 format!(
-                    "gives square columns {} m wide (the area of the round ones), not a whole number of the {} m elements along the track (fem.mesh.x_element): every column face must be a node; diameter {} m gives {n} elements",
-                    Short(a),
+                    "gives square columns {a:.4} m wide (the area of the round ones), not a whole number of the {} m elements along the track (fem.mesh.x_element): every column face must be a node; diameter {:.4} m gives {n} elements",
                     Short(h),
-                    Short(2.0 * n * h / std::f64::consts::PI.sqrt())
+                    2.0 * n * h / std::f64::consts::PI.sqrt()
                 ),
             ));
-        }
+        };
+        // The side put on the whole elements, so that the faces across fall on the other
+        // regions' faces and breaks they meet (no sliver elements).
+        let mut boxes = self.boxes_of_side(loc, side)?;
         if let ColumnPattern::Ladder { wall_y, .. } = self.pattern {
-            let inner = wall_y - 0.5 * a;
+            let inner = wall_y - 0.5 * side;
             if inner < bounds.track_half_width - 1e-9 {
                 return Err(ParameterError::new(
                     &key("wall_y"),
                     wall_y,
                     format!(
-                        "puts the longitudinal wall's inner face at y = {} m, under the track (which reaches y = {} m: the sleepers' half length, or the rail): the longitudinal walls stand beside the track",
-                        Short(inner),
+                        "puts the longitudinal wall's inner face at y = {inner:.3} m, under the track (which reaches y = {} m: the sleepers' half length, or the rail): the longitudinal walls stand beside the track",
                         Short(bounds.track_half_width)
                     ),
                 ));
             }
         }
-        for b in &boxes {
-            let name = &b.part;
-            if b.min[0] < -1e-9 || b.max[0] > bounds.length + 1e-9 {
+        for b in &mut boxes {
+            let name = b.part.clone();
+            for (face, x) in [&mut b.min[0], &mut b.max[0]].into_iter().enumerate() {
+                let (k, v) = b.along[face];
+                let Some(e) = edge(*x) else {
+                    return Err(ParameterError::new(
+                        &key(k),
+                        v,
+                        format!(
+                            "puts a face of the {name} at x = {x:.4} m, off the {} m element edges along the track (fem.mesh.x_element): every column face must be a node",
+                            Short(h)
+                        ),
+                    ));
+                };
+                *x = e;
+            }
+            let outside = [b.min[0] < -1e-9, b.max[0] > bounds.length + 1e-9];
+            if let Some(face) = outside.iter().position(|&o| o) {
+                let (k, v) = b.along[face];
                 return Err(ParameterError::new(
-                    &key(b.key),
-                    b.min[0],
+                    &key(k),
+                    v,
                     format!(
-                        "puts the {name} at x = {} to {} m, outside the model's length (0 to {} m)",
-                        Short(b.min[0]),
-                        Short(b.max[0]),
+                        "puts the {name} at x = {:.3} to {:.3} m, outside the model's length (0 to {} m)",
+                        b.min[0],
+                        b.max[0],
                         Short(bounds.length)
                     ),
                 ));
             }
-            for x in [b.min[0], b.max[0]] {
-                if !whole(x) {
-                    return Err(ParameterError::new(
-                        &key(b.key),
-                        x,
-                        format!(
-                            "puts a face of the {name} at x = {} m, off the {} m element edges along the track (fem.mesh.x_element): every column face must be a node",
-                            Short(x),
-                            Short(h)
-                        ),
-                    ));
-                }
-            }
             if b.max[1] > bounds.fine_width + 1e-9 {
+                let (k, v) = match self.pattern {
+                    ColumnPattern::Ladder { wall_y, .. } => ("wall_y", wall_y),
+                    ColumnPattern::Grid { y_from, .. } => ("y_from", y_from),
+                    ColumnPattern::Single { y, .. } => ("y", y),
+                };
                 return Err(ParameterError::new(
-                    &key("diameter"),
-                    self.diameter,
+                    &key(k),
+                    v,
                     format!(
-                        "puts the {name} out to y = {} m, beyond fem.mesh.fine_width = {} m (where the faces across are nodes): widen fine_width or move the columns",
-                        Short(b.max[1]),
+                        "puts the {name} out to y = {:.3} m, beyond fem.mesh.fine_width = {} m (where the faces across are nodes): widen fine_width or move the columns",
+                        b.max[1],
                         Short(bounds.fine_width)
                     ),
                 ));
@@ -379,8 +414,8 @@ impl ColumnLayout {
                     &key("top"),
                     self.top,
                     format!(
-                        "with the depths given puts the {name}'s foot at {} m, below the model's base ({} m)",
-                        Short(b.max[2]),
+                        "with the depths given puts the {name}'s foot at {:.3} m, below the model's base ({} m)",
+                        b.max[2],
                         Short(bounds.depth)
                     ),
                 ));

@@ -210,9 +210,10 @@ fn columns(
                         .map(|(owner, r)| format!("the {} ({owner})", r.name))
                 });
             if let Some(other) = clash {
+                let (key, value) = b.along[0];
                 return Err(ParameterError::new(
-                    &format!("{loc}.{}", b.key),
-                    b.min[0],
+                    &format!("{loc}.{key}"),
+                    value,
                     format!(
                         "puts the {} (x = {:.3} to {:.3} m) over {other}: column layouts must not overlap each other or the regions",
                         b.part, b.min[0], b.max[0]
