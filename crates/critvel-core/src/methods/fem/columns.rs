@@ -94,9 +94,8 @@ pub const SNAP: f64 = 1e-3;
 /// What a layout must fit: the model and the track on it (m).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ColumnBounds {
-    /// The model's length, half width and depth.
+    /// The model's length and depth.
     pub length: f64,
-    pub width: f64,
     pub depth: f64,
     /// The uniform element along the track and the finely meshed width across.
     pub x_element: f64,

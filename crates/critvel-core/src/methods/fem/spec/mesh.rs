@@ -100,9 +100,7 @@ pub(super) fn mesh_and_materials(
             material: index,
         });
     }
-    let (columns, z_breaks) = columns(spec, &mut materials, frequencies, resolution)?;
-    regions.extend(columns);
-    let mesh = MeshSpec {
+    let mut mesh = MeshSpec {
         length: positive("fem.mesh.length", m.length)?,
         x_element: positive("fem.mesh.x_element", m.x_element)?,
         width: positive("fem.mesh.width", m.width)?,
@@ -110,7 +108,7 @@ pub(super) fn mesh_and_materials(
         y_element: positive("fem.mesh.y_element", m.y_element)?,
         y_element_max: positive("fem.mesh.y_element_max", y_element_max)?,
         y_breaks: Vec::new(),
-        z_breaks,
+        z_breaks: Vec::new(),
         stretch: m.stretch.unwrap_or(1.2),
         layers,
         regions,
@@ -135,6 +133,9 @@ pub(super) fn mesh_and_materials(
         )
         .into());
     }
+    let (columns, z_breaks) = columns(spec, &mesh, &mut materials, frequencies, resolution)?;
+    mesh.regions.extend(columns);
+    mesh.z_breaks = z_breaks;
     Ok(MeshedLayers {
         mesh,
         materials,
@@ -145,15 +146,18 @@ pub(super) fn mesh_and_materials(
 /// The regions of the column layouts (`[[fem.columns]]`), their materials appended to
 /// `materials`, and the depths of their heads and feet (nodes of the mesh). Each layout is
 /// placed by [`ColumnLayout::placed`](crate::methods::fem::columns::ColumnLayout::placed);
-/// its boxes must not overlap a `[[fem.regions]]` box or another layout's.
+/// its boxes must not overlap a `[[fem.regions]]` box or another layout's. `mesh` is the
+/// checked mesh without them.
 fn columns(
     spec: &FemSpec,
+    mesh: &MeshSpec,
     materials: &mut Vec<FemMaterial>,
     frequencies: [f64; 2],
     (max_frequency, per_wavelength): (f64, f64),
 ) -> Result<(Vec<Region>, Vec<f64>), FemError> {
-    let m = &spec.mesh;
-    let fine_width = m.fine_width.unwrap_or(3.0).clamp(m.y_element, m.width);
+    let m = mesh;
+    // The width within which region faces across are nodes (as `mesh::build` takes it).
+    let fine_width = m.fine_width.min(m.width).max(m.y_element);
     let (track_half_width, sleeper_height) = match &spec.sleepers {
         Some(s) => (
             s.half_length,
@@ -166,8 +170,7 @@ fn columns(
     };
     let bounds = ColumnBounds {
         length: m.length,
-        width: m.width,
-        depth: spec.layers.iter().map(|l| l.thickness).sum(),
+        depth: m.layers.iter().map(|l| l.thickness).sum(),
         x_element: m.x_element,
         fine_width,
         track_half_width,
