@@ -249,9 +249,9 @@ fn every_column_face_is_a_node_of_the_ledsgard_mesh() {
     );
     let axes = [grid.x.nodes(), grid.y.nodes(), grid.z.nodes()];
     for b in &boxes {
-        for a in 0..3 {
+        for (a, nodes) in axes.iter().enumerate() {
             for v in [b.min[a], b.max[a]] {
-                assert!(is_node(axes[a], v), "{}: face at {v} m on axis {a}", b.part);
+                assert!(is_node(nodes, v), "{}: face at {v} m on axis {a}", b.part);
             }
         }
     }
