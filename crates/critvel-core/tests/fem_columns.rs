@@ -459,6 +459,15 @@ fn bad_layouts_are_refused_naming_the_key() {
         Err("fem.columns[1].top".into()),
         "the deep columns' feet at 3.9 m, the base at 3.6 m"
     );
+    // A count no memory holds (the boxes are counted before any is made).
+    assert_eq!(
+        ladder_key(&|p: &mut ColumnPattern| {
+            if let ColumnPattern::Ladder { count, .. } = p {
+                *count = usize::MAX;
+            }
+        }),
+        Err("fem.columns[1].count".into())
+    );
     // A face off the 0.3 m element edges: a 0.6 m round column (0.532 m square).
     assert_eq!(
         with(&|l| l.diameter = 0.6),

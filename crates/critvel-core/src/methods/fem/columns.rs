@@ -116,6 +116,23 @@ fn count(key: &str, n: usize) -> Result<usize, ParameterError> {
     }
 }
 
+/// The most boxes a layout may make: the overlap checks compare every pair, and a count of
+/// 2^63 columns would not fit in memory (the Ledsgård ladder of the examples makes 76).
+pub const MAX_BOXES: f64 = 1e4;
+
+/// Refuses the `count` (key, value) of a layout that would make `boxes` boxes, more than
+/// [`MAX_BOXES`].
+fn at_most(key: &str, count: usize, boxes: f64) -> Result<(), ParameterError> {
+    if boxes > MAX_BOXES {
+        return Err(ParameterError::new(
+            key,
+            count as f64,
+            format!("makes {boxes:.3e} column boxes, more than {MAX_BOXES:.0}: fewer, wider-spaced columns"),
+        ));
+    }
+    Ok(())
+}
+
 /// A value that must be a finite number (a position, which may be 0).
 fn finite(key: &str, v: f64) -> Result<f64, ParameterError> {
     if v.is_finite() {
@@ -204,6 +221,12 @@ impl ColumnLayout {
                     ));
                 }
                 let last = from + (n - 1) as f64 * s;
+                let deep = deep_depth.map_or(0.0, |_| n.div_ceil(2) as f64);
+                at_most(
+                    &key("count"),
+                    n,
+                    1.0 + deep + ((last - from) / st).floor() + 1.0,
+                )?;
                 boxes.push(ColumnBox {
                     part: "longitudinal wall".to_string(),
                     min: [from - half, wall_y - half, top],
@@ -268,6 +291,7 @@ impl ColumnLayout {
                 let ny = count(&key("y_count"), y_count)?;
                 let sy = positive(&key("y_spacing"), y_spacing)?;
                 let depth = positive(&key("depth"), depth)?;
+                at_most(&key("count"), nx, nx as f64 * ny as f64)?;
                 for (k, s, n) in [("spacing", sx, nx), ("y_spacing", sy, ny)] {
                     if n > 1 && s < a * (1.0 - 1e-9) {
                         return Err(ParameterError::new(
