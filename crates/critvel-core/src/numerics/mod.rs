@@ -1,4 +1,5 @@
 //! Numerical building blocks used by the physics and the methods.
 
 pub mod roots;
+pub mod spectrum;
 pub mod symmetric_eigen;
