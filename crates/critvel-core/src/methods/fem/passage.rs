@@ -3,7 +3,8 @@
 //! Hertz contact and loss of contact ([`super::vehicle`], eq. 6.17-6.18), each handed over
 //! smoothly to the model as it enters and back as it leaves (the lead-in: a load appearing
 //! at full size would start a spurious wave), receivers ([`super::receivers`]) read every few
-//! steps, the rail's deflection envelope and the energy balance.
+//! steps (their displacements, and their velocities when asked), the rail's deflection
+//! envelope and the energy balance.
 //!
 //! The hand-over of a quarter car: outside the model its wheel rides a rigid rail at rest,
 //! in static equilibrium; over the lead-in it sees s w (s the smooth ramp factor from 0 to 1,
@@ -174,6 +175,10 @@ pub struct PassageResult {
     /// Times (s) of the recorded samples and, per receiver, its displacements (m, downward).
     pub times: Vec<f64>,
     pub histories: Vec<Vec<f64>>,
+    /// Per receiver, its velocity (m/s, downward) at the same samples: the rate of its
+    /// displacement over the soil step before each ([`PassageRun::with_velocities`]); empty
+    /// unless asked for.
+    pub velocities: Vec<Vec<f64>>,
     /// Largest downward deflection of the rail and largest rise above rest (m, >= 0) over the
     /// middle half of the model (and outside the lead-in zones), away from the ends where the
     /// loads enter and the absorbing boundaries stand, and where (m) they occurred.
@@ -203,10 +208,11 @@ pub struct Diverged {
 /// A rail deflection (m) no train produces: beyond it the run is taken as unstable.
 const UNSTABLE: f64 = 1.0;
 
-/// Runs the passage, reading the probes every `record_every` soil steps (and at t = 0), and
-/// calling `observer(model, step)` after every step (snapshots, progress). Stops with
-/// [`Diverged`] if the rail's deflection exceeds 1 m or is not finite. The loop of
-/// [`PassageRun`], which a caller drives itself to stop between steps.
+/// Runs the passage, reading the probes' displacements every `record_every` soil steps (and
+/// at t = 0), and calling `observer(model, step)` after every step (snapshots, progress).
+/// Stops with [`Diverged`] if the rail's deflection exceeds 1 m or is not finite. The loop of
+/// [`PassageRun`], which a caller drives itself to stop between steps (or to record the
+/// velocities too).
 pub fn run(
     model: &mut TrackModel,
     passage: &Passage,
@@ -238,6 +244,10 @@ pub struct PassageRun<'a> {
     /// Soil steps taken and planned.
     step: u64,
     steps: u64,
+    /// Whether the probes' velocities are recorded beside their displacements, and scratch:
+    /// the probes' displacements before a sampled step.
+    velocities: bool,
+    before: Vec<f64>,
     /// The result so far (its energy and contact filled by [`PassageRun::finish`]).
     result: PassageResult,
     /// Work done by the loads so far (J).
@@ -271,9 +281,12 @@ impl<'a> PassageRun<'a> {
             ),
             step: 0,
             steps,
+            velocities: false,
+            before: Vec::new(),
             result: PassageResult {
                 times: vec![0.0],
                 histories: probes.iter().map(|p| vec![p.read(model)]).collect(),
+                velocities: Vec::new(),
                 max_downward: 0.0,
                 max_downward_x: 0.0,
                 max_upward: 0.0,
@@ -293,6 +306,24 @@ impl<'a> PassageRun<'a> {
         }
     }
 
+    /// The same run recording the probes' vertical velocities too (m/s, downward +), given
+    /// before the first step: at t = 0 the model is at rest (0), and each later sample is the
+    /// rate (u(t) - u(t - dt)) / dt of the probe's displacement over the soil step dt before
+    /// it, the velocity at t - dt / 2. For a ground receiver that is the solver's own velocity
+    /// of that half step (the scheme moves u by dt v); the rail and the sleepers move through
+    /// the rail's substeps and it is the mean of their substeps' velocities, where the velocity
+    /// a body holds at the end of a step still carries the multi-rate scheme's slow impulse of
+    /// that step (docs/fem.md, "Velocities").
+    pub fn with_velocities(mut self) -> Self {
+        debug_assert_eq!(
+            self.step, 0,
+            "velocities are recorded from the first sample"
+        );
+        self.velocities = true;
+        self.result.velocities = vec![vec![0.0]; self.probes.len()];
+        self
+    }
+
     /// Soil steps taken and planned (the duration over the step, rounded up).
     pub fn steps(&self) -> (u64, u64) {
         (self.step, self.steps)
@@ -309,6 +340,12 @@ impl<'a> PassageRun<'a> {
     pub fn step(&mut self, model: &mut TrackModel) -> Result<(), Diverged> {
         self.step += 1;
         let step = self.step;
+        let due = step.is_multiple_of(self.record_every);
+        if due && self.velocities {
+            self.before.clear();
+            self.before
+                .extend(self.probes.iter().map(|p| p.read(model)));
+        }
         let Self {
             passage,
             length,
@@ -376,10 +413,19 @@ impl<'a> PassageRun<'a> {
                 result.max_upward_x = i as f64 * self.h;
             }
         }
-        if step.is_multiple_of(self.record_every) {
+        if due {
             result.times.push(model.track.soil().time().0);
+            let dt = model.track.soil().time_step();
             for (p, hist) in self.probes.iter().zip(&mut result.histories) {
                 hist.push(p.read(model));
+            }
+            for ((hist, u), before) in result
+                .velocities
+                .iter_mut()
+                .zip(&result.histories)
+                .zip(&self.before)
+            {
+                hist.push((u[u.len() - 1] - before) / dt);
             }
         }
         Ok(())
@@ -402,16 +448,19 @@ impl<'a> PassageRun<'a> {
         result
     }
 
-    /// Saves the passage's state (the steps taken, the result so far, the work, the quarter
-    /// cars and the contact extrema); the model's is saved apart.
+    /// Saves the passage's state (the steps taken, the result so far with the velocity
+    /// histories when recorded, the work, the quarter cars and the contact extrema); the
+    /// model's is saved apart.
     pub fn save_state(&self, w: &mut StateWriter) {
         let r = &self.result;
         w.u64(self.step);
         w.u64(self.steps);
         w.f64s(&r.times);
-        w.u64(r.histories.len() as u64);
-        for h in &r.histories {
-            w.f64s(h);
+        for histories in [&r.histories, &r.velocities] {
+            w.u64(histories.len() as u64);
+            for h in histories {
+                w.f64s(h);
+            }
         }
         for v in [
             r.max_downward,
@@ -445,19 +494,32 @@ impl<'a> PassageRun<'a> {
             )));
         }
         let times = r.f64s("the receivers' times")?;
-        r.count("receivers", self.probes.len())?;
-        let mut histories = Vec::with_capacity(self.probes.len());
-        for _ in 0..self.probes.len() {
-            let h = r.f64s("a receiver's history")?;
-            if h.len() != times.len() {
-                return Err(StateError(format!(
-                    "a receiver's history has {} samples for {} times",
-                    h.len(),
-                    times.len()
-                )));
-            }
-            histories.push(h);
-        }
+        let mut read = |what: &str, count: usize| -> Result<Vec<Vec<f64>>, StateError> {
+            r.count(what, count)?;
+            (0..count)
+                .map(|_| {
+                    let h = r.f64s("a receiver's history")?;
+                    if h.len() == times.len() {
+                        Ok(h)
+                    } else {
+                        Err(StateError(format!(
+                            "a receiver's history has {} samples for {} times",
+                            h.len(),
+                            times.len()
+                        )))
+                    }
+                })
+                .collect()
+        };
+        let histories = read("receivers", self.probes.len())?;
+        let velocities = read(
+            "receivers' velocity histories",
+            if self.velocities {
+                self.probes.len()
+            } else {
+                0
+            },
+        )?;
         let result = &mut self.result;
         result.max_downward = r.f64("the peaks")?;
         result.max_downward_x = r.f64("the peaks")?;
@@ -470,6 +532,7 @@ impl<'a> PassageRun<'a> {
         }
         result.times = times;
         result.histories = histories;
+        result.velocities = velocities;
         self.work = r.f64("the work of the loads")?;
         r.count("quarter cars", self.states.len())?;
         for s in &mut self.states {
@@ -486,6 +549,7 @@ impl<'a> PassageRun<'a> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::methods::fem::receivers::Receiver;
     use crate::methods::fem::spec::{
         FemLayer, FemSpec, MaterialSpec, MeshKeys, RailKeys, RailpadKeys, StrainKeys, VehicleKeys,
         VehiclePreset,
@@ -493,11 +557,8 @@ mod tests {
     use crate::methods::fem::state::StateReader;
     use crate::physics::train::{Axle, Train};
 
-    #[test]
-    fn a_run_stopped_saved_and_continued_on_a_fresh_model_equals_one_that_never_stopped() {
-        // Quarter cars (their states and contact extrema), a stress point and the strain maxima
-        // (the recorder's state) on a small model; stopped at a step that is no multiple of the
-        // sampling, so every counter's phase matters.
+    /// A small model: 6 m x 3 m, two layers, the rail on pads without sleepers, 30 m/s.
+    fn small() -> FemSpec {
         let soil = |e: f64| MaterialSpec {
             youngs_modulus: e,
             poisson_ratio: 0.3,
@@ -514,8 +575,68 @@ mod tests {
             RailKeys::new(6.4e6, 60.0),
             RailpadKeys::new(200e6),
         );
-        spec.duration = Some(0.06);
         spec.max_frequency = Some(5.0);
+        spec
+    }
+
+    fn one_axle() -> Train {
+        Train::new(vec![Axle {
+            position: 0.0,
+            load: 180e3,
+        }])
+        .unwrap()
+    }
+
+    #[test]
+    fn a_ground_receivers_velocity_is_the_solvers_velocity_of_the_last_half_step() {
+        // The recorded velocity is the rate of the receiver's displacement over the last step;
+        // at a point of the ground it must equal the solver's own nodal velocities
+        // interpolated like the displacements (u += dt v in the scheme), to rounding.
+        let mut spec = small();
+        spec.duration = Some(0.03);
+        spec.lead_in = Some(1.0);
+        spec.output.velocities = true;
+        spec.receivers = Some(vec![
+            ("rail".into(), Receiver::Rail { x: 3.0 }),
+            (
+                "ground".into(),
+                Receiver::Ground {
+                    x: 3.1,
+                    y: 0.9,
+                    z: 0.4,
+                },
+            ),
+        ]);
+        let run = spec.validate(&one_axle()).unwrap();
+        let (_, probes) = run.build().unwrap();
+        let pass = run.run_recorded(|_, _| {}).unwrap();
+        let r = &pass.result;
+        assert_eq!(r.velocities.len(), 2);
+        assert!(r
+            .velocities
+            .iter()
+            .all(|v| v.len() == r.times.len() && v[0] == 0.0));
+        let Probe::Nodes(weights) = &probes[1] else {
+            panic!("a ground receiver reads nodes")
+        };
+        let v = pass.model.track.soil().velocities();
+        let field: f64 = weights.iter().map(|&(d, c)| c * v[d]).sum();
+        let recorded = *r.velocities[1].last().unwrap();
+        let peak = r.velocities[1].iter().fold(0.0_f64, |a, &b| a.max(b.abs()));
+        assert!(peak > 0.0 && field != 0.0);
+        assert!(
+            (recorded - field).abs() <= 1e-9 * peak,
+            "recorded {recorded:e} against the field's {field:e}"
+        );
+    }
+
+    #[test]
+    fn a_run_stopped_saved_and_continued_on_a_fresh_model_equals_one_that_never_stopped() {
+        // Quarter cars (their states and contact extrema), the receivers' velocities, a stress
+        // point and the strain maxima (the recorder's state) on a small model; stopped at a
+        // step that is no multiple of the sampling, so every counter's phase matters.
+        let mut spec = small();
+        spec.duration = Some(0.06);
         spec.record_every = Some(3);
         spec.lead_in = Some(1.0);
         spec.vehicles = Some(VehicleKeys {
@@ -523,23 +644,20 @@ mod tests {
             ..Default::default()
         });
         spec.soil.stress_points = vec![("p".into(), [3.0, 0.5, 1.0])];
+        spec.output.velocities = true;
         spec.soil.strains = Some(StrainKeys {
             depths: vec![0.7],
             y: None,
             time: Some(0.02),
             every: Some(2),
         });
-        let train = Train::new(vec![Axle {
-            position: 0.0,
-            load: 180e3,
-        }])
-        .unwrap();
+        let train = one_axle();
         let run = spec.validate(&train).unwrap();
         let whole = run.run_recorded(|_, _| {}).unwrap();
 
         let (mut model, probes) = run.build().unwrap();
         let mut recorder = run.recorder(&model).unwrap();
-        let mut pass = PassageRun::new(&model, &run.passage, &probes, run.record_every);
+        let mut pass = run.passage_run(&model, &probes);
         let stop = (pass.steps().1 / 2..)
             .find(|s| s % 2 != 0 && s % 3 != 0)
             .unwrap();
@@ -556,7 +674,7 @@ mod tests {
 
         let (mut model, probes) = run.build().unwrap();
         let mut recorder = run.recorder(&model).unwrap();
-        let mut pass = PassageRun::new(&model, &run.passage, &probes, run.record_every);
+        let mut pass = run.passage_run(&model, &probes);
         let mut r = StateReader::new(&bytes);
         model.track.load_state(&mut r).unwrap();
         pass.load_state(&mut r).unwrap();
@@ -572,6 +690,15 @@ mod tests {
         let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
         assert_eq!(format!("{result:?}"), format!("{:?}", whole.result));
         assert!(result.contact.is_some());
+        assert_eq!(
+            bits(&result.velocities[0]),
+            bits(&whole.result.velocities[0])
+        );
+        assert!(result.velocities[0].len() == result.times.len());
+        assert!(result
+            .velocities
+            .iter()
+            .all(|v| v.iter().any(|&x| x != 0.0)));
         assert_eq!(bits(&result.times), bits(&whole.result.times));
         assert_eq!(
             bits(model.track.soil().displacements()),

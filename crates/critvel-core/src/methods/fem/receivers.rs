@@ -1,5 +1,6 @@
 //! Receivers of the 3D model: where a displacement history is read (the rail, a sleeper, a
-//! point of the ground) and the probe that reads it from the model.
+//! point of the ground) and the probe that reads it from the model (its velocity history, on
+//! request, is the rate of that displacement: [`super::passage::PassageRun::with_velocities`]).
 
 use super::track_model::TrackModel;
 use crate::error::ParameterError;

@@ -47,7 +47,7 @@ mod track;
 use super::equivalent_linear::FemEquivalentLinear;
 use super::error::FemError;
 use super::model::{Face, StiffnessDamping};
-use super::passage::{Passage, PassageResult};
+use super::passage::{Passage, PassageResult, PassageRun};
 use super::receivers::{Probe, Receiver};
 use super::soil_record::{default_sampling, SoilRecord, SoilRecordSpec, SoilRecorder};
 use super::track_model::{self, TrackModel, TrackModelSpec};
@@ -58,7 +58,7 @@ use crate::physics::track::Track;
 use crate::physics::train::Train;
 
 pub use materials::{Damping, MaterialSpec};
-pub use outputs::OutputKeys;
+pub use outputs::{OutputKeys, DEFAULT_SPECTRA_MAX_FREQUENCY};
 pub use soil::{SoilOutputKeys, StrainKeys};
 pub use track::{RailKeys, RailpadKeys, SleeperKeys, VehicleKeys, VehiclePreset, VEHICLE_PRESETS};
 
@@ -213,6 +213,11 @@ pub struct FemRun {
     pub volume_times: Vec<f64>,
     /// Time (s) of the ground-surface picture (the Mach cone).
     pub contour_time: f64,
+    /// Whether the receivers' velocities are recorded (thesis fig. 6.14).
+    pub velocities: bool,
+    /// The highest frequency (Hz) of the receivers' spectra (thesis fig. 6.15-6.16); None:
+    /// no spectra.
+    pub spectra: Option<f64>,
     /// The resolution asked for: highest frequency (Hz), elements per shear wavelength.
     pub max_frequency: f64,
     pub elements_per_wavelength: f64,
@@ -406,6 +411,8 @@ impl FemSpec {
             surface_every: outputs.surface_every,
             volume_times: outputs.volume_times,
             contour_time: outputs.contour_time,
+            velocities: outputs.velocities,
+            spectra: outputs.spectra,
             max_frequency,
             elements_per_wavelength: per_wavelength,
             gravity: self.gravity,
@@ -434,6 +441,17 @@ impl FemRun {
             .collect::<Result<_, _>>()
             .map_err(|e| e.within("fem"))?;
         Ok((model, probes))
+    }
+
+    /// The passage over `model` (built by [`FemRun::build`], with its `probes`) as a stepper:
+    /// the receivers sampled every `record_every` steps, their velocities too when asked.
+    pub fn passage_run<'a>(&'a self, model: &TrackModel, probes: &'a [Probe]) -> PassageRun<'a> {
+        let pass = PassageRun::new(model, &self.passage, probes, self.record_every);
+        if self.velocities {
+            pass.with_velocities()
+        } else {
+            pass
+        }
     }
 
     /// The cost of one passage of this run, and the most passages it may make (the
@@ -478,16 +496,14 @@ impl FemRun {
     ) -> Result<FemPass, FemError> {
         let (mut model, probes) = self.build()?;
         let mut recorder = self.recorder(&model)?;
-        let result = super::passage::run(
-            &mut model,
-            &self.passage,
-            &probes,
-            self.record_every,
-            |m, step| {
-                recorder.after_step(m.track.soil(), step);
-                observer(m, step);
-            },
-        )?;
+        let mut pass = self.passage_run(&model, &probes);
+        while !pass.is_done() {
+            pass.step(&mut model)?;
+            let step = pass.steps().0;
+            recorder.after_step(model.track.soil(), step);
+            observer(&model, step);
+        }
+        let result = pass.finish(&model);
         Ok(FemPass {
             model,
             result,

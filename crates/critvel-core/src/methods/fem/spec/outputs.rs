@@ -1,6 +1,7 @@
-//! `[fem.output]`: the snapshots and the ground-surface picture of a 3D run.
+//! `[fem.output]`: the snapshots, the ground-surface picture, the receivers' velocities and
+//! their spectra (thesis §6.7.1) of a 3D run.
 
-use crate::error::ParameterError;
+use crate::error::{positive, ParameterError};
 use crate::methods::fem::error::FemError;
 use crate::methods::fem::passage::Passage;
 
@@ -14,7 +15,19 @@ pub struct OutputKeys {
     /// Time (s) of the ground-surface contour picture (the Mach cone); default: when the
     /// front of the train reaches three quarters of the model (within the run).
     pub contour_time: Option<f64>,
+    /// Also record every receiver's vertical velocity (m/s; thesis fig. 6.14).
+    pub velocities: bool,
+    /// Write the receivers' amplitude spectra ([`crate::numerics::spectrum`]; thesis fig.
+    /// 6.15-6.16).
+    pub spectra: bool,
+    /// Highest frequency (Hz) of the spectra written, default [`DEFAULT_SPECTRA_MAX_FREQUENCY`]
+    /// (only with `spectra`).
+    pub spectra_max_frequency: Option<f64>,
 }
+
+/// The default highest frequency of the spectra (Hz): above the thesis' ranges of interest
+/// (3-30 Hz, §6.7.1) and the axle-passing frequency v / a of a 2.5 m bogie at 300 km/h (33 Hz).
+pub const DEFAULT_SPECTRA_MAX_FREQUENCY: f64 = 50.0;
 
 /// The outputs resolved against the run.
 pub(crate) struct Outputs {
@@ -22,6 +35,9 @@ pub(crate) struct Outputs {
     /// Ascending.
     pub volume_times: Vec<f64>,
     pub contour_time: f64,
+    pub velocities: bool,
+    /// The spectra's highest frequency (Hz); None: no spectra.
+    pub spectra: Option<f64>,
 }
 
 impl OutputKeys {
@@ -51,10 +67,27 @@ impl OutputKeys {
             Some(t) => within("fem.output.contour_time", t)?,
             None => ((0.75 * length - passage.start) / passage.speed).clamp(0.0, duration),
         };
+        let spectra = match (self.spectra, self.spectra_max_frequency) {
+            (false, None) => None,
+            (false, Some(f)) => {
+                return Err(ParameterError::new(
+                    "fem.output.spectra_max_frequency",
+                    f,
+                    "is given but fem.output.spectra is not true: set spectra = true to write spectra.csv",
+                )
+                .into())
+            }
+            (true, f) => Some(positive(
+                "fem.output.spectra_max_frequency",
+                f.unwrap_or(DEFAULT_SPECTRA_MAX_FREQUENCY),
+            )?),
+        };
         Ok(Outputs {
             surface_every: self.surface_every.unwrap_or(0),
             volume_times,
             contour_time,
+            velocities: self.velocities,
+            spectra,
         })
     }
 }
