@@ -110,7 +110,9 @@ enum Command {
     /// step from the mesh, the rail subcycled), the loads growing over [fem] lead_in as they
     /// enter. Checks that the mesh resolves the shear wavelengths at [fem] max_frequency and
     /// stops with a message if the run becomes unstable. Writes receivers.csv (time and the
-    /// vertical displacement of each [[fem.receivers]], m, downward +), envelope.csv (the
+    /// vertical displacement of each [[fem.receivers]], m, downward +; with [fem.output]
+    /// velocities = true also their velocities, m/s), spectra.csv and spectra.png/svg with
+    /// [fem.output] spectra = true (the receivers' amplitude spectra), envelope.csv (the
     /// rail's largest deflection and rise along the track), summary.json (max_downward,
     /// max_upward, time_step, steps, element_updates_per_second, energy balance, memory),
     /// rail_history.png/svg, surface_contour.png/svg (the ground-surface field at

@@ -169,6 +169,9 @@ pub struct OutputSection {
     pub surface_every: Option<usize>,
     pub volume_times: Option<Vec<f64>>,
     pub contour_time: Option<f64>,
+    pub velocities: Option<bool>,
+    pub spectra: Option<bool>,
+    pub spectra_max_frequency: Option<f64>,
 }
 
 /// The default of `[fem] checkpoint_minutes`: a run shorter than this writes no checkpoint
@@ -463,6 +466,9 @@ fn fem_spec(case: &Case, f: &FemSection) -> Result<(FemSpec, Train, String)> {
             surface_every: out.surface_every,
             volume_times: out.volume_times.unwrap_or_default(),
             contour_time: out.contour_time,
+            velocities: out.velocities.unwrap_or(false),
+            spectra: out.spectra.unwrap_or(false),
+            spectra_max_frequency: out.spectra_max_frequency,
         },
         soil: SoilOutputKeys {
             stress_points: f

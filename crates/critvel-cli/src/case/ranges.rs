@@ -310,6 +310,7 @@ const KEYS: &[(&str, Values)] = &[
     ("fem.output.surface_every", Values::All(r(0.0, 1e9, "-"))),
     ("fem.output.volume_times[]", Values::All(TIME)),
     ("fem.output.contour_time", Values::All(TIME)),
+    ("fem.output.spectra_max_frequency", Values::All(FREQUENCY)),
     ("fem.stress_points[].position[]", Values::All(POSITION)),
     ("fem.strains.depths[]", Values::All(DISTANCE)),
     ("fem.strains.y", Values::All(POSITION)),

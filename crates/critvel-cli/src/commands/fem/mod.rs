@@ -1,7 +1,7 @@
 //! `critvel fem`: the 3D finite-element model of the track and the ground under a passing
 //! train (thesis ch. 6): builds the mesh from the case file, runs the passage with explicit
 //! time integration and writes receivers.csv, envelope.csv, VTK snapshots ([`snapshots`], by a
-//! writer thread beside the time loop),
+//! writer thread beside the time loop), the receivers' spectra when asked ([`spectra`]),
 //! the figures ([`figures`]) and summary.json ([`summary`]). Ctrl-C stops the time loop at a
 //! step boundary and the outputs so far are written, marked partial, with a checkpoint
 //! ([`checkpoint`]) that `--resume` continues from.
@@ -10,6 +10,7 @@ mod checkpoint;
 mod figures;
 mod snapshots;
 mod soil;
+mod spectra;
 mod speeds;
 mod summary;
 
@@ -18,7 +19,7 @@ use std::time::Instant;
 
 use anyhow::{anyhow, bail, Result};
 use critvel_core::methods::fem::equivalent_linear::FemEquivalentLinearResult;
-use critvel_core::methods::fem::passage::{PassageResult, PassageRun};
+use critvel_core::methods::fem::passage::PassageResult;
 use critvel_core::methods::fem::soil_record::SoilRecord;
 use critvel_core::methods::fem::spec::{FemPass, FemRun};
 use critvel_core::methods::fem::statics::{self, SelfWeight};
@@ -53,6 +54,8 @@ pub(super) struct Run<'a> {
     pub stats: &'a RunStats,
     pub gravity: &'a Option<SelfWeight>,
     pub soil: &'a SoilReport,
+    /// The receivers' spectra, when asked for.
+    pub spectra: Option<&'a spectra::Spectra>,
     /// Why the run stopped before its end (Ctrl-C), when it did, and whether it wrote a
     /// checkpoint to resume from.
     pub partial: Option<&'a str>,
@@ -121,7 +124,7 @@ fn one_pass(
     } else {
         None
     };
-    let mut pass = PassageRun::new(&model, &run.passage, &probes, run.record_every);
+    let mut pass = run.passage_run(&model, &probes);
     let mut snaps = match checkpoints {
         Checkpoints::Off | Checkpoints::On => Snapshots::new(
             fem,
@@ -332,6 +335,10 @@ fn run_speed(
     receivers_csv(&dir.join("receivers.csv"), fem, &result)?;
     envelope_csv(&dir.join("envelope.csv"), &model, &result)?;
     figures::rail_history(fem, &result, dir)?;
+    let spectra = spectra::Spectra::of(fem, &model, &result)?;
+    if let Some(s) = &spectra {
+        s.write(fem, dir)?;
+    }
     let gravity_stress = gravity
         .as_ref()
         .map(|g| soil::gravity_stresses(&record, &model, &g.displacement));
@@ -368,6 +375,7 @@ fn run_speed(
         stats: &stats,
         gravity: &gravity,
         soil: &soil_report,
+        spectra: spectra.as_ref(),
         partial: partial.as_deref(),
         resumable: !matches!(checkpoints, Checkpoints::Off),
     };
@@ -389,18 +397,27 @@ fn run_speed(
 }
 
 /// `receivers.csv`, wide format: the time (s), then one column `<name>_m` per receiver (its
-/// vertical displacement, m, downward +); any name is quoted as CSV needs.
+/// vertical displacement, m, downward +) and, with `[fem.output] velocities`, one column
+/// `<name>_m_s` per receiver after them (its vertical velocity, m/s, downward +); any name is
+/// quoted as CSV needs. A velocity column ends in `_s`, a displacement column in `_m`, so
+/// unique receiver names give unique columns.
 fn receivers_csv(path: &Path, fem: &FemCase, r: &PassageResult) -> Result<()> {
-    let header = std::iter::once("time_s".to_string()).chain(
-        fem.run
-            .receivers
-            .iter()
-            .map(|(name, _)| format!("{name}_m")),
-    );
+    let names = || fem.run.receivers.iter().map(|(name, _)| name);
+    let header = std::iter::once("time_s".to_string())
+        .chain(names().map(|name| format!("{name}_m")))
+        .chain(
+            names()
+                .take(r.velocities.len())
+                .map(|name| format!("{name}_m_s")),
+        );
     let mut csv = CsvFile::create(path, header)?;
     for (i, t) in r.times.iter().enumerate() {
-        let row = std::iter::once(format!("{t:.6}"))
-            .chain(r.histories.iter().map(|h| format!("{:.6e}", h[i])));
+        let row = std::iter::once(format!("{t:.6}")).chain(
+            r.histories
+                .iter()
+                .chain(&r.velocities)
+                .map(|h| format!("{:.6e}", h[i])),
+        );
         csv.row(row)?;
     }
     csv.finish()

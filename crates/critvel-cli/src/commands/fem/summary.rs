@@ -82,6 +82,9 @@ pub(super) struct FemSummary<'a> {
     /// The self-weight state; null without `fem.gravity`.
     pub self_weight: Option<SelfWeightJson>,
     pub receivers: Vec<ReceiverJson<'a>>,
+    /// The receivers' spectra (spectra.csv); left out unless `[fem.output] spectra`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub spectra: Option<SpectraJson<'a>>,
     pub surface_snapshots: Vec<SnapshotJson<'a>>,
     pub volume_snapshots: Vec<SnapshotJson<'a>>,
     /// The time of the contour figure (s); null when the run ends before it.
@@ -175,13 +178,44 @@ pub(super) struct SelfWeightJson {
     pub residual: f64,
 }
 
-/// One receiver: its name, where it is, its largest deflection and rise (m).
+/// One receiver: its name, where it is, its largest deflection and rise (m) and, with
+/// `[fem.output] velocities`, its largest downward and upward velocity (m/s, >= 0; left out
+/// otherwise).
 #[derive(Serialize)]
 pub(super) struct ReceiverJson<'a> {
     pub name: &'a str,
     pub location: String,
     pub max_downward: f64,
     pub max_upward: f64,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub max_downward_velocity: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub max_upward_velocity: Option<f64>,
+}
+
+/// The spectra: the file, the samples and their interval (s), the bin spacing, the Nyquist
+/// frequency and the highest frequency written (Hz), and per receiver its peaks.
+#[derive(Serialize)]
+pub(super) struct SpectraJson<'a> {
+    pub file: &'static str,
+    pub samples: usize,
+    pub interval: f64,
+    pub frequency_step: f64,
+    pub nyquist: f64,
+    pub max_frequency: f64,
+    pub receivers: Vec<SpectrumPeakJson<'a>>,
+}
+
+/// A receiver's largest spectral amplitude above 0 Hz and its frequency: of the displacement
+/// (m, Hz) and, with velocities, of the velocity (m/s, Hz; null otherwise). Null when no bin
+/// lies above 0 Hz.
+#[derive(Serialize)]
+pub(super) struct SpectrumPeakJson<'a> {
+    pub name: &'a str,
+    pub displacement_peak_frequency: Option<f64>,
+    pub displacement_peak: Option<f64>,
+    pub velocity_peak_frequency: Option<f64>,
+    pub velocity_peak: Option<f64>,
 }
 
 /// A snapshot file (relative to the output folder) and its time (s).
@@ -223,16 +257,45 @@ pub(super) fn summary<'a>(
         .receivers
         .iter()
         .zip(&result.histories)
-        .map(|((name, r), h)| {
+        .enumerate()
+        .map(|(i, ((name, r), h))| {
             let (down, up) = peaks(h);
+            let velocity = result.velocities.get(i).map(|v| peaks(v));
             ReceiverJson {
                 name,
                 location: format!("{r:?}"),
                 max_downward: down,
                 max_upward: up,
+                max_downward_velocity: velocity.map(|v| v.0),
+                max_upward_velocity: velocity.map(|v| v.1),
             }
         })
         .collect();
+    let spectra = run.spectra.map(|s| SpectraJson {
+        file: "spectra.csv",
+        samples: s.samples,
+        interval: s.interval,
+        frequency_step: s.frequency_step,
+        nyquist: s.nyquist,
+        max_frequency: s.frequencies.last().copied().unwrap_or(0.0),
+        receivers: fem
+            .run
+            .receivers
+            .iter()
+            .enumerate()
+            .map(|(i, (name, _))| {
+                let d = s.peak(&s.displacement[i]);
+                let v = s.velocity.get(i).and_then(|a| s.peak(a));
+                SpectrumPeakJson {
+                    name,
+                    displacement_peak_frequency: d.map(|p| p.0),
+                    displacement_peak: d.map(|p| p.1),
+                    velocity_peak_frequency: v.map(|p| p.0),
+                    velocity_peak: v.map(|p| p.1),
+                }
+            })
+            .collect(),
+    });
     let e = &result.energy;
     let files = |list: &'a [(f64, String)]| -> Vec<SnapshotJson<'a>> {
         list.iter()
@@ -305,6 +368,7 @@ pub(super) fn summary<'a>(
             residual: s.residual,
         }),
         receivers,
+        spectra,
         surface_snapshots: files(&snaps.series),
         volume_snapshots: files(&snaps.volumes),
         contour_time: snaps.contour.as_ref().map(|c| c.time),
@@ -389,6 +453,7 @@ pub(super) fn report(case_path: &Path, case: &Case, run: &Run, out: &Path) -> St
         stats,
         gravity,
         soil: soil_report,
+        spectra,
         partial,
         resumable,
     } = run;
@@ -433,11 +498,24 @@ pub(super) fn report(case_path: &Path, case: &Case, run: &Run, out: &Path) -> St
         result.max_upward * 1e3,
         result.max_upward_x
     );
-    for ((name, _), h) in fem.run.receivers.iter().zip(&result.histories) {
+    for (i, ((name, _), h)) in fem.run.receivers.iter().zip(&result.histories).enumerate() {
         let (down, up) = peaks(h);
+        let velocity = result.velocities.get(i).map_or(String::new(), |v| {
+            let (down, up) = peaks(v);
+            format!(
+                "; velocity down {:.3} mm/s, up {:.3} mm/s",
+                down * 1e3,
+                up * 1e3
+            )
+        });
+        let spectrum = spectra
+            .and_then(|sp| sp.peak(&sp.displacement[i]))
+            .map_or(String::new(), |(f, _)| {
+                format!("; displacement spectrum peaks at {f:.2} Hz")
+            });
         let _ = writeln!(
             s,
-            "  receiver {name}: down {:.3} mm, up {:.3} mm",
+            "  receiver {name}: down {:.3} mm, up {:.3} mm{velocity}{spectrum}",
             down * 1e3,
             up * 1e3
         );
