@@ -33,7 +33,7 @@ use crate::interrupt;
 pub(super) const FILE: &str = "checkpoint.bin";
 const MAGIC: &[u8] = b"critvel fem checkpoint\n";
 /// Raised whenever the layout of the state changes.
-const VERSION: u64 = 1;
+const VERSION: u64 = 2;
 /// The testing aid: stop as if interrupted after this soil step (docs/fem.md).
 const STOP_AFTER_STEP: &str = "CRITVEL_STOP_AFTER_STEP";
 

@@ -120,7 +120,11 @@ pub(super) fn spectra(fem: &FemCase, spectra: &Spectra, out: &Path) -> Result<()
             charts.push(panel(
                 fem,
                 (
-                    format!("{what} receivers, {quantity} spectrum, {}", speed(fem)),
+                    // Short enough for a panel 700 px wide.
+                    format!(
+                        "{what} {quantity} spectrum, {:.1} m/s",
+                        fem.run.passage.speed
+                    ),
                     "frequency (Hz)",
                     y_label,
                 ),
