@@ -118,6 +118,11 @@ fn cores() -> f64 {
 
 /// The 3D run: every speed, every run of its equivalent-linear iteration, elements x steps.
 fn fem(case: &Case) -> Result<Option<Estimate>> {
+    fem_on(case, cores())
+}
+
+/// [`fem`] on `cores` cores.
+fn fem_on(case: &Case, cores: f64) -> Result<Option<Estimate>> {
     let cases = fem_cases(case)?;
     let (mut updates, mut rail, mut most_bytes, mut passes_total) = (0.0, 0.0, 0.0_f64, 0);
     // The largest passage, for the message.
@@ -136,7 +141,7 @@ fn fem(case: &Case) -> Result<Option<Estimate>> {
         return Ok(None);
     };
     let seconds =
-        updates / (ELEMENT_UPDATES_PER_CORE_SECOND * cores()) + rail / RAIL_UPDATES_PER_SECOND;
+        updates / (ELEMENT_UPDATES_PER_CORE_SECOND * cores) + rail / RAIL_UPDATES_PER_SECOND;
     Ok(Some(Estimate {
         seconds,
         bytes: most_bytes,
@@ -153,7 +158,7 @@ fn fem(case: &Case) -> Result<Option<Estimate>> {
             short(cost.time_step),
             short(updates),
             ELEMENT_UPDATES_PER_CORE_SECOND / 1e6,
-            cores(),
+            cores,
             cost.rail_elements,
             cost.substeps
         ),
@@ -288,5 +293,30 @@ mod tests {
         assert_eq!(duration(1e10), "about 317.1 years");
         assert_eq!(bytes(2.7e9), "2.7 GB");
         assert_eq!(short(6.98e9), "6.98e9");
+    }
+
+    /// Every `critvel fem` example runs without `--force` on the reference machine's two
+    /// cores (docs/performance.md): its estimate is within the default `--max-minutes`.
+    #[test]
+    fn every_fem_example_is_inside_the_default_budget() {
+        let folder = concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples");
+        let mut checked = 0;
+        for file in std::fs::read_dir(folder).unwrap() {
+            let path = file.unwrap().path();
+            let text = std::fs::read_to_string(&path).unwrap_or_default();
+            if path.extension().is_none_or(|e| e != "toml") || !text.contains("\n[fem]") {
+                continue;
+            }
+            let case = Case::load(&path).unwrap();
+            let e = fem_on(&case, 2.0).unwrap().unwrap();
+            assert!(
+                e.seconds <= 60.0 * DEFAULT_MAX_MINUTES,
+                "{}: estimated at {} on two cores",
+                path.display(),
+                duration(e.seconds)
+            );
+            checked += 1;
+        }
+        assert!(checked >= 5, "{checked} fem examples found");
     }
 }
