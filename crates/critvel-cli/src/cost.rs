@@ -184,18 +184,21 @@ fn daf(case: &Case) -> Result<Option<Estimate>> {
         bytes: 0.0,
         detail: format!(
             "{} speeds; the costliest, {} m/s, integrates k_eq over {} panels across the \
-             track, each solve with {} thin sublayers",
+             track, each solve with {} thin sublayers; the ground's points (daf.receivers, \
+             daf.field) {:.0} % of the work",
             daf.run.cases.len(),
             short(work.speed),
             work.panels,
-            work.sublayers
+            work.sublayers,
+            100.0 * work.ground / work.total
         ),
         keys: "the sublayers grow with the thickness over the shear wavelength of each soil \
                layer (soil.layers[].thickness, a low youngs_modulus or shear_wave_speed, \
                daf.layers_per_wavelength), the panels with the contact strip's width \
                (daf.contact_half_width, track.half_width x track.ballast_alpha) and the \
                largest wavenumber (daf.max_wavenumber); the work with the number of daf.speeds \
-               and daf.equivalent_linear.max_iterations"
+               and daf.equivalent_linear.max_iterations, and with the ground's points (their \
+               distance across the track: daf.field.extent, daf.receivers[].y)"
             .to_string(),
     }))
 }

@@ -337,3 +337,25 @@ fn an_undamped_half_space_under_damped_layers_runs() {
     assert!(o.status.success(), "{}", common::stderr(&o));
     assert!(out.join("peaks.csv").exists());
 }
+
+/// The hour-long property run's finding: the ground field of `[daf.field]` was not in the
+/// estimate, and Profile 3's surface plane under a 0.05 m track half-width (a strip of
+/// 0.225 m) ran for minutes against an estimate of a second. The plane's work is estimated now.
+#[test]
+fn a_daf_ground_field_is_in_the_estimate() {
+    let o = mutated(
+        "daf",
+        "profile3-field.toml",
+        "half_width = 1.25",
+        "half_width = 0.05",
+        &["--max-minutes", "1"],
+    );
+    assert_input_error(
+        &o,
+        &[
+            "estimated at about",
+            "the ground's points",
+            "daf.field.extent",
+        ],
+    );
+}

@@ -97,6 +97,32 @@ impl SoilFoundation {
         (breaks.len() - 1, sublayers)
     }
 
+    /// The work of one strip-field evaluation (the ground's displacement at points up to
+    /// `reach` m from the track centre, thin sublayers at least `per_wavelength` per
+    /// wavelength) at (`k1` rad/m, `omega` rad/s), for cost estimates: its k2 panels (none
+    /// wider than 2 pi / (reach + b), the points' phase) and the sublayers of one solve, as
+    /// [`Self::evaluation_work`] counts them.
+    pub fn field_work(
+        &self,
+        k1: f64,
+        omega: f64,
+        reach: f64,
+        per_wavelength: f64,
+    ) -> (usize, usize) {
+        let b = self.contact_half_width;
+        let features = self.features(omega);
+        let widest = 2.0 * std::f64::consts::PI / (reach + b);
+        let (breaks, big) = strip_panels(k1, b, &features, widest);
+        let soil = self.soil.at_least(per_wavelength);
+        let sublayers = features
+            .iter()
+            .chain([k1, big].iter())
+            .map(|&k| soil.sublayer_count(k.max(k1), omega))
+            .max()
+            .unwrap_or(1);
+        (breaks.len() - 1, sublayers)
+    }
+
     /// The thin-layer soil.
     pub fn soil(&self) -> &ThinLayerSoil {
         &self.soil

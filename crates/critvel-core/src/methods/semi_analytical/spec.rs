@@ -39,7 +39,7 @@ use rayon::prelude::*;
 
 use super::equivalent_linear::{equivalent_linear_curve, softened, DafEquivalentLinear};
 use super::field::{plane_field, FieldPlane};
-use super::ground::ground_response;
+use super::ground::{ground_response, FIELD_SUBLAYERS};
 use super::{
     daf_curve, finite, respond, DafCurve, SemiAnalyticalError, SpeedCase, QUASI_STATIC_SPEED,
 };
@@ -510,6 +510,8 @@ pub struct DafWork {
     pub speed: f64,
     pub panels: usize,
     pub sublayers: usize,
+    /// The share of `total` spent on the ground's points (receivers and field plane).
+    pub ground: f64,
 }
 
 impl DafRun {
@@ -526,12 +528,25 @@ impl DafRun {
             .as_ref()
             .map_or(1.0, |e| 20.0 * e.settings.max_iterations as f64);
         let light = self.light_damping_factor();
+        let field = self.field.as_ref().map(|(plane, i)| (plane.points(), *i));
         let mut work = DafWork::default();
-        for c in &self.cases {
+        for (i, c) in self.cases.iter().enumerate() {
             if let Foundation::Soil(s) = &c.foundation {
                 let (panels, sublayers) = s.evaluation_work(k_max, c.speed * k_max);
                 let one = light * (panels * sublayers) as f64;
                 work.total += runs * one;
+                // The ground's points: the receivers at every speed, the plane at its own.
+                let mut points: Vec<&FieldPoint> = self.receivers.iter().collect();
+                if let Some((plane, _)) = field.as_ref().filter(|f| f.1 == i) {
+                    points.extend(plane);
+                }
+                if !points.is_empty() {
+                    let reach = points.iter().fold(0.0_f64, |a, p| a.max(p.y.abs()));
+                    let (p, n) = s.field_work(k_max, c.speed * k_max, reach, FIELD_SUBLAYERS);
+                    let ground = light * GROUND_WORK * (p * n) as f64;
+                    work.total += ground;
+                    work.ground += ground;
+                }
                 if one > (work.panels * work.sublayers) as f64 {
                     (work.speed, work.panels, work.sublayers) = (c.speed, panels, sublayers);
                 }
@@ -616,6 +631,11 @@ fn layer_dampings<'a>(
         (xi, curve.map_or(xi, |c| c.lowest_damping(xi)))
     })
 }
+
+/// The work of the ground's points per unit of [`SoilFoundation::field_work`] at the grid's top,
+/// in units of one k_eq evaluation's work: measured on `examples/profile3-field.toml` (its
+/// surface plane of 41 points, 20 s of the 20.2 s run).
+const GROUND_WORK: f64 = 13.0;
 
 /// The least hysteretic damping ratio of a soil layer above the half-space in `critvel daf`
 /// (see [`DafSpec::validate`]).
