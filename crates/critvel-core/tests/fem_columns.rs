@@ -473,29 +473,23 @@ fn bad_layouts_are_refused_naming_the_key() {
         with(&|l| l.diameter = 0.6),
         Err("fem.columns[1].diameter".into())
     );
-    assert_eq!(
-        ladder_key(&set("from", 1.0)),
-        Err("fem.columns[1].from".into())
-    );
-    // Overlap beyond the intended one: deep columns that would overlap (every second column
-    // 0.5 m apart at 0.25 m spacing), transverse walls closer than their width, a wall with
-    // gaps, a wall crossing the track (its inner face at 0.3 m, under the rail at 0.6 m).
-    assert_eq!(
-        ladder_key(&set("column_spacing", 0.15)),
-        Err("fem.columns[1].column_spacing".into())
-    );
-    assert_eq!(
-        ladder_key(&set("transverse_spacing", 0.3)),
-        Err("fem.columns[1].transverse_spacing".into())
-    );
-    assert_eq!(
-        ladder_key(&set("column_spacing", 0.9)),
-        Err("fem.columns[1].column_spacing".into())
-    );
-    assert_eq!(
-        ladder_key(&set("wall_y", 0.6)),
-        Err("fem.columns[1].wall_y".into())
-    );
+    // A face off the edges along x (`from` 1.0 m); overlap beyond the intended one: deep
+    // columns that would overlap (every second column 0.5 m apart at 0.25 m spacing),
+    // transverse walls closer than their width, a wall with gaps, a wall crossing the track
+    // (its inner face at 0.3 m, under the rail at 0.6 m).
+    for (field, v) in [
+        ("from", 1.0),
+        ("column_spacing", 0.15),
+        ("transverse_spacing", 0.3),
+        ("column_spacing", 0.9),
+        ("wall_y", 0.6),
+    ] {
+        assert_eq!(
+            ladder_key(&set(field, v)),
+            Err(format!("fem.columns[1].{field}")),
+            "{field} = {v}"
+        );
+    }
 }
 
 #[test]
