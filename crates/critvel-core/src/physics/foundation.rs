@@ -86,15 +86,7 @@ impl SoilFoundation {
     /// sublayers of one solve, the most over the quadrature's path (its start, its features
     /// and its end). Their product is proportional to the run time within a factor of a few.
     pub fn evaluation_work(&self, k1: f64, omega: f64) -> (usize, usize) {
-        let features = self.features(omega);
-        let (breaks, big) = strip_panels(k1, self.contact_half_width, &features, f64::INFINITY);
-        let sublayers = features
-            .iter()
-            .chain([k1, big].iter())
-            .map(|&k| self.soil.sublayer_count(k.max(k1), omega))
-            .max()
-            .unwrap_or(1);
-        (breaks.len() - 1, sublayers)
+        self.quadrature_work(&self.soil, k1, omega, f64::INFINITY)
     }
 
     /// The work of one strip-field evaluation (the ground's displacement at points up to
@@ -109,11 +101,21 @@ impl SoilFoundation {
         reach: f64,
         per_wavelength: f64,
     ) -> (usize, usize) {
-        let b = self.contact_half_width;
+        let widest = 2.0 * std::f64::consts::PI / (reach + self.contact_half_width);
+        self.quadrature_work(&self.soil.at_least(per_wavelength), k1, omega, widest)
+    }
+
+    /// The panels of a k2 quadrature (none wider than `widest` rad/m) on `soil` and the most
+    /// thin sublayers of one solve over its path (its start, its features and its end).
+    fn quadrature_work(
+        &self,
+        soil: &ThinLayerSoil,
+        k1: f64,
+        omega: f64,
+        widest: f64,
+    ) -> (usize, usize) {
         let features = self.features(omega);
-        let widest = 2.0 * std::f64::consts::PI / (reach + b);
-        let (breaks, big) = strip_panels(k1, b, &features, widest);
-        let soil = self.soil.at_least(per_wavelength);
+        let (breaks, big) = strip_panels(k1, self.contact_half_width, &features, widest);
         let sublayers = features
             .iter()
             .chain([k1, big].iter())
