@@ -576,6 +576,18 @@ fn sleepers_holding_no_element_centre() {
 }
 
 #[test]
+fn unknown_precision() {
+    expect_error(
+        &edit(
+            SMALL,
+            "stiffness_damping = \"shear\"",
+            "stiffness_damping = \"shear\"\nprecision = \"half\"",
+        ),
+        &["fem.precision = \"half\"", "\"double\" or \"single\""],
+    );
+}
+
+#[test]
 fn unknown_stiffness_damping_or_base() {
     expect_error(
         &edit(

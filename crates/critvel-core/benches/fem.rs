@@ -1,6 +1,7 @@
 //! Timing of the explicit finite-element kernel (docs/performance.md): one central-difference
 //! step of a 60 x 20 x 25 element block (30 000 hexahedra, Rayleigh damping, absorbing sides),
-//! reported as element updates per second, and one sample of every element's octahedral strain
+//! reported as element updates per second, in double and in single precision
+//! (`explicit_step_30k_hex_single`), and one sample of every element's octahedral strain
 //! (the soil recorder's maxima, `soil_strain_sample_30k_hex`) on the same block; run with
 //! RAYON_NUM_THREADS=1 for one core.
 //!
@@ -11,7 +12,7 @@ use std::hint::black_box;
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use critvel_core::methods::fem::grid::{Axis, Grid};
 use critvel_core::methods::fem::soil_record::{SoilRecordSpec, SoilRecorder};
-use critvel_core::methods::fem::{Explicit, Face, Faces, FemMaterial, Model};
+use critvel_core::methods::fem::{Explicit, Face, Faces, FemMaterial, Model, Precision};
 use critvel_core::physics::soil::Material;
 
 fn benches(c: &mut Criterion) {
@@ -43,6 +44,14 @@ fn benches(c: &mut Criterion) {
         b.iter(|| {
             solver.step(|t, f| f[3 * load_node + 2] = 1e4 * (t * 50.0).sin());
             black_box(solver.displacements()[3 * load_node + 2])
+        })
+    });
+    let mut single = Explicit::new(&model, 0.9).unwrap();
+    single.set_precision(Precision::Single);
+    group.bench_function("explicit_step_30k_hex_single", |b| {
+        b.iter(|| {
+            single.step(|t, f| f[3 * load_node + 2] = 1e4 * (t * 50.0).sin());
+            black_box(single.displacements()[3 * load_node + 2])
         })
     });
     let spec = SoilRecordSpec {

@@ -3,7 +3,7 @@
 //! reflection-free absorption by the Lysmer dashpots, and energy conservation without damping.
 
 use critvel_core::methods::fem::grid::{Axis, Grid};
-use critvel_core::methods::fem::{Explicit, Face, Faces, FemMaterial, Model};
+use critvel_core::methods::fem::{Explicit, Face, Faces, FemMaterial, Model, Precision};
 use critvel_core::physics::soil::Material;
 
 const DEPTH: f64 = 20.0;
@@ -152,7 +152,16 @@ fn lysmer_base_absorbs_a_normally_incident_wave() {
 #[test]
 fn undamped_energy_is_conserved() {
     // A block with a fixed base released from a deformed shape: the central-difference energy
-    // E = 1/2 v(n-1/2) M v(n+1/2) + 1/2 u(n) K u(n) is constant (drift < 0.1 % over 10^4 steps).
+    // E = 1/2 v(n-1/2) M v(n+1/2) + 1/2 u(n) K u(n) is constant (drift < 0.1 % over 10^4 steps),
+    // with the kernel in double and in single precision (E read in f64 from the f64 state).
+    // Single: the f32 forces act like a load of 1e-7 of the element forces, random from step
+    // to step, and the state is f64, so the energy wanders but does not drift: measured
+    // 2.5e-7 over 10^4 steps, bound 1e-5 (double: 2.6e-15).
+    energy_drift_below(Precision::Double, 1e-3);
+    energy_drift_below(Precision::Single, 1e-5);
+}
+
+fn energy_drift_below(precision: Precision, bound: f64) {
     let m = Material::new(30e6, 0.45, 1900.0, 0.0).unwrap();
     let grid = Grid {
         x: Axis::uniform(0.0, 3.0, 6).unwrap(),
@@ -175,6 +184,7 @@ fn undamped_energy_is_conserved() {
         },
     };
     let mut s = Explicit::new(&model, 0.9).unwrap();
+    s.set_precision(precision);
     let u0: Vec<f64> = (0..3 * nodes)
         .map(|d| 1e-3 * ((d * 37 % 101) as f64 / 101.0 - 0.5))
         .collect();
@@ -203,6 +213,6 @@ fn undamped_energy_is_conserved() {
         .iter()
         .map(|e| (e / e0 - 1.0).abs())
         .fold(0.0, f64::max);
-    eprintln!("energy drift over 10^4 steps: {drift:.2e}");
-    assert!(drift < 1e-3, "energy drift {drift}");
+    eprintln!("{precision:?}: energy drift over 10^4 steps: {drift:.2e}");
+    assert!(drift < bound, "{precision:?}: energy drift {drift}");
 }

@@ -9,7 +9,7 @@ use critvel_core::methods::fem::receivers::Receiver;
 use critvel_core::methods::fem::sleepers::{SleeperKind, SleeperSpec};
 use critvel_core::methods::fem::track_model::{self, PadSpec, RailSpec, TrackModelSpec};
 use critvel_core::methods::fem::vehicle::{QuarterCar, GRAVITY};
-use critvel_core::methods::fem::{Face, FemMaterial};
+use critvel_core::methods::fem::{Face, FemMaterial, Precision};
 use critvel_core::physics::soil::Material;
 
 const LENGTH: f64 = 12.0;
@@ -72,6 +72,7 @@ fn spec() -> TrackModelSpec {
         time_step: None,
         wheel_stiffness: 0.0,
         overrides: Default::default(),
+        precision: Precision::Double,
     }
 }
 
@@ -93,8 +94,21 @@ fn car(load: f64) -> QuarterCar {
 /// Two wheels 2.5 m apart, 80 kN each, at 10 m/s, entering over a 3 m lead-in; the rail's
 /// peak deflection and its smallest contact force.
 fn passage(vehicles: bool) -> (f64, Option<(f64, f64)>) {
+    let (peak, contact, _) = passage_in(vehicles, Precision::Double, SleeperKind::Embedded);
+    (peak, contact)
+}
+
+/// [`passage`] with the kernel's `precision` and sleepers of `kind`; also the rail's
+/// history at 6 m.
+fn passage_in(
+    vehicles: bool,
+    precision: Precision,
+    kind: SleeperKind,
+) -> (f64, Option<(f64, f64)>, Vec<f64>) {
     let load = 80e3;
     let mut s = spec();
+    s.precision = precision;
+    s.sleepers.as_mut().unwrap().kind = kind;
     if vehicles {
         s.wheel_stiffness = car(load).contact_stiffness();
     }
@@ -117,7 +131,37 @@ fn passage(vehicles: bool) -> (f64, Option<(f64, f64)>) {
     let probe = Receiver::Rail { x: 6.0 }.locate(&model, "rail").unwrap();
     let r = passage::run(&mut model, &p, &[probe], 1, |_, _| {}).unwrap();
     let peak = r.histories[0].iter().copied().fold(0.0, f64::max);
-    (peak, r.contact)
+    (peak, r.contact, r.histories[0].clone())
+}
+
+#[test]
+fn single_precision_gives_the_double_precision_passage() {
+    // The kernel in f32 (`Precision::Single`), u, v and their update in f64: each step's
+    // internal forces differ by about 1e-7 of the element forces, so the rail's history
+    // (embedded rigid and flexible sleepers, constant loads and quarter cars) must stay
+    // within 1e-5 of its peak of the double-precision run: measured 6e-8 to 8e-8 (the
+    // f64 state keeps the roundings from accumulating), where a 0.5 % difference of the
+    // peak is what a user may accept. An error in the f32 copies of any node (a body's,
+    // a nudged footprint's) is of the size of the deflection or grows without bound.
+    for (vehicles, kind) in [
+        (false, SleeperKind::Embedded),
+        (true, SleeperKind::Embedded),
+        (false, SleeperKind::Flexible),
+    ] {
+        let (peak, _, double) = passage_in(vehicles, Precision::Double, kind);
+        let (peak32, _, single) = passage_in(vehicles, Precision::Single, kind);
+        let worst = double
+            .iter()
+            .zip(&single)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max);
+        eprintln!(
+            "{kind:?}, vehicles {vehicles}: peak {peak:.6e} m double, {peak32:.6e} m single; largest difference {:.2e} of the peak",
+            worst / peak
+        );
+        assert!(peak > 1e-4, "the rail deflects: {peak}");
+        assert!(worst <= 1e-5 * peak, "{kind:?}: {worst:e} of {peak:e}");
+    }
 }
 
 #[test]

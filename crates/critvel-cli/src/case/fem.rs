@@ -12,7 +12,7 @@ use critvel_core::methods::fem::spec::{
     Damping, FemColumns, FemLayer, FemRegion, FemRun, FemSpec, MaterialSpec, MeshKeys, OutputKeys,
     RailKeys, RailpadKeys, SleeperKeys, SoilOutputKeys, StrainKeys, VehicleKeys,
 };
-use critvel_core::methods::fem::{Face, StiffnessDamping};
+use critvel_core::methods::fem::{Face, Precision, StiffnessDamping};
 use critvel_core::physics::train::Train;
 use serde::{Deserialize, Serialize};
 
@@ -33,6 +33,8 @@ pub struct FemSection {
     pub substeps: Option<usize>,
     pub time_step: Option<f64>,
     pub stiffness_damping: Option<String>,
+    /// The element kernel's arithmetic: "double" or "single" (docs/fem.md "Precision").
+    pub precision: Option<String>,
     pub damping_frequencies: Option<Vec<f64>>,
     pub base: Option<String>,
     pub sides: Option<String>,
@@ -565,6 +567,12 @@ fn fem_spec(case: &Case, f: &FemSection) -> Result<(FemSpec, Train, String)> {
                 ("full", StiffnessDamping::Full),
                 ("shear", StiffnessDamping::Shear),
             ],
+        )?,
+        precision: choice(
+            "fem.precision",
+            f.precision.as_deref(),
+            Precision::default(),
+            &[("double", Precision::Double), ("single", Precision::Single)],
         )?,
         damping_frequencies,
         base: choice(

@@ -152,13 +152,14 @@ impl Explicit {
     /// Moves rigid body `b` in component `c` by a velocity change `dv` and a displacement
     /// change `du` (the substeps of a multi-rate coupling); a constrained component stays.
     pub(crate) fn nudge_body(&mut self, b: usize, c: usize, dv: f64, du: f64) {
-        let body = &self.bodies[b];
-        if body.fixed[c] {
+        if self.bodies[b].fixed[c] {
             return;
         }
-        for &n in &body.nodes {
-            self.v[3 * n + c] += dv;
-            self.u[3 * n + c] += du;
+        for i in 0..self.bodies[b].nodes.len() {
+            let d = 3 * self.bodies[b].nodes[i] + c;
+            self.v[d] += dv;
+            self.u[d] += du;
+            self.mirror_dof(d);
         }
     }
 
@@ -188,6 +189,7 @@ impl Explicit {
         if !self.fixed[d] {
             self.v[d] += dv;
             self.u[d] += du;
+            self.mirror_dof(d);
         }
     }
 }

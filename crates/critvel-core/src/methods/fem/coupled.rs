@@ -294,7 +294,7 @@ impl CoupledTrack {
     /// constant loads, or the contact forces of vehicles that it steps over the rail.
     pub fn step(&mut self, mut loads: impl FnMut(f64, &RailBeam, &mut Vec<(f64, f64)>)) {
         // The slow kick of everything and the drift of all but the pads' bodies, fused.
-        self.soil.step_holding(|_, _| {}, &self.pad_dofs);
+        self.soil.step_holding(None, &self.pad_dofs);
         let dt = self.rail.time_steps().1;
         // The pads' supports move as scalars through the substeps (mean z motion), written to
         // their nodes once at the end.

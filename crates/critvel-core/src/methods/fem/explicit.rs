@@ -26,11 +26,44 @@ use std::ops::Range;
 use super::boundaries::{face_conditions, FaceConditions};
 use super::constraints::{RigidBody, NO_BODY};
 use super::grid::Grid;
-use super::kernel::{ElementKernel, Fields};
+use super::kernel::{single_index, ElementKernel, Fields};
 use super::model::Model;
+use super::nodal::{add_single_forces, single_value, update_dofs, update_dofs_single};
 use super::stability::stable_step;
 use super::state::{StateError, StateReader, StateWriter};
 use crate::error::ParameterError;
+
+/// The arithmetic of the element kernel (`[fem] precision`, docs/fem.md "Precision").
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Precision {
+    /// f64 throughout.
+    #[default]
+    Double,
+    /// The element kernel in f32: it reads f32 copies of the displacements and velocities
+    /// and adds its forces in f32 (eight elements per AVX2 register instead of four). The
+    /// displacements, the velocities, their update, the external loads and everything read
+    /// from the solver stay f64, so rounding does not accumulate over a run: each step's
+    /// internal forces carry a relative error of about 1e-7 of the element forces.
+    Single,
+}
+
+/// The f32 copies of u and v that the single-precision kernel reads and the f32 forces it
+/// adds into, in the layout of `kernel::single_index`: written by the nodal update (and
+/// wherever u or v change outside it), so they equal u and v rounded at every step.
+struct SingleFields {
+    u: Vec<f32>,
+    v: Vec<f32>,
+    force: Vec<f32>,
+    /// The update's coefficients per DOF (x y z per node) for v+ = v- - damp v- + gain f:
+    /// damp = 1 - keep and gain (`Explicit::update_coefficients`) rounded to f32, which
+    /// halves what the update reads for them and changes the damping rate by about 1e-7
+    /// of itself.
+    damp: Vec<f32>,
+    gain: Vec<f32>,
+}
+
+/// What adds the external nodal forces (N, 3 per node) at a time (s) into its argument.
+pub(crate) type ExternalLoad<'a> = &'a dyn Fn(f64, &mut [f64]);
 
 /// The explicit solver state.
 pub struct Explicit {
@@ -53,6 +86,8 @@ pub struct Explicit {
     pub(super) u: Vec<f64>,
     pub(super) v: Vec<f64>,
     force: Vec<f64>,
+    /// The single-precision kernel's fields (None in double precision).
+    single: Option<SingleFields>,
     /// Velocity update coefficients per DOF (`refresh_update`).
     pub(super) keep: Vec<f64>,
     pub(super) gain: Vec<f64>,
@@ -101,6 +136,7 @@ impl Explicit {
             u: vec![0.0; dofs],
             v: vec![0.0; dofs],
             force: vec![0.0; dofs],
+            single: None,
             keep: vec![0.0; dofs],
             gain: vec![0.0; dofs],
             body_velocities: Vec::new(),
@@ -125,6 +161,56 @@ impl Explicit {
             body.fixed[c] = true;
         }
         self.refresh_update();
+        self.mirror_all();
+    }
+
+    /// Sets the arithmetic of the element kernel (double by default).
+    pub fn set_precision(&mut self, precision: Precision) {
+        let dofs = self.u.len();
+        self.single = match precision {
+            Precision::Double => None,
+            Precision::Single => Some(SingleFields {
+                u: vec![0.0; dofs],
+                v: vec![0.0; dofs],
+                force: vec![0.0; dofs],
+                damp: vec![0.0; dofs],
+                gain: vec![0.0; dofs],
+            }),
+        };
+        self.refresh_update();
+        self.mirror_all();
+    }
+
+    /// The arithmetic of the element kernel.
+    pub fn precision(&self) -> Precision {
+        if self.single.is_some() {
+            Precision::Single
+        } else {
+            Precision::Double
+        }
+    }
+
+    /// Nodes per node plane (k).
+    fn plane_nodes(&self) -> usize {
+        self.grid.x.nodes().len() * self.grid.y.nodes().len()
+    }
+
+    /// Copies u and v into the single-precision fields, if any.
+    fn mirror_all(&mut self) {
+        for d in 0..self.u.len() {
+            self.mirror_dof(d);
+        }
+    }
+
+    /// Copies u and v of DOF `d` into the single-precision fields, if any (after a change
+    /// outside the nodal update).
+    pub(super) fn mirror_dof(&mut self, d: usize) {
+        let plane = self.plane_nodes();
+        if let Some(single) = &mut self.single {
+            let i = single_index(plane, d);
+            single.u[i] = single_value(self.u[d]);
+            single.v[i] = single_value(self.v[d]);
+        }
     }
 
     /// Whether each DOF is constrained (3 per node).
@@ -185,6 +271,7 @@ impl Explicit {
         r.f64s_into("the soil's velocities", &mut self.v)?;
         self.time = r.f64("the soil's time")?;
         self.steps = r.u64("the soil's steps")?;
+        self.mirror_all();
         Ok(())
     }
 
@@ -213,6 +300,7 @@ impl Explicit {
         for (i, (d, &s)) in self.u.iter_mut().zip(u).enumerate() {
             *d = if self.fixed[i] { 0.0 } else { s };
         }
+        self.mirror_all();
     }
 
     /// K w for a field `w` (3 per node), the elastic internal force (N).
@@ -225,43 +313,79 @@ impl Explicit {
     /// One central-difference step with the external nodal forces that `load` adds into its
     /// argument (N, 3 per node, zeroed before) at the current time.
     pub fn step(&mut self, load: impl Fn(f64, &mut [f64])) {
-        self.step_holding(load, &[]);
+        self.step_holding(Some(&load), &[]);
     }
 
     /// One step, M (v+ - v-) / dt = f_ext - K (u + beta v-) - D (v+ + v-) / 2 at the current
     /// displacements (D = alpha M + C_b; constrained DOFs stay at rest) and u += dt v+, except
     /// that the DOFs `hold` keep their displacement (DOFs the caller moves itself within
-    /// substeps, after this velocity kick); the clock advances by dt.
-    pub(crate) fn step_holding(&mut self, load: impl Fn(f64, &mut [f64]), hold: &[usize]) {
+    /// substeps, after this velocity kick); the clock advances by dt. Without `load` there
+    /// are no external forces (the single-precision update then reads no f64 forces outside
+    /// the rigid bodies' planes).
+    pub(crate) fn step_holding(&mut self, load: Option<ExternalLoad>, hold: &[usize]) {
         // The net force f_ext - K (u + beta v); the vector is all zero between steps (the
         // update clears what it reads).
         let mut f = std::mem::take(&mut self.force);
-        load(self.time, &mut f);
+        if let Some(load) = load {
+            load(self.time, &mut f);
+        }
+        let loaded = load.is_some();
         let dt = self.dt;
         let held: Vec<(usize, f64)> = hold.iter().map(|&d| (d, self.u[d])).collect();
         // The kernel's sweep, with the centred-damping update of every node plane that it
         // completes (coefficients of `refresh_update`) while the plane is in cache; planes
         // with nodes of rigid bodies wait for the bodies.
-        let plane = 3 * self.grid.x.nodes().len() * self.grid.y.nodes().len();
-        let nodal = Nodal {
-            u: self.u.as_mut_ptr(),
-            v: self.v.as_mut_ptr(),
-            f: f.as_mut_ptr(),
-        };
+        let plane = 3 * self.plane_nodes();
+        let nodal = Nodal::new(&mut self.u, &mut self.v, &mut f);
         let (keep, gain, body_planes) = (&self.keep, &self.gain, &self.body_planes);
-        let update = |planes: Range<usize>| {
-            for p in planes.filter(|&p| !body_planes[p]) {
-                let dofs = p * plane..(p + 1) * plane;
-                // SAFETY: node plane p is complete and no other thread touches it until the
-                // sweep ends (`ElementKernel::sweep`); the range lies within the vectors.
-                let (u, v, f) = unsafe { nodal.plane(dofs.start, plane) };
-                update_dofs((u, v, f), (&keep[dofs.clone()], &gain[dofs]), dt);
+        match &mut self.single {
+            None => {
+                let update = |planes: Range<usize>| {
+                    for p in planes.filter(|&p| !body_planes[p]) {
+                        let dofs = p * plane..(p + 1) * plane;
+                        // SAFETY: node plane p is complete and no other thread touches it
+                        // until the sweep ends (`ElementKernel::sweep`); the range lies
+                        // within the vectors.
+                        let fields = unsafe { nodal.plane(dofs.start, plane) };
+                        update_dofs(fields, (&keep[dofs.clone()], &gain[dofs]), dt);
+                    }
+                };
+                // SAFETY: u, v and f hold 3 numbers per node; no reference into them is
+                // used until the sweep returns, and `update` writes only the planes the
+                // sweep hands it.
+                unsafe { self.kernel.sweep(nodal.fields(), -1.0, update) };
             }
-        };
-        let fields = Fields::new(nodal.u, nodal.v, nodal.f);
-        // SAFETY: u, v and f hold 3 numbers per node; no reference into them is used until
-        // the sweep returns, and `update` writes only the planes the sweep hands it.
-        unsafe { self.kernel.sweep(fields, -1.0, update) };
+            Some(single) => {
+                let (single_damp, single_gain) = (&single.damp, &single.gain);
+                let copies = Nodal::new(&mut single.u, &mut single.v, &mut single.force);
+                let update = |planes: Range<usize>| {
+                    for p in planes {
+                        let dofs = p * plane..(p + 1) * plane;
+                        // SAFETY: as above, for both the f64 fields and their f32 copies.
+                        let (fields, copies) = unsafe {
+                            (
+                                nodal.plane(dofs.start, plane),
+                                copies.plane(dofs.start, plane),
+                            )
+                        };
+                        if body_planes[p] {
+                            // The bodies read the net force: the kernel's part into f.
+                            add_single_forces(fields.2, copies.2);
+                        } else {
+                            let (u, v, f) = fields;
+                            update_dofs_single(
+                                (u, v, loaded.then_some(f)),
+                                copies,
+                                (&single_damp[dofs.clone()], &single_gain[dofs]),
+                                dt,
+                            );
+                        }
+                    }
+                };
+                // SAFETY: as above; the copies hold 3 numbers per node.
+                unsafe { self.kernel.sweep_single(copies.fields(), -1.0, update) };
+            }
+        }
         // Rigid bodies (from the velocities before the step): the sum of their nodes'
         // forces and dampers on the common velocity; then their planes' other nodes.
         let mut bodies = std::mem::take(&mut self.body_velocities);
@@ -291,8 +415,20 @@ impl Explicit {
                 }
             }
         }
-        for (d, u) in held {
+        for &(d, u) in &held {
             self.u[d] = u;
+        }
+        if self.single.is_some() {
+            for p in 0..self.body_planes.len() {
+                if self.body_planes[p] {
+                    for d in p * plane..(p + 1) * plane {
+                        self.mirror_dof(d);
+                    }
+                }
+            }
+            for &(d, _) in &held {
+                self.mirror_dof(d);
+            }
         }
         self.body_velocities = bodies;
         self.force = f;
@@ -322,29 +458,60 @@ impl Explicit {
             self.keep[d] = (m - h) / (m + h);
             self.gain[d] = self.dt / (m + h);
         }
+        if let Some(single) = &mut self.single {
+            // 1 - keep, exactly: 2 h / (m + h), or 1 where keep is 0.
+            single.damp[d] = if self.gain[d] == 0.0 {
+                1.0
+            } else {
+                let (m, h) = (
+                    self.mass[n],
+                    0.5 * self.dt * (self.alpha_mass[n] + self.dashpot[d]),
+                );
+                (2.0 * h / (m + h)) as f32
+            };
+            single.gain[d] = self.gain[d] as f32;
+        }
     }
 }
 
-/// Raw pointers to u, v and f for the updates inside the kernel's sweep (each node plane
-/// updated once, by one thread, after the kernel is done with it).
-#[derive(Clone, Copy)]
-struct Nodal {
-    u: *mut f64,
-    v: *mut f64,
-    f: *mut f64,
+/// Raw pointers to u, v and f (or their f32 copies) for the kernel's sweep and the updates
+/// inside it (each node plane updated once, by one thread, after the kernel is done with it).
+struct Nodal<T> {
+    u: *mut T,
+    v: *mut T,
+    f: *mut T,
 }
+impl<T> Clone for Nodal<T> {
+    fn clone(&self) -> Self {
+        *self
+    }
+}
+impl<T> Copy for Nodal<T> {}
 
 // SAFETY: the sweep hands each node plane to one thread (see `step_holding`).
-unsafe impl Send for Nodal {}
-unsafe impl Sync for Nodal {}
+unsafe impl<T> Send for Nodal<T> {}
+unsafe impl<T> Sync for Nodal<T> {}
 
-impl Nodal {
+impl<T> Nodal<T> {
+    fn new(u: &mut [T], v: &mut [T], f: &mut [T]) -> Self {
+        Self {
+            u: u.as_mut_ptr(),
+            v: v.as_mut_ptr(),
+            f: f.as_mut_ptr(),
+        }
+    }
+
+    /// The kernel's view: it reads u and v and adds into f.
+    fn fields(&self) -> Fields<T> {
+        Fields::new(self.u, self.v, self.f)
+    }
+
     /// u, v and f of `len` DOFs from `start`.
     ///
     /// # Safety
     /// The range lies within the vectors and nothing else reads or writes it meanwhile.
-    #[allow(clippy::mut_from_ref)]
-    unsafe fn plane(&self, start: usize, len: usize) -> (&mut [f64], &mut [f64], &mut [f64]) {
+    #[allow(clippy::mut_from_ref, clippy::type_complexity)]
+    unsafe fn plane(&self, start: usize, len: usize) -> (&mut [T], &mut [T], &mut [T]) {
         // SAFETY: the caller's.
         unsafe {
             (
@@ -353,21 +520,6 @@ impl Nodal {
                 std::slice::from_raw_parts_mut(self.f.add(start), len),
             )
         }
-    }
-}
-
-/// The centred-damping update of some DOFs: v+ = keep v- + gain f, u += dt v+, and the net
-/// force f cleared for the next step.
-#[inline]
-fn update_dofs(
-    (u, v, f): (&mut [f64], &mut [f64], &mut [f64]),
-    (keep, gain): (&[f64], &[f64]),
-    dt: f64,
-) {
-    for ((((u, v), f), keep), gain) in u.iter_mut().zip(v).zip(f).zip(keep).zip(gain) {
-        *v = keep * *v + gain * *f;
-        *u += dt * *v;
-        *f = 0.0;
     }
 }
 

@@ -20,10 +20,26 @@ use rayon::prelude::*;
 use super::grid::Grid;
 use super::hex8::BoxElement;
 use super::model::{Model, StiffnessDamping, VOID};
-use super::parity::ParityElement;
+use super::parity::{ParityElement, ParityElement32};
+
+/// Repeats a block for each listed index (a loop the compiler must unroll: with constant
+/// indices the 8 x 3 registers of an element stay registers instead of a stack array).
+#[cfg(target_arch = "x86_64")]
+macro_rules! unroll {
+    ($i:ident in [$($v:literal),*] $body:block) => {
+        $({
+            let $i: usize = $v;
+            $body
+        })*
+    };
+}
 
 #[cfg(target_arch = "x86_64")]
 mod avx2;
+#[cfg(target_arch = "x86_64")]
+pub(super) use avx2::{interleave_nodes, load_nodes};
+#[cfg(target_arch = "x86_64")]
+mod avx2_single;
 
 /// Per material, what the element kernel needs: f = mu k (u + beta v) - lambda_beta_off V b
 /// b^T v.
@@ -44,8 +60,10 @@ pub(crate) struct ElementKernel {
     grid: Grid,
     /// Distinct element matrices (box size and Poisson's ratio) and the one of each element.
     shapes: Vec<BoxElement>,
-    /// The same matrices in the parity basis (what the loop applies).
+    /// The same matrices in the parity basis (what the loop applies), and rounded to f32
+    /// for the single-precision sweep.
     parity: Vec<ParityElement>,
+    parity32: Vec<ParityElement32>,
     element_shape: Vec<u32>,
     /// Per material: the kernel's constants; the last entry (all zero) is the void's.
     constants: Vec<KernelConstants>,
@@ -70,25 +88,41 @@ struct Slab {
 }
 
 /// Raw views of what a sweep reads (u, and v or null for beta = 0) and the force vector it
-/// adds into, 3 numbers per node each: the slabs of a phase read and write disjoint nodes
-/// (checked in `ElementKernel::new`), and a slab's completed nodes may be updated by the
-/// caller while other slabs are still swept, so no references into these vectors are held.
-#[derive(Clone, Copy)]
-pub(crate) struct Fields {
-    u: *const f64,
-    v: *const f64,
-    out: *mut f64,
+/// adds into, 3 numbers per node each (f64: x, y, z per node; f32: [`single_index`]): the
+/// slabs of a phase read and write disjoint nodes (checked in `ElementKernel::new`), and a
+/// slab's completed nodes may be updated by the caller while other slabs are still swept, so
+/// no references into these vectors are held.
+pub(crate) struct Fields<T = f64> {
+    u: *const T,
+    v: *const T,
+    out: *mut T,
 }
-impl Fields {
+impl<T> Fields<T> {
     /// The views of u, v (null for beta = 0) and the force vector.
-    pub fn new(u: *const f64, v: *const f64, out: *mut f64) -> Self {
+    pub fn new(u: *const T, v: *const T, out: *mut T) -> Self {
         Self { u, v, out }
     }
 }
+impl<T> Clone for Fields<T> {
+    fn clone(&self) -> Self {
+        *self
+    }
+}
+impl<T> Copy for Fields<T> {}
 
 // SAFETY: see the type's docs: concurrent slabs touch disjoint nodes.
-unsafe impl Send for Fields {}
-unsafe impl Sync for Fields {}
+unsafe impl<T> Send for Fields<T> {}
+unsafe impl<T> Sync for Fields<T> {}
+
+/// Where DOF `d` (3 n + c) lies in the single-precision fields of a grid with `plane` nodes
+/// per node plane (k): each node plane holds its x components, then its y, then its z ones,
+/// so a node line's components are contiguous (the eight-lane kernel loads them without
+/// shuffles) and node plane p still spans the DOFs 3 p plane .. 3 (p + 1) plane.
+#[inline(always)]
+pub(crate) fn single_index(plane: usize, d: usize) -> usize {
+    let (n, c) = (d / 3, d % 3);
+    n + (2 * (n / plane) + c) * plane
+}
 
 /// Whether the vectorised element kernel can run on this CPU.
 fn avx2_available() -> bool {
@@ -170,6 +204,10 @@ impl ElementKernel {
         let kernel = Self {
             grid: g.clone(),
             parity: shapes.iter().map(ParityElement::new).collect(),
+            parity32: shapes
+                .iter()
+                .map(|s| ParityElement32::from(&ParityElement::new(s)))
+                .collect(),
             shapes,
             element_shape,
             constants,
@@ -283,19 +321,61 @@ impl ElementKernel {
     /// valid; nothing else reads or writes them during the call except `completed` on the
     /// nodes it is given.
     pub unsafe fn sweep(&self, fields: Fields, sign: f64, completed: impl Fn(Range<usize>) + Sync) {
+        self.sweep_rows(
+            |j, k| {
+                #[cfg(target_arch = "x86_64")]
+                if self.avx2 {
+                    // SAFETY: `avx2` is set only where AVX2 and FMA were detected; the
+                    // caller's guarantees.
+                    unsafe { self.row_forces_avx2(j, k, fields, sign) };
+                    return;
+                }
+                // SAFETY: the caller's guarantees.
+                unsafe { self.row_forces(j, k, fields, sign) };
+            },
+            completed,
+        );
+    }
+
+    /// [`Self::sweep`] in single precision: the fields are f32 in the layout of
+    /// [`single_index`], the element arithmetic f32 (eight elements per register with AVX2;
+    /// the portable path in f64 on the f32 values).
+    ///
+    /// # Safety
+    /// As [`Self::sweep`].
+    pub unsafe fn sweep_single(
+        &self,
+        fields: Fields<f32>,
+        sign: f32,
+        completed: impl Fn(Range<usize>) + Sync,
+    ) {
+        self.sweep_rows(
+            |j, k| {
+                #[cfg(target_arch = "x86_64")]
+                if self.avx2 {
+                    // SAFETY: as in `sweep`.
+                    unsafe { self.row_forces_avx2_single(j, k, fields, sign) };
+                    return;
+                }
+                // SAFETY: the caller's guarantees.
+                unsafe { self.row_forces_single(j, k, fields, sign.into()) };
+            },
+            completed,
+        );
+    }
+
+    /// The two phases of slabs: `row(j, k)` for each row of a slab in memory order, then
+    /// `completed` with the node planes the slab completed (see [`Self::sweep`]).
+    fn sweep_rows(
+        &self,
+        row: impl Fn(usize, usize) + Sync,
+        completed: impl Fn(Range<usize>) + Sync,
+    ) {
         let last = self.grid.shape()[2];
         for (phase, slabs) in self.phases.iter().enumerate() {
             slabs.par_iter().for_each(|slab| {
                 for &(j, k) in &slab.rows {
-                    #[cfg(target_arch = "x86_64")]
-                    if self.avx2 {
-                        // SAFETY: `avx2` is set only where AVX2 and FMA were detected; the
-                        // caller's guarantees.
-                        unsafe { self.row_forces_avx2(j, k, fields, sign) };
-                        continue;
-                    }
-                    // SAFETY: the caller's guarantees.
-                    unsafe { self.row_forces(j, k, fields, sign) };
+                    row(j, k);
                 }
                 completed(completed_planes(&slab.planes, phase, last));
             });
@@ -327,22 +407,23 @@ impl ElementKernel {
         }
     }
 
-    /// Adds `sign` times the forces of element `i` of `row` into the force vector, in the
-    /// parity basis (`ParityElement`).
+    /// Where the components of row (j, k)'s four node lines start in the single-precision
+    /// fields ([`single_index`]): `[line][component]`.
+    fn single_lines(&self, row: &Row, k: usize) -> [[usize; 3]; 4] {
+        let plane = self.grid.x.nodes().len() * self.grid.y.nodes().len();
+        std::array::from_fn(|l| {
+            std::array::from_fn(|c| row.lines[l] + (2 * (k + (l >> 1)) + c) * plane)
+        })
+    }
+
+    /// Adds `sign` times the forces of element `i` of `row` into the force vector (the
+    /// portable path).
     ///
     /// # Safety
     /// As [`Self::row_forces`].
     #[inline(always)]
     unsafe fn element_forces(&self, row: &Row, i: usize, fields: Fields, sign: f64) {
         let damped = !fields.v.is_null();
-        let e = row.element + i;
-        let shape = &self.parity[self.element_shape[e] as usize];
-        let KernelConstants {
-            mu,
-            beta,
-            lambda_beta_off,
-            ..
-        } = self.constants[self.element_material[e] as usize];
         // DOF of the element's node a (a = dx + 2 L).
         let dof = |a: usize| 3 * (row.lines[a >> 1] + i + (a & 1));
         let mut we = [0.0; 24];
@@ -357,18 +438,7 @@ impl ElementKernel {
                 }
             }
         }
-        let mut damping_off = 0.0;
-        if damped {
-            for (w, x) in we.iter_mut().zip(&ve) {
-                *w += beta * x;
-            }
-            if lambda_beta_off != 0.0 {
-                // The volumetric damping taken out (StiffnessDamping::Shear).
-                damping_off = sign * lambda_beta_off * shape.volume * shape.dilatation(&ve);
-            }
-        }
-        let mut fe = [0.0; 24];
-        shape.force(sign * mu, &mut we, damping_off, &mut fe);
+        let fe = self.element_force(row.element + i, sign, &mut we, damped.then_some(&ve));
         for a in 0..8 {
             let d = dof(a);
             for c in 0..3 {
@@ -376,6 +446,91 @@ impl ElementKernel {
                 unsafe { *fields.out.add(d + c) += fe[3 * a + c] };
             }
         }
+    }
+
+    /// [`Self::row_forces`] on the single-precision fields, one element at a time in f64.
+    ///
+    /// # Safety
+    /// As [`Self::sweep_single`]; no other thread touches the nodes of the row.
+    unsafe fn row_forces_single(&self, j: usize, k: usize, fields: Fields<f32>, sign: f64) {
+        let row = self.row(j, k);
+        let lines = self.single_lines(&row, k);
+        for i in 0..self.grid.shape()[0] {
+            // SAFETY: the caller's.
+            unsafe { self.element_forces_single(&row, &lines, i, fields, sign) };
+        }
+    }
+
+    /// [`Self::element_forces`] on the single-precision fields (`lines` of
+    /// [`Self::single_lines`]), the arithmetic in f64.
+    ///
+    /// # Safety
+    /// As [`Self::row_forces_single`].
+    #[inline(always)]
+    unsafe fn element_forces_single(
+        &self,
+        row: &Row,
+        lines: &[[usize; 3]; 4],
+        i: usize,
+        fields: Fields<f32>,
+        sign: f64,
+    ) {
+        let damped = !fields.v.is_null();
+        // Where component c of the element's node a (a = dx + 2 L) lies.
+        let at = |a: usize, c: usize| lines[a >> 1][c] + i + (a & 1);
+        let mut we = [0.0; 24];
+        let mut ve = [0.0; 24];
+        for a in 0..8 {
+            for c in 0..3 {
+                // SAFETY: a node of an element of the grid, in the single fields' layout.
+                unsafe {
+                    we[3 * a + c] = f64::from(*fields.u.add(at(a, c)));
+                    if damped {
+                        ve[3 * a + c] = f64::from(*fields.v.add(at(a, c)));
+                    }
+                }
+            }
+        }
+        let fe = self.element_force(row.element + i, sign, &mut we, damped.then_some(&ve));
+        for a in 0..8 {
+            for c in 0..3 {
+                // SAFETY: as the gather; no other thread touches the row's nodes.
+                unsafe { *fields.out.add(at(a, c)) += fe[3 * a + c] as f32 };
+            }
+        }
+    }
+
+    /// `sign` (K w + beta K v) - lambda_beta_off V b (b . v) of element `e` in the parity
+    /// basis (`ParityElement`) from its nodal displacements `we` (overwritten) and velocities
+    /// `ve` (None for beta = 0).
+    #[inline(always)]
+    fn element_force(
+        &self,
+        e: usize,
+        sign: f64,
+        we: &mut [f64; 24],
+        ve: Option<&[f64; 24]>,
+    ) -> [f64; 24] {
+        let shape = &self.parity[self.element_shape[e] as usize];
+        let KernelConstants {
+            mu,
+            beta,
+            lambda_beta_off,
+            ..
+        } = self.constants[self.element_material[e] as usize];
+        let mut damping_off = 0.0;
+        if let Some(ve) = ve {
+            for (w, x) in we.iter_mut().zip(ve) {
+                *w += beta * x;
+            }
+            if lambda_beta_off != 0.0 {
+                // The volumetric damping taken out (StiffnessDamping::Shear).
+                damping_off = sign * lambda_beta_off * shape.volume * shape.dilatation(ve);
+            }
+        }
+        let mut fe = [0.0; 24];
+        shape.force(sign * mu, we, damping_off, &mut fe);
+        fe
     }
 }
 
@@ -503,9 +658,13 @@ mod tests {
         let graded: Vec<f64> = (0..14)
             .map(|i| 0.3 * i as f64 + if i > 9 { 0.05 * (i - 9) as f64 } else { 0.0 })
             .collect();
+        // Also 27 equal ones (three eight-element blocks and three left) and 5 (fewer than
+        // eight: the single kernel's portable path for a whole row).
         for x in [
             Axis::new(graded).unwrap(),
             Axis::uniform(0.0, 4.2, 14).unwrap(),
+            Axis::uniform(0.0, 8.1, 27).unwrap(),
+            Axis::uniform(0.0, 1.5, 5).unwrap(),
         ] {
             check_row_kernels(&model(x));
         }
@@ -522,7 +681,8 @@ mod tests {
             .collect();
         let reference = dense_forces(&kernel, &u, &v);
         let scale = reference.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
-        for avx2 in [kernel.avx2, false] {
+        let detected = kernel.avx2;
+        for avx2 in [detected, false] {
             kernel.avx2 = avx2;
             let mut out = vec![0.0; dofs];
             kernel.add_forces(&u, Some(&v), &mut out);
@@ -532,6 +692,54 @@ mod tests {
                     "avx2 {avx2}, dof {d}: {a} vs {b}"
                 );
             }
+        }
+        // Single precision: the dense forces of the inputs rounded to f32, against the
+        // single sweep's (f32 arithmetic with AVX2, f64 on the f32 values in the portable
+        // path), both paths. The forces are summed in f32 (8 elements a node, each two
+        // 8-point transforms and a 3 x 3 block): measured 8e-8 to 1e-7 of the largest force
+        // on these rough fields, so 1e-6 of it is the bound; an indexing error is of the
+        // size of a force.
+        let rounded = |x: &[f64]| x.iter().map(|&x| f64::from(x as f32)).collect::<Vec<_>>();
+        let (u32s, v32s) = (rounded(&u), rounded(&v));
+        let reference = dense_forces(&kernel, &u32s, &v32s);
+        let plane = model.grid.x.nodes().len() * model.grid.y.nodes().len();
+        let layout = |x: &[f64]| {
+            let mut out = vec![0.0_f32; x.len()];
+            for (d, &x) in x.iter().enumerate() {
+                out[single_index(plane, d)] = x as f32;
+            }
+            out
+        };
+        let (us, vs) = (layout(&u32s), layout(&v32s));
+        for avx2 in [detected, false] {
+            kernel.avx2 = avx2;
+            let mut out = vec![0.0_f32; dofs];
+            let fields = Fields::new(us.as_ptr(), vs.as_ptr(), out.as_mut_ptr());
+            // SAFETY: the three vectors hold 3 numbers per node and outlive the call.
+            unsafe { kernel.sweep_single(fields, 1.0, |_| {}) };
+            let worst = reference.iter().enumerate().fold(0.0_f64, |m, (d, b)| {
+                m.max((f64::from(out[single_index(plane, d)]) - b).abs() / scale)
+            });
+            eprintln!("single, avx2 {avx2}: largest error {worst:.2e} of the largest force");
+            for (d, b) in reference.iter().enumerate() {
+                let a = f64::from(out[single_index(plane, d)]);
+                assert!(
+                    (a - b).abs() <= 1e-6 * scale,
+                    "single, avx2 {avx2}, dof {d}: {a} vs {b}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn the_single_layout_is_a_permutation_within_each_node_plane() {
+        let plane = 6;
+        let mut seen = vec![false; 3 * plane * 4];
+        for d in 0..seen.len() {
+            let i = single_index(plane, d);
+            assert_eq!(i / (3 * plane), d / (3 * plane), "DOF {d} left its plane");
+            assert!(!seen[i], "two DOFs at {i}");
+            seen[i] = true;
         }
     }
 }

@@ -39,6 +39,7 @@ pub mod hex8;
 mod kernel;
 pub mod mesh;
 pub mod model;
+mod nodal;
 mod parity;
 pub mod passage;
 pub mod receivers;
@@ -53,5 +54,5 @@ pub mod track_model;
 pub mod vehicle;
 
 pub use error::FemError;
-pub use explicit::Explicit;
+pub use explicit::{Explicit, Precision};
 pub use model::{Face, Faces, FemMaterial, Model, StiffnessDamping, VOID};

@@ -36,6 +36,25 @@ pub(crate) struct ParityElement {
     pub volume: f64,
 }
 
+/// [`ParityElement`] in single precision, for the single-precision kernel
+/// (`Precision::Single`): the same blocks, divergence and volume rounded to f32.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct ParityElement32 {
+    pub k: [[[f32; 3]; 3]; 8],
+    pub b: [f32; 3],
+    pub volume: f32,
+}
+
+impl From<&ParityElement> for ParityElement32 {
+    fn from(e: &ParityElement) -> Self {
+        Self {
+            k: e.k.map(|block| block.map(|row| row.map(|x| x as f32))),
+            b: e.b.map(|x| x as f32),
+            volume: e.volume as f32,
+        }
+    }
+}
+
 /// The fast Walsh-Hadamard transform over the 8 nodes of the 24 element DOFs (3 a + c), in
 /// place; its own inverse up to the factor 8.
 #[inline(always)]

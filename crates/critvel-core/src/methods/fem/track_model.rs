@@ -9,7 +9,7 @@
 use super::beam::RailBeam;
 use super::coupled::{CoupledTrack, PadSupport, Railpad};
 use super::error::FemError;
-use super::explicit::Explicit;
+use super::explicit::{Explicit, Precision};
 use super::grid::Grid;
 use super::mesh::{self, MeshSpec};
 use super::model::{Face, Faces, FemMaterial, Model, VOID};
@@ -66,6 +66,8 @@ pub struct TrackModelSpec {
     /// Materials given element by element over the mesh's (the softened soil of the
     /// equivalent-linear iteration); none by default.
     pub overrides: MaterialOverrides,
+    /// The element kernel's arithmetic.
+    pub precision: Precision,
 }
 
 /// Materials set element by element on top of the mesh's layers and regions: appended to the
@@ -198,6 +200,7 @@ pub fn build(spec: &TrackModelSpec) -> Result<TrackModel, FemError> {
     } = soil_model(spec)?;
     let (grid, element_material) = (model.grid.clone(), model.element_material.clone());
     let mut soil = Explicit::new(&model, spec.safety)?;
+    soil.set_precision(spec.precision);
     if let Some(dt) = spec.time_step {
         soil.set_time_step(dt)?;
     }

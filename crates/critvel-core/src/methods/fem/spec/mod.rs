@@ -47,6 +47,7 @@ mod track;
 use super::columns::ColumnLayout;
 use super::equivalent_linear::FemEquivalentLinear;
 use super::error::FemError;
+use super::explicit::Precision;
 use super::model::{Face, StiffnessDamping};
 use super::passage::{Passage, PassageResult, PassageRun};
 use super::receivers::{Probe, Receiver};
@@ -79,6 +80,8 @@ pub struct FemSpec {
     pub safety: Option<f64>,
     /// Rail substeps per soil step (default: as few as the rail's stable step allows).
     pub substeps: Option<usize>,
+    /// The element kernel's arithmetic (`Precision`; docs/fem.md "Precision").
+    pub precision: Precision,
     /// The soil's time step by hand (s); must not exceed the stable step.
     pub time_step: Option<f64>,
     /// What the beta term of the Rayleigh damping acts on (default: all of K, eq. 6.7).
@@ -282,6 +285,7 @@ impl FemSpec {
             start: None,
             lead_in: None,
             safety: None,
+            precision: Precision::default(),
             substeps: None,
             time_step: None,
             stiffness_damping: StiffnessDamping::Full,
@@ -419,6 +423,7 @@ impl FemSpec {
                     .map(QuarterCar::contact_stiffness)
                     .fold(0.0, f64::max),
                 overrides: Default::default(),
+                precision: self.precision,
             },
             passage,
             layer_names,
