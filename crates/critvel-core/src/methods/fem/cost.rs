@@ -3,6 +3,7 @@
 //! steps of the passage, the element updates (elements x steps, the work of the time loop) and
 //! the memory. Callers refuse a run whose cost is beyond reason before anything is allocated.
 
+use super::explicit::Precision;
 use super::kernel::ElementKernel;
 use super::stability::stable_step;
 use super::track_model::{rail_beam, soil_model, TrackModelSpec};
@@ -12,6 +13,11 @@ use super::FemError;
 /// elements, 247 000 nodes) peaks at 65 MB, 274 B per element; rounded up for the receivers,
 /// the soil record and the snapshot buffers.
 pub const BYTES_PER_ELEMENT: f64 = 320.0;
+
+/// Memory that single precision adds per node (bytes): the f32 copies of u and v, the f32
+/// forces and the update's two f32 coefficients, 3 DOFs each (the thesis-sized model peaks
+/// at 79 MB in single precision against 69 MB in double, 40 B per node).
+pub const SINGLE_BYTES_PER_NODE: f64 = 60.0;
 
 /// The cost of one passage.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -78,6 +84,10 @@ pub fn estimate(spec: &TrackModelSpec, duration: f64) -> Result<Cost, FemError> 
         nodes: grid.node_count(),
         time_step,
         steps: (duration / time_step).ceil(),
-        bytes: BYTES_PER_ELEMENT * grid.element_count() as f64,
+        bytes: BYTES_PER_ELEMENT * grid.element_count() as f64
+            + match spec.precision {
+                Precision::Double => 0.0,
+                Precision::Single => SINGLE_BYTES_PER_NODE * grid.node_count() as f64,
+            },
     })
 }

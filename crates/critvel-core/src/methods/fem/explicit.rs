@@ -33,17 +33,21 @@ use super::stability::stable_step;
 use super::state::{StateError, StateReader, StateWriter};
 use crate::error::ParameterError;
 
-/// The arithmetic of the element kernel (`[fem] precision`, docs/fem.md "Precision").
+/// The arithmetic of the element kernel (`[fem] precision`, docs/fem.md "Precision"). The
+/// default is that of a run's spec (`FemSpec`, `critvel fem`): single, which changes the
+/// shipped cases' results by about 1e-6 of themselves and runs 1.2-1.7 times as fast
+/// (docs/performance.md). [`Explicit::new`] builds a solver in double precision;
+/// [`Explicit::set_precision`] changes it.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Precision {
     /// f64 throughout.
-    #[default]
     Double,
     /// The element kernel in f32: it reads f32 copies of the displacements and velocities
     /// and adds its forces in f32 (eight elements per AVX2 register instead of four). The
     /// displacements, the velocities, their update, the external loads and everything read
     /// from the solver stay f64, so rounding does not accumulate over a run: each step's
     /// internal forces carry a relative error of about 1e-7 of the element forces.
+    #[default]
     Single,
 }
 
@@ -100,7 +104,8 @@ pub struct Explicit {
 }
 
 impl Explicit {
-    /// The solver for `model` with time step `safety` (0 < safety <= 1) times the stable step.
+    /// The solver for `model` with time step `safety` (0 < safety <= 1) times the stable step,
+    /// in double precision.
     pub fn new(model: &Model, safety: f64) -> Result<Self, ParameterError> {
         if !(safety > 0.0 && safety <= 1.0) {
             return Err(ParameterError::new(

@@ -40,6 +40,8 @@ mod avx2;
 pub(super) use avx2::{interleave_nodes, load_nodes};
 #[cfg(target_arch = "x86_64")]
 mod avx2_single;
+#[cfg(target_arch = "x86_64")]
+mod lanes;
 
 /// Per material, what the element kernel needs: f = mu k (u + beta v) - lambda_beta_off V b
 /// b^T v.

@@ -11,34 +11,13 @@
 //! elements where a row has fewer than eight of one shape, take the portable path.
 
 use std::arch::x86_64::{
-    __m256, _mm256_add_ps, _mm256_blend_ps, _mm256_cvtss_f32, _mm256_fmadd_ps, _mm256_fnmadd_ps,
-    _mm256_loadu_ps, _mm256_mul_ps, _mm256_permutevar8x32_ps, _mm256_set1_ps, _mm256_setr_epi32,
-    _mm256_setzero_ps, _mm256_storeu_ps, _mm256_sub_ps,
+    __m256, _mm256_add_ps, _mm256_blend_ps, _mm256_cvtss_f32, _mm256_fmadd_ps, _mm256_loadu_ps,
+    _mm256_mul_ps, _mm256_permutevar8x32_ps, _mm256_set1_ps, _mm256_setr_epi32, _mm256_setzero_ps,
+    _mm256_storeu_ps, _mm256_sub_ps,
 };
 
+use super::lanes::{parity_blocks, take_out_volumetric_damping, walsh};
 use super::{ElementKernel, Fields, KernelConstants, Row};
-
-/// The fast Walsh-Hadamard transform over the 8 nodes, lane-wise.
-///
-/// # Safety
-/// AVX2 must be available (always inlined into the row kernel, whose features it takes).
-#[inline(always)]
-unsafe fn walsh(x: &mut [[__m256; 3]; 8]) {
-    unroll!(bit in [1, 2, 4] {
-        unroll!(a in [0, 1, 2, 3, 4, 5, 6, 7] {
-            if a & bit == 0 {
-                unroll!(c in [0, 1, 2] {
-                    let (p, q) = (x[a][c], x[a | bit][c]);
-                    // SAFETY: the caller's.
-                    unsafe {
-                        x[a][c] = _mm256_add_ps(p, q);
-                        x[a | bit][c] = _mm256_sub_ps(p, q);
-                    }
-                });
-            }
-        });
-    });
-}
 
 impl ElementKernel {
     /// [`ElementKernel::row_forces_single`] eight elements at a time (see the module docs):
@@ -179,30 +158,14 @@ impl ElementKernel {
         });
         // SAFETY: AVX2 (this function's features).
         unsafe { walsh(&mut w) };
-        // The parity blocks (class p: component r on mode p ^ (1 << r)).
-        let mut f = [[_mm256_setzero_ps(); 3]; 8];
-        unroll!(p in [0, 1, 2, 3, 4, 5, 6, 7] {
-            let block = &shape.k[p];
-            let x = [
-                _mm256_mul_ps(mu, w[p ^ 1][0]),
-                _mm256_mul_ps(mu, w[p ^ 2][1]),
-                _mm256_mul_ps(mu, w[p ^ 4][2]),
-            ];
-            unroll!(r in [0, 1, 2] {
-                let mut y = _mm256_mul_ps(_mm256_set1_ps(block[r][0]), x[0]);
-                y = _mm256_fmadd_ps(_mm256_set1_ps(block[r][1]), x[1], y);
-                f[p ^ (1 << r)][r] = _mm256_fmadd_ps(_mm256_set1_ps(block[r][2]), x[2], y);
-            });
-        });
+        // SAFETY: AVX2 and FMA (this function's features).
+        let mut f = unsafe { parity_blocks(&shape.k, mu, &w) };
         if damped && with_velocity {
             let off = _mm256_mul_ps(sign, lanes(|c| c.lambda_beta_off));
-            let mut bv = _mm256_mul_ps(_mm256_set1_ps(shape.b[0]), dilatation[0]);
-            bv = _mm256_fmadd_ps(_mm256_set1_ps(shape.b[1]), dilatation[1], bv);
-            bv = _mm256_fmadd_ps(_mm256_set1_ps(shape.b[2]), dilatation[2], bv);
-            let s = _mm256_mul_ps(_mm256_mul_ps(off, _mm256_set1_ps(shape.volume)), bv);
-            unroll!(c in [0, 1, 2] {
-                f[1 << c][c] = _mm256_fnmadd_ps(s, _mm256_set1_ps(shape.b[c]), f[1 << c][c]);
-            });
+            // SAFETY: as above.
+            unsafe {
+                take_out_volumetric_damping((shape.b, shape.volume), off, dilatation, &mut f)
+            };
         }
         // SAFETY: as above.
         unsafe { walsh(&mut f) };

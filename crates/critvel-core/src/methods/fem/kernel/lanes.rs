@@ -1,0 +1,164 @@
+//! The element arithmetic that the two vector row kernels share, written once over a lane
+//! type: four f64 lanes (`__m256d`, the double-precision kernel `avx2`) or eight f32 lanes
+//! (`__m256`, `avx2_single`), one element per lane. The Walsh-Hadamard transforms over the
+//! 8 nodes, the 8 parity blocks of 3 x 3 and the volumetric damping taken out
+//! (`ParityElement`); the kernels keep their own gather and scatter.
+
+use std::arch::x86_64::{
+    __m256, __m256d, _mm256_add_pd, _mm256_add_ps, _mm256_fmadd_pd, _mm256_fmadd_ps,
+    _mm256_fnmadd_pd, _mm256_fnmadd_ps, _mm256_mul_pd, _mm256_mul_ps, _mm256_set1_pd,
+    _mm256_set1_ps, _mm256_setzero_pd, _mm256_setzero_ps, _mm256_sub_pd, _mm256_sub_ps,
+};
+
+/// Lane-wise arithmetic of one AVX register. Every method is an AVX2/FMA instruction: call
+/// them only where AVX2 and FMA were detected (they are always inlined into the row
+/// kernels, whose target features they take).
+pub(super) trait Lanes: Copy {
+    /// The number type of one lane.
+    type Scalar: Copy;
+    /// All lanes zero.
+    unsafe fn zero() -> Self;
+    /// All lanes `x`.
+    unsafe fn splat(x: Self::Scalar) -> Self;
+    unsafe fn add(self, b: Self) -> Self;
+    unsafe fn sub(self, b: Self) -> Self;
+    unsafe fn mul(self, b: Self) -> Self;
+    /// self b + c, fused.
+    unsafe fn mul_add(self, b: Self, c: Self) -> Self;
+    /// c - self b, fused.
+    unsafe fn neg_mul_add(self, b: Self, c: Self) -> Self;
+}
+
+/// Implements [`Lanes`] for a register type with its intrinsics.
+macro_rules! lanes {
+    ($t:ty, $s:ty, $zero:ident, $splat:ident, $add:ident, $sub:ident, $mul:ident, $fma:ident, $fnma:ident) => {
+        impl Lanes for $t {
+            type Scalar = $s;
+            #[inline(always)]
+            unsafe fn zero() -> Self {
+                $zero()
+            }
+            #[inline(always)]
+            unsafe fn splat(x: $s) -> Self {
+                $splat(x)
+            }
+            #[inline(always)]
+            unsafe fn add(self, b: Self) -> Self {
+                $add(self, b)
+            }
+            #[inline(always)]
+            unsafe fn sub(self, b: Self) -> Self {
+                $sub(self, b)
+            }
+            #[inline(always)]
+            unsafe fn mul(self, b: Self) -> Self {
+                $mul(self, b)
+            }
+            #[inline(always)]
+            unsafe fn mul_add(self, b: Self, c: Self) -> Self {
+                $fma(self, b, c)
+            }
+            #[inline(always)]
+            unsafe fn neg_mul_add(self, b: Self, c: Self) -> Self {
+                $fnma(self, b, c)
+            }
+        }
+    };
+}
+
+lanes!(
+    __m256d,
+    f64,
+    _mm256_setzero_pd,
+    _mm256_set1_pd,
+    _mm256_add_pd,
+    _mm256_sub_pd,
+    _mm256_mul_pd,
+    _mm256_fmadd_pd,
+    _mm256_fnmadd_pd
+);
+lanes!(
+    __m256,
+    f32,
+    _mm256_setzero_ps,
+    _mm256_set1_ps,
+    _mm256_add_ps,
+    _mm256_sub_ps,
+    _mm256_mul_ps,
+    _mm256_fmadd_ps,
+    _mm256_fnmadd_ps
+);
+
+/// The fast Walsh-Hadamard transform over the 8 nodes, lane-wise, in place.
+///
+/// # Safety
+/// AVX2 and FMA must be available.
+#[inline(always)]
+pub(super) unsafe fn walsh<V: Lanes>(x: &mut [[V; 3]; 8]) {
+    unroll!(bit in [1, 2, 4] {
+        unroll!(a in [0, 1, 2, 3, 4, 5, 6, 7] {
+            if a & bit == 0 {
+                unroll!(c in [0, 1, 2] {
+                    let (p, q) = (x[a][c], x[a | bit][c]);
+                    // SAFETY: the caller's.
+                    unsafe {
+                        x[a][c] = p.add(q);
+                        x[a | bit][c] = p.sub(q);
+                    }
+                });
+            }
+        });
+    });
+}
+
+/// The element forces in the parity basis from the transformed displacements `w`: class p
+/// applies block `k[p]` to component r on mode p ^ (1 << r), times `mu` (lane-wise).
+///
+/// # Safety
+/// AVX2 and FMA must be available.
+#[inline(always)]
+pub(super) unsafe fn parity_blocks<V: Lanes>(
+    k: &[[[V::Scalar; 3]; 3]; 8],
+    mu: V,
+    w: &[[V; 3]; 8],
+) -> [[V; 3]; 8] {
+    // SAFETY (the function): the caller's.
+    unsafe {
+        let mut f = [[V::zero(); 3]; 8];
+        unroll!(p in [0, 1, 2, 3, 4, 5, 6, 7] {
+            let block = &k[p];
+            let x = [mu.mul(w[p ^ 1][0]), mu.mul(w[p ^ 2][1]), mu.mul(w[p ^ 4][2])];
+            unroll!(r in [0, 1, 2] {
+                let y = V::splat(block[r][0]).mul(x[0]);
+                let y = V::splat(block[r][1]).mul_add(x[1], y);
+                f[p ^ (1 << r)][r] = V::splat(block[r][2]).mul_add(x[2], y);
+            });
+        });
+        f
+    }
+}
+
+/// Takes the volumetric damping out of the parity-basis forces `f` (`StiffnessDamping::Shear`):
+/// f[1 << c][c] -= off V (b . dilatation) b[c], with `off` = sign lambda beta lane-wise and
+/// `dilatation` the three class-0 coefficients of the velocities.
+///
+/// # Safety
+/// AVX2 and FMA must be available.
+#[inline(always)]
+pub(super) unsafe fn take_out_volumetric_damping<V: Lanes>(
+    (b, volume): ([V::Scalar; 3], V::Scalar),
+    off: V,
+    dilatation: [V; 3],
+    f: &mut [[V; 3]; 8],
+) {
+    // SAFETY (the function): the caller's.
+    unsafe {
+        let bv = V::splat(b[0]).mul(dilatation[0]);
+        let bv = V::splat(b[1]).mul_add(dilatation[1], bv);
+        let bv = V::splat(b[2]).mul_add(dilatation[2], bv);
+        let s = off.mul(V::splat(volume)).mul(bv);
+        unroll!(c in [0, 1, 2] {
+            f[1 << c][c] = s.neg_mul_add(V::splat(b[c]), f[1 << c][c]);
+        });
+    }
+}
