@@ -169,7 +169,7 @@ impl Explicit {
         self.mirror_all();
     }
 
-    /// Sets the arithmetic of the element kernel (double by default).
+    /// Sets the arithmetic of the element kernel (a solver from [`Self::new`] is double).
     pub fn set_precision(&mut self, precision: Precision) {
         let dofs = self.u.len();
         self.single = match precision {
@@ -202,8 +202,27 @@ impl Explicit {
 
     /// Copies u and v into the single-precision fields, if any.
     fn mirror_all(&mut self) {
-        for d in 0..self.u.len() {
-            self.mirror_dof(d);
+        for p in 0..self.body_planes.len() {
+            self.mirror_plane(p);
+        }
+    }
+
+    /// Copies u and v of node plane `p` into the single-precision fields, if any.
+    fn mirror_plane(&mut self, p: usize) {
+        let nodes = self.plane_nodes();
+        if let Some(single) = &mut self.single {
+            let dofs = 3 * p * nodes..3 * (p + 1) * nodes;
+            let (u, v) = (&self.u[dofs.clone()], &self.v[dofs.clone()]);
+            let (us, vs) = (&mut single.u[dofs.clone()], &mut single.v[dofs]);
+            for c in 0..3 {
+                let copies = us[c * nodes..(c + 1) * nodes]
+                    .iter_mut()
+                    .zip(&mut vs[c * nodes..(c + 1) * nodes]);
+                for (q, (us, vs)) in copies.enumerate() {
+                    *us = single_value(u[3 * q + c]);
+                    *vs = single_value(v[3 * q + c]);
+                }
+            }
         }
     }
 
@@ -426,9 +445,7 @@ impl Explicit {
         if self.single.is_some() {
             for p in 0..self.body_planes.len() {
                 if self.body_planes[p] {
-                    for d in p * plane..(p + 1) * plane {
-                        self.mirror_dof(d);
-                    }
+                    self.mirror_plane(p);
                 }
             }
             for &(d, _) in &held {

@@ -11,6 +11,12 @@
 //! builds. Within a slab one thread sweeps the rows in memory order, so the node lines a row
 //! shares with the next stay in cache (a mesh larger than the cache is read about once per
 //! step, where colouring the rows by the parity of j and k read it four times).
+//!
+//! The sweep runs in double precision on the solver's f64 fields ([`ElementKernel::sweep`];
+//! `avx2`, four elements per register) or in single precision on f32 copies laid out by
+//! component within each node plane ([`ElementKernel::sweep_single`], [`single_index`];
+//! `avx2_single`, eight elements per register); `lanes` holds the element arithmetic both
+//! vector kernels share.
 
 use std::collections::HashMap;
 use std::ops::Range;
@@ -203,13 +209,11 @@ impl ElementKernel {
                 .iter()
                 .any(|&m| m != void)
         });
+        let parity: Vec<_> = shapes.iter().map(ParityElement::new).collect();
         let kernel = Self {
             grid: g.clone(),
-            parity: shapes.iter().map(ParityElement::new).collect(),
-            parity32: shapes
-                .iter()
-                .map(|s| ParityElement32::from(&ParityElement::new(s)))
-                .collect(),
+            parity32: parity.iter().map(ParityElement32::from).collect(),
+            parity,
             shapes,
             element_shape,
             constants,

@@ -9,8 +9,9 @@
 //! - the **solver**: [`hex8`] (the 8-node box element with incompatible modes and a projected
 //!   volumetric term: no shear locking in bending, no volumetric locking as nu -> 0.5),
 //!   `parity` (the box element's matrix in its parity basis: 8 blocks of 3 x 3), `kernel`
-//!   (the matrix-free element loop in slabs, with its AVX2 path), [`explicit`] (central differences
-//!   with Rayleigh damping as internal forces), `boundaries` (fixed, roller and
+//!   (the matrix-free element loop in slabs, with its AVX2 paths in double and in single
+//!   precision), [`explicit`] (central differences with Rayleigh damping as internal
+//!   forces; [`Precision`]), `nodal` (the nodal update of a step), `boundaries` (fixed, roller and
 //!   Lysmer-absorbing faces), `constraints` (rigid bodies and point masses),
 //!   `stability` (the stable step from the elements, eq. 6.4-6.5), [`statics`] (static
 //!   solutions by preconditioned conjugate gradients on the same kernel);
