@@ -481,16 +481,9 @@ impl Explicit {
             self.gain[d] = self.dt / (m + h);
         }
         if let Some(single) = &mut self.single {
-            // 1 - keep, exactly: 2 h / (m + h), or 1 where keep is 0.
-            single.damp[d] = if self.gain[d] == 0.0 {
-                1.0
-            } else {
-                let (m, h) = (
-                    self.mass[n],
-                    0.5 * self.dt * (self.alpha_mass[n] + self.dashpot[d]),
-                );
-                (2.0 * h / (m + h)) as f32
-            };
+            // 1 - keep in f64 loses about 1e-16 / (1 - keep) of itself (1e-12 for the
+            // smallest damping here), far below its f32 rounding.
+            single.damp[d] = (1.0 - self.keep[d]) as f32;
             single.gain[d] = self.gain[d] as f32;
         }
     }
