@@ -23,6 +23,8 @@
 
 use std::ops::Range;
 
+use rayon::prelude::*;
+
 use super::boundaries::{face_conditions, FaceConditions};
 use super::constraints::{RigidBody, NO_BODY};
 use super::grid::Grid;
@@ -237,6 +239,18 @@ impl Explicit {
         }
     }
 
+    /// [`Self::mirror_dof`] of the three DOFs of node `n`.
+    pub(super) fn mirror_node(&mut self, n: usize) {
+        let plane = self.plane_nodes();
+        if let Some(single) = &mut self.single {
+            let x = single_index(plane, 3 * n);
+            for c in 0..3 {
+                single.u[x + c * plane] = single_value(self.u[3 * n + c]);
+                single.v[x + c * plane] = single_value(self.v[3 * n + c]);
+            }
+        }
+    }
+
     /// Whether each DOF is constrained (3 per node).
     pub fn constrained(&self) -> &[bool] {
         &self.fixed
@@ -411,7 +425,7 @@ impl Explicit {
             }
         }
         // Rigid bodies (from the velocities before the step): the sum of their nodes'
-        // forces and dampers on the common velocity; then their planes' other nodes.
+        // forces and dampers on the common velocity.
         let mut bodies = std::mem::take(&mut self.body_velocities);
         bodies.clear();
         bodies.extend(
@@ -419,38 +433,57 @@ impl Explicit {
                 .iter()
                 .map(|b| b.velocity_after(&self.v, &f, &self.alpha_mass, &self.dashpot, dt)),
         );
-        for p in (0..self.body_planes.len()).filter(|&p| self.body_planes[p]) {
-            let dofs = p * plane..(p + 1) * plane;
-            update_dofs(
-                (
-                    &mut self.u[dofs.clone()],
-                    &mut self.v[dofs.clone()],
-                    &mut f[dofs.clone()],
-                ),
-                (&self.keep[dofs.clone()], &self.gain[dofs]),
-                dt,
-            );
+        // Then their planes' update, where the bodies' nodes (keep = gain = 0) come to rest,
+        // in parallel over the planes; in single precision by the update of the other
+        // planes, with f as the whole net force (the kernel's part was added into it).
+        let body_planes: Vec<usize> = (0..self.body_planes.len())
+            .filter(|&p| self.body_planes[p])
+            .collect();
+        let nodal = Nodal::new(&mut self.u, &mut self.v, &mut f);
+        match &mut self.single {
+            None => {
+                let (keep, gain) = (&self.keep, &self.gain);
+                body_planes.par_iter().for_each(|&p| {
+                    let dofs = p * plane..(p + 1) * plane;
+                    // SAFETY: each plane once, within the vectors, no other reference.
+                    let fields = unsafe { nodal.plane(dofs.start, plane) };
+                    update_dofs(fields, (&keep[dofs.clone()], &gain[dofs]), dt);
+                });
+            }
+            Some(single) => {
+                let (single_damp, single_gain) = (&single.damp, &single.gain);
+                let copies = Nodal::new(&mut single.u, &mut single.v, &mut single.force);
+                body_planes.par_iter().for_each(|&p| {
+                    let dofs = p * plane..(p + 1) * plane;
+                    // SAFETY: as above, for the f64 fields and their copies.
+                    let ((u, v, f), copies) = unsafe {
+                        (
+                            nodal.plane(dofs.start, plane),
+                            copies.plane(dofs.start, plane),
+                        )
+                    };
+                    update_dofs_single(
+                        (u, v, Some(f)),
+                        copies,
+                        (&single_damp[dofs.clone()], &single_gain[dofs]),
+                        dt,
+                    );
+                });
+            }
         }
-        for (body, v) in self.bodies.iter().zip(&bodies) {
-            for &n in &body.nodes {
+        for (b, v) in bodies.iter().enumerate() {
+            for i in 0..self.bodies[b].nodes.len() {
+                let n = self.bodies[b].nodes[i];
                 for (c, &vc) in v.iter().enumerate() {
                     self.v[3 * n + c] = vc;
                     self.u[3 * n + c] += dt * vc;
                 }
+                self.mirror_node(n);
             }
         }
         for &(d, u) in &held {
             self.u[d] = u;
-        }
-        if self.single.is_some() {
-            for p in 0..self.body_planes.len() {
-                if self.body_planes[p] {
-                    self.mirror_plane(p);
-                }
-            }
-            for &(d, _) in &held {
-                self.mirror_dof(d);
-            }
+            self.mirror_dof(d);
         }
         self.body_velocities = bodies;
         self.force = f;
