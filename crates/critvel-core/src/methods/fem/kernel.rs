@@ -20,8 +20,7 @@
 
 use std::collections::HashMap;
 use std::ops::Range;
-
-use rayon::prelude::*;
+use std::sync::atomic::{AtomicUsize, Ordering};
 
 use super::grid::Grid;
 use super::hex8::BoxElement;
@@ -371,21 +370,43 @@ impl ElementKernel {
     }
 
     /// The two phases of slabs: `row(j, k)` for each row of a slab in memory order, then
-    /// `completed` with the node planes the slab completed (see [`Self::sweep`]).
+    /// `completed` with the node planes the slab completed (see [`Self::sweep`]). A slab of
+    /// the second phase starts as soon as the two of the first beside it are done (it shares
+    /// nodes with no other), not after the whole first phase: no thread waits at the phase
+    /// boundary while another finishes the first phase's last slab.
     fn sweep_rows(
         &self,
         row: impl Fn(usize, usize) + Sync,
         completed: impl Fn(Range<usize>) + Sync,
     ) {
         let last = self.grid.shape()[2];
-        for (phase, slabs) in self.phases.iter().enumerate() {
-            slabs.par_iter().for_each(|slab| {
-                for &(j, k) in &slab.rows {
-                    row(j, k);
-                }
-                completed(completed_planes(&slab.planes, phase, last));
-            });
-        }
+        let [first, second] = &self.phases;
+        let run = |slab: &Slab, phase: usize| {
+            for &(j, k) in &slab.rows {
+                row(j, k);
+            }
+            completed(completed_planes(&slab.planes, phase, last));
+        };
+        // Second-phase slab s lies between first-phase slabs s and s + 1 (`slabs`): how many
+        // of them are still running.
+        let waiting: Vec<AtomicUsize> = (0..second.len())
+            .map(|s| AtomicUsize::new(1 + usize::from(s + 1 < first.len())))
+            .collect();
+        let (run, waiting) = (&run, &waiting);
+        rayon::scope(|scope| {
+            for (s, slab) in first.iter().enumerate() {
+                scope.spawn(move |scope| {
+                    run(slab, 0);
+                    for t in [s.checked_sub(1), Some(s)].into_iter().flatten() {
+                        // The last of a slab's two neighbours to finish starts it (AcqRel:
+                        // it sees both neighbours' writes).
+                        if t < second.len() && waiting[t].fetch_sub(1, Ordering::AcqRel) == 1 {
+                            scope.spawn(move |_| run(&second[t], 1));
+                        }
+                    }
+                });
+            }
+        });
     }
 
     /// Adds `sign` times the forces of the elements of row (j, k) into the force vector,
