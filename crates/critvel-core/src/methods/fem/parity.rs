@@ -78,6 +78,24 @@ pub(crate) const fn class_dof(p: usize, c: usize) -> usize {
     3 * (p ^ (1 << c)) + c
 }
 
+/// Whether entry (r, s) of parity block `p` can be non-zero in a box of an isotropic
+/// material (45 of the 72 can). It vanishes in every such box where
+/// - component r or s lies on mode 0, a translation, which strains nothing (classes 1, 2
+///   and 4 are 2 x 2 blocks);
+/// - in classes 3, 5 and 6, r and s differ and one of them lies on mode 7 (xi eta zeta):
+///   the other two components there are the constant shears of one plane (class 3: x on eta
+///   and y on xi, gamma_xy), while that mode strains only eps_zz, gamma_xz and gamma_yz (for
+///   z; by symmetry in the other two), with neither trace nor a common shear to couple
+///   through. These classes hold no incompatible mode (those lie in classes 1, 2 and 4, with
+///   the translations), so the condensed matrix keeps the zeros of the trilinear one.
+///
+/// [`ParityElement::new`] checks them on every shape it builds.
+#[inline(always)]
+pub(crate) const fn coupled(p: usize, r: usize, s: usize) -> bool {
+    let (mr, ms) = (p ^ (1 << r), p ^ (1 << s));
+    mr != 0 && ms != 0 && (r == s || !matches!(p, 3 | 5 | 6) || (mr != 7 && ms != 7))
+}
+
 impl ParityElement {
     /// The parity blocks of `element`.
     ///
@@ -113,9 +131,19 @@ impl ParityElement {
                 );
             }
         }
-        let k = std::array::from_fn(|p| {
+        let k: [[[f64; 3]; 3]; 8] = std::array::from_fn(|p| {
             std::array::from_fn(|r| std::array::from_fn(|s| full[class_dof(p, r)][class_dof(p, s)]))
         });
+        for (p, block) in k.iter().enumerate() {
+            for (r, row) in block.iter().enumerate() {
+                for (s, v) in row.iter().enumerate() {
+                    assert!(
+                        coupled(p, r, s) || v.abs() <= 1e-10 * scale,
+                        "entry ({r}, {s}) of parity block {p} does not vanish: {v:e} of {scale:e}"
+                    );
+                }
+            }
+        }
         // b . u = b . (H (H u) / 8): the coefficient of (H u)[c][m] is (H b)[c][m] / 8.
         let mut hb = element.b;
         walsh(&mut hb);
@@ -141,7 +169,11 @@ impl ParityElement {
         for (p, block) in self.k.iter().enumerate() {
             let x = [w[class_dof(p, 0)], w[class_dof(p, 1)], w[class_dof(p, 2)]];
             for (r, row) in block.iter().enumerate() {
-                f[class_dof(p, r)] = mu * (row[0] * x[0] + row[1] * x[1] + row[2] * x[2]);
+                let sum = (0..3)
+                    .filter(|&s| coupled(p, r, s))
+                    .map(|s| row[s] * x[s])
+                    .sum::<f64>();
+                f[class_dof(p, r)] = mu * sum;
             }
         }
         if damping_off != 0.0 {
@@ -204,6 +236,35 @@ mod tests {
                 for (a, b) in reference.iter().zip(&f) {
                     assert!((a - b).abs() <= 1e-12 * scale, "{size:?}: {a} vs {b}");
                 }
+            }
+        }
+    }
+
+    #[test]
+    fn the_blocks_vanish_outside_the_coupled_entries_in_any_box() {
+        let count = (0..8)
+            .flat_map(|p| (0..3).flat_map(move |r| (0..3).map(move |s| (p, r, s))))
+            .filter(|&(p, r, s)| coupled(p, r, s))
+            .count();
+        assert_eq!(count, 45);
+        // Boxes from cubes to 40:1 slabs, from nu = 0 to nu = 0.4999 (lambda / mu 0 to
+        // 1e4): `new` asserts the zeros to 1e-10 of the largest entry.
+        for (i, size) in [
+            [0.3, 0.25, 0.2],
+            [1.0, 1.0, 1.0],
+            [2.0, 0.05, 0.7],
+            [0.1, 4.0, 0.3],
+        ]
+        .into_iter()
+        .enumerate()
+        {
+            for ratio in [0.0, 0.43, 2.0, 49.0, 1e4] {
+                let parity = ParityElement::new(&BoxElement::new(size, ratio));
+                // And the entries kept are not all zero (a block of zeros would pass).
+                let kept = parity.k.iter().enumerate().all(|(p, block)| {
+                    (0..3).all(|r| (0..3).all(|s| !coupled(p, r, s) || block[r][s] != 0.0))
+                });
+                assert!(kept || ratio == 0.0, "box {i}, lambda / mu {ratio}");
             }
         }
     }

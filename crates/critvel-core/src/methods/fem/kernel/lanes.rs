@@ -4,6 +4,7 @@
 //! 8 nodes, the 8 parity blocks of 3 x 3 and the volumetric damping taken out
 //! (`ParityElement`); the kernels keep their own gather and scatter.
 
+use super::super::parity::coupled;
 use std::arch::x86_64::{
     __m256, __m256d, _mm256_add_pd, _mm256_add_ps, _mm256_fmadd_pd, _mm256_fmadd_ps,
     _mm256_fnmadd_pd, _mm256_fnmadd_ps, _mm256_mul_pd, _mm256_mul_ps, _mm256_set1_pd,
@@ -112,7 +113,8 @@ pub(super) unsafe fn walsh<V: Lanes>(x: &mut [[V; 3]; 8]) {
 }
 
 /// The element forces in the parity basis from the transformed displacements `w`: class p
-/// applies block `k[p]` to component r on mode p ^ (1 << r), times `mu` (lane-wise).
+/// applies block `k[p]` to component r on mode p ^ (1 << r), times `mu` (lane-wise), skipping
+/// the entries that vanish in every box ([`super::parity::coupled`]: 45 of the 72).
 ///
 /// # Safety
 /// AVX2 and FMA must be available.
@@ -127,11 +129,27 @@ pub(super) unsafe fn parity_blocks<V: Lanes>(
         let mut f = [[V::zero(); 3]; 8];
         unroll!(p in [0, 1, 2, 3, 4, 5, 6, 7] {
             let block = &k[p];
-            let x = [mu.mul(w[p ^ 1][0]), mu.mul(w[p ^ 2][1]), mu.mul(w[p ^ 4][2])];
+            // Component s on mode p ^ (1 << s), times mu (a translation, mode 0, is never
+            // read).
+            let mut x = [V::zero(); 3];
+            unroll!(s in [0, 1, 2] {
+                if p ^ (1 << s) != 0 {
+                    x[s] = mu.mul(w[p ^ (1 << s)][s]);
+                }
+            });
             unroll!(r in [0, 1, 2] {
-                let y = V::splat(block[r][0]).mul(x[0]);
-                let y = V::splat(block[r][1]).mul_add(x[1], y);
-                f[p ^ (1 << r)][r] = V::splat(block[r][2]).mul_add(x[2], y);
+                // (Resolved at compile time: p, r and s are constants.)
+                let mut y: Option<V> = None;
+                unroll!(s in [0, 1, 2] {
+                    if coupled(p, r, s) {
+                        let c = V::splat(block[r][s]);
+                        y = Some(match y {
+                            None => c.mul(x[s]),
+                            Some(y) => c.mul_add(x[s], y),
+                        });
+                    }
+                });
+                f[p ^ (1 << r)][r] = y.unwrap_or(V::zero());
             });
         });
         f
