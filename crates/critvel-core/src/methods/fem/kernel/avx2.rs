@@ -11,12 +11,14 @@
 //! Four elements whose shapes differ, and the last elements of a row, take the portable path.
 
 use std::arch::x86_64::{
-    __m256d, _mm256_add_pd, _mm256_blend_pd, _mm256_fmadd_pd, _mm256_loadu_pd, _mm256_mul_pd,
-    _mm256_permute2f128_pd, _mm256_permute4x64_pd, _mm256_set1_pd, _mm256_setr_pd,
-    _mm256_setzero_pd, _mm256_shuffle_pd, _mm256_storeu_pd, _mm256_sub_pd,
+    __m256d, _mm256_add_pd, _mm256_blend_pd, _mm256_fmadd_pd, _mm256_loadu_pd,
+    _mm256_permute2f128_pd, _mm256_permute4x64_pd, _mm256_setzero_pd, _mm256_shuffle_pd,
+    _mm256_storeu_pd, _mm256_sub_pd,
 };
 
-use super::lanes::{parity_blocks, take_out_volumetric_damping, walsh};
+use super::lanes::{
+    block_constants, parity_blocks, take_out_volumetric_damping, walsh, BlockConstants,
+};
 use super::{ElementKernel, Fields, Row};
 
 /// The x, y and z components of four consecutive nodes, from the 12 numbers at `p`.
@@ -162,31 +164,18 @@ impl ElementKernel {
     ) {
         let (e, lines) = (row.element + i, &row.lines);
         let shape = &self.parity[self.element_shape[e] as usize];
-        let void = self.constants.len() - 1;
-        let constants: [_; 4] = std::array::from_fn(|l| {
-            self.constants[if l < from {
-                void
-            } else {
-                self.element_material[e + l] as usize
-            }]
-        });
-        let lanes = |f: fn(&super::KernelConstants) -> f64| {
-            _mm256_setr_pd(
-                f(&constants[0]),
-                f(&constants[1]),
-                f(&constants[2]),
-                f(&constants[3]),
-            )
-        };
-        let sign = _mm256_set1_pd(sign);
-        let mu = _mm256_mul_pd(sign, lanes(|c| c.mu));
+        // SAFETY: AVX2 and FMA (this function's features).
+        let BlockConstants {
+            mu,
+            beta,
+            off,
+            damped,
+        } = unsafe { block_constants(&self.constants, &self.element_material[e..], from, sign) };
         // The gather: w = u + beta v of the 8 nodes (a = dx + 2 L), and the three class-0
         // coefficients of v (the volumetric damping taken out).
         let mut w = [[_mm256_setzero_pd(); 3]; 8];
         let mut dilatation = [_mm256_setzero_pd(); 3];
-        let damped = constants.iter().any(|c| c.lambda_beta_off != 0.0);
         let with_velocity = !fields.v.is_null();
-        let beta = lanes(|c| c.beta);
         unroll!(l in [0, 1, 2, 3] {
             unroll!(dx in [0, 1] {
                 let a = dx + 2 * l;
@@ -217,7 +206,6 @@ impl ElementKernel {
         // SAFETY: AVX2 and FMA (this function's features).
         let mut f = unsafe { parity_blocks(&shape.k, mu, &w) };
         if damped && with_velocity {
-            let off = _mm256_mul_pd(sign, lanes(|c| c.lambda_beta_off));
             // SAFETY: as above.
             unsafe {
                 take_out_volumetric_damping((shape.b, shape.volume), off, dilatation, &mut f)

@@ -12,12 +12,14 @@
 
 use std::arch::x86_64::{
     __m256, _mm256_add_ps, _mm256_blend_ps, _mm256_cvtss_f32, _mm256_fmadd_ps, _mm256_loadu_ps,
-    _mm256_mul_ps, _mm256_permutevar8x32_ps, _mm256_set1_ps, _mm256_setr_epi32, _mm256_setzero_ps,
-    _mm256_storeu_ps, _mm256_sub_ps,
+    _mm256_permutevar8x32_ps, _mm256_setr_epi32, _mm256_setzero_ps, _mm256_storeu_ps,
+    _mm256_sub_ps,
 };
 
-use super::lanes::{parity_blocks, take_out_volumetric_damping, walsh};
-use super::{ElementKernel, Fields, KernelConstants, Row};
+use super::lanes::{
+    block_constants, parity_blocks, take_out_volumetric_damping, walsh, BlockConstants,
+};
+use super::{ElementKernel, Fields, Row};
 
 impl ElementKernel {
     /// [`ElementKernel::row_forces_single`] eight elements at a time (see the module docs):
@@ -111,28 +113,18 @@ impl ElementKernel {
     ) {
         let e = row.element + i;
         let shape = &self.parity32[self.element_shape[e] as usize];
-        let void = self.constants.len() - 1;
-        let constants: [KernelConstants; 8] = std::array::from_fn(|l| {
-            self.constants[if l < from {
-                void
-            } else {
-                self.element_material[e + l] as usize
-            }]
-        });
-        let lanes = |f: fn(&KernelConstants) -> f64| {
-            let values: [f32; 8] = std::array::from_fn(|l| f(&constants[l]) as f32);
-            // SAFETY: eight numbers of a local array.
-            unsafe { _mm256_loadu_ps(values.as_ptr()) }
-        };
-        let sign = _mm256_set1_ps(sign);
-        let mu = _mm256_mul_ps(sign, lanes(|c| c.mu));
+        // SAFETY: AVX2 and FMA (this function's features).
+        let BlockConstants {
+            mu,
+            beta,
+            off,
+            damped,
+        } = unsafe { block_constants(&self.constants, &self.element_material[e..], from, sign) };
         // The gather: w = u + beta v of the 8 nodes (a = dx + 2 L), and the three class-0
         // coefficients of v (the volumetric damping taken out).
         let mut w = [[_mm256_setzero_ps(); 3]; 8];
         let mut dilatation = [_mm256_setzero_ps(); 3];
-        let damped = constants.iter().any(|c| c.lambda_beta_off != 0.0);
         let with_velocity = !fields.v.is_null();
-        let beta = lanes(|c| c.beta);
         unroll!(l in [0, 1, 2, 3] {
             unroll!(dx in [0, 1] {
                 let a = dx + 2 * l;
@@ -161,7 +153,6 @@ impl ElementKernel {
         // SAFETY: AVX2 and FMA (this function's features).
         let mut f = unsafe { parity_blocks(&shape.k, mu, &w) };
         if damped && with_velocity {
-            let off = _mm256_mul_ps(sign, lanes(|c| c.lambda_beta_off));
             // SAFETY: as above.
             unsafe {
                 take_out_volumetric_damping((shape.b, shape.volume), off, dilatation, &mut f)

@@ -5,10 +5,12 @@
 //! (`ParityElement`); the kernels keep their own gather and scatter.
 
 use super::super::parity::coupled;
+use super::KernelConstants;
 use std::arch::x86_64::{
     __m256, __m256d, _mm256_add_pd, _mm256_add_ps, _mm256_fmadd_pd, _mm256_fmadd_ps,
-    _mm256_fnmadd_pd, _mm256_fnmadd_ps, _mm256_mul_pd, _mm256_mul_ps, _mm256_set1_pd,
-    _mm256_set1_ps, _mm256_setzero_pd, _mm256_setzero_ps, _mm256_sub_pd, _mm256_sub_ps,
+    _mm256_fnmadd_pd, _mm256_fnmadd_ps, _mm256_loadu_pd, _mm256_loadu_ps, _mm256_mul_pd,
+    _mm256_mul_ps, _mm256_set1_pd, _mm256_set1_ps, _mm256_setzero_pd, _mm256_setzero_ps,
+    _mm256_sub_pd, _mm256_sub_ps,
 };
 
 /// Lane-wise arithmetic of one AVX register. Every method is an AVX2/FMA instruction: call
@@ -19,8 +21,14 @@ pub(super) trait Lanes: Copy {
     type Scalar: Copy;
     /// All lanes zero.
     unsafe fn zero() -> Self;
+    /// Lanes per register.
+    const LANES: usize;
     /// All lanes `x`.
     unsafe fn splat(x: Self::Scalar) -> Self;
+    /// The first [`Self::LANES`] numbers of `x`.
+    unsafe fn load(x: &[Self::Scalar; 8]) -> Self;
+    /// `x` rounded to the lane type.
+    fn scalar(x: f64) -> Self::Scalar;
     unsafe fn add(self, b: Self) -> Self;
     unsafe fn sub(self, b: Self) -> Self;
     unsafe fn mul(self, b: Self) -> Self;
@@ -32,9 +40,19 @@ pub(super) trait Lanes: Copy {
 
 /// Implements [`Lanes`] for a register type with its intrinsics.
 macro_rules! lanes {
-    ($t:ty, $s:ty, $zero:ident, $splat:ident, $add:ident, $sub:ident, $mul:ident, $fma:ident, $fnma:ident) => {
+    ($t:ty, $s:ty, $n:literal, $zero:ident, $splat:ident, $load:ident, $add:ident, $sub:ident, $mul:ident, $fma:ident, $fnma:ident) => {
         impl Lanes for $t {
             type Scalar = $s;
+            const LANES: usize = $n;
+            #[inline(always)]
+            unsafe fn load(x: &[$s; 8]) -> Self {
+                // SAFETY: the array holds at least the register's lanes.
+                unsafe { $load(x.as_ptr()) }
+            }
+            #[inline(always)]
+            fn scalar(x: f64) -> $s {
+                x as $s
+            }
             #[inline(always)]
             unsafe fn zero() -> Self {
                 $zero()
@@ -70,8 +88,10 @@ macro_rules! lanes {
 lanes!(
     __m256d,
     f64,
+    4,
     _mm256_setzero_pd,
     _mm256_set1_pd,
+    _mm256_loadu_pd,
     _mm256_add_pd,
     _mm256_sub_pd,
     _mm256_mul_pd,
@@ -81,14 +101,77 @@ lanes!(
 lanes!(
     __m256,
     f32,
+    8,
     _mm256_setzero_ps,
     _mm256_set1_ps,
+    _mm256_loadu_ps,
     _mm256_add_ps,
     _mm256_sub_ps,
     _mm256_mul_ps,
     _mm256_fmadd_ps,
     _mm256_fnmadd_ps
 );
+
+/// What a block of elements (one per lane) takes from its materials' kernel constants.
+pub(super) struct BlockConstants<V> {
+    /// sign mu, beta and sign lambda_beta_off, lane-wise.
+    pub mu: V,
+    pub beta: V,
+    pub off: V,
+    /// Whether any lane has lambda_beta_off (the volumetric damping taken out).
+    pub damped: bool,
+}
+
+/// The [`BlockConstants`] of the elements of materials `materials` (the first
+/// [`Lanes::LANES`] of them; the lanes before `from` get the void's, the last of
+/// `constants`) times `sign`. A block of one material, the common case, broadcasts its
+/// constants.
+///
+/// # Safety
+/// AVX2 and FMA must be available.
+#[inline(always)]
+pub(super) unsafe fn block_constants<V: Lanes>(
+    constants: &[KernelConstants],
+    materials: &[u16],
+    from: usize,
+    sign: V::Scalar,
+) -> BlockConstants<V> {
+    let materials = &materials[..V::LANES];
+    // SAFETY (the function): the caller's.
+    unsafe {
+        let sign = V::splat(sign);
+        if from == 0 && materials.iter().all(|&m| m == materials[0]) {
+            let c = &constants[materials[0] as usize];
+            return BlockConstants {
+                mu: sign.mul(V::splat(V::scalar(c.mu))),
+                beta: V::splat(V::scalar(c.beta)),
+                off: sign.mul(V::splat(V::scalar(c.lambda_beta_off))),
+                damped: c.lambda_beta_off != 0.0,
+            };
+        }
+        let void = constants.len() - 1;
+        let lane = |l: usize| {
+            &constants[if l < from {
+                void
+            } else {
+                materials[l] as usize
+            }]
+        };
+        let lanes = |f: fn(&KernelConstants) -> f64| {
+            let mut values = [V::scalar(0.0); 8];
+            for (l, x) in values.iter_mut().take(V::LANES).enumerate() {
+                *x = V::scalar(f(lane(l)));
+            }
+            V::load(&values)
+        };
+        BlockConstants {
+            mu: sign.mul(lanes(|c| c.mu)),
+            beta: lanes(|c| c.beta),
+            off: sign.mul(lanes(|c| c.lambda_beta_off)),
+            damped: (0..V::LANES).any(|l| lane(l).lambda_beta_off != 0.0),
+        }
+    }
+}
 
 /// The fast Walsh-Hadamard transform over the 8 nodes, lane-wise, in place.
 ///
