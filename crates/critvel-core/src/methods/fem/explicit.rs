@@ -89,6 +89,10 @@ pub struct Explicit {
     pub(super) node_body: Vec<u32>,
     /// Node planes (k) with nodes of rigid bodies: updated after the bodies, not in the sweep.
     pub(super) body_planes: Vec<bool>,
+    /// Per node plane, the runs of its nodes (indices within the plane) that a step without
+    /// external loads updates: all but the nodes of void elements only, which are at rest
+    /// and never forced (the kernel leaves void rows out), so their update changes nothing.
+    moving: Vec<Vec<Range<usize>>>,
     pub(super) u: Vec<f64>,
     pub(super) v: Vec<f64>,
     force: Vec<f64>,
@@ -123,6 +127,20 @@ impl Explicit {
         let stable = stable_step(model, &kernel);
         let FaceConditions { mut fixed, dashpot } = face_conditions(model, &kernel);
         // Nodes of void elements only: at rest (a unit mass keeps the arithmetic finite).
+        let plane = g.x.nodes().len() * g.y.nodes().len();
+        let moving = mass
+            .chunks(plane)
+            .map(|masses| {
+                let mut runs: Vec<Range<usize>> = Vec::new();
+                for (q, _) in masses.iter().enumerate().filter(|(_, &m)| m > 0.0) {
+                    match runs.last_mut() {
+                        Some(run) if run.end == q => run.end += 1,
+                        _ => runs.push(q..q + 1),
+                    }
+                }
+                runs
+            })
+            .collect();
         for (n, m) in mass.iter_mut().enumerate() {
             if *m == 0.0 {
                 *m = 1.0;
@@ -140,6 +158,7 @@ impl Explicit {
             bodies: Vec::new(),
             node_body: vec![NO_BODY; g.node_count()],
             body_planes: vec![false; g.z.nodes().len()],
+            moving,
             u: vec![0.0; dofs],
             v: vec![0.0; dofs],
             force: vec![0.0; dofs],
@@ -373,19 +392,32 @@ impl Explicit {
         // The kernel's sweep, with the centred-damping update of every node plane that it
         // completes (coefficients of `refresh_update`) while the plane is in cache; planes
         // with nodes of rigid bodies wait for the bodies.
-        let plane = 3 * self.plane_nodes();
+        let nodes = self.plane_nodes();
+        let plane = 3 * nodes;
         let nodal = Nodal::new(&mut self.u, &mut self.v, &mut f);
         let (keep, gain, body_planes) = (&self.keep, &self.gain, &self.body_planes);
+        // The runs of plane p's nodes to update: all of them where external loads (which
+        // the update clears) may stand anywhere.
+        let all = 0..nodes;
+        let runs = |p: usize| {
+            if loaded {
+                std::slice::from_ref(&all)
+            } else {
+                &self.moving[p][..]
+            }
+        };
         match &mut self.single {
             None => {
                 let update = |planes: Range<usize>| {
                     for p in planes.filter(|&p| !body_planes[p]) {
-                        let dofs = p * plane..(p + 1) * plane;
-                        // SAFETY: node plane p is complete and no other thread touches it
-                        // until the sweep ends (`ElementKernel::sweep`); the range lies
-                        // within the vectors.
-                        let fields = unsafe { nodal.plane(dofs.start, plane) };
-                        update_dofs(fields, (&keep[dofs.clone()], &gain[dofs]), dt);
+                        for run in runs(p) {
+                            let dofs = p * plane + 3 * run.start..p * plane + 3 * run.end;
+                            // SAFETY: node plane p is complete and no other thread touches
+                            // it until the sweep ends (`ElementKernel::sweep`); the range
+                            // lies within the vectors.
+                            let fields = unsafe { nodal.plane(dofs.start, dofs.len()) };
+                            update_dofs(fields, (&keep[dofs.clone()], &gain[dofs]), dt);
+                        }
                     }
                 };
                 // SAFETY: u, v and f hold 3 numbers per node; no reference into them is
@@ -411,12 +443,17 @@ impl Explicit {
                             add_single_forces(fields.2, copies.2);
                         } else {
                             let (u, v, f) = fields;
-                            update_dofs_single(
-                                (u, v, loaded.then_some(f)),
-                                copies,
-                                (&single_damp[dofs.clone()], &single_gain[dofs]),
-                                dt,
-                            );
+                            let mut f = loaded.then_some(f);
+                            let (us, vs, fs) = copies;
+                            for run in runs(p) {
+                                update_dofs_single(
+                                    (u, v, f.as_deref_mut()),
+                                    (us, vs, fs),
+                                    (&single_damp[dofs.clone()], &single_gain[dofs.clone()]),
+                                    dt,
+                                    run.clone(),
+                                );
+                            }
                         }
                     }
                 };
@@ -467,6 +504,7 @@ impl Explicit {
                         copies,
                         (&single_damp[dofs.clone()], &single_gain[dofs]),
                         dt,
+                        0..nodes,
                     );
                 });
             }
@@ -602,7 +640,7 @@ fn lumped_mass(model: &Model, kernel: &ElementKernel) -> (Vec<f64>, Vec<f64>) {
 mod tests {
     use super::*;
     use crate::methods::fem::grid::Axis;
-    use crate::methods::fem::model::{Face, Faces, FemMaterial};
+    use crate::methods::fem::model::{Face, Faces, FemMaterial, VOID};
     use crate::physics::soil::Material;
 
     /// The solver of one free undamped box element dx x dy x dz (m) of Young's modulus 50 MPa,
@@ -650,6 +688,70 @@ mod tests {
             largest = largest.max(norm(&s));
         }
         largest / start
+    }
+
+    /// A 12 x 4 x 5 block with void in its top two element planes (z from the surface down)
+    /// for x < 0.9 m, Rayleigh damped, absorbing sides and base, from a rough displacement
+    /// of its free DOFs.
+    fn block_with_void(precision: Precision) -> Explicit {
+        let m = Material::new(60e6, 0.45, 1800.0, 0.0).unwrap();
+        let grid = Grid {
+            x: Axis::uniform(0.0, 3.6, 12).unwrap(),
+            y: Axis::uniform(0.0, 1.2, 4).unwrap(),
+            z: Axis::uniform(0.0, 1.5, 5).unwrap(),
+        };
+        let [ex, ey, ez] = grid.shape();
+        let mut element_material = vec![0; ex * ey * ez];
+        for k in 0..2 {
+            for j in 0..ey {
+                for i in 0..3 {
+                    element_material[grid.element(i, j, k)] = VOID;
+                }
+            }
+        }
+        let mut faces = Faces::all(Face::Absorbing);
+        faces.z_min = Face::Free;
+        let model = Model {
+            grid,
+            materials: vec![FemMaterial::with_damping_ratio(m, 0.05, 5.0, 20.0)],
+            element_material,
+            faces,
+        };
+        let mut s = Explicit::new(&model, 0.9).unwrap();
+        s.set_precision(precision);
+        let u: Vec<f64> = (0..s.u.len())
+            .map(|d| {
+                if s.fixed[d] {
+                    0.0
+                } else {
+                    1e-4 * (((d * 7919) % 13) as f64 - 6.0)
+                }
+            })
+            .collect();
+        s.set_displacements(&u);
+        s
+    }
+
+    #[test]
+    fn steps_without_loads_leave_the_void_alone_and_equal_those_with_a_zero_load() {
+        for precision in [Precision::Double, Precision::Single] {
+            let (mut loaded, mut unloaded) =
+                (block_with_void(precision), block_with_void(precision));
+            let moving: usize = unloaded.moving.iter().flatten().map(|r| r.len()).sum();
+            let void_only = unloaded.mass.len() - moving;
+            // The nodes of the void's 3 x 4 x 2 elements that touch no solid one: 3 x 5 x 2.
+            assert_eq!(void_only, 3 * 5 * 2, "{precision:?}");
+            for _ in 0..200 {
+                loaded.step(|_, _| {});
+                unloaded.step_holding(None, &[]);
+            }
+            // Bit for bit: the update of a void node changes nothing.
+            assert!(
+                loaded.u == unloaded.u && loaded.v == unloaded.v,
+                "{precision:?}"
+            );
+            assert!(unloaded.u.iter().any(|&u| u != 0.0));
+        }
     }
 
     #[test]

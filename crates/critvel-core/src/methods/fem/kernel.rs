@@ -4,11 +4,12 @@
 //! Every element applies its shape's matrix ([`BoxElement`], shared by all elements of the
 //! same size and Poisson's ratio, scaled by their mu, in its parity basis `ParityElement`)
 //! to its 24 displacements, row by row along x. The element planes (k) are cut into slabs of
-//! about equal work, processed in two phases: the even slabs in parallel, then the odd ones.
-//! Two slabs of one phase are separated by a slab of the other, so they share no node and
-//! their scatters into the force vector never touch the same entry; that disjointness is what
-//! makes the unsafe scatter sound, and [`ElementKernel::new`] checks it on the slabs it
-//! builds. Within a slab one thread sweeps the rows in memory order, so the node lines a row
+//! about equal work, processed in two phases: the even slabs in parallel, and each odd one as
+//! soon as the two even ones beside it are done. Two slabs of one phase are separated by a
+//! slab of the other, so they share no node and their scatters into the force vector never
+//! touch the same entry; an odd slab shares nodes only with its two even neighbours, which it
+//! waits for. That disjointness is what makes the unsafe scatter sound, and
+//! [`ElementKernel::new`] checks it on the slabs it builds. Within a slab one thread sweeps the rows in memory order, so the node lines a row
 //! shares with the next stay in cache (a mesh larger than the cache is read about once per
 //! step, where colouring the rows by the parity of j and k read it four times).
 //!

@@ -3,6 +3,8 @@
 //! coefficients, and in single precision the f32 copies the kernel reads next
 //! (`Precision::Single`).
 
+use std::ops::Range;
+
 /// The centred-damping update of some DOFs: v+ = keep v- + gain f, u += dt v+, and the net
 /// force f cleared for the next step.
 #[inline]
@@ -25,25 +27,33 @@ pub(super) fn update_dofs(
 /// and v copied into `copies` ([`single_value`]). Four nodes at a time with AVX2, with the
 /// same roundings as the scalar loop (no fused multiply-adds), so both give the same
 /// numbers.
+///
+/// Only the plane's nodes `run` are updated (the others are left as they are).
 pub(super) fn update_dofs_single(
     (u, v, f): (&mut [f64], &mut [f64], Option<&mut [f64]>),
     (us, vs, fs): (&mut [f32], &mut [f32], &mut [f32]),
-    coefficients: (&[f32], &[f32]),
+    (damp, gain): (&[f32], &[f32]),
     dt: f64,
+    run: Range<usize>,
 ) {
     let nodes = u.len() / 3;
     assert!(
-        [v.len(), coefficients.0.len(), coefficients.1.len()]
+        [v.len(), damp.len(), gain.len()]
             .iter()
             .chain(&[us.len(), vs.len(), fs.len()])
             .chain(f.as_ref().map(|f| f.len()).as_slice())
-            .all(|&n| n == 3 * nodes),
+            .all(|&n| n == 3 * nodes)
+            && run.end <= nodes,
         "the fields of one node plane"
     );
+    let dofs = 3 * run.start..3 * run.end;
+    let (u, v) = (&mut u[dofs.clone()], &mut v[dofs.clone()]);
+    let f = f.map(|f| &mut f[dofs.clone()]);
+    let coefficients = (&damp[dofs.clone()], &gain[dofs]);
     let mut copies = Copies {
-        u: components(us, nodes),
-        v: components(vs, nodes),
-        f: components(fs, nodes),
+        u: run_of(us, nodes, &run),
+        v: run_of(vs, nodes, &run),
+        f: run_of(fs, nodes, &run),
     };
     #[cfg(target_arch = "x86_64")]
     if std::arch::is_x86_feature_detected!("avx2") {
@@ -114,6 +124,11 @@ pub(super) fn single_value(x: f64) -> f32 {
     } else {
         y
     }
+}
+
+/// The x, y and z parts of the nodes `run` of a node plane's single-precision copies.
+fn run_of<'a>(x: &'a mut [f32], nodes: usize, run: &Range<usize>) -> [&'a mut [f32]; 3] {
+    components(x, nodes).map(|c| &mut c[run.clone()])
 }
 
 /// The x, y and z parts of a node plane's single-precision copies (`nodes` each).
