@@ -126,7 +126,8 @@ impl Explicit {
         let (mut mass, alpha_mass) = lumped_mass(model, &kernel);
         let stable = stable_step(model, &kernel);
         let FaceConditions { mut fixed, dashpot } = face_conditions(model, &kernel);
-        // Nodes of void elements only: at rest (a unit mass keeps the arithmetic finite).
+        // Per node plane, the runs of nodes with mass: the others are nodes of void elements
+        // only, held at rest below (a unit mass keeps the arithmetic finite).
         let plane = g.x.nodes().len() * g.y.nodes().len();
         let moving = mass
             .chunks(plane)
