@@ -165,12 +165,8 @@ impl ElementKernel {
         let (e, lines) = (row.element + i, &row.lines);
         let shape = &self.parity[self.element_shape[e] as usize];
         // SAFETY: AVX2 and FMA (this function's features).
-        let BlockConstants {
-            mu,
-            beta,
-            off,
-            damped,
-        } = unsafe { block_constants(&self.constants, &self.element_material[e..], from, sign) };
+        let block: BlockConstants<_> =
+            unsafe { block_constants(&self.constants, &self.element_material[e..], from, sign) };
         // The gather: w = u + beta v of the 8 nodes (a = dx + 2 L), and the three class-0
         // coefficients of v (the volumetric damping taken out).
         let mut w = [[_mm256_setzero_pd(); 3]; 8];
@@ -187,7 +183,7 @@ impl ElementKernel {
                         // SAFETY: v has the length of u.
                         let vn = unsafe { load_nodes(fields.v.add(d)) };
                         unroll!(c in [0, 1, 2] {
-                            w[a][c] = _mm256_fmadd_pd(beta, vn[c], un[c]);
+                            w[a][c] = _mm256_fmadd_pd(block.beta, vn[c], un[c]);
                             // Sign of node a on mode 1 << c: its bit c.
                             dilatation[c] = if (a >> c) & 1 == 0 {
                                 _mm256_add_pd(dilatation[c], vn[c])
@@ -204,11 +200,11 @@ impl ElementKernel {
         // SAFETY: AVX2 (this function's features).
         unsafe { walsh(&mut w) };
         // SAFETY: AVX2 and FMA (this function's features).
-        let mut f = unsafe { parity_blocks(&shape.k, mu, &w) };
-        if damped && with_velocity {
+        let mut f = unsafe { parity_blocks(&shape.k, block.mu, &w) };
+        if block.damped && with_velocity {
             // SAFETY: as above.
             unsafe {
-                take_out_volumetric_damping((shape.b, shape.volume), off, dilatation, &mut f)
+                take_out_volumetric_damping((shape.b, shape.volume), block.off, dilatation, &mut f)
             };
         }
         // SAFETY: as above.

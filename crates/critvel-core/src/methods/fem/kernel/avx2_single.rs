@@ -114,12 +114,8 @@ impl ElementKernel {
         let e = row.element + i;
         let shape = &self.parity32[self.element_shape[e] as usize];
         // SAFETY: AVX2 and FMA (this function's features).
-        let BlockConstants {
-            mu,
-            beta,
-            off,
-            damped,
-        } = unsafe { block_constants(&self.constants, &self.element_material[e..], from, sign) };
+        let block: BlockConstants<_> =
+            unsafe { block_constants(&self.constants, &self.element_material[e..], from, sign) };
         // The gather: w = u + beta v of the 8 nodes (a = dx + 2 L), and the three class-0
         // coefficients of v (the volumetric damping taken out).
         let mut w = [[_mm256_setzero_ps(); 3]; 8];
@@ -141,7 +137,7 @@ impl ElementKernel {
                         } else {
                             _mm256_sub_ps(dilatation[c], vn)
                         };
-                        _mm256_fmadd_ps(beta, vn, un)
+                        _mm256_fmadd_ps(block.beta, vn, un)
                     } else {
                         un
                     };
@@ -151,11 +147,11 @@ impl ElementKernel {
         // SAFETY: AVX2 (this function's features).
         unsafe { walsh(&mut w) };
         // SAFETY: AVX2 and FMA (this function's features).
-        let mut f = unsafe { parity_blocks(&shape.k, mu, &w) };
-        if damped && with_velocity {
+        let mut f = unsafe { parity_blocks(&shape.k, block.mu, &w) };
+        if block.damped && with_velocity {
             // SAFETY: as above.
             unsafe {
-                take_out_volumetric_damping((shape.b, shape.volume), off, dilatation, &mut f)
+                take_out_volumetric_damping((shape.b, shape.volume), block.off, dilatation, &mut f)
             };
         }
         // SAFETY: as above.
