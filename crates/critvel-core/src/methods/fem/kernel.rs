@@ -9,9 +9,10 @@
 //! slab of the other, so they share no node and their scatters into the force vector never
 //! touch the same entry; an odd slab shares nodes only with its two even neighbours, which it
 //! waits for. That disjointness is what makes the unsafe scatter sound, and
-//! [`ElementKernel::new`] checks it on the slabs it builds. Within a slab one thread sweeps the rows in memory order, so the node lines a row
-//! shares with the next stay in cache (a mesh larger than the cache is read about once per
-//! step, where colouring the rows by the parity of j and k read it four times).
+//! [`ElementKernel::new`] checks it on the slabs it builds. Within a slab one thread sweeps
+//! the rows in memory order, so the node lines a row shares with the next stay in cache (a
+//! mesh larger than the cache is read about once per step, where colouring the rows by the
+//! parity of j and k read it four times).
 //!
 //! The sweep runs in double precision on the solver's f64 fields ([`ElementKernel::sweep`];
 //! `avx2`, four elements per register) or in single precision on f32 copies laid out by
