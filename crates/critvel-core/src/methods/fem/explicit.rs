@@ -474,14 +474,17 @@ impl Explicit {
         // Then their planes' update, where the bodies' nodes (keep = gain = 0) come to rest,
         // in parallel over the planes; in single precision by the update of the other
         // planes, with f as the whole net force (the kernel's part was added into it).
-        let body_planes: Vec<usize> = (0..self.body_planes.len())
-            .filter(|&p| self.body_planes[p])
-            .collect();
+        let body_planes = &self.body_planes;
+        let body_planes = || {
+            (0..body_planes.len())
+                .into_par_iter()
+                .filter(|&p| body_planes[p])
+        };
         let nodal = Nodal::new(&mut self.u, &mut self.v, &mut f);
         match &mut self.single {
             None => {
                 let (keep, gain) = (&self.keep, &self.gain);
-                body_planes.par_iter().for_each(|&p| {
+                body_planes().for_each(|p| {
                     let dofs = p * plane..(p + 1) * plane;
                     // SAFETY: each plane once, within the vectors, no other reference.
                     let fields = unsafe { nodal.plane(dofs.start, plane) };
@@ -491,7 +494,7 @@ impl Explicit {
             Some(single) => {
                 let (single_damp, single_gain) = (&single.damp, &single.gain);
                 let copies = Nodal::new(&mut single.u, &mut single.v, &mut single.force);
-                body_planes.par_iter().for_each(|&p| {
+                body_planes().for_each(|p| {
                     let dofs = p * plane..(p + 1) * plane;
                     // SAFETY: as above, for the f64 fields and their copies.
                     let ((u, v, f), copies) = unsafe {

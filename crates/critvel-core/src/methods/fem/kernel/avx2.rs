@@ -16,9 +16,7 @@ use std::arch::x86_64::{
     _mm256_storeu_pd, _mm256_sub_pd,
 };
 
-use super::lanes::{
-    block_constants, parity_blocks, take_out_volumetric_damping, walsh, BlockConstants,
-};
+use super::lanes::{block_constants, element_forces, BlockConstants};
 use super::{ElementKernel, Fields, Row};
 
 /// The x, y and z components of four consecutive nodes, from the 12 numbers at `p`.
@@ -197,18 +195,15 @@ impl ElementKernel {
                 }
             });
         });
-        // SAFETY: AVX2 (this function's features).
-        unsafe { walsh(&mut w) };
         // SAFETY: AVX2 and FMA (this function's features).
-        let mut f = unsafe { parity_blocks(&shape.k, block.mu, &w) };
-        if block.damped && with_velocity {
-            // SAFETY: as above.
-            unsafe {
-                take_out_volumetric_damping((shape.b, shape.volume), block.off, dilatation, &mut f)
-            };
-        }
-        // SAFETY: as above.
-        unsafe { walsh(&mut f) };
+        let f = unsafe {
+            element_forces(
+                (&shape.k, shape.b, shape.volume),
+                &block,
+                with_velocity.then_some(dilatation),
+                &mut w,
+            )
+        };
         // The scatter: per line, window 0 (nodes i..) plus window 1 (nodes i + 1..) shifted
         // by one lane, with the previous four elements' last lane.
         unroll!(l in [0, 1, 2, 3] {

@@ -16,9 +16,7 @@ use std::arch::x86_64::{
     _mm256_sub_ps,
 };
 
-use super::lanes::{
-    block_constants, parity_blocks, take_out_volumetric_damping, walsh, BlockConstants,
-};
+use super::lanes::{block_constants, element_forces, BlockConstants};
 use super::{ElementKernel, Fields, Row};
 
 impl ElementKernel {
@@ -144,18 +142,15 @@ impl ElementKernel {
                 });
             });
         });
-        // SAFETY: AVX2 (this function's features).
-        unsafe { walsh(&mut w) };
         // SAFETY: AVX2 and FMA (this function's features).
-        let mut f = unsafe { parity_blocks(&shape.k, block.mu, &w) };
-        if block.damped && with_velocity {
-            // SAFETY: as above.
-            unsafe {
-                take_out_volumetric_damping((shape.b, shape.volume), block.off, dilatation, &mut f)
-            };
-        }
-        // SAFETY: as above.
-        unsafe { walsh(&mut f) };
+        let f = unsafe {
+            element_forces(
+                (&shape.k, shape.b, shape.volume),
+                &block,
+                with_velocity.then_some(dilatation),
+                &mut w,
+            )
+        };
         // The scatter: per line, window 0 (nodes i..) plus window 1 (nodes i + 1..) rotated
         // by one lane, with the previous eight elements' last lane.
         let rotate = _mm256_setr_epi32(7, 0, 1, 2, 3, 4, 5, 6);

@@ -112,6 +112,9 @@ lanes!(
     _mm256_fnmadd_ps
 );
 
+/// The 8 parity blocks of 3 x 3 of one shape (`ParityElement::k`).
+type Blocks<S> = [[[S; 3]; 3]; 8];
+
 /// What a block of elements (one per lane) takes from its materials' kernel constants.
 pub(super) struct BlockConstants<V> {
     /// sign mu, beta and sign lambda_beta_off, lane-wise.
@@ -173,12 +176,38 @@ pub(super) unsafe fn block_constants<V: Lanes>(
     }
 }
 
+/// The forces of a block's elements (one per lane) at their 8 nodes from their gathered
+/// w = u + beta v (overwritten): the Walsh transform, the parity blocks `k` times
+/// `block.mu`, the volumetric damping (b, V) taken out where a lane is damped and the class-0
+/// coefficients of v (`dilatation`) are given, and the transform back.
+///
+/// # Safety
+/// AVX2 and FMA must be available.
+#[inline(always)]
+pub(super) unsafe fn element_forces<V: Lanes>(
+    (k, b, volume): (&Blocks<V::Scalar>, [V::Scalar; 3], V::Scalar),
+    block: &BlockConstants<V>,
+    dilatation: Option<[V; 3]>,
+    w: &mut [[V; 3]; 8],
+) -> [[V; 3]; 8] {
+    // SAFETY (the function): the caller's.
+    unsafe {
+        walsh(w);
+        let mut f = parity_blocks(k, block.mu, w);
+        if let Some(dilatation) = dilatation.filter(|_| block.damped) {
+            take_out_volumetric_damping((b, volume), block.off, dilatation, &mut f);
+        }
+        walsh(&mut f);
+        f
+    }
+}
+
 /// The fast Walsh-Hadamard transform over the 8 nodes, lane-wise, in place.
 ///
 /// # Safety
 /// AVX2 and FMA must be available.
 #[inline(always)]
-pub(super) unsafe fn walsh<V: Lanes>(x: &mut [[V; 3]; 8]) {
+unsafe fn walsh<V: Lanes>(x: &mut [[V; 3]; 8]) {
     unroll!(bit in [1, 2, 4] {
         unroll!(a in [0, 1, 2, 3, 4, 5, 6, 7] {
             if a & bit == 0 {
@@ -202,11 +231,7 @@ pub(super) unsafe fn walsh<V: Lanes>(x: &mut [[V; 3]; 8]) {
 /// # Safety
 /// AVX2 and FMA must be available.
 #[inline(always)]
-pub(super) unsafe fn parity_blocks<V: Lanes>(
-    k: &[[[V::Scalar; 3]; 3]; 8],
-    mu: V,
-    w: &[[V; 3]; 8],
-) -> [[V; 3]; 8] {
+unsafe fn parity_blocks<V: Lanes>(k: &Blocks<V::Scalar>, mu: V, w: &[[V; 3]; 8]) -> [[V; 3]; 8] {
     // SAFETY (the function): the caller's.
     unsafe {
         let mut f = [[V::zero(); 3]; 8];
@@ -246,7 +271,7 @@ pub(super) unsafe fn parity_blocks<V: Lanes>(
 /// # Safety
 /// AVX2 and FMA must be available.
 #[inline(always)]
-pub(super) unsafe fn take_out_volumetric_damping<V: Lanes>(
+unsafe fn take_out_volumetric_damping<V: Lanes>(
     (b, volume): ([V::Scalar; 3], V::Scalar),
     off: V,
     dilatation: [V; 3],
