@@ -405,6 +405,60 @@ fn closed_small_case_stores_the_work() {
     assert!((lost / work).abs() < 0.01, "{e}");
 }
 
+/// The small case as a bare rail on single ballast-top nodes of a 0.125 m mesh (1.76 kg each),
+/// pads of 400 MN/m and `damping` N s/m: a pad oscillator that the soil's own step would turn
+/// by 2.5 rad per step.
+fn bare_rail_on_a_fine_mesh(damping: &str) -> String {
+    let mut case = SMALL.to_string();
+    let sleepers = case.find("[fem.sleepers]").unwrap();
+    let receivers = case[sleepers..].find("[[fem.receivers]]").unwrap() + sleepers;
+    case.replace_range(sleepers..receivers, "");
+    for (from, to) in [
+        ("x_element = 0.3", "x_element = 0.125"),
+        ("y_element = 0.25", "y_element = 0.125"),
+        ("element_size = 0.3", "element_size = 0.125"),
+        ("element_length = 0.15", "element_length = 0.125"),
+        ("stiffness = 150e6", "stiffness = 400e6"),
+        ("damping = 20e3", damping),
+        ("spacing = 0.6", "spacing = 0.625"),
+        ("first = 0.45", "first = 0.375"),
+    ] {
+        case = edit(&case, from, to);
+    }
+    case
+}
+
+/// A bare rail on single nodes of a fine mesh: the railpads' multi-rate resonance. Before,
+/// the run went on at the soil's stable step and became unstable (undamped pads) or ran
+/// slightly out of balance (lightly damped ones). Now the soil's step is lowered to the
+/// railpads' resonance step (docs/fem.md "The rail's substeps") and the run closes its
+/// energy balance; undamped pads there are refused beforehand with the damping they need.
+#[test]
+fn railpads_on_single_nodes_lower_the_soil_step_or_are_refused() {
+    expect_error(
+        &bare_rail_on_a_fine_mesh("damping = 0.0"),
+        &["railpads.damping = 0", "5 % of critical", "resonate"],
+    );
+    let (_, o) = fem_run(
+        &scratch("fem-bare-rail"),
+        &bare_rail_on_a_fine_mesh("damping = 2.7e3"),
+        true,
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let v: Value = serde_json::from_str(&stdout(&o)).unwrap();
+    let (step, stable, resonance) = (
+        number(&v, "time_step"),
+        number(&v, "stable_time_step"),
+        number(&v, "resonance_time_step"),
+    );
+    eprintln!("soil step {step:.4e} s, stable {stable:.4e} s, resonance {resonance:.4e} s");
+    assert!(resonance < 0.8 * stable, "{resonance} vs {stable}");
+    assert!((step - 0.9 * resonance).abs() < 1e-9 * step, "{step} vs {resonance}");
+    let e = &v["energy"];
+    let (work, lost) = (number(e, "work_by_loads"), number(e, "dissipated_and_radiated"));
+    assert!(work > 0.0 && lost > 0.0 && lost < work, "{e}");
+}
+
 // ---------------------------------------------------------------------------------------------
 // Bad input.
 

@@ -30,6 +30,29 @@ fn build(damped: bool, substeps: Option<usize>) -> CoupledTrack {
 }
 
 fn build_on(damped: bool, substeps: Option<usize>, support: Support) -> CoupledTrack {
+    build_with(damped, substeps, support, (300e6 * 0.6, 0.0))
+}
+
+/// `build_on` with railpads of (stiffness N/m, damping ratio on the ballast-top node).
+fn build_with(
+    damped: bool,
+    substeps: Option<usize>,
+    support: Support,
+    pads: (f64, f64),
+) -> CoupledTrack {
+    let (explicit, rail, pads) = parts(damped, support, pads);
+    let m = substeps.unwrap_or_else(|| CoupledTrack::max_substeps(&explicit, &rail, &pads));
+    CoupledTrack::new(explicit, rail, pads, m).unwrap()
+}
+
+/// The soil block, the rail with its step fitted to its railpads on their supports
+/// (`CoupledTrack::fit_rail_step`, as a run does), and the railpads: stiffness (N/m) and, where
+/// `damped` is false, damping as a ratio of critical on a ballast-top node, 2 zeta sqrt(k m).
+fn parts(
+    damped: bool,
+    support: Support,
+    (pad_stiffness, pad_zeta): (f64, f64),
+) -> (Explicit, RailBeam, Vec<Railpad>) {
     let soil = Material::new(80e6, 0.3, 1900.0, 0.0).unwrap();
     let grid = Grid {
         x: Axis::uniform(0.0, 8.4, 28).unwrap(),
@@ -61,7 +84,8 @@ fn build_on(damped: bool, substeps: Option<usize>, support: Support) -> CoupledT
     let mut explicit = Explicit::new(&model, 0.9).unwrap();
     // One rail (the half model): EI 6.45 MN m2, 60 kg/m, elements of the soil's 0.3 m, at
     // y = 0.6 m; railpads every 0.6 m (half of 600 MN/m2 and 22.5 kN s/m2 over 0.6 m).
-    let rail = RailBeam::new(28, H, 6.45e6, 60.0, 0.0, 0.0, 0.9).unwrap();
+    let mut rail = RailBeam::new(28, H, 6.45e6, 60.0, 0.0, 0.0, 0.9).unwrap();
+    let node_mass = explicit.masses()[grid.node(2, 2, 0)];
     let pads: Vec<Railpad> = (1..14)
         .map(|p| Railpad {
             rail_node: 2 * p,
@@ -79,12 +103,16 @@ fn build_on(damped: bool, substeps: Option<usize>, support: Support) -> CoupledT
                     (grid.node(2 * p, 3, 0), 0.3),
                 ]),
             },
-            stiffness: 300e6 * 0.6,
-            damping: if damped { 11.25e3 * 0.6 } else { 0.0 },
+            stiffness: pad_stiffness,
+            damping: if damped {
+                11.25e3 * 0.6
+            } else {
+                2.0 * pad_zeta * (pad_stiffness * node_mass).sqrt()
+            },
         })
         .collect();
-    let m = substeps.unwrap_or_else(|| CoupledTrack::max_substeps(&explicit, &rail));
-    CoupledTrack::new(explicit, rail, pads, m).unwrap()
+    CoupledTrack::fit_rail_step(&mut rail, &explicit, &pads, 0.0, 0.9);
+    (explicit, rail, pads)
 }
 
 /// The rail deflection at x = 4.2 m while an 80 kN load, ramped in over 0.05 s, moves from
@@ -231,4 +259,75 @@ fn two_node_footprints_keep_the_energy_through_the_substeps() {
     eprintln!("mean energy {e0:.4e} J after the release, {e1:.4e} J at the end");
     assert!(e0 > 0.0);
     assert!((e1 / e0 - 1.0).abs() < 0.01, "{e1} vs {e0}");
+}
+
+/// The mean energy of the system over the first 0.1 s after a 20 kN load held on the rail
+/// for 0.05 s is released, and over the last 0.1 s before `end` (s); None when it blew up.
+fn energy_after_release(track: &mut CoupledTrack, end: f64) -> Option<(f64, f64)> {
+    let (mut early, mut late) = ((0.0, 0), (0.0, 0));
+    while track.rail().time() < end {
+        track.step(|t, _, loads| {
+            if t < 0.05 {
+                loads.push((4.2, 20e3));
+            }
+        });
+        let t = track.rail().time();
+        let (k, s) = track.energy();
+        if !(k + s).is_finite() || k + s > 1e3 {
+            return None;
+        }
+        if t > 0.06 && t <= 0.16 {
+            early = (early.0 + k + s, early.1 + 1);
+        } else if t > end - 0.1 {
+            late = (late.0 + k + s, late.1 + 1);
+        }
+    }
+    Some((early.0 / early.1 as f64, late.0 / late.1 as f64))
+}
+
+#[test]
+fn railpads_on_single_nodes_are_stable_for_every_pad_stiffness() {
+    // Pads on single ballast-top nodes (25.6 kg) are fast oscillators. At the longest soil
+    // step the coupling allows (`CoupledTrack::max_substeps`: within the railpads' resonance
+    // step), for pad stiffnesses from 10 MN/m to 100 GN/m (16 values), each pad damped at 5 %
+    // of critical on its node (the least a run accepts there, `least_pad_damping`) and
+    // nothing else damped: after a load's release the mean energy over the last 0.1 s of
+    // 1.2 s is at most 1 % above the first 0.1 s (the pads only take energy out). Measured
+    // before the fix, at the soil's own step: 0.4 GN/m grew 1.57x. Undamped, the
+    // rail's modes that move the node keep narrow bands below the bound (63 MN/m: 2.3x in
+    // 1.6 s, overflow by 3.2 s), which 0.4 % of critical already closes (docs/fem.md).
+    let mut bound = 0;
+    for i in 0..16 {
+        let k = 1e7 * 10f64.powf(i as f64 / 3.75);
+        let mut track = build_with(false, None, Support::Node, (k, 0.05));
+        let free = parts(false, Support::Node, (k, 0.05)).0.time_step();
+        let h = track.soil().time_step();
+        let (m, rail) = (track.substeps(), track.rail().time_steps().1);
+        if (m + 1) as f64 * rail < free {
+            bound += 1;
+        }
+        let energy = energy_after_release(&mut track, 1.2);
+        eprintln!("pads {k:.3e} N/m: soil step {h:.3e} s (m = {m}), mean energies {energy:?} J");
+        let (e0, e1) = energy.unwrap_or_else(|| panic!("pads of {k:.3e} N/m: blew up"));
+        assert!(e1 < 1.01 * e0, "pads of {k:.3e} N/m: {e1} vs {e0}");
+    }
+    assert!(
+        bound >= 5,
+        "the resonance step binds on the stiff pads: {bound}"
+    );
+}
+
+#[test]
+fn a_soil_step_above_the_railpads_resonance_is_refused() {
+    // 1 GN/m pads on single nodes: their resonance step is below the soil's, and the
+    // coupling refuses a soil step above it, naming the resonance.
+    let (explicit, rail, pads) = parts(false, Support::Node, (1e9, 0.0));
+    let resonance = CoupledTrack::resonance_step(&explicit, &rail, &pads);
+    assert!(resonance < explicit.time_step(), "{resonance}");
+    let m = (explicit.time_step() / rail.time_steps().1) as usize;
+    assert!(m as f64 * rail.time_steps().1 > resonance);
+    let err = CoupledTrack::new(explicit, rail, pads, m)
+        .err()
+        .expect("refused");
+    assert!(err.to_string().contains("resonate"), "{err}");
 }

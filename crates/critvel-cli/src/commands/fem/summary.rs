@@ -55,6 +55,9 @@ pub(super) struct FemSummary<'a> {
     /// The soil's time step and its stability limit, and the rail's (s).
     pub time_step: f64,
     pub stable_time_step: f64,
+    /// The longest soil step clear of the railpads' multi-rate resonance (s): the soil's
+    /// step is `safety` times the shorter of it and the stable step.
+    pub resonance_time_step: f64,
     pub rail_time_step: f64,
     /// Rail steps per soil step.
     pub substeps: usize,
@@ -318,6 +321,7 @@ pub(super) fn summary<'a>(
         max_upward_x: result.max_upward_x,
         time_step: soil.time_step(),
         stable_time_step: soil.stable_step(),
+        resonance_time_step: model.track.resonance_time_step(),
         rail_time_step: model.track.rail().time_steps().1,
         substeps: model.track.substeps(),
         steps: result.steps,
@@ -492,9 +496,10 @@ pub(super) fn report(case_path: &Path, case: &Case, run: &Run, out: &Path) -> St
     );
     let _ = writeln!(
         s,
-        "  time step: soil {:.3e} s (stable {:.3e} s), rail {:.3e} s x {} substeps; {} steps",
+        "  time step: soil {:.3e} s (stable {:.3e} s{}), rail {:.3e} s x {} substeps; {} steps",
         soil.time_step(),
         soil.stable_step(),
+        resonance_note(model.track.resonance_time_step(), soil.stable_step()),
         model.track.rail().time_steps().1,
         model.track.substeps(),
         result.steps
@@ -637,4 +642,14 @@ pub(super) fn report(case_path: &Path, case: &Case, run: &Run, out: &Path) -> St
     }
     let _ = writeln!(s, "  outputs in {}", out.display());
     s
+}
+
+/// The report's note on the railpads' resonance step where it is shorter than the stable step
+/// (it then sets the soil's step, docs/fem.md "The rail's substeps"); empty otherwise.
+fn resonance_note(resonance: f64, stable: f64) -> String {
+    if resonance < stable {
+        format!("; railpads' resonance {resonance:.3e} s")
+    } else {
+        String::new()
+    }
 }

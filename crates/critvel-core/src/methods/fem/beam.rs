@@ -123,6 +123,11 @@ impl RailBeam {
         2.0 / w * ((1.0 + xi * xi).sqrt() - xi)
     }
 
+    /// The lumped translational mass of an interior node (kg; an end node has half).
+    pub fn node_mass(&self) -> f64 {
+        self.nodal_mass().0
+    }
+
     /// Lumped masses of an interior node: (translational kg, rotational kg m2).
     fn nodal_mass(&self) -> (f64, f64) {
         (self.mass * self.h, self.mass * self.h.powi(3) / 39.0)

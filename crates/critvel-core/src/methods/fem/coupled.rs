@@ -14,8 +14,18 @@
 //! energy does not drift (tested), and the soil's step is limited by the soil alone, the
 //! railpads being integrated with the rail's step. With m = 1 it is the single-rate scheme up
 //! to the time level of the pads' damping (the pad dashpot reads the body's velocity after
-//! the slow kick). A pad on a light body (no sleepers: one node) is a fast oscillator
-//! sqrt(k_p / m); the impulse scheme needs the soil's step well below its half period.
+//! the slow kick).
+//!
+//! **The railpads' resonance.** A pad on a light support (no sleepers: one node of a fine
+//! mesh) is a fast oscillator, and the support's own soil spring k_s reaches it only as a
+//! kick once per soil step: the impulse method's resonance, unstable when dt omega_p nears
+//! pi from below, and the sooner the stiffer the support sits in the soil (Biesiadecki &
+//! Skeel 1993; Garcia-Archilla, Sanz-Serna & Skeel 1998). [`CoupledTrack::resonance_step`]
+//! bounds the soil's step by the linear stability of one soil step of the scheme on each
+//! pad's two-mass model. Moving k_s into the substeps instead removes that band but breaks
+//! the statics: the slow kick then carries the large force of the neighbours, k_s u, and the
+//! fixed point of the kick and the exact spring is off the static one by O((dt omega_s)^2),
+//! -23 % on `examples/fem-quick.toml` (docs/fem.md "The rail's substeps").
 //!
 //! A pad rests on a rigid body (an embedded sleeper) or on a **footprint**: nodes with weights
 //! w_i (sum 1) that share its force, F w_i each, and whose weighted mean displacement
@@ -25,6 +35,8 @@
 //! w_i J / m_i in velocity and w_i dt sum J_s / m_i in displacement, which moves their mean
 //! exactly as the scalar moved (constrained nodes stay at rest, their share going into the
 //! constraint).
+
+use std::collections::HashSet;
 
 use super::beam::RailBeam;
 use super::error::FemError;
@@ -67,6 +79,212 @@ pub struct Railpad {
     pub damping: f64,
 }
 
+/// A footprint's compliance for the substeps, sum w_i^2 / m_i (1/kg) over its nodes that may
+/// move: constrained nodes (a fixed end) stay at rest and pass their share on.
+fn compliance(soil: &Explicit, nodes: &[(usize, f64)]) -> f64 {
+    nodes
+        .iter()
+        .filter(|&&(n, _)| !soil.constrained()[3 * n + 2])
+        .map(|&(n, w)| w * w / soil.masses()[n])
+        .sum()
+}
+
+/// The shape in which the substeps move a support's nodes, as (z DOF, phi_i) with
+/// sum w_i phi_i = 1, and the support's mass for them (kg): a body's nodes move together
+/// (phi = 1, the body's mass); a footprint's free nodes take the shares w_i / m_i of each
+/// impulse, phi_i = (w_i / m_i) / C with C the compliance, mass 1 / C. A support that may not
+/// move has no shape and no mass.
+fn support_shape(soil: &Explicit, support: &PadSupport) -> (Vec<(usize, f64)>, f64) {
+    match support {
+        PadSupport::Body(b) => {
+            if soil.body_fixed(*b, 2) {
+                return (Vec::new(), 0.0);
+            }
+            let shape = soil
+                .body_nodes(*b)
+                .iter()
+                .map(|n| (3 * n + 2, 1.0))
+                .collect();
+            (shape, soil.body_mass(*b))
+        }
+        PadSupport::Footprint(nodes) => {
+            let c = compliance(soil, nodes);
+            if c <= 0.0 {
+                return (Vec::new(), 0.0);
+            }
+            let shape = nodes
+                .iter()
+                .filter(|&&(n, _)| !soil.constrained()[3 * n + 2])
+                .map(|&(n, w)| (3 * n + 2, w / soil.masses()[n] / c))
+                .collect();
+            (shape, 1.0 / c)
+        }
+    }
+}
+
+/// Each pad's support's own spring in the soil and its mass for the substeps: (k_s, m_s), k_s =
+/// phi^T K phi (N/m) along the support's shape ([`support_shape`], the Rayleigh stiffness of
+/// its coordinate), m_s in kg; (0, 0) for a support that may not move. Supports that touch no
+/// element in common share one product K phi (a greedy colouring: 2-3 products for a track).
+pub(crate) fn support_springs(soil: &Explicit, pads: &[Railpad]) -> Vec<(f64, f64)> {
+    let grid = soil.grid();
+    let [ex, ey, ez] = grid.shape();
+    let (nx, ny) = (grid.x.nodes().len(), grid.y.nodes().len());
+    // The elements around a node: (i - a, j - b, k - c) for a, b, c in {0, 1} within the grid.
+    let elements_of = |shape: &[(usize, f64)]| -> HashSet<usize> {
+        let mut out = HashSet::new();
+        for &(d, _) in shape {
+            let n = d / 3;
+            let (i, j, k) = (n % nx, (n / nx) % ny, n / (nx * ny));
+            for a in 0..8 {
+                let (di, dj, dk) = (a & 1, (a >> 1) & 1, (a >> 2) & 1);
+                if i >= di && j >= dj && k >= dk && i - di < ex && j - dj < ey && k - dk < ez {
+                    out.insert(grid.element(i - di, j - dj, k - dk));
+                }
+            }
+        }
+        out
+    };
+    let shapes: Vec<_> = pads
+        .iter()
+        .map(|p| support_shape(soil, &p.support))
+        .collect();
+    let mut groups: Vec<(HashSet<usize>, Vec<usize>)> = Vec::new();
+    for (p, (shape, _)) in shapes.iter().enumerate() {
+        if shape.is_empty() {
+            continue;
+        }
+        let elements = elements_of(shape);
+        match groups
+            .iter_mut()
+            .find(|(taken, _)| taken.is_disjoint(&elements))
+        {
+            Some((taken, members)) => {
+                taken.extend(elements);
+                members.push(p);
+            }
+            None => groups.push((elements, vec![p])),
+        }
+    }
+    let mut springs = vec![(0.0, 0.0); pads.len()];
+    for (_, members) in &groups {
+        let mut phi = vec![0.0; soil.displacements().len()];
+        for &p in members {
+            for &(d, value) in &shapes[p].0 {
+                phi[d] = value;
+            }
+        }
+        let k_phi = soil.stiffness_times(&phi);
+        for &p in members {
+            let (shape, mass) = &shapes[p];
+            let k: f64 = shape.iter().map(|&(d, value)| value * k_phi[d]).sum();
+            springs[p] = (k, *mass);
+        }
+    }
+    springs
+}
+
+/// A railpad's two-mass model for the multi-rate resonance: the pad k_p (N/m) between the rail
+/// node's mass m_r and its support's m_s (kg), the support held by its own spring k_s in the
+/// soil (N/m, the slow force along the support's shape).
+#[derive(Clone, Copy)]
+struct TwoMass {
+    k_p: f64,
+    m_r: f64,
+    m_s: f64,
+    k_s: f64,
+}
+
+impl TwoMass {
+    /// Whether a soil step h (s) of the scheme, the slow kick -h k_s u_s / m_s and then the
+    /// substeps of at most `rail_dt` (s) on the pad, is stable: the step's 4 x 4 matrix on
+    /// (u_s, v_s, u_r, v_r) is symplectic (up to the masses' scaling), its characteristic
+    /// polynomial palindromic, lambda^4 - c1 lambda^3 + c2 lambda^2 - c1 lambda + 1, and with
+    /// z = lambda + 1/lambda the roots of z^2 - c1 z + c2 - 2 must be real and within [-2, 2]
+    /// for every |lambda| to be 1.
+    fn stable(&self, h: f64, rail_dt: f64) -> bool {
+        // The rail is a beam: against its support it acts between its node's lumped mass and
+        // a rail held still (its bending resisting); both bound it.
+        let held = TwoMass {
+            m_r: f64::INFINITY,
+            ..*self
+        };
+        self.stable_once(h, rail_dt) && held.stable_once(h, rail_dt)
+    }
+
+    /// [`Self::stable`] for this m_r.
+    fn stable_once(&self, h: f64, rail_dt: f64) -> bool {
+        let m = (h / rail_dt).ceil().max(1.0) as usize;
+        let dt = h / m as f64;
+        let step = |x: [f64; 4]| {
+            let [mut us, mut vs, mut ur, mut vr] = x;
+            vs -= h * self.k_s * us / self.m_s;
+            for _ in 0..m {
+                let f = self.k_p * (ur - us);
+                vs += dt * f / self.m_s;
+                us += dt * vs;
+                vr -= dt * f / self.m_r;
+                ur += dt * vr;
+            }
+            [us, vs, ur, vr]
+        };
+        let mut a = [[0.0; 4]; 4];
+        for c in 0..4 {
+            let mut e = [0.0; 4];
+            e[c] = 1.0;
+            for (r, x) in step(e).into_iter().enumerate() {
+                a[r][c] = x;
+            }
+        }
+        let c1: f64 = (0..4).map(|i| a[i][i]).sum();
+        let trace_a2: f64 = (0..4)
+            .flat_map(|i| (0..4).map(move |j| (i, j)))
+            .map(|(i, j)| a[i][j] * a[j][i])
+            .sum();
+        let c2 = 0.5 * (c1 * c1 - trace_a2);
+        let disc = c1 * c1 - 4.0 * (c2 - 2.0);
+        if disc < -1e-9 {
+            return false;
+        }
+        let root = disc.max(0.0).sqrt();
+        [(c1 - root) / 2.0, (c1 + root) / 2.0]
+            .iter()
+            .all(|z| z.abs() <= 2.0 + 1e-9)
+    }
+
+    /// The longest stable soil step (s), at most `limit`. Two bounds:
+    /// - the pad's mode on a rail held still, omega_1^2 = k_p / m_s, within the leapfrog limit
+    ///   h omega_1 <= 2 at the soil's step: the soil's kick then reaches the support as it
+    ///   would in a single-rate run. Beyond it the rail's modes that move a light support
+    ///   resonate in narrow bands (undamped pads on single 1.7 kg nodes: unstable at
+    ///   h omega_1 = 2.15 and 2.46, stable at 1.85, 2.0 and 2.3; docs/fem.md);
+    /// - the impulse method's first band, which ends where the two-mass mode,
+    ///   omega_p^2 = k_p (1/m_r + 1/m_s), turns half a period per step (h omega_p = pi) and
+    ///   starts the lower the stiffer k_s (for a rail held still, where
+    ///   h omega_p cot(h omega_p / 2) = (h omega_s)^2 / 2): found by bisection on
+    ///   [`Self::stable`].
+    fn resonance_step(&self, limit: f64, rail_dt: f64) -> f64 {
+        let omega_p = (self.k_p * (1.0 / self.m_r + 1.0 / self.m_s)).sqrt();
+        let omega_1 = (self.k_p / self.m_s).sqrt();
+        let high = limit
+            .min(std::f64::consts::PI / omega_p * (1.0 - 1e-9))
+            .min(2.0 / omega_1);
+        if self.stable(high, rail_dt) {
+            return high;
+        }
+        let (mut lo, mut hi) = (0.0, high);
+        for _ in 0..50 {
+            let mid = 0.5 * (lo + hi);
+            if self.stable(mid, rail_dt) {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        lo
+    }
+}
+
 /// Rail, railpads and the hexahedral model, stepped together.
 pub struct CoupledTrack {
     soil: Explicit,
@@ -80,6 +298,8 @@ pub struct CoupledTrack {
     loads: Vec<(f64, f64)>,
     nodal: Vec<(usize, f64)>,
     supports: Vec<Scalar>,
+    /// The railpads' resonance step (s, [`CoupledTrack::resonance_step`]).
+    resonance: f64,
 }
 
 /// A pad's support moving as a scalar through the substeps: mean z displacement and velocity,
@@ -157,13 +377,18 @@ impl CoupledTrack {
             }
         }
         let dt = substeps as f64 * rail.time_steps().1;
-        let limit = Self::soil_step_limit(&soil);
-        if dt > limit {
+        let (limit, resonance) = (soil.time_step(), Self::resonance_step(&soil, &rail, &pads));
+        if dt > limit.min(resonance) {
+            let why = if dt > limit {
+                format!("the soil's stable step {limit:.3e} s")
+            } else {
+                format!("{resonance:.3e} s, where the railpads on their supports resonate with the soil's step")
+            };
             return Err(ParameterError::new(
                 "substeps",
                 substeps as f64,
                 format!(
-                    "{substeps} rail steps of {:.3e} s exceed the soil's stable step {limit:.3e} s: the run would be unstable",
+                    "{substeps} rail steps of {:.3e} s exceed {why}: the run would be unstable",
                     rail.time_steps().1
                 ),
             )
@@ -179,7 +404,33 @@ impl CoupledTrack {
             loads: Vec::new(),
             nodal: Vec::new(),
             supports: Vec::new(),
+            resonance,
         })
+    }
+
+    /// Sets `rail`'s step to `safety` times the stable step of the coupling's fast part: the
+    /// rail on `pads` (and `extra` N/m at any one node, a wheel's linearised contact), whose
+    /// supports move with the rail's step as masses of their own (a spring k between masses
+    /// m1 and m2 adds k (1/m1 + 1/m2) to the bound: the lightest support bounds that side).
+    /// Call before choosing the substeps.
+    pub fn fit_rail_step(
+        rail: &mut RailBeam,
+        soil: &Explicit,
+        pads: &[Railpad],
+        extra: f64,
+        safety: f64,
+    ) {
+        let (mut stiffness, mut damping, mut far) = (0.0_f64, 0.0_f64, (0.0_f64, 0.0_f64));
+        for p in pads {
+            let (_, mass) = support_shape(soil, &p.support);
+            stiffness = stiffness.max(p.stiffness);
+            damping = damping.max(p.damping);
+            if mass > 0.0 {
+                far.0 = far.0.max(p.stiffness / mass);
+                far.1 = far.1.max(p.damping / mass);
+            }
+        }
+        rail.support_nodes(stiffness + extra, damping, far, safety);
     }
 
     /// The mean z displacement and velocity (m, m/s) of pad `p`'s support, its mass for the
@@ -192,16 +443,13 @@ impl CoupledTrack {
                 (u, v, soil.body_mass(*b), !soil.body_fixed(*b, 2))
             }
             PadSupport::Footprint(nodes) => {
-                // Constrained nodes (a fixed end) stay at rest and pass their share on.
-                let (mut u, mut v, mut compliance) = (0.0, 0.0, 0.0);
+                let (mut u, mut v) = (0.0, 0.0);
                 for &(n, w) in nodes {
                     let d = 3 * n + 2;
                     u += w * soil.displacements()[d];
                     v += w * soil.velocities()[d];
-                    if !soil.constrained()[d] {
-                        compliance += w * w / soil.masses()[n];
-                    }
                 }
+                let compliance = compliance(soil, nodes);
                 let free = compliance > 0.0;
                 (u, v, if free { 1.0 / compliance } else { 0.0 }, free)
             }
@@ -221,15 +469,56 @@ impl CoupledTrack {
         self.support_state(p).u
     }
 
-    /// The soil's step limit: its current step (the railpads are integrated with the rail's
-    /// step, not the soil's).
-    pub(crate) fn soil_step_limit(soil: &Explicit) -> f64 {
-        soil.time_step()
+    /// The longest soil step (s) clear of the multi-rate resonance of the railpads on their
+    /// supports ([`pad_resonance_step`] for each pad; its support's own spring in the soil from
+    /// [`support_springs`], the rail node's lumped mass), at most the soil's stable step;
+    /// that step without pads on moving supports.
+    pub fn resonance_step(soil: &Explicit, rail: &RailBeam, pads: &[Railpad]) -> f64 {
+        let last = rail.deflections().len() - 1;
+        let rail_dt = rail.time_steps().1;
+        pads.iter()
+            .zip(support_springs(soil, pads))
+            .filter(|&(_, (_, m_s))| m_s > 0.0)
+            .map(|(p, (k_s, m_s))| {
+                let ends = p.rail_node == 0 || p.rail_node == last;
+                let m_r = rail.node_mass() * if ends { 0.5 } else { 1.0 };
+                let two_mass = TwoMass {
+                    k_p: p.stiffness,
+                    m_r,
+                    m_s,
+                    k_s,
+                };
+                two_mass.resonance_step(soil.stable_step(), rail_dt)
+            })
+            .fold(soil.stable_step(), f64::min)
     }
 
-    /// The largest number of rail substeps per soil step that the soil's stable step allows.
-    pub fn max_substeps(soil: &Explicit, rail: &RailBeam) -> usize {
-        ((Self::soil_step_limit(soil) / rail.time_steps().1).floor() as usize).max(1)
+    /// The least railpad damping (N s/m) that soil steps of `h` (s) need: 5 % of critical on
+    /// the lightest support that the pads ring on within a step, 2 zeta sqrt(k_p m_s) where
+    /// h omega_1 > 1 (omega_1^2 = k_p / m_s); 0 where no support is that light (every
+    /// sleeper of the shipped examples). Below the resonance step narrow bands remain where
+    /// the rail's modes that move a light support resonate with the soil's step, closed by
+    /// the pads' damping: measured on single 1.69 kg nodes, 1 % of critical still stored
+    /// 4 % too much energy, 5 % none (docs/fem.md "The rail's substeps").
+    pub fn least_pad_damping(soil: &Explicit, pads: &[Railpad], h: f64) -> f64 {
+        pads.iter()
+            .map(|p| (p, support_shape(soil, &p.support).1))
+            .filter(|&(p, m_s)| m_s > 0.0 && h * (p.stiffness / m_s).sqrt() > 1.0)
+            .map(|(p, m_s)| 2.0 * 0.05 * (p.stiffness * m_s).sqrt())
+            .fold(0.0, f64::max)
+    }
+
+    /// The largest number of rail substeps per soil step that the soil's step and the
+    /// railpads' resonance ([`Self::resonance_step`]) allow.
+    pub fn max_substeps(soil: &Explicit, rail: &RailBeam, pads: &[Railpad]) -> usize {
+        let limit = soil.time_step().min(Self::resonance_step(soil, rail, pads));
+        ((limit / rail.time_steps().1).floor() as usize).max(1)
+    }
+
+    /// The longest soil step (s) clear of the railpads' resonance on this model
+    /// ([`Self::resonance_step`]): the soil's stable step where the railpads do not bind.
+    pub fn resonance_time_step(&self) -> f64 {
+        self.resonance
     }
 
     /// Rail substeps per soil step.

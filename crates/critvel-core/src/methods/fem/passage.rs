@@ -673,6 +673,9 @@ mod tests {
             RailKeys::new(6.4e6, 60.0),
             RailpadKeys::new(200e6),
         );
+        // A bare rail: its pads on single nodes need damping (docs/fem.md "The rail's
+        // substeps").
+        spec.railpads.damping = Some(20e3);
         spec.max_frequency = Some(5.0);
         spec
     }

@@ -215,7 +215,6 @@ pub fn build(spec: &TrackModelSpec) -> Result<TrackModel, FemError> {
         &pad_x,
         &sleeper_elements,
     )?;
-    let (rail, substeps) = rail_and_substeps(spec, &soil, &supports)?;
     let p = &spec.pads;
     let pads: Vec<Railpad> = pad_x
         .iter()
@@ -227,6 +226,7 @@ pub fn build(spec: &TrackModelSpec) -> Result<TrackModel, FemError> {
             damping: p.damping,
         })
         .collect();
+    let (rail, substeps) = rail_and_substeps(spec, &mut soil, &pads)?;
     let track = CoupledTrack::new(soil, rail, pads, substeps).map_err(|e| match (&spec.sleepers, e) {
         (Some(s), FemError::SharedFootprint { .. }) => ParameterError::new(
             "sleepers.width",
@@ -405,43 +405,38 @@ pub(super) fn rail_beam(
 }
 
 /// The rail beam on its railpads and the number of rail substeps per soil step: the soil
-/// keeps its step; the rail takes the smallest number of equal substeps within its own
-/// stable step, unless the spec fixes the number.
+/// keeps its step, lowered to the railpads' resonance step where that is shorter
+/// ([`CoupledTrack::resonance_step`]); the rail takes the smallest number of equal substeps
+/// within its own stable step, unless the spec fixes the number.
 fn rail_and_substeps(
     spec: &TrackModelSpec,
-    soil: &Explicit,
-    supports: &[PadSupport],
+    soil: &mut Explicit,
+    pads: &[Railpad],
 ) -> Result<(RailBeam, usize), ParameterError> {
     let r = &spec.rail;
-    let p = &spec.pads;
     // The rail spans whole elements from x = 0, ending at most one element before the end
     // (where the loads have left through the lead-in).
     let rail_elements = (spec.mesh.length / r.element_length + 1e-9).floor() as usize;
     let mut rail = rail_beam(spec, rail_elements)?;
-    // The railpads (and a wheel standing on a pad's node) stiffen the rail's nodes; the pads'
-    // supports move with the rail's step as scalars (the sleeper, or the footprint's nodes
-    // as one mass, `CoupledTrack`): the lightest of them bounds their side of the springs.
-    let lightest = supports
-        .iter()
-        .map(|s| match s {
-            PadSupport::Body(b) => soil.body_mass(*b),
-            PadSupport::Footprint(nodes) => {
-                let compliance: f64 = nodes
-                    .iter()
-                    .filter(|&&(n, _)| !soil.constrained()[3 * n + 2])
-                    .map(|&(n, w)| w * w / soil.masses()[n])
-                    .sum();
-                1.0 / compliance
-            }
-        })
-        .fold(f64::INFINITY, f64::min);
-    let far = (p.stiffness / lightest, p.damping / lightest);
-    rail.support_nodes(
-        p.stiffness + spec.wheel_stiffness,
-        p.damping,
-        far,
-        spec.safety,
-    );
+    // The railpads (and a wheel standing on a pad's node) on their supports, which move with
+    // the rail's step as masses on their own springs in the soil.
+    CoupledTrack::fit_rail_step(&mut rail, soil, pads, spec.wheel_stiffness, spec.safety);
+    let resonance = CoupledTrack::resonance_step(soil, &rail, pads);
+    let resonates = |key: &str, value: f64, dt: f64| {
+        ParameterError::new(
+            key,
+            value,
+            format!(
+                "a soil step of {dt:.3e} s exceeds {resonance:.3e} s, where the railpads on their supports resonate with the rail's substeps and the run would be unstable (docs/fem.md \"The rail's substeps\")"
+            ),
+        )
+    };
+    if let Some(dt) = spec.time_step.filter(|&dt| dt > resonance) {
+        return Err(resonates("time_step", dt, dt));
+    }
+    if spec.substeps.is_none() && soil.time_step() > spec.safety * resonance {
+        soil.set_time_step(spec.safety * resonance)?;
+    }
     let soil_dt = soil.time_step();
     let rail_dt = rail.time_steps().1;
     let substeps = match spec.substeps {
@@ -452,6 +447,9 @@ fn rail_and_substeps(
                     0.0,
                     "the rail needs at least one step per soil step",
                 ));
+            }
+            if m as f64 * rail_dt > resonance {
+                return Err(resonates("substeps", m as f64, m as f64 * rail_dt));
             }
             let largest = (soil_dt / rail_dt).floor().max(1.0) as usize;
             if m > largest {
@@ -472,5 +470,15 @@ fn rail_and_substeps(
             m
         }
     };
+    let least = CoupledTrack::least_pad_damping(soil, pads, substeps as f64 * rail.time_steps().1);
+    if spec.pads.damping < least {
+        return Err(ParameterError::new(
+            "railpads.damping",
+            spec.pads.damping,
+            format!(
+                "railpads on supports this light (single nodes of a fine mesh) ring faster than a soil step resolves, and below {least:.0} N s/m (5 % of critical on the lightest) the rail's modes that move them resonate with the soil's step (docs/fem.md \"The rail's substeps\"): give the pads at least that, or rest them on sleepers"
+            ),
+        ));
+    }
     Ok((rail, substeps))
 }

@@ -31,6 +31,8 @@
 //! );
 //! spec.duration = Some(0.02);
 //! spec.max_frequency = Some(5.0);
+//! // A bare rail: pads on single nodes need damping (docs/fem.md "The rail's substeps").
+//! spec.railpads.damping = Some(20e3); // N s/m
 //! let train = Train::new(vec![Axle { position: 0.0, load: 180e3 }]).unwrap();
 //! let run = spec.validate(&train).unwrap();
 //! let (_model, result) = run.run(|_, _| {}).unwrap();
