@@ -453,9 +453,15 @@ fn railpads_on_single_nodes_lower_the_soil_step_or_are_refused() {
     );
     eprintln!("soil step {step:.4e} s, stable {stable:.4e} s, resonance {resonance:.4e} s");
     assert!(resonance < 0.8 * stable, "{resonance} vs {stable}");
-    assert!((step - 0.9 * resonance).abs() < 1e-9 * step, "{step} vs {resonance}");
+    assert!(
+        (step - 0.9 * resonance).abs() < 1e-9 * step,
+        "{step} vs {resonance}"
+    );
     let e = &v["energy"];
-    let (work, lost) = (number(e, "work_by_loads"), number(e, "dissipated_and_radiated"));
+    let (work, lost) = (
+        number(e, "work_by_loads"),
+        number(e, "dissipated_and_radiated"),
+    );
     assert!(work > 0.0 && lost > 0.0 && lost < work, "{e}");
 }
 

@@ -211,7 +211,7 @@ fn a_damping_that_the_curve_replaces_changes_nothing() {
     let ishibashi = ModulusCurve::ishibashi_zhang(30.0, 80e3).unwrap();
     let run = |top_damping: f64, half_space_damping: f64| {
         let profile = Profile::new(
-            vec![Layer::new(2.0, Material::new(20e6, 0.35, 1800.0, top_damping).unwrap()).unwrap()],
+            vec![Layer::new(2.0, Material::new(80e6, 0.35, 1800.0, top_damping).unwrap()).unwrap()],
             Material::new(60e6, 0.4, 1900.0, half_space_damping).unwrap(),
         );
         let eql = DafEquivalentLinear {

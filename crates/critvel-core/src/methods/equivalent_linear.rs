@@ -131,7 +131,17 @@ pub struct EquivalentLinearResult {
     /// Whether the last run's proposals changed G/G_max by no more than the tolerance in every
     /// layer; false when `max_iterations` runs were made without that (reported, not an error).
     pub converged: bool,
+    /// The layer (index) whose effective strain passed [`STRAIN_LIMIT`] in the last run: the
+    /// iteration stopped there, not converged; None otherwise.
+    pub beyond_range: Option<usize>,
 }
+
+/// The largest effective shear strain (-) the iteration reads a curve at: 1 %. Beyond it the
+/// soil is failing rather than softening, and equivalent-linear answers part from nonlinear
+/// ones (they differ noticeably from 0.04 % to 1 % of strain on, doi:10.1193/021215EQS029MR1);
+/// a run that gets there stops the iteration (reported, not an error), which also bounds the
+/// softening a cost estimate must allow for (`curve.g_ratio(STRAIN_LIMIT)`).
+pub const STRAIN_LIMIT: f64 = 1e-2;
 
 impl EquivalentLinearResult {
     /// The last run's proposals as states (one per layer): where another speed of a curve
@@ -340,7 +350,11 @@ pub fn iterate_from<E: From<ParameterError>>(
                     .max(relative_change(damping, states[i].damping)),
             });
         }
-        let converged = proposals.iter().all(|p| p.change <= settings.tolerance);
+        let beyond_range = proposals
+            .iter()
+            .position(|p| p.effective_strain > STRAIN_LIMIT);
+        let converged =
+            beyond_range.is_none() && proposals.iter().all(|p| p.change <= settings.tolerance);
         let next: Vec<LayerState> = proposals
             .iter()
             .map(|p| LayerState {
@@ -352,12 +366,13 @@ pub fn iterate_from<E: From<ParameterError>>(
             states: std::mem::replace(&mut states, next),
             layers: proposals,
         });
-        if converged || iterations.len() == settings.max_iterations {
+        if converged || beyond_range.is_some() || iterations.len() == settings.max_iterations {
             let last = iterations.last().expect("one run was made");
             return Ok(EquivalentLinearResult {
                 states: last.states.clone(),
                 iterations,
                 converged,
+                beyond_range,
             });
         }
     }
@@ -567,6 +582,23 @@ mod tests {
         // (0.01 -> 0.144: a change of 0.93 of the proposal.)
         assert!(result.iterations[0].layers[0].change > 0.9);
         assert_eq!(result.iterations[1].layers[0].change, 0.0);
+    }
+
+    #[test]
+    fn a_strain_beyond_the_range_stops_the_iteration() {
+        // A column whose strain passes 1 % at G/G_max = 1 already (tau / G_max = 2 %): one run,
+        // not converged, the layer named; before, the curve was read at 2 % and the soil
+        // softened further run after run (a hyperbolic curve at gamma_ref = 1e-8: 1e-4, then
+        // 1e-7 of G_max, each run costlier).
+        let curves = [Some(ModulusCurve::hyperbolic(1e-4, None).unwrap())];
+        let settings = EquivalentLinearSettings::new(0.05, 8, 1.0).unwrap();
+        let result = iterate(&settings, &curves, &[0.02], column(0.4e6, 20e6)).unwrap();
+        assert_eq!(result.iterations.len(), 1);
+        assert!(!result.converged);
+        assert_eq!(result.beyond_range, Some(0));
+        // Just inside the range it goes on.
+        let result = iterate(&settings, &curves, &[0.02], column(0.19e6, 20e6)).unwrap();
+        assert!(result.iterations.len() > 1, "{:?}", result.beyond_range);
     }
 
     #[test]

@@ -80,6 +80,9 @@ pub(super) struct DafRow<'a> {
 #[derive(Serialize)]
 pub(super) struct EquivalentLinearRow {
     pub converged: bool,
+    /// The soil layer (1 = top) whose effective strain passed 1 %, where the iteration
+    /// stopped (`methods::equivalent_linear::STRAIN_LIMIT`); null otherwise.
+    pub beyond_range: Option<usize>,
     pub iterations: usize,
     pub g_ratio: Vec<f64>,
     pub damping: Vec<f64>,
@@ -174,6 +177,7 @@ pub(super) fn summary<'a>(
             modulus_factors: daf.run.factors.get(i).map(Vec::as_slice),
             equivalent_linear: curve.equivalent_linear.get(i).map(|e| EquivalentLinearRow {
                 converged: e.result.converged,
+                beyond_range: e.result.beyond_range.map(|l| l + 1),
                 iterations: e.result.iterations.len(),
                 g_ratio: e.result.states.iter().map(|s| s.modulus_factor).collect(),
                 damping: e.result.states.iter().map(|s| s.damping).collect(),
@@ -349,10 +353,13 @@ pub(super) fn report(
                 },
                 e.started_from
                     .map_or(String::new(), |v| format!(" from {v} m/s")),
-                if e.result.converged {
-                    ""
-                } else {
-                    " (NOT converged)"
+                match (e.result.converged, e.result.beyond_range) {
+                    (true, _) => String::new(),
+                    (false, None) => " (NOT converged)".to_string(),
+                    (false, Some(l)) => format!(
+                        " (NOT converged: layer {}'s effective strain passed 1 %, beyond the equivalent-linear range)",
+                        l + 1
+                    ),
                 },
                 e.linear.max_downward * 1e3
             );

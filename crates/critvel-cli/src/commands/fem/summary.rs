@@ -132,6 +132,9 @@ pub(super) struct LayerStrainJson {
 pub(super) struct EquivalentLinearJson<'a> {
     pub mode: &'static str,
     pub converged: bool,
+    /// The layer (1 = top) whose effective strain passed 1 %, where the iteration stopped
+    /// (`methods::equivalent_linear::STRAIN_LIMIT`); null otherwise.
+    pub beyond_range: Option<usize>,
     pub iterations: usize,
     pub tolerance: f64,
     pub strain_ratio: f64,
@@ -395,6 +398,7 @@ pub(super) fn summary<'a>(
             EquivalentLinearJson {
                 mode: mode_name(o.mode),
                 converged: o.result.converged,
+                beyond_range: o.result.beyond_range.map(|l| l + 1),
                 iterations: last,
                 tolerance: fem
                     .run
@@ -572,10 +576,15 @@ pub(super) fn report(case_path: &Path, case: &Case, run: &Run, out: &Path) -> St
             s,
             "  equivalent-linear soil ({} mode): {} after {last} runs",
             mode_name(o.mode),
-            if o.result.converged {
-                "converged"
-            } else {
-                "NOT converged (max_iterations reached; the last run's moduli are reported)"
+            match (o.result.converged, o.result.beyond_range) {
+                (true, _) => "converged".to_string(),
+                (false, None) =>
+                    "NOT converged (max_iterations reached; the last run's moduli are reported)"
+                        .to_string(),
+                (false, Some(l)) => format!(
+                    "NOT converged (layer {}'s effective strain passed 1 %, beyond the equivalent-linear range; the last run's moduli are reported)",
+                    l + 1
+                ),
             }
         );
         for r in rows.iter().filter(|r| r.iteration == last) {
