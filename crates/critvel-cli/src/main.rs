@@ -108,8 +108,8 @@ enum Command {
     /// or flexible ones on it ([fem.sleepers]), a fixed or absorbing base and Lysmer dashpots
     /// on the far side and ends. Runs the train of [train] (half of each axle load on the rail)
     /// at [fem] speed with explicit central differences (matrix-free, all cores; the stable
-    /// step from the mesh, the rail subcycled), the loads growing over [fem] lead_in as they
-    /// enter. Checks that the mesh resolves the shear wavelengths at [fem] max_frequency and
+    /// step from the mesh, shortened where railpads on light supports would resonate with it,
+    /// the rail subcycled), the loads growing over [fem] lead_in as they enter. Checks that the mesh resolves the shear wavelengths at [fem] max_frequency and
     /// stops with a message if the run becomes unstable. Writes receivers.csv (time and the
     /// vertical displacement of each [[fem.receivers]], m, downward +; with [fem.output]
     /// velocities = true also their velocities, m/s), spectra.csv and spectra.png/svg with

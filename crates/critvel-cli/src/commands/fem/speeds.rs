@@ -50,6 +50,9 @@ struct SpeedJson {
     /// With the iteration: whether it converged and its runs; null for a linear soil.
     equivalent_linear_converged: Option<bool>,
     equivalent_linear_iterations: Option<usize>,
+    /// With the iteration: the layer (1 = top) whose effective strain passed 1 % and stopped
+    /// it; null otherwise.
+    equivalent_linear_beyond_range: Option<usize>,
     /// The speed (m/s) whose last proposals started the iteration; null: small strain.
     equivalent_linear_started_from: Option<f64>,
 }
@@ -169,6 +172,10 @@ pub(super) fn run(
             daf: max_downward / reference,
             equivalent_linear_converged: iterations.map(|i| i.0),
             equivalent_linear_iterations: iterations.map(|i| i.1),
+            equivalent_linear_beyond_range: outcome
+                .as_ref()
+                .and_then(|o| o.result.beyond_range)
+                .map(|l| l + 1),
             equivalent_linear_started_from: previous.as_ref().map(|p| p.0),
         });
         let chained = fem.run.equivalent_linear.map(|e| e.start);
@@ -369,8 +376,12 @@ fn report(summary: &CurveSummary, reports: &[String], shown: &Path) -> String {
             }
             (Some(false), Some(n)) => {
                 format!(
-                    ", equivalent-linear: NOT converged after {n} run{}{from}",
-                    plural(n)
+                    ", equivalent-linear: NOT converged after {n} run{}{from}{}",
+                    plural(n),
+                    r.equivalent_linear_beyond_range
+                        .map_or(String::new(), |l| format!(
+                            " (layer {l}'s effective strain passed 1 %)"
+                        ))
                 )
             }
             _ => String::new(),
