@@ -135,6 +135,12 @@ VARIANTS = [
      chain(sleepers_as_hexahedra(CONCRETE_E, SLEEPER_RHO), crib_and_shoulder_void())),
     ("new-track-elastic-sleepers", "the new track (free sides, 30 m deep) with the sleepers elastic concrete hexahedra",
      chain(sleepers_as_hexahedra(CONCRETE_E, SLEEPER_RHO), crib_and_shoulder_void(), DEEP)),
+    ("new-track-beam-sleepers", "the new track with the sleepers bodies that pitch and bend: `bending = \"beam\"`, 30 GPa, two symmetric free-free modes",
+     chain(replace(r'^sides = "bonded"[^\n]*\n', 'bending = "beam"\n'), DEEP)),
+    ("new-track-beam-sleepers-3-modes", "as `new-track-beam-sleepers` with three bending modes",
+     chain(replace(r'^sides = "bonded"[^\n]*\n', 'bending = "beam"\nmodes = 3\n'), DEEP)),
+    ("beam-sleepers-resting", "the sleepers bodies that pitch and bend, free sides, fixed base 15 m down (against `sleepers-elastic-resting`)",
+     replace(r'^sides = "bonded"[^\n]*\n', 'bending = "beam"\n')),
     ("interface-resting-crib-mass", "bonded at their base only, the crib's ballast mass added to the sleepers (294 + 270 kg)",
      chain(crib_and_shoulder_void(), replace(r"^mass = 294.0", "mass = 564.0"))),
     # The ballast as a granular layer: the same constrained (oedometric) modulus, which eq.

@@ -217,6 +217,9 @@ fn every_column_face_is_a_node_of_the_ledsgard_mesh() {
         height: Some(0.2),
         mass: Some(294.0),
         sides: None,
+        bending: None,
+        youngs_modulus: None,
+        modes: None,
     });
     spec.duration = Some(0.01);
     spec.lead_in = Some(1.0);
@@ -527,6 +530,9 @@ fn layouts_overlapping_each_other_or_the_sleepers_are_refused() {
         height: Some(0.3),
         mass: Some(300.0),
         sides: None,
+        bending: None,
+        youngs_modulus: None,
+        modes: None,
     });
     spec.columns = vec![FemColumns {
         name: None,

@@ -51,6 +51,9 @@ fn spec(curve: ModulusCurve, mode: EquivalentLinearMode, duration: f64) -> FemSp
         height: Some(0.3),
         mass: Some(300.0),
         sides: None,
+        bending: None,
+        youngs_modulus: None,
+        modes: None,
     });
     spec.max_frequency = Some(3.0);
     spec.duration = Some(duration);

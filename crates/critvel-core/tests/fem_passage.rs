@@ -6,6 +6,7 @@
 use critvel_core::methods::fem::mesh::{LayerMesh, MeshSpec};
 use critvel_core::methods::fem::passage::{self, Passage};
 use critvel_core::methods::fem::receivers::Receiver;
+use critvel_core::methods::fem::sleeper_beam::SleeperBeam;
 use critvel_core::methods::fem::sleepers::{SleeperKind, SleeperSides, SleeperSpec};
 use critvel_core::methods::fem::track_model::{self, PadSpec, RailSpec, TrackModelSpec};
 use critvel_core::methods::fem::vehicle::{QuarterCar, GRAVITY};
@@ -67,6 +68,7 @@ fn spec() -> TrackModelSpec {
             half_length: 1.25,
             height: 0.2,
             mass: 250.0,
+            beam: None,
         }),
         safety: 0.9,
         substeps: None,
@@ -325,6 +327,29 @@ fn free_sided_sleepers_rest_on_the_ballast_and_carry_their_load_through_their_ba
         free_peak > 1.02 * bonded_peak && free_peak < 1.5 * bonded_peak,
         "{free_peak} vs {bonded_peak}"
     );
+
+    // Sleepers that pitch and bend (30 GPa, 0.3 m x 0.2 m: EI 6 MN m2) carry the rail seat's
+    // load less evenly than the rigid ones, and more evenly than the flexible footprint with
+    // no stiffness at all: the rail deflects between the two.
+    let beam = {
+        let mut s = spec();
+        s.sleepers.as_mut().unwrap().beam = Some(SleeperBeam {
+            youngs_modulus: 30e9,
+            modes: 2,
+        });
+        s
+    };
+    let flexible = {
+        let mut s = spec();
+        s.sleepers.as_mut().unwrap().kind = SleeperKind::Flexible;
+        s
+    };
+    let (beam_peak, flexible_peak) = (rail(&beam), rail(&flexible));
+    eprintln!("rail: beam sleepers {beam_peak:.4e} m, flexible {flexible_peak:.4e} m");
+    assert!(
+        beam_peak > 1.01 * free_peak && beam_peak < flexible_peak,
+        "rigid {free_peak}, beam {beam_peak}, flexible {flexible_peak}"
+    );
 }
 
 #[test]
@@ -332,20 +357,31 @@ fn without_damping_or_absorbing_faces_the_work_of_the_loads_is_stored() {
     // Undamped materials and pads, fixed ends, far side and base: a closed system, so the
     // work of the moving loads (sum of P v dt over the rail substeps) must equal the kinetic
     // and strain energy at the end; with embedded (rigid) and with flexible sleepers.
-    for (kind, sides) in [
-        (SleeperKind::Embedded, SleeperSides::Free),
-        (SleeperKind::Embedded, SleeperSides::Bonded),
-        (SleeperKind::Flexible, SleeperSides::Free),
+    // With sleepers that pitch and bend the bodies' own bending energy is stored too.
+    let beam = Some(SleeperBeam {
+        youngs_modulus: 30e9,
+        modes: 2,
+    });
+    for (kind, sides, beam) in [
+        (SleeperKind::Embedded, SleeperSides::Free, None),
+        (SleeperKind::Embedded, SleeperSides::Bonded, None),
+        (SleeperKind::Embedded, SleeperSides::Free, beam),
+        (SleeperKind::Flexible, SleeperSides::Free, None),
     ] {
-        closed_passage_stores_the_work(kind, sides);
+        closed_passage_stores_the_work(kind, sides, beam);
     }
 }
 
-fn closed_passage_stores_the_work(kind: SleeperKind, sides: SleeperSides) {
+fn closed_passage_stores_the_work(
+    kind: SleeperKind,
+    sides: SleeperSides,
+    beam: Option<SleeperBeam>,
+) {
     let mut s = spec();
     let sleepers = s.sleepers.as_mut().unwrap();
     sleepers.kind = kind;
     sleepers.sides = sides;
+    sleepers.beam = beam;
     for m in &mut s.materials {
         m.alpha = 0.0;
         m.beta = 0.0;
@@ -365,7 +401,8 @@ fn closed_passage_stores_the_work(kind: SleeperKind, sides: SleeperSides) {
     let e = r.energy;
     let stored = e.kinetic + e.strain;
     eprintln!(
-        "{kind:?} {sides:?}: work {:.6e} J, stored {stored:.6e} J (kinetic {:.3e}, strain {:.3e}): {:.3e}",
+        "{kind:?} {sides:?} beam {}: work {:.6e} J, stored {stored:.6e} J (kinetic {:.3e}, strain {:.3e}): {:.3e}",
+        beam.is_some(),
         e.work,
         e.kinetic,
         e.strain,

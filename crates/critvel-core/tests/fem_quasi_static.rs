@@ -84,6 +84,9 @@ fn on_a_stiff_ground_the_rail_is_a_beam_on_discrete_springs() {
         height: Some(0.3),
         mass: Some(300.0),
         sides: None,
+        bending: None,
+        youngs_modulus: None,
+        modes: None,
     });
     spec.max_frequency = Some(1.0);
     let train = Train::new(vec![Axle {

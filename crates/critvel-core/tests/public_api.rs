@@ -100,6 +100,9 @@ fn small_fem() -> FemSpec {
         height: Some(0.3),
         mass: Some(300.0),
         sides: None,
+        bending: None,
+        youngs_modulus: None,
+        modes: None,
     });
     spec.max_frequency = Some(5.0);
     spec.duration = Some(0.12);

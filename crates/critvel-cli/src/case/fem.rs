@@ -10,7 +10,7 @@ use critvel_core::methods::fem::receivers::Receiver;
 use critvel_core::methods::fem::sleepers::{SleeperKind, SleeperSides};
 use critvel_core::methods::fem::spec::{
     Damping, FemColumns, FemLayer, FemRegion, FemRun, FemSpec, MaterialSpec, MeshKeys, OutputKeys,
-    RailKeys, RailpadKeys, SleeperKeys, SoilOutputKeys, StrainKeys, VehicleKeys,
+    RailKeys, RailpadKeys, SleeperBending, SleeperKeys, SoilOutputKeys, StrainKeys, VehicleKeys,
 };
 use critvel_core::methods::fem::{Face, Precision, StiffnessDamping};
 use critvel_core::physics::train::Train;
@@ -291,6 +291,12 @@ pub struct SleeperSection {
     pub mass: Option<f64>,
     /// "free" (the default for embedded sleepers) or "bonded".
     pub sides: Option<String>,
+    /// "rigid" (the default) or "beam" (embedded sleepers that pitch and bend).
+    pub bending: Option<String>,
+    /// A beam sleeper's concrete (Pa).
+    pub youngs_modulus: Option<f64>,
+    /// A beam sleeper's symmetric bending modes.
+    pub modes: Option<usize>,
 }
 
 /// One `[[fem.receivers]]` entry.
@@ -555,6 +561,23 @@ fn fem_spec(case: &Case, f: &FemSection) -> Result<(FemSpec, Train, String)> {
                     )
                 })
                 .transpose()?,
+            bending: s
+                .bending
+                .as_deref()
+                .map(|bending| {
+                    choice(
+                        "fem.sleepers.bending",
+                        Some(bending),
+                        SleeperBending::Rigid,
+                        &[
+                            ("rigid", SleeperBending::Rigid),
+                            ("beam", SleeperBending::Beam),
+                        ],
+                    )
+                })
+                .transpose()?,
+            youngs_modulus: s.youngs_modulus,
+            modes: s.modes,
         }),
     };
     let receivers = match &f.receivers {

@@ -329,6 +329,8 @@ const KEYS: &[(&str, Values)] = &[
     ("fem.sleepers.half_length", Values::All(r(0.01, 100.0, "m"))),
     ("fem.sleepers.height", Values::All(r(0.01, 10.0, "m"))),
     ("fem.sleepers.mass", Values::All(MASS)),
+    ("fem.sleepers.youngs_modulus", Values::All(MODULUS)),
+    ("fem.sleepers.modes", Values::All(r(1.0, 4.0, "-"))),
     ("fem.vehicles.bogie_mass", Values::All(MASS)),
     ("fem.vehicles.wheel_mass", Values::All(MASS)),
     ("fem.vehicles.primary_stiffness", Values::All(SPRING)),

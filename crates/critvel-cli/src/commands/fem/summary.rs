@@ -73,6 +73,10 @@ pub(super) struct FemSummary<'a> {
     pub sleeper_kind: Option<&'static str>,
     /// Embedded sleepers' sides, "free" or "bonded"; null for flexible sleepers or none.
     pub sleeper_sides: Option<&'static str>,
+    /// Embedded sleepers' bending, "rigid" or "beam", and a beam's bending modes; null for
+    /// flexible sleepers or none (the modes also for rigid ones).
+    pub sleeper_bending: Option<&'static str>,
+    pub sleeper_modes: Option<usize>,
     /// Seconds: set-up and time loop together, each, and the loop's soil element updates per
     /// second.
     pub wall_time: f64,
@@ -348,6 +352,11 @@ pub(super) fn summary<'a>(
                 SleeperSides::Free => "free",
                 SleeperSides::Bonded => "bonded",
             }),
+        sleeper_bending: model
+            .sleepers
+            .filter(|s| s.kind == SleeperKind::Embedded)
+            .map(|s| if s.beam.is_some() { "beam" } else { "rigid" }),
+        sleeper_modes: model.sleepers.and_then(|s| s.beam).map(|b| b.modes),
         wall_time: stats.total,
         setup_time: stats.setup,
         stepping_time: stats.stepping,

@@ -6,9 +6,11 @@
 //! on the pads' bodies). Per soil step dt = m dt_rail:
 //!
 //! 1. slow kick of every soil DOF by dt times its slow accelerations, and the drift of all but
-//!    the pads' bodies (one fused pass, `Explicit::step_holding`);
+//!    the pads' footprints (one fused pass, `Explicit::step_holding`);
 //! 2. m fast substeps of dt_rail: the railpad forces F = k_p (w - u_p) + c_p (v_w - v_p) and the
-//!    rail's forces kick the rail and the pads' bodies, which then drift.
+//!    rail's forces kick the rail and the pads' supports, which then drift. A body (a
+//!    sleeper) drifted with its slow velocity in step 1; its seat's share of the fast kicks,
+//!    M^-1 seat J in velocity and M^-1 seat dt sum J in displacement, is added at the end.
 //!
 //! Each part is a leapfrog step and their composition is symplectic: without damping the
 //! energy does not drift (tested), and the soil's step is limited by the soil alone, the
@@ -47,7 +49,7 @@ use crate::error::ParameterError;
 /// What a railpad rests on.
 #[derive(Debug, Clone, PartialEq)]
 pub enum PadSupport {
-    /// A rigid body of the hexahedral model ([`Explicit::add_rigid_body`]; its z motion): an
+    /// A body of the hexahedral model ([`Explicit::add_body`]; the pad on its seat): an
     /// embedded sleeper, or a single node.
     Body(usize),
     /// Nodes and weights (sum 1) sharing the pad's force and averaged for its displacement: a
@@ -56,13 +58,17 @@ pub enum PadSupport {
 }
 
 impl PadSupport {
-    /// The z DOFs (3 n + 2) and weights through which a force acts on the support and its
-    /// mean displacement is read: a body's first node (its nodes move together, its force is
-    /// their sum) or the footprint's nodes.
+    /// The DOFs and weights through which a force acts on the support and its mean
+    /// displacement is read, in the reduced vectors of the static solutions: a body's seat
+    /// coordinates ([`Explicit::seat_slots`]) or the footprint's z DOFs (3 n + 2).
     pub(crate) fn dofs(&self, soil: &Explicit) -> Vec<(usize, f64)> {
         match self {
-            PadSupport::Body(b) => vec![(3 * soil.body_nodes(*b)[0] + 2, 1.0)],
-            PadSupport::Footprint(nodes) => nodes.iter().map(|&(n, w)| (3 * n + 2, w)).collect(),
+            PadSupport::Body(b) => soil.seat_slots(*b),
+            PadSupport::Footprint(nodes) => nodes
+                .iter()
+                .map(|&(n, w)| (3 * n + 2, w))
+                .filter(|&(d, _)| !soil.constrained()[d])
+                .collect(),
         }
     }
 }
@@ -89,42 +95,40 @@ fn compliance(soil: &Explicit, nodes: &[(usize, f64)]) -> f64 {
         .sum()
 }
 
-/// The shape in which the substeps move a support's nodes, as (z DOF, phi_i) with
-/// sum w_i phi_i = 1, and the support's mass for them (kg): a body's nodes move together
-/// (phi = 1, the body's mass); a footprint's free nodes take the shares w_i / m_i of each
-/// impulse, phi_i = (w_i / m_i) / C with C the compliance, mass 1 / C. A support that may not
-/// move has no shape and no mass.
-fn support_shape(soil: &Explicit, support: &PadSupport) -> (Vec<(usize, f64)>, f64) {
+/// The shape in which the substeps move a support's nodes per unit displacement of its
+/// seat, as (DOF, phi_d), the support's mass for them (kg) and the support's own stiffness
+/// along the shape (N/m): a body moves as M^-1 seat (a rigid body's nodes together, phi = 1
+/// in z, its mass; [`Explicit::seat_shape`]); a footprint's free nodes take the shares
+/// w_i / m_i of each impulse, phi_i = (w_i / m_i) / C with C the compliance, mass 1 / C. A
+/// support that may not move has no shape and no mass.
+fn support_shape(soil: &Explicit, support: &PadSupport) -> (Vec<(usize, f64)>, f64, f64) {
     match support {
         PadSupport::Body(b) => {
-            if soil.body_fixed(*b, 2) {
-                return (Vec::new(), 0.0);
+            let c = soil.seat_compliance(*b);
+            if c <= 0.0 {
+                return (Vec::new(), 0.0, 0.0);
             }
-            let shape = soil
-                .body_nodes(*b)
-                .iter()
-                .map(|n| (3 * n + 2, 1.0))
-                .collect();
-            (shape, soil.body_mass(*b))
+            let (shape, own) = soil.seat_shape(*b);
+            (shape, 1.0 / c, own)
         }
         PadSupport::Footprint(nodes) => {
             let c = compliance(soil, nodes);
             if c <= 0.0 {
-                return (Vec::new(), 0.0);
+                return (Vec::new(), 0.0, 0.0);
             }
             let shape = nodes
                 .iter()
                 .filter(|&&(n, _)| !soil.constrained()[3 * n + 2])
                 .map(|&(n, w)| (3 * n + 2, w / soil.masses()[n] / c))
                 .collect();
-            (shape, 1.0 / c)
+            (shape, 1.0 / c, 0.0)
         }
     }
 }
 
 /// Each pad's support's own spring in the soil and its mass for the substeps: (k_s, m_s), k_s =
 /// phi^T K phi (N/m) along the support's shape ([`support_shape`], the Rayleigh stiffness of
-/// its coordinate), m_s in kg; (0, 0) for a support that may not move. Supports that touch no
+/// its coordinate, with a body's own), m_s in kg; (0, 0) for a support that may not move. Supports that touch no
 /// element in common share one product K phi (a greedy colouring: 2-3 products for a track).
 pub(crate) fn support_springs(soil: &Explicit, pads: &[Railpad]) -> Vec<(f64, f64)> {
     let grid = soil.grid();
@@ -150,7 +154,7 @@ pub(crate) fn support_springs(soil: &Explicit, pads: &[Railpad]) -> Vec<(f64, f6
         .map(|p| support_shape(soil, &p.support))
         .collect();
     let mut groups: Vec<(HashSet<usize>, Vec<usize>)> = Vec::new();
-    for (p, (shape, _)) in shapes.iter().enumerate() {
+    for (p, (shape, _, _)) in shapes.iter().enumerate() {
         if shape.is_empty() {
             continue;
         }
@@ -176,9 +180,9 @@ pub(crate) fn support_springs(soil: &Explicit, pads: &[Railpad]) -> Vec<(f64, f6
         }
         let k_phi = soil.stiffness_times(&phi);
         for &p in members {
-            let (shape, mass) = &shapes[p];
+            let (shape, mass, own) = &shapes[p];
             let k: f64 = shape.iter().map(|&(d, value)| value * k_phi[d]).sum();
-            springs[p] = (k, *mass);
+            springs[p] = (k + own, *mass);
         }
     }
     springs
@@ -291,7 +295,8 @@ pub struct CoupledTrack {
     rail: RailBeam,
     pads: Vec<Railpad>,
     substeps: usize,
-    /// The z DOFs of the pads' supports' nodes: moved by the substeps, not by the soil's drift.
+    /// The z DOFs of the pads' footprints' nodes: moved by the substeps, not by the soil's
+    /// drift.
     pad_dofs: Vec<usize>,
     /// Scratch: the loads on the rail of one substep, the pads' forces on it, the pads'
     /// supports through the substeps.
@@ -356,7 +361,6 @@ impl CoupledTrack {
                         return bad("its body does not exist or has a pad already");
                     }
                     used_body[*b] = true;
-                    pad_dofs.extend(soil.body_nodes(*b).iter().map(|n| 3 * n + 2));
                 }
                 PadSupport::Footprint(nodes) => {
                     let total: f64 = nodes.iter().map(|&(_, w)| w).sum();
@@ -422,7 +426,7 @@ impl CoupledTrack {
     ) {
         let (mut stiffness, mut damping, mut far) = (0.0_f64, 0.0_f64, (0.0_f64, 0.0_f64));
         for p in pads {
-            let (_, mass) = support_shape(soil, &p.support);
+            let (_, mass, _) = support_shape(soil, &p.support);
             stiffness = stiffness.max(p.stiffness);
             damping = damping.max(p.damping);
             if mass > 0.0 {
@@ -439,8 +443,9 @@ impl CoupledTrack {
         let soil = &self.soil;
         let (u, v, mass, free) = match &p.support {
             PadSupport::Body(b) => {
-                let (u, v) = soil.body_motion(*b, 2);
-                (u, v, soil.body_mass(*b), !soil.body_fixed(*b, 2))
+                let (u, v) = soil.seat_motion(*b);
+                let c = soil.seat_compliance(*b);
+                (u, v, if c > 0.0 { 1.0 / c } else { 0.0 }, c > 0.0)
             }
             PadSupport::Footprint(nodes) => {
                 let (mut u, mut v) = (0.0, 0.0);
@@ -547,7 +552,8 @@ impl CoupledTrack {
             .map(|(d, v)| 0.5 * soil.masses()[d / 3] * v * v)
             .sum();
         let ku = soil.stiffness_times(u);
-        let strain: f64 = 0.5 * u.iter().zip(&ku).map(|(a, b)| a * b).sum::<f64>();
+        let strain: f64 =
+            0.5 * u.iter().zip(&ku).map(|(a, b)| a * b).sum::<f64>() + soil.body_strain_energy();
         let pads: f64 = self
             .pads
             .iter()
@@ -584,12 +590,19 @@ impl CoupledTrack {
     pub fn step(&mut self, mut loads: impl FnMut(f64, &RailBeam, &mut Vec<(f64, f64)>)) {
         // The slow kick of everything and the drift of all but the pads' bodies, fused.
         self.soil.step_holding(None, &self.pad_dofs);
-        let dt = self.rail.time_steps().1;
         // The pads' supports move as scalars through the substeps (mean z motion), written to
-        // their nodes once at the end.
+        // their nodes once at the end; a body's seat starts where it stood before its drift.
+        let dt = self.rail.time_steps().1;
+        let soil_dt = dt * self.substeps as f64;
         let mut supports = std::mem::take(&mut self.supports);
         supports.clear();
-        supports.extend(self.pads.iter().map(|p| self.support_state(p)));
+        supports.extend(self.pads.iter().map(|p| {
+            let mut s = self.support_state(p);
+            if let PadSupport::Body(_) = p.support {
+                s.u -= soil_dt * s.v;
+            }
+            s
+        }));
         self.supports = supports;
         for _ in 0..self.substeps {
             self.nodal.clear();
@@ -609,12 +622,10 @@ impl CoupledTrack {
             loads(self.rail.time(), &self.rail, &mut self.loads);
             self.rail.step_with(&self.loads, &self.nodal);
         }
-        let soil_dt = dt * self.substeps as f64;
         for (p, s) in self.pads.iter().zip(&self.supports) {
             match &p.support {
                 PadSupport::Body(b) => {
-                    let (u0, v0) = self.soil.body_motion(*b, 2);
-                    self.soil.nudge_body(*b, 2, s.v - v0, s.u - u0);
+                    self.soil.nudge_seat(*b, s.impulse, dt * s.impulse_sum);
                 }
                 PadSupport::Footprint(nodes) => {
                     // Held from the soil's drift: each node drifts by its own velocity and

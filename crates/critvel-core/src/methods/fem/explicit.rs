@@ -26,7 +26,7 @@ use std::ops::Range;
 use rayon::prelude::*;
 
 use super::boundaries::{face_conditions, FaceConditions};
-use super::constraints::{RigidBody, NO_BODY};
+use super::constraints::{Body, NO_BODY};
 use super::grid::Grid;
 use super::kernel::{single_index, ElementKernel, Fields};
 use super::model::Model;
@@ -84,8 +84,8 @@ pub struct Explicit {
     pub(super) dashpot: Vec<f64>,
     /// Constrained DOFs.
     pub(super) fixed: Vec<bool>,
-    /// Rigid bodies (sleepers) and the body of each node (`NO_BODY` for none).
-    pub(super) bodies: Vec<RigidBody>,
+    /// Bodies (sleepers) and the body of each node (`NO_BODY` for none).
+    pub(super) bodies: Vec<Body>,
     pub(super) node_body: Vec<u32>,
     /// Node planes (k) with nodes of rigid bodies: updated after the bodies, not in the sweep.
     pub(super) body_planes: Vec<bool>,
@@ -101,10 +101,12 @@ pub struct Explicit {
     /// Velocity update coefficients per DOF (`refresh_update`).
     pub(super) keep: Vec<f64>,
     pub(super) gain: Vec<f64>,
-    /// Scratch: the bodies' new velocities in a step.
-    body_velocities: Vec<[f64; 3]>,
-    dt: f64,
-    stable: f64,
+    pub(super) dt: f64,
+    /// The stable step (s): the mesh's (`mesh_stable`), lowered by the bodies' own
+    /// stiffness, the largest omega^2 of which is `body_omega2` (rad2/s2).
+    pub(super) stable: f64,
+    pub(super) mesh_stable: f64,
+    pub(super) body_omega2: f64,
     time: f64,
     steps: u64,
 }
@@ -166,9 +168,10 @@ impl Explicit {
             single: None,
             keep: vec![0.0; dofs],
             gain: vec![0.0; dofs],
-            body_velocities: Vec::new(),
             dt: safety * stable,
             stable,
+            mesh_stable: stable,
+            body_omega2: 0.0,
             time: 0.0,
             steps: 0,
         };
@@ -184,9 +187,7 @@ impl Explicit {
             self.u[3 * n + c] = 0.0;
             self.v[3 * n + c] = 0.0;
         }
-        for body in &mut self.bodies {
-            body.fixed[c] = true;
-        }
+        self.refix_bodies();
         self.refresh_update();
         self.mirror_all();
     }
@@ -319,6 +320,7 @@ impl Explicit {
     pub(crate) fn save_state(&self, w: &mut StateWriter) {
         w.f64s(&self.u);
         w.f64s(&self.v);
+        w.f64s(&self.body_state());
         w.f64(self.time);
         w.u64(self.steps);
     }
@@ -327,6 +329,9 @@ impl Explicit {
     pub(crate) fn load_state(&mut self, r: &mut StateReader) -> Result<(), StateError> {
         r.f64s_into("the soil's displacements", &mut self.u)?;
         r.f64s_into("the soil's velocities", &mut self.v)?;
+        let mut bodies = self.body_state();
+        r.f64s_into("the bodies' coordinates", &mut bodies)?;
+        self.set_body_state(&bodies);
         self.time = r.f64("the soil's time")?;
         self.steps = r.u64("the soil's steps")?;
         self.mirror_all();
@@ -359,6 +364,7 @@ impl Explicit {
             *d = if self.fixed[i] { 0.0 } else { s };
         }
         self.mirror_all();
+        self.fit_bodies();
     }
 
     /// K w for a field `w` (3 per node), the elastic internal force (N).
@@ -462,15 +468,9 @@ impl Explicit {
                 unsafe { self.kernel.sweep_single(copies.fields(), -1.0, update) };
             }
         }
-        // Rigid bodies (from the velocities before the step): the sum of their nodes'
-        // forces and dampers on the common velocity.
-        let mut bodies = std::mem::take(&mut self.body_velocities);
-        bodies.clear();
-        bodies.extend(
-            self.bodies
-                .iter()
-                .map(|b| b.velocity_after(&self.v, &f, &self.alpha_mass, &self.dashpot, dt)),
-        );
+        // The bodies (from their velocities before the step): their nodes' net forces and
+        // dampers projected on their coordinates.
+        let bodies = self.body_velocities(&f);
         // Then their planes' update, where the bodies' nodes (keep = gain = 0) come to rest,
         // in parallel over the planes; in single precision by the update of the other
         // planes, with f as the whole net force (the kernel's part was added into it).
@@ -513,22 +513,12 @@ impl Explicit {
                 });
             }
         }
-        for (b, v) in bodies.iter().enumerate() {
-            for i in 0..self.bodies[b].nodes.len() {
-                let n = self.bodies[b].nodes[i];
-                for (c, &vc) in v.iter().enumerate() {
-                    self.v[3 * n + c] = vc;
-                    self.u[3 * n + c] += dt * vc;
-                }
-                self.mirror_node(n);
-            }
-        }
+        self.force = f;
+        self.move_bodies(bodies, dt);
         for &(d, u) in &held {
             self.u[d] = u;
             self.mirror_dof(d);
         }
-        self.body_velocities = bodies;
-        self.force = f;
         self.time += dt;
         self.steps += 1;
     }
@@ -537,10 +527,11 @@ impl Explicit {
     /// (f the net force) with keep = (m - h) / (m + h), gain = dt / (m + h), h = dt c / 2
     /// (centred damping); zero
     /// for constrained DOFs and nodes of rigid bodies (updated as bodies).
-    fn refresh_update(&mut self) {
+    pub(super) fn refresh_update(&mut self) {
         for d in 0..self.fixed.len() {
             self.update_coefficients(d);
         }
+        self.refresh_bodies();
     }
 
     /// The velocity update coefficients of DOF `d` (see `refresh_update`).

@@ -44,6 +44,7 @@ mod nodal;
 mod parity;
 pub mod passage;
 pub mod receivers;
+pub mod sleeper_beam;
 pub mod sleepers;
 pub mod soil_record;
 pub mod spec;
@@ -54,6 +55,7 @@ pub mod stress;
 pub mod track_model;
 pub mod vehicle;
 
+pub use constraints::BodyShape;
 pub use error::FemError;
 pub use explicit::{Explicit, Precision};
 pub use model::{Face, Faces, FemMaterial, Model, StiffnessDamping, VOID};

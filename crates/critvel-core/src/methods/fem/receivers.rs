@@ -22,7 +22,8 @@ pub enum Receiver {
 #[derive(Debug, Clone, PartialEq)]
 pub enum Probe {
     Rail(f64),
-    /// The support (sleeper) of railpad n: its mean z displacement.
+    /// The support (sleeper) of railpad n: its seat's z displacement (an embedded sleeper's
+    /// under the rail), or a flexible one's mean over its footprint.
     Pad(usize),
     /// The z DOFs of the 8 nodes of an element and their trilinear weights.
     Nodes([(usize, f64); 8]),

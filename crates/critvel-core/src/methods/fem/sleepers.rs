@@ -2,11 +2,12 @@
 //!
 //! - **embedded** (the thesis' model): the elements whose centres lie in a sleeper's box (its
 //!   width along x, its half length from the symmetry plane, its height from the top of the
-//!   ballast) move as one rigid body in translation, with the sleeper's half mass spread over
-//!   them (their material is the ballast's with the density that gives that mass). A concrete
+//!   ballast) move as one body, with the sleeper's half mass spread over them (their material
+//!   is the ballast's with the density that gives that mass): rigid in translation, or
+//!   pitching and bending as a beam ([`super::sleeper_beam`], `bending = "beam"`). A concrete
 //!   sleeper is two orders of magnitude stiffer than the ballast: as hexahedra it would force
-//!   the whole mesh onto its step; rigid, it adds no stiffness and lowers no step. Its bending
-//!   and rotations are neglected.
+//!   the whole mesh onto its step; as a body on a few coordinates its stiffness enters
+//!   through its own bending modes only.
 //! - **flexible**: a massive footprint on the ballast top with no stiffness, the pad's force
 //!   shared by the footprint's nodes by area and their mean displacement read (the strip of
 //!   the semi-analytical model, eq. 4.3).
@@ -14,6 +15,7 @@
 use super::grid::Grid;
 use super::mesh::Region;
 use super::model::{FemMaterial, VOID};
+use super::sleeper_beam::SleeperBeam;
 use crate::error::{positive, ParameterError};
 
 /// How the sleepers are modelled.
@@ -55,6 +57,9 @@ pub struct SleeperSpec {
     pub height: f64,
     /// Mass of a whole sleeper (kg): the half model carries half.
     pub mass: f64,
+    /// An embedded sleeper's bending and pitch ([`super::sleeper_beam`]); None: rigid in
+    /// translation (and always for flexible sleepers).
+    pub beam: Option<SleeperBeam>,
 }
 
 impl SleeperSpec {
@@ -70,6 +75,16 @@ impl SleeperSpec {
                 self.half_length,
                 format!("must reach beyond the rail at {rail_y} m"),
             ));
+        }
+        if let Some(beam) = &self.beam {
+            if self.kind == SleeperKind::Flexible {
+                return Err(ParameterError::new(
+                    "sleepers.youngs_modulus",
+                    beam.youngs_modulus,
+                    "is for embedded sleepers: a flexible one has no stiffness",
+                ));
+            }
+            beam.check()?;
         }
         if self.kind == SleeperKind::Embedded {
             positive("sleepers.height", self.height)?;

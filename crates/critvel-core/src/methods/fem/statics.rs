@@ -19,8 +19,8 @@ pub struct StaticSolution {
     pub residual: f64,
 }
 
-/// Solves K u = `load` (N, 3 per node; constrained DOFs ignored; a rigid body takes the sum of
-/// its nodes' loads) to the relative residual
+/// Solves K u = `load` (N, 3 per node; constrained DOFs ignored; a body takes its nodes'
+/// loads projected on its coordinates, S^T f) to the relative residual
 /// `tolerance`, at most `max_iterations`; [`FemError::NotConverged`] when it does not converge
 /// (a model without enough supports is singular).
 pub fn solve_static(
@@ -29,31 +29,27 @@ pub fn solve_static(
     tolerance: f64,
     max_iterations: usize,
 ) -> Result<StaticSolution, FemError> {
-    // Onto the free coordinates: constrained DOFs zero, each body's sum at its first node.
-    let free = |v: &mut [f64]| {
-        for (x, &fixed) in v.iter_mut().zip(model.constrained()) {
-            if fixed {
-                *x = 0.0;
-            }
-        }
-        model.reduce_bodies(v);
-    };
-    let mut diag = model.stiffness_diagonal();
-    free(&mut diag);
     let mut b = load.to_vec();
-    free(&mut b);
-    let apply = |p: &[f64]| -> Vec<f64> {
-        let mut full = p.to_vec();
-        model.expand_bodies(&mut full);
-        let mut kp = model.stiffness_times(&full);
-        free(&mut kp);
-        kp
-    };
-    let (mut u, iterations, residual) =
-        conjugate_gradients(&apply, &diag, &b, tolerance, max_iterations)?;
-    model.expand_bodies(&mut u);
+    model.reduce_free(&mut b);
+    let mut s = solve_reduced(model, &b, tolerance, max_iterations)?;
+    model.expand_bodies(&mut s.displacement);
+    Ok(s)
+}
+
+/// [`solve_static`] for a load already on the free coordinates (each body's at its slots,
+/// [`Explicit::reduce_free`]); the solution on them too (not expanded to the bodies' nodes).
+fn solve_reduced(
+    model: &Explicit,
+    load: &[f64],
+    tolerance: f64,
+    max_iterations: usize,
+) -> Result<StaticSolution, FemError> {
+    let diag = model.constrained_diagonal();
+    let apply = |p: &[f64]| model.constrained_stiffness_times(p);
+    let (displacement, iterations, residual) =
+        conjugate_gradients(&apply, &diag, load, tolerance, max_iterations)?;
     Ok(StaticSolution {
-        displacement: u,
+        displacement,
         iterations,
         residual,
     })
@@ -83,6 +79,7 @@ pub fn self_weight(model: &TrackModel, tolerance: f64) -> Result<SelfWeight, Fem
         .iter()
         .flat_map(|&m| [0.0, 0.0, m * GRAVITY])
         .collect();
+    soil.reduce_free(&mut load);
     let pads = model.track.pads();
     let per_pad = model.rail_mass * GRAVITY * model.track.rail().length() / pads.len() as f64;
     for p in pads {
@@ -90,7 +87,7 @@ pub fn self_weight(model: &TrackModel, tolerance: f64) -> Result<SelfWeight, Fem
             load[d] += w * per_pad;
         }
     }
-    let s = solve_static(soil, &load, tolerance, 100_000)?;
+    let mut s = solve_reduced(soil, &load, tolerance, 100_000)?;
     let rail = pads
         .iter()
         .map(|p| {
@@ -103,6 +100,7 @@ pub fn self_weight(model: &TrackModel, tolerance: f64) -> Result<SelfWeight, Fem
             support + per_pad / model.pad_stiffness
         })
         .collect();
+    soil.expand_bodies(&mut s.displacement);
     Ok(SelfWeight {
         displacement: s.displacement,
         rail,
@@ -167,20 +165,10 @@ pub fn rail_influence(
     let nr = rail.deflections().len();
     let ke = rail.element_stiffness();
     let supports: Vec<Vec<(usize, f64)>> = pads.iter().map(|p| p.support.dofs(soil)).collect();
-    let free = |v: &mut [f64]| {
-        let (s, _) = v.split_at_mut(ns);
-        for (x, &fixed) in s.iter_mut().zip(soil.constrained()) {
-            if fixed {
-                *x = 0.0;
-            }
-        }
-        soil.reduce_bodies(s);
-    };
-    // A x: the soil's K, the rail's beam elements, each pad k (w - s) between them.
+    // A x: the soil's constrained K, the rail's beam elements, each pad k (w - s) between
+    // them (s read and loaded at the support's reduced DOFs).
     let apply = |x: &[f64]| -> Vec<f64> {
-        let mut full = x[..ns].to_vec();
-        soil.expand_bodies(&mut full);
-        let mut y = soil.stiffness_times(&full);
+        let mut y = soil.constrained_stiffness_times(&x[..ns]);
         y.resize(ns + 2 * nr, 0.0);
         let r = &x[ns..];
         for e in 0..nr - 1 {
@@ -190,17 +178,16 @@ pub fn rail_influence(
             }
         }
         for (p, dofs) in pads.iter().zip(&supports) {
-            let s: f64 = dofs.iter().map(|&(d, w)| w * full[d]).sum();
+            let s: f64 = dofs.iter().map(|&(d, w)| w * x[d]).sum();
             let stretch = p.stiffness * (r[2 * p.rail_node] - s);
             y[ns + 2 * p.rail_node] += stretch;
             for &(d, w) in dofs {
                 y[d] -= w * stretch;
             }
         }
-        free(&mut y);
         y
     };
-    let mut diag = soil.stiffness_diagonal();
+    let mut diag = soil.constrained_diagonal();
     diag.resize(ns + 2 * nr, 0.0);
     for e in 0..nr - 1 {
         for row in 0..4 {
@@ -213,7 +200,6 @@ pub fn rail_influence(
             diag[d] += w * w * p.stiffness;
         }
     }
-    free(&mut diag);
     let mut load = vec![0.0; ns + 2 * nr];
     load[ns + 2 * node] = 1.0;
     let (x, iterations, residual) = conjugate_gradients(&apply, &diag, &load, tolerance, 100_000)?;

@@ -7,12 +7,14 @@
 //! ([`super::coupled`]).
 
 use super::beam::RailBeam;
+use super::constraints::BodyShape;
 use super::coupled::{CoupledTrack, PadSupport, Railpad};
 use super::error::FemError;
 use super::explicit::{Explicit, Precision};
 use super::grid::Grid;
 use super::mesh::{self, MeshSpec};
 use super::model::{Face, Faces, FemMaterial, Model, VOID};
+use super::sleeper_beam;
 use super::sleepers::{self, SleeperKind, SleeperSides, SleeperSpec};
 use crate::error::{non_negative, positive, ParameterError};
 
@@ -205,9 +207,6 @@ pub fn build(spec: &TrackModelSpec) -> Result<TrackModel, FemError> {
     let (grid, element_material) = (model.grid.clone(), model.element_material.clone());
     let mut soil = Explicit::new(&model, spec.safety)?;
     soil.set_precision(spec.precision);
-    if let Some(dt) = spec.time_step {
-        soil.set_time_step(dt)?;
-    }
     let supports = pad_supports(
         spec,
         &mut soil,
@@ -215,6 +214,10 @@ pub fn build(spec: &TrackModelSpec) -> Result<TrackModel, FemError> {
         &pad_x,
         &sleeper_elements,
     )?;
+    // After the bodies, whose own stiffness may lower the stable step.
+    if let Some(dt) = spec.time_step {
+        soil.set_time_step(dt)?;
+    }
     let p = &spec.pads;
     let pads: Vec<Railpad> = pad_x
         .iter()
@@ -373,7 +376,19 @@ fn pad_supports(
             }
             vec![grid.node(i, j_rail, 0)]
         };
-        let body = soil.add_rigid_body(nodes).map_err(|e| match (&spec.sleepers, e) {
+        let shape = match spec.sleepers.and_then(|s| s.beam.map(|b| (s, b))) {
+            Some((s, beam)) => {
+                let (nx, ny) = (grid.x.nodes().len(), grid.y.nodes().len());
+                let at = |node: usize| {
+                    let (i, j, k) = (node % nx, (node / nx) % ny, node / (nx * ny));
+                    [grid.x.nodes()[i], grid.y.nodes()[j], grid.z.nodes()[k]]
+                };
+                let (width, height) = (s.width, s.height);
+                sleeper_beam::body_shape(&beam, nodes, at, x, s.half_length, width, height, r.y)
+            }
+            None => BodyShape::translation(nodes),
+        };
+        let body = soil.add_body(shape).map_err(|e| match (&spec.sleepers, e) {
             (Some(s), FemError::BodyNode { .. }) => ParameterError::new(
                 "sleepers.width",
                 s.width,

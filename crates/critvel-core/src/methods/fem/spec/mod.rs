@@ -64,7 +64,10 @@ use crate::physics::train::Train;
 pub use materials::{Damping, MaterialSpec};
 pub use outputs::{OutputKeys, DEFAULT_SPECTRA_MAX_FREQUENCY};
 pub use soil::{SoilOutputKeys, StrainKeys};
-pub use track::{RailKeys, RailpadKeys, SleeperKeys, VehicleKeys, VehiclePreset, VEHICLE_PRESETS};
+pub use track::{
+    RailKeys, RailpadKeys, SleeperBending, SleeperKeys, VehicleKeys, VehiclePreset,
+    SLEEPER_CONCRETE_MODULUS, SLEEPER_MODES, VEHICLE_PRESETS,
+};
 
 /// `[fem]`: the 3D run. `None` takes the documented default.
 #[derive(Debug, Clone, PartialEq)]

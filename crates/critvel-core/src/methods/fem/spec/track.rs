@@ -6,6 +6,7 @@
 use crate::error::{non_negative, positive, ParameterError};
 use crate::methods::fem::error::FemError;
 use crate::methods::fem::mesh::MeshSpec;
+use crate::methods::fem::sleeper_beam::SleeperBeam;
 use crate::methods::fem::sleepers::{SleeperKind, SleeperSides, SleeperSpec};
 use crate::methods::fem::track_model::{PadSpec, RailSpec};
 use crate::methods::fem::vehicle::{QuarterCar, GRAVITY};
@@ -84,7 +85,32 @@ pub struct SleeperKeys {
     /// What holds embedded sleepers' sides: default free (the ballast beside them over their
     /// height left out); not given for flexible ones.
     pub sides: Option<SleeperSides>,
+    /// Embedded sleepers rigid in translation (the default) or a beam that pitches and
+    /// bends; not given for flexible ones.
+    pub bending: Option<SleeperBending>,
+    /// A beam sleeper's Young's modulus (Pa, default [`SLEEPER_CONCRETE_MODULUS`]) and its
+    /// symmetric bending modes (default [`SLEEPER_MODES`]).
+    pub youngs_modulus: Option<f64>,
+    pub modes: Option<usize>,
 }
+
+/// How an embedded sleeper deforms (`[fem.sleepers] bending`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum SleeperBending {
+    /// A rigid body in translation.
+    #[default]
+    Rigid,
+    /// Rigid translation, pitch and the free-free beam's symmetric bending modes
+    /// ([`crate::methods::fem::sleeper_beam`]).
+    Beam,
+}
+
+/// The default Young's modulus of a beam sleeper's concrete (Pa): the thesis' concrete
+/// (Table 4.1, 30 000 MPa).
+pub const SLEEPER_CONCRETE_MODULUS: f64 = 30e9;
+
+/// The default number of a beam sleeper's symmetric bending modes.
+pub const SLEEPER_MODES: usize = 2;
 
 /// The presets of `[fem.vehicles]`, by the names of [`VEHICLE_PRESETS`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Deserialize, serde::Serialize)]
@@ -319,9 +345,39 @@ pub(crate) fn track(
                 }
                 (SleeperKind::Flexible, None) => SleeperSides::Free,
             };
+            let beam = match (s.kind, s.bending.unwrap_or_default()) {
+                (SleeperKind::Embedded, SleeperBending::Beam) => Some(SleeperBeam {
+                    youngs_modulus: s.youngs_modulus.unwrap_or(SLEEPER_CONCRETE_MODULUS),
+                    modes: s.modes.unwrap_or(SLEEPER_MODES),
+                }),
+                (SleeperKind::Flexible, SleeperBending::Beam) => return Err(FemError::input(
+                    "fem.sleepers.bending",
+                    "is for embedded sleepers: a flexible one has no stiffness (leave the key out)",
+                )),
+                (_, SleeperBending::Rigid) => None,
+            };
+            if beam.is_none() {
+                if let Some(e) = s.youngs_modulus {
+                    return Err(ParameterError::new(
+                        "fem.sleepers.youngs_modulus",
+                        e,
+                        "is for sleepers that bend: give bending = \"beam\" with it",
+                    )
+                    .into());
+                }
+                if let Some(m) = s.modes {
+                    return Err(ParameterError::new(
+                        "fem.sleepers.modes",
+                        m as f64,
+                        "is for sleepers that bend: give bending = \"beam\" with it",
+                    )
+                    .into());
+                }
+            }
             Some(SleeperSpec {
                 kind: s.kind,
                 sides,
+                beam,
                 width: positive("fem.sleepers.width", s.width)?,
                 half_length: positive("fem.sleepers.half_length", s.half_length)?,
                 height,
