@@ -26,8 +26,10 @@ pub struct Cost {
     /// Elements along, across and in depth.
     pub shape: [usize; 3],
     pub nodes: usize,
-    /// The soil's time step (s): the one given, or `safety` times the stable step, as the
-    /// solver computes it.
+    /// The soil's time step (s): the one given, or `safety` times the mesh's stable step, as
+    /// the solver computes it before its bodies (sleepers that bend lower it by their own
+    /// stiffness, about 2 % on the Ledsgård track: docs/fem.md "The sleepers' bending and
+    /// pitch").
     pub time_step: f64,
     /// Soil steps of the passage.
     pub steps: f64,
