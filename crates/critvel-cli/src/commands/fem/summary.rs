@@ -73,8 +73,8 @@ pub(super) struct FemSummary<'a> {
     pub sleeper_kind: Option<&'static str>,
     /// Embedded sleepers' sides, "free" or "bonded"; null for flexible sleepers or none.
     pub sleeper_sides: Option<&'static str>,
-    /// Embedded sleepers' bending, "rigid" or "beam", and a beam's bending modes; null for
-    /// flexible sleepers or none (the modes also for rigid ones).
+    /// Embedded sleepers' bending, "rigid" or "beam" (null for flexible sleepers or none),
+    /// and a beam sleeper's bending modes (null otherwise).
     pub sleeper_bending: Option<&'static str>,
     pub sleeper_modes: Option<usize>,
     /// Seconds: set-up and time loop together, each, and the loop's soil element updates per

@@ -62,13 +62,24 @@ pub(crate) struct Body {
     pub qd: Vec<f64>,
     /// S^T M S (kg, kg m, kg m2).
     pub mass: Vec<f64>,
-    /// The inverse of the mass on the free coordinates (zero rows and columns for the fixed).
+    /// The inverse of the mass on the free coordinates (zero rows and columns for the fixed),
+    /// and M^-1 seat, the coordinates' response to a force on the seat, with the nodal DOFs
+    /// it moves, S M^-1 seat (nonzero entries).
     pub inverse_mass: Vec<f64>,
+    seat_response: Vec<f64>,
+    seat_dofs: Vec<(usize, f64)>,
     /// The velocity update for the current step: qd+ = keep qd- + gain (S^T f - K_b q), with
     /// keep = (M + h C)^-1 (M - h C), gain = dt (M + h C)^-1, h = dt / 2, on the free
     /// coordinates.
     keep: Vec<f64>,
     gain: Vec<f64>,
+    /// S's nonzero entries row by row, (coordinate, value): row r's are
+    /// `entries[starts[r]..starts[r + 1]]` (a rigid body's rows hold one each).
+    entries: Vec<(usize, f64)>,
+    starts: Vec<usize>,
+    /// Scratch of a step: the coordinates' net force and their new velocities.
+    force: Vec<f64>,
+    next: Vec<f64>,
 }
 
 /// The body index of a node in no body.
@@ -93,6 +104,11 @@ impl Body {
         &self.shape.shape[r * n..(r + 1) * n]
     }
 
+    /// The nonzero entries of row `r` of S, (coordinate, value).
+    fn row_entries(&self, r: usize) -> &[(usize, f64)] {
+        &self.entries[self.starts[r]..self.starts[r + 1]]
+    }
+
     /// The DOF that holds coordinate j in the reduced vectors of the static solutions
     /// ([`Explicit::reduce_bodies`]): the j-th DOF of the body's nodes.
     fn slot(&self, j: usize) -> usize {
@@ -106,18 +122,8 @@ impl Body {
 
     /// S^T w for the field whose DOF d is `w(d)`, zero at fixed coordinates.
     fn project_with(&self, w: impl Fn(usize) -> f64) -> Vec<f64> {
-        let n = self.n();
-        let mut out = vec![0.0; n];
-        for (i, &node) in self.shape.nodes.iter().enumerate() {
-            for c in 0..3 {
-                let x = w(3 * node + c);
-                if x != 0.0 {
-                    for (o, s) in out.iter_mut().zip(self.row(3 * i + c)) {
-                        *o += s * x;
-                    }
-                }
-            }
-        }
+        let mut out = vec![0.0; self.n()];
+        self.project_into(w, &mut out);
         for (o, &f) in out.iter_mut().zip(&self.fixed) {
             if f {
                 *o = 0.0;
@@ -126,11 +132,30 @@ impl Body {
         out
     }
 
+    /// S^T w into `out` (cleared first), for the field whose DOF d is `w(d)`.
+    fn project_into(&self, w: impl Fn(usize) -> f64, out: &mut [f64]) {
+        out.fill(0.0);
+        for (i, &node) in self.shape.nodes.iter().enumerate() {
+            for c in 0..3 {
+                let x = w(3 * node + c);
+                if x != 0.0 {
+                    for &(j, s) in self.row_entries(3 * i + c) {
+                        out[j] += s * x;
+                    }
+                }
+            }
+        }
+    }
+
     /// S q for coordinates `q`, written into the body's DOFs of `w`.
     fn spread(&self, q: &[f64], w: &mut [f64]) {
         for (i, &node) in self.shape.nodes.iter().enumerate() {
             for c in 0..3 {
-                w[3 * node + c] = self.row(3 * i + c).iter().zip(q).map(|(s, x)| s * x).sum();
+                w[3 * node + c] = self
+                    .row_entries(3 * i + c)
+                    .iter()
+                    .map(|&(j, s)| s * q[j])
+                    .sum();
             }
         }
     }
@@ -146,6 +171,32 @@ impl Body {
             return 0.0;
         }
         largest_generalized_bound(&k, &m, n).unwrap_or(f64::INFINITY)
+    }
+
+    /// Sets the inverse mass on the free coordinates and the seat's response from the mass;
+    /// false if the free block of the mass is not positive definite.
+    fn set_inverse_mass(&mut self) -> bool {
+        match self.free_inverse(&self.mass) {
+            Some(inverse) => {
+                self.seat_response = times(&inverse, &self.shape.seat);
+                self.inverse_mass = inverse;
+                self.seat_dofs.clear();
+                for (i, &node) in self.shape.nodes.iter().enumerate() {
+                    for c in 0..3 {
+                        let x: f64 = self
+                            .row_entries(3 * i + c)
+                            .iter()
+                            .map(|&(j, s)| s * self.seat_response[j])
+                            .sum();
+                        if x != 0.0 {
+                            self.seat_dofs.push((3 * node + c, x));
+                        }
+                    }
+                }
+                true
+            }
+            None => false,
+        }
     }
 
     /// The free coordinates' blocks of two n x n matrices, and their order.
@@ -216,19 +267,26 @@ impl Body {
             .collect();
     }
 
-    /// The coordinates' velocities after a step from the net force `f` on the nodes (N, 3
-    /// per node) and the body's own stiffness at the current q.
-    fn velocity_after(&self, f: &[f64]) -> Vec<f64> {
-        let mut force = self.project(f);
-        for (g, k) in force.iter_mut().zip(times(&self.shape.stiffness, &self.q)) {
-            *g -= k;
+    /// The coordinates' velocities after a step, into `next`, from the net force `f` on the
+    /// nodes (N, 3 per node) and the body's own stiffness at the current q (a fixed
+    /// coordinate's rows of keep and gain are zero).
+    fn update_velocity(&mut self, f: &[f64]) {
+        let mut force = std::mem::take(&mut self.force);
+        self.project_into(|d| f[d], &mut force);
+        let n = self.n();
+        for (j, g) in force.iter_mut().enumerate() {
+            let k = &self.shape.stiffness[j * n..(j + 1) * n];
+            *g -= k.iter().zip(&self.q).map(|(k, q)| k * q).sum::<f64>();
         }
-        let kept = times(&self.keep, &self.qd);
-        times(&self.gain, &force)
-            .into_iter()
-            .zip(kept)
-            .map(|(a, b)| a + b)
-            .collect()
+        for (j, v) in self.next.iter_mut().enumerate() {
+            let (keep, gain) = (
+                &self.keep[j * n..(j + 1) * n],
+                &self.gain[j * n..(j + 1) * n],
+            );
+            *v = keep.iter().zip(&self.qd).map(|(a, x)| a * x).sum::<f64>()
+                + gain.iter().zip(&force).map(|(a, x)| a * x).sum::<f64>();
+        }
+        self.force = force;
     }
 
     /// The mass-weighted projection of nodal displacements `u` on the body's coordinates,
@@ -315,6 +373,12 @@ impl Explicit {
             }
         }
         let fixed = fixed_coordinates(&shape, &self.fixed);
+        let mut starts = vec![0];
+        let mut entries = Vec::new();
+        for row in shape.shape.chunks(n) {
+            entries.extend(row.iter().copied().enumerate().filter(|&(_, s)| s != 0.0));
+            starts.push(entries.len());
+        }
         let mut body = Body {
             shape,
             fixed,
@@ -322,27 +386,40 @@ impl Explicit {
             qd: vec![0.0; n],
             mass,
             inverse_mass: Vec::new(),
+            seat_response: Vec::new(),
+            seat_dofs: Vec::new(),
             keep: Vec::new(),
             gain: Vec::new(),
+            entries,
+            starts,
+            force: vec![0.0; n],
+            next: vec![0.0; n],
         };
-        body.inverse_mass = body
-            .free_inverse(&body.mass)
-            .ok_or_else(|| bad("has no mass along one of its coordinates"))?;
+        if !body.set_inverse_mass() {
+            return Err(bad("has no mass along one of its coordinates"));
+        }
         let plane = self.grid.x.nodes().len() * self.grid.y.nodes().len();
         for &node in &body.shape.nodes {
             self.node_body[node] = index as u32;
             self.body_planes[node / plane] = true;
         }
         let omega2 = body.omega2();
+        let nodes = body.shape.nodes.clone();
         self.bodies.push(body);
-        // The bodies' nodes are updated as the bodies (`update_coefficients`).
         let bound = 2.0 / ((2.0 / self.mesh_stable).powi(2) + omega2.max(self.body_omega2)).sqrt();
         self.body_omega2 = self.body_omega2.max(omega2);
         if bound < self.stable {
             self.dt *= bound / self.stable;
             self.stable = bound;
+            self.refresh_update();
+        } else {
+            // The bodies' nodes are updated as the bodies (`update_coefficients`).
+            for d in nodes.iter().flat_map(|&n| 3 * n..3 * n + 3) {
+                self.update_coefficients(d);
+            }
+            let (dt, alpha_mass, dashpot) = (self.dt, &self.alpha_mass, &self.dashpot);
+            self.bodies[index].refresh(dt, alpha_mass, dashpot);
         }
-        self.refresh_update();
         Ok(index)
     }
 
@@ -356,35 +433,49 @@ impl Explicit {
                     body.qd[j] = 0.0;
                 }
             }
-            body.inverse_mass = body
-                .free_inverse(&body.mass)
-                .expect("a body's mass stays positive definite on fewer coordinates");
+            assert!(
+                body.set_inverse_mass(),
+                "a body's mass stays positive definite on fewer coordinates"
+            );
         }
     }
 
-    /// The new coordinate velocities of every body from the net force `f` (N, 3 per node).
-    pub(super) fn body_velocities(&self, f: &[f64]) -> Vec<Vec<f64>> {
-        self.bodies.iter().map(|b| b.velocity_after(f)).collect()
+    /// Every body's new coordinate velocities from the net force `f` (N, 3 per node), kept
+    /// until [`Self::move_bodies`].
+    pub(super) fn body_velocities(&mut self, f: &[f64]) {
+        for body in &mut self.bodies {
+            body.update_velocity(f);
+        }
     }
 
-    /// Sets each body's coordinate velocities to `qd`, moves its coordinates by dt qd and
-    /// its nodes with them.
-    pub(super) fn move_bodies(&mut self, qd: Vec<Vec<f64>>, dt: f64) {
-        for (b, qd) in qd.into_iter().enumerate() {
+    /// Each body's coordinate velocities to those of [`Self::body_velocities`], its
+    /// coordinates moved by dt qd and its nodes with them.
+    pub(super) fn move_bodies(&mut self, dt: f64) {
+        for b in 0..self.bodies.len() {
             let body = &mut self.bodies[b];
-            for (q, v) in body.q.iter_mut().zip(&qd) {
+            std::mem::swap(&mut body.qd, &mut body.next);
+            for (q, v) in body.q.iter_mut().zip(&body.qd) {
                 *q += dt * v;
             }
-            body.qd = qd;
             self.spread_body(b);
         }
     }
 
-    /// Body `b`'s nodes' displacements and velocities from its coordinates.
+    /// Body `b`'s nodes' displacements and velocities from its coordinates (one pass over
+    /// its shape's entries).
     fn spread_body(&mut self, b: usize) {
         let body = &self.bodies[b];
-        body.spread(&body.q, &mut self.u);
-        body.spread(&body.qd, &mut self.v);
+        for (i, &node) in body.shape.nodes.iter().enumerate() {
+            for c in 0..3 {
+                let (mut u, mut v) = (0.0, 0.0);
+                for &(j, s) in body.row_entries(3 * i + c) {
+                    u += s * body.q[j];
+                    v += s * body.qd[j];
+                }
+                self.u[3 * node + c] = u;
+                self.v[3 * node + c] = v;
+            }
+        }
         for i in 0..self.bodies[b].shape.nodes.len() {
             self.mirror_node(self.bodies[b].shape.nodes[i]);
         }
@@ -469,8 +560,12 @@ impl Explicit {
     /// force on the seat moves; 0 if the body cannot move its seat.
     pub fn seat_compliance(&self, b: usize) -> f64 {
         let body = &self.bodies[b];
-        let m = times(&body.inverse_mass, &body.shape.seat);
-        body.shape.seat.iter().zip(m).map(|(s, x)| s * x).sum()
+        body.shape
+            .seat
+            .iter()
+            .zip(&body.seat_response)
+            .map(|(s, x)| s * x)
+            .sum()
     }
 
     /// The motion of body `b` under a unit displacement of its seat by a force there: the
@@ -482,24 +577,8 @@ impl Explicit {
         if c <= 0.0 {
             return (Vec::new(), 0.0);
         }
-        let r: Vec<f64> = times(&body.inverse_mass, &body.shape.seat)
-            .iter()
-            .map(|x| x / c)
-            .collect();
-        let mut dofs = Vec::new();
-        for (i, &node) in body.shape.nodes.iter().enumerate() {
-            for comp in 0..3 {
-                let value: f64 = body
-                    .row(3 * i + comp)
-                    .iter()
-                    .zip(&r)
-                    .map(|(s, x)| s * x)
-                    .sum();
-                if value != 0.0 {
-                    dofs.push((3 * node + comp, value));
-                }
-            }
-        }
+        let r: Vec<f64> = body.seat_response.iter().map(|x| x / c).collect();
+        let dofs = body.seat_dofs.iter().map(|&(d, x)| (d, x / c)).collect();
         let own: f64 = r
             .iter()
             .zip(times(&body.shape.stiffness, &r))
@@ -510,15 +589,24 @@ impl Explicit {
 
     /// Moves body `b` by an impulse `impulse` (N s) on its seat and the time integral
     /// `integral` (N s2) of the impulses it took over the substeps of a multi-rate coupling:
-    /// qd += M^-1 seat J, q += M^-1 seat I.
+    /// qd += M^-1 seat J, q += M^-1 seat I, and the nodes the seat moves with them.
     pub(crate) fn nudge_seat(&mut self, b: usize, impulse: f64, integral: f64) {
         let body = &mut self.bodies[b];
-        let m = times(&body.inverse_mass, &body.shape.seat);
-        for ((q, qd), x) in body.q.iter_mut().zip(body.qd.iter_mut()).zip(m) {
+        for ((q, qd), x) in body
+            .q
+            .iter_mut()
+            .zip(body.qd.iter_mut())
+            .zip(&body.seat_response)
+        {
             *qd += x * impulse;
             *q += x * integral;
         }
-        self.spread_body(b);
+        for i in 0..self.bodies[b].seat_dofs.len() {
+            let (d, x) = self.bodies[b].seat_dofs[i];
+            self.v[d] += x * impulse;
+            self.u[d] += x * integral;
+            self.mirror_dof(d);
+        }
     }
 
     /// The reduced-vector DOFs and weights through which a force on body `b`'s seat acts

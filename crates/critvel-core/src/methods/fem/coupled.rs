@@ -588,7 +588,7 @@ impl CoupledTrack {
     /// rail (position m, force N downward) at time t into `out` (cleared before): moving
     /// constant loads, or the contact forces of vehicles that it steps over the rail.
     pub fn step(&mut self, mut loads: impl FnMut(f64, &RailBeam, &mut Vec<(f64, f64)>)) {
-        // The slow kick of everything and the drift of all but the pads' bodies, fused.
+        // The slow kick of everything and the drift of all but the pads' footprints, fused.
         self.soil.step_holding(None, &self.pad_dofs);
         // The pads' supports move as scalars through the substeps (mean z motion), written to
         // their nodes once at the end; a body's seat starts where it stood before its drift.

@@ -470,7 +470,7 @@ impl Explicit {
         }
         // The bodies (from their velocities before the step): their nodes' net forces and
         // dampers projected on their coordinates.
-        let bodies = self.body_velocities(&f);
+        self.body_velocities(&f);
         // Then their planes' update, where the bodies' nodes (keep = gain = 0) come to rest,
         // in parallel over the planes; in single precision by the update of the other
         // planes, with f as the whole net force (the kernel's part was added into it).
@@ -514,7 +514,7 @@ impl Explicit {
             }
         }
         self.force = f;
-        self.move_bodies(bodies, dt);
+        self.move_bodies(dt);
         for &(d, u) in &held {
             self.u[d] = u;
             self.mirror_dof(d);
