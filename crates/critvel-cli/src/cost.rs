@@ -11,9 +11,9 @@
 use anyhow::{bail, Result};
 use critvel_core::methods::fem::cost::Cost;
 
-use crate::case::fem::fem_cases;
-use crate::case::{daf::daf_case, study::SOIL_POISSON, Case};
 use crate::Subcommand;
+use critvel_case::fem::fem_cases;
+use critvel_case::{daf::daf_case, study::SOIL_POISSON, Case};
 
 /// Estimated minutes beyond which a run is refused unless `--force`.
 pub const DEFAULT_MAX_MINUTES: f64 = 60.0;
@@ -213,7 +213,7 @@ fn study(case: &Case) -> Result<Option<Estimate>> {
         return Ok(None);
     };
     if section.profiles.is_some() {
-        // The profiles come from a file whose size is limited (case::limited).
+        // The profiles come from a file whose size is limited (critvel_case::limited).
         return Ok(None);
     }
     let study = section.resolve()?;

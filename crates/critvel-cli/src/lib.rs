@@ -1,4 +1,4 @@
-//! The `critvel` command as a library: case files ([`case`]), the subcommands ([`commands`]),
+//! The `critvel` command as a library: the subcommands ([`commands`]),
 //! their outputs ([`output`]) and progress reporting ([`progress`]). The `critvel` binary parses
 //! its command line and calls [`run`]; the Python package calls the same [`run`] for
 //! `critvel.run(...)`, so a case file gives the same outputs from either. `critvel compare`,
@@ -8,7 +8,6 @@
 //! Exit codes are the binary's business; [`run`] returns an [`Outcome`] and typed errors in the
 //! `anyhow` chain ([`output::finite::NumericalFailure`], [`output::StdoutClosed`]).
 
-pub mod case;
 pub mod commands;
 pub mod cost;
 pub mod interrupt;
@@ -19,41 +18,7 @@ use std::path::{Path, PathBuf};
 
 use output::out_dir::OutDir;
 
-/// A subcommand of `critvel`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Subcommand {
-    /// `critvel speed`: the dispersion method (thesis ch. 4).
-    Speed,
-    /// `critvel screen`: many sites along a line (thesis §4.5).
-    Screen,
-    /// `critvel study`: random profiles and sweeps (thesis §4.4).
-    Study,
-    /// `critvel daf`: the semi-analytical moving train (thesis ch. 5).
-    Daf,
-    /// `critvel fem`: the 3D finite-element model (thesis ch. 6).
-    Fem,
-}
-
-impl Subcommand {
-    /// Every subcommand, in the order `critvel --help` lists them.
-    pub const ALL: [Self; 5] = [Self::Speed, Self::Screen, Self::Study, Self::Daf, Self::Fem];
-
-    /// The name on the command line (`speed`, `screen`, ...).
-    pub fn name(self) -> &'static str {
-        match self {
-            Self::Speed => "speed",
-            Self::Screen => "screen",
-            Self::Study => "study",
-            Self::Daf => "daf",
-            Self::Fem => "fem",
-        }
-    }
-
-    /// The subcommand called `name`, if there is one.
-    pub fn from_name(name: &str) -> Option<Self> {
-        Self::ALL.into_iter().find(|c| c.name() == name)
-    }
-}
+pub use critvel_case::Subcommand;
 
 /// How a run that did not fail came out.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -108,7 +73,7 @@ pub fn run(command: Subcommand, case_path: &Path, options: &Options) -> anyhow::
             command.name()
         );
     }
-    let case = case::Case::load(case_path)?;
+    let case = critvel_case::Case::load(case_path)?;
     let resumed: Vec<(&str, std::path::PathBuf)> = resume
         .map(|r| ("folder resumed from (--resume)", r.to_path_buf()))
         .into_iter()

@@ -2,7 +2,7 @@
 
 use std::path::PathBuf;
 
-use critvel_cli::case::Case;
+use critvel_case::Case;
 use critvel_cli::commands::speed::summary::{no_crossing_message, warnings};
 use critvel_core::methods::dispersion::{
     critical_speed as core_critical_speed, DispersionOptions, DispersionResult as CoreResult,

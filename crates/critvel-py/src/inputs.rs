@@ -2,7 +2,7 @@
 
 use std::borrow::Cow;
 
-use critvel_cli::case::DEFAULT_GRID;
+use critvel_case::DEFAULT_GRID;
 use critvel_core::methods::dispersion::linear_grid;
 use critvel_core::physics::soil::dispersion::Formulation;
 use numpy::{AllowTypeChange, PyArrayLike1, PyArrayMethods, PyReadonlyArray1};

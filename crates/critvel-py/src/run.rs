@@ -2,44 +2,13 @@
 
 use std::path::PathBuf;
 
-use critvel_cli::case::Case;
+use critvel_case::Case;
 use critvel_cli::output::captured;
 use critvel_cli::{Outcome, Subcommand};
 use pyo3::prelude::*;
 
 use crate::errors;
 use crate::watch::{watched, ProgressArg};
-
-/// The subcommand a case file is for: the one whose section it has (`[fem]`, `[daf]` or
-/// `[foundation]`, `[screen]`, `[study]`), `speed` when it has none of them.
-fn subcommand_of(case: &Case) -> PyResult<Subcommand> {
-    let raw = &case.raw;
-    let sections = [
-        (raw.fem.is_some(), Subcommand::Fem),
-        (
-            raw.daf.is_some() || raw.foundation.is_some(),
-            Subcommand::Daf,
-        ),
-        (raw.screen.is_some(), Subcommand::Screen),
-        (raw.study.is_some(), Subcommand::Study),
-    ];
-    let found: Vec<Subcommand> = sections
-        .iter()
-        .filter(|(has, _)| *has)
-        .map(|(_, c)| *c)
-        .collect();
-    match found.as_slice() {
-        [] => Ok(Subcommand::Speed),
-        [one] => Ok(*one),
-        many => Err(errors::input(format!(
-            "the case file has the sections of {}: give command=",
-            many.iter()
-                .map(|c| c.name())
-                .collect::<Vec<_>>()
-                .join(" and ")
-        ))),
-    }
-}
 
 /// Runs the case file `case` through `critvel COMMAND` (`command`: "speed", "screen",
 /// "study", "daf" or "fem"; by default the one the case file's sections call for) and writes
@@ -67,17 +36,12 @@ pub fn run<'py>(
         )));
     }
     let command = match command {
-        Some(name) => Subcommand::from_name(name).ok_or_else(|| {
-            let names: Vec<&str> = Subcommand::ALL.iter().map(|c| c.name()).collect();
-            errors::input(format!(
-                "command = \"{name}\": must be one of {}",
-                names.join(", ")
-            ))
-        })?,
+        Some(name) => Subcommand::from_name(name).map_err(|e| errors::command(&e))?,
         None => {
             let path = case.clone();
             let loaded = py.detach(move || Case::load(&path));
-            subcommand_of(&loaded.map_err(|e| errors::command(&e))?)?
+            let loaded = loaded.map_err(|e| errors::command(&e))?;
+            loaded.subcommand().map_err(|e| errors::command(&e))?
         }
     };
     let (outcome, printed) = watched(py, progress, move |_| {

@@ -3,8 +3,8 @@
 
 use std::path::PathBuf;
 
-use critvel_cli::case::sites::{self, Site, SiteColumns, Stiffness};
-use critvel_cli::case::NamedTrack;
+use critvel_case::sites::{self, Site, SiteColumns, Stiffness};
+use critvel_case::NamedTrack;
 use critvel_cli::commands::screen::compute::{screen as compute, Status};
 use critvel_core::error::positive;
 use numpy::PyArray1;

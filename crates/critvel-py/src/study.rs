@@ -3,7 +3,7 @@
 //! the same profiles as the whole study: the partitions of a Dask computation agree with the
 //! serial run bit for bit.
 
-use critvel_cli::case::study::SiteSection;
+use critvel_case::study::SiteSection;
 use critvel_cli::progress::Progress;
 use critvel_core::methods::dispersion::DispersionOptions;
 use critvel_core::methods::study::random_profiles::{ProfileDistribution, Sample};

@@ -1,11 +1,11 @@
 //! The tracks of the dispersion method and the moving-load methods: `BallastedTrack`
 //! (thesis eq. 4.1), `SlabTrack` (eq. 4.2) and `BeamTrack` (a bare rail beam). Each takes the
 //! keys of a case file's `[track]` table as keyword arguments, with its defaults, and is
-//! validated by the same rules (`critvel_cli::case::track`), so that errors read as the
+//! validated by the same rules (`critvel_case::track`), so that errors read as the
 //! command line's, the class in place of the table (`BallastedTrack: rail_mass = -1: must be
 //! a finite number > 0`).
 
-use critvel_cli::case::{track as case_track, SlabLayerEntry, TrackSection};
+use critvel_case::{track as case_track, SlabLayerEntry, TrackSection};
 use critvel_core::physics::track::Track;
 use numpy::PyArray2;
 use pyo3::prelude::*;

@@ -7,9 +7,9 @@ use std::path::{Path, PathBuf};
 use anyhow::{anyhow, bail, Context, Result};
 use serde_json::Value;
 
-use crate::case::limited;
-use crate::case::sites::csv_error;
 use crate::commands::{daf, fem};
+use critvel_case::limited;
+use critvel_case::sites::csv_error;
 
 /// What wrote a folder.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -6,11 +6,11 @@ use std::path::Path;
 use anyhow::Result;
 use critvel_core::methods::semi_analytical::field::{Plane, PlaneField};
 
-use crate::case::daf::DafCase;
-use crate::case::Case;
 use crate::output::contour::Contour;
 use crate::output::csv_file::CsvFile;
 use crate::output::vtk::{self, Field};
+use critvel_case::daf::DafCase;
+use critvel_case::Case;
 
 /// Writes the plane's files into `dir`.
 pub(super) fn write(case: &Case, daf: &DafCase, field: &PlaneField, dir: &Path) -> Result<()> {

@@ -10,9 +10,9 @@ use plotters::style::RGBColor;
 
 use super::summary::largest;
 use super::MethodOne;
-use crate::case::daf::DafCase;
-use crate::case::Case;
 use crate::output::plot::{Curve, Level, LineChart, Marker};
+use critvel_case::daf::DafCase;
+use critvel_case::Case;
 
 const DOWN_COLOR: RGBColor = RGBColor(0, 70, 160);
 const UP_COLOR: RGBColor = RGBColor(200, 90, 0);

@@ -19,12 +19,12 @@ use critvel_core::physics::foundation::Foundation;
 use critvel_core::physics::soil::dispersion::ModeSearch;
 use critvel_core::physics::track::Track;
 
-use crate::case::daf::{daf_case, DafCase};
-use crate::case::Case;
 use crate::output::csv_file::CsvFile;
 use crate::output::out_dir::OutDir;
 use crate::output::{emit_summary, eprint_line};
 use crate::progress::Progress;
+use critvel_case::daf::{daf_case, DafCase};
+use critvel_case::Case;
 
 /// The `method` of a `critvel daf` summary.json (what `critvel compare` tells its folders by).
 pub const METHOD: &str = "semi-analytical (thesis ch. 5)";

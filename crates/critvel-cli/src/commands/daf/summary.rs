@@ -8,9 +8,9 @@ use critvel_core::physics::foundation::Foundation;
 use serde::Serialize;
 
 use super::MethodOne;
-use crate::case::daf::DafCase;
-use crate::case::Case;
 use crate::commands::speed::summary::{layers_json, LayerJson, TrackJson};
+use critvel_case::daf::DafCase;
+use critvel_case::Case;
 
 /// The response with the largest value of `key`.
 pub(super) fn largest(curve: &DafCurve, key: impl Fn(&SpeedResponse) -> f64) -> &SpeedResponse {

@@ -27,8 +27,8 @@ use critvel_core::methods::fem::state::{StateReader, StateWriter};
 use critvel_core::methods::fem::track_model::TrackModel;
 
 use super::snapshots::Snapshots;
-use crate::case::fem::FemCase;
 use crate::interrupt;
+use critvel_case::fem::FemCase;
 
 /// The checkpoint's file name in a run's folder.
 pub(super) const FILE: &str = "checkpoint.bin";

@@ -9,8 +9,8 @@ use critvel_core::methods::fem::passage::PassageResult;
 use critvel_core::methods::fem::receivers::Receiver;
 
 use super::spectra::Spectra;
-use crate::case::fem::FemCase;
 use crate::output::plot::{Curve, LineChart, COLORS};
+use critvel_case::fem::FemCase;
 
 /// The receivers of each panel: the rail and sleeper receivers ("track"), then the ground
 /// receivers ("ground"); a group without receivers is left out.

@@ -25,8 +25,6 @@ use critvel_core::methods::fem::spec::{FemPass, FemRun};
 use critvel_core::methods::fem::statics::{self, SelfWeight};
 use critvel_core::methods::fem::track_model::TrackModel;
 
-use crate::case::fem::{fem_cases, FemCase};
-use crate::case::Case;
 use crate::output::csv_file::CsvFile;
 use crate::output::emit_summary;
 use crate::output::finite::{first_non_finite, NumericalFailure};
@@ -34,6 +32,8 @@ use crate::output::out_dir::OutDir;
 use crate::progress::Progress;
 use crate::Outcome;
 use checkpoint::{Control, Saved};
+use critvel_case::fem::{fem_cases, FemCase};
+use critvel_case::Case;
 use snapshots::Snapshots;
 
 pub(crate) use summary::peaks;

@@ -25,9 +25,9 @@ use critvel_core::methods::fem::state::{StateReader, StateWriter};
 use critvel_core::methods::fem::track_model::TrackModel;
 use critvel_core::methods::fem::VOID;
 
-use crate::case::fem::FemCase;
 use crate::output::contour::Contour;
 use crate::output::vtk::{self, Field};
+use critvel_case::fem::FemCase;
 
 /// Snapshots waiting for the writer, at most (besides the one it is writing).
 const QUEUE: usize = 1;

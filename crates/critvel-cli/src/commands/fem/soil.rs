@@ -20,10 +20,10 @@ use critvel_core::methods::fem::track_model::TrackModel;
 use critvel_core::physics::soil::strain::{deviator_q, mean_stress_p, octahedral_shear_strain};
 use serde::Serialize;
 
-use crate::case::fem::FemCase;
 use crate::output::csv_file::CsvFile;
 use crate::output::plot::{Curve, LineChart, COLORS};
 use crate::output::vtk::{self, Field};
+use critvel_case::fem::FemCase;
 
 /// The stress (Pa, compression positive) of a point at sample `n`.
 fn stress(p: &PointRecord, n: usize) -> [f64; 6] {

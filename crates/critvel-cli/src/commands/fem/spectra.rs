@@ -12,8 +12,8 @@ use critvel_core::methods::fem::track_model::TrackModel;
 use critvel_core::numerics::spectrum::AmplitudeSpectrum;
 
 use super::figures;
-use crate::case::fem::FemCase;
 use crate::output::csv_file::CsvFile;
+use critvel_case::fem::FemCase;
 
 /// The spectra of a run's receivers, from 0 Hz up to the case's highest frequency (or the
 /// Nyquist frequency of the sampling, if lower).

@@ -24,14 +24,14 @@ use plotters::style::RGBColor;
 use serde::Serialize;
 
 use super::{run_speed, Checkpoints, SpeedRun};
-use crate::case::daf::daf_case;
-use crate::case::fem::FemCase;
-use crate::case::Case;
 use crate::output::csv_file::CsvFile;
 use crate::output::out_dir::OutDir;
 use crate::output::plot::{Curve, LineChart, Marker};
 use crate::output::{emit_summary, write_file};
 use crate::Outcome;
+use critvel_case::daf::daf_case;
+use critvel_case::fem::FemCase;
+use critvel_case::Case;
 
 const DOWN: RGBColor = RGBColor(0, 70, 160);
 const UP: RGBColor = RGBColor(200, 90, 0);

@@ -13,7 +13,7 @@ use critvel_core::physics::soil::strain::{deviator_q, mean_stress_p, octahedral_
 use super::snapshots::Snapshots;
 use super::soil::{mode_name, LayerIterationJson};
 use super::{Run, RunStats, SoilReport};
-use crate::case::Case;
+use critvel_case::Case;
 
 /// The largest downward value and the largest rise of a history (m, >= 0).
 pub(crate) fn peaks(h: &[f64]) -> (f64, f64) {

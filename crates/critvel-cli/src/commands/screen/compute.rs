@@ -9,10 +9,10 @@ use critvel_core::physics::soil::dispersion::{Formulation, ModeSearch};
 use critvel_core::physics::track::Track;
 use rayon::prelude::*;
 
-use crate::case::sites::Site;
-use crate::case::NamedTrack;
 use crate::commands::speed::summary::{no_crossing_message, warnings};
 use crate::progress::Progress;
+use critvel_case::sites::Site;
+use critvel_case::NamedTrack;
 
 /// How a row came out.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

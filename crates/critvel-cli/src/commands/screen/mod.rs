@@ -14,13 +14,13 @@ use std::time::Instant;
 
 use anyhow::Result;
 
-use crate::case::screen::Screen;
-use crate::case::sites::{self, Site};
-use crate::case::Case;
 use crate::output::csv_file::{cell, CsvFile};
 use crate::output::emit_summary;
 use crate::output::out_dir::OutDir;
 use compute::{Row, Status};
+use critvel_case::screen::Screen;
+use critvel_case::sites::{self, Site};
+use critvel_case::Case;
 
 /// The screening of one case: its sites, line speed and rows.
 pub struct Screening<'a> {

@@ -6,8 +6,8 @@ use std::path::Path;
 
 use super::compute::{Row, Status};
 use super::Screening;
-use crate::case::screen::Screen;
 use crate::commands::speed::kmh;
+use critvel_case::screen::Screen;
 
 /// Failing rows listed in the report; the rest are in `screening.csv` and `summary.json`.
 const MAX_LISTED: usize = 20;

@@ -9,11 +9,11 @@ use serde::Serialize;
 
 use super::compute::{Row, Status};
 use super::Screening;
-use crate::case::screen::Screen;
-use crate::case::CaseFile;
 use crate::commands::speed::kmh;
 use crate::commands::speed::summary::TrackJson;
 use crate::output::Tool;
+use critvel_case::screen::Screen;
+use critvel_case::CaseFile;
 
 /// `summary.json` of `critvel screen`.
 #[derive(Serialize)]

@@ -9,8 +9,8 @@ use critvel_core::physics::track::Track;
 use plotters::style::RGBColor;
 
 use super::kmh;
-use crate::case::Case;
 use crate::output::plot::{Curve, Level, LineChart, Marker};
+use critvel_case::Case;
 
 const TRACK_COLOR: RGBColor = RGBColor(0, 70, 160);
 const MODE_COLORS: [RGBColor; 4] = [

@@ -15,10 +15,10 @@ use critvel_core::methods::dispersion::{critical_speed, DispersionOptions, Dispe
 use critvel_core::physics::soil::dispersion::ModeSearch;
 use critvel_core::physics::track::Track;
 
-use crate::case::Case;
 use crate::output::csv_file::{cell, CsvFile};
 use crate::output::emit_summary;
 use crate::output::out_dir::OutDir;
+use critvel_case::Case;
 
 /// Outcome of the command for the exit code.
 pub enum Outcome {

@@ -6,7 +6,7 @@ use critvel_core::methods::dispersion::{DispersionResult, PERMISSIBLE_FRACTION};
 
 use super::kmh;
 use super::summary::{no_crossing_message, warnings, SpeedSummary};
-use crate::case::Case;
+use critvel_case::Case;
 
 pub(super) fn report(
     case: &Case,

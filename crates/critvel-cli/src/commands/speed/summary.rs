@@ -13,8 +13,8 @@ use critvel_core::physics::track::{BallastedTrack, BeamTrack, SlabTrack, Track};
 use serde::Serialize;
 
 use super::{kmh, range};
-use crate::case::{Case, CaseFile};
 use crate::output::Tool;
+use critvel_case::{Case, CaseFile};
 
 /// `summary.json` of `critvel speed`.
 #[derive(Serialize)]

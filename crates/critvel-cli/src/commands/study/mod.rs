@@ -19,12 +19,12 @@ use critvel_core::physics::soil::Profile;
 use critvel_core::physics::track::Track;
 use rayon::prelude::*;
 
-use crate::case::study::{Study, SOIL_POISSON};
-use crate::case::{track, track_kind_has_key, Case};
 use crate::output::csv_file::{cell, CsvFile};
 use crate::output::emit_summary;
 use crate::output::out_dir::OutDir;
 use crate::progress::Progress;
+use critvel_case::study::{Study, SOIL_POISSON};
+use critvel_case::{track, track_kind_has_key, Case};
 
 /// One run of all profiles: a track, possibly with a swept parameter.
 pub struct Variant {
@@ -280,7 +280,7 @@ pub fn run(case_path: &Path, case: &Case, mut out: OutDir, json_out: bool) -> Re
 
 /// Profiles from a sites-format file (every site must be valid).
 fn read_profiles(path: &Path) -> Result<Vec<Sample>> {
-    crate::case::sites::read(path)?
+    critvel_case::sites::read(path)?
         .into_iter()
         .map(|site| match site.soil {
             Ok(profile) => Ok(Sample {

@@ -11,9 +11,9 @@ use critvel_core::methods::study::statistics::Summary;
 use serde::Serialize;
 
 use super::{probability_below, Variant};
-use crate::case::study::Study;
-use crate::case::Case;
 use crate::output::Tool;
+use critvel_case::study::Study;
+use critvel_case::Case;
 
 /// `summary.json` of `critvel study`.
 #[derive(Serialize)]

@@ -526,7 +526,7 @@ fn in_ranges(r: &Row, stiffness: Stiffness, loc: &str) -> Result<(), String> {
 }
 
 /// A CSV syntax error, with its line.
-pub(crate) fn csv_error(e: csv::Error) -> anyhow::Error {
+pub fn csv_error(e: csv::Error) -> anyhow::Error {
     match e.kind() {
         csv::ErrorKind::UnequalLengths {
             pos: Some(pos),

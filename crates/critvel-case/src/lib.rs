@@ -1,6 +1,8 @@
-//! Case files: the TOML input of every subcommand (SI units), parsed strictly (unknown keys are
-//! errors) and turned into validated physical objects of `critvel-core`. Every error names the
-//! key and the value. The keys are documented in `docs/case-files.md`.
+//! Case files: the TOML input of every `critvel` subcommand (SI units) and the CSV sites files,
+//! parsed strictly (unknown keys are errors, files above a size limit are refused) and turned
+//! into validated specs of `critvel-core`. Every error names the key and the value. The keys
+//! are documented in `docs/case-files.md`. The command line and the Python package read case
+//! files through this crate alone.
 
 pub mod curves;
 pub mod daf;
@@ -23,7 +25,10 @@ use serde::{Deserialize, Serialize};
 use grid::{grid, GridKeys, GridRules};
 
 pub mod study;
+mod subcommand;
 mod toml_key;
+
+pub use subcommand::Subcommand;
 
 /// The raw case file, as written by the user.
 #[derive(Debug, Clone, Deserialize, Serialize)]
