@@ -29,6 +29,13 @@ pub struct Site {
     pub soil: Result<Profile, String>,
 }
 
+impl Site {
+    /// The site's soil, or why it is invalid, as the core's screening takes it.
+    pub fn soil(&self) -> Result<&Profile, &str> {
+        self.soil.as_ref().map_err(String::as_str)
+    }
+}
+
 /// Which column gives the layer stiffness.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Stiffness {

@@ -4,11 +4,12 @@
 //! at once with the same exit code, leaving `<out>.partial-<pid>` behind.
 //!
 //! The binary installs the handler ([`install`]) for `fem` only: the other subcommands have no
-//! step boundary to stop at and keep the default behaviour (they end at once). The library
-//! only reads the request ([`requested`]); the Python package installs no handler, so a
-//! library caller is never interrupted this way.
+//! step boundary to stop at and keep the default behaviour (they end at once). The request
+//! reaches the run through the flag [`install`] returns, which the binary hands to its
+//! [`crate::progress::Terminal`] watch; a library caller brings its own watch.
 
 use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
 
 use crate::output::eprint_line;
 
@@ -18,22 +19,19 @@ use crate::output::eprint_line;
 /// it").
 pub const EXIT_CODE: u8 = 130;
 
-static REQUESTED: AtomicBool = AtomicBool::new(false);
-
-/// Installs the SIGINT/SIGTERM handler: the first signal sets the request, the second exits.
-pub fn install() -> Result<(), ctrlc::Error> {
-    ctrlc::set_handler(|| {
-        if REQUESTED.swap(true, Ordering::SeqCst) {
+/// Installs the SIGINT/SIGTERM handler: the first signal sets the returned flag, the second
+/// exits.
+pub fn install() -> Result<Arc<AtomicBool>, ctrlc::Error> {
+    let requested = Arc::new(AtomicBool::new(false));
+    let flag = requested.clone();
+    ctrlc::set_handler(move || {
+        if flag.swap(true, Ordering::SeqCst) {
             eprint_line("critvel: interrupted again: stopping now, without outputs");
             std::process::exit(EXIT_CODE.into());
         }
         eprint_line(
             "critvel: interrupted: stopping at the next step and writing the outputs so far (interrupt again to stop at once)",
         );
-    })
-}
-
-/// Whether a stop was asked for.
-pub fn requested() -> bool {
-    REQUESTED.load(Ordering::SeqCst)
+    })?;
+    Ok(requested)
 }

@@ -6,7 +6,8 @@
 //! [`commands::compare::run`] (not a [`Subcommand`], which are the commands of a case file).
 //!
 //! Exit codes are the binary's business; [`run`] returns an [`Outcome`] and typed errors in the
-//! `anyhow` chain ([`output::finite::NumericalFailure`], [`output::StdoutClosed`]).
+//! `anyhow` chain ([`output::finite::NumericalFailure`], [`output::StdoutClosed`], the core's
+//! errors), which [`failure`] classifies.
 
 pub mod commands;
 pub mod cost;
@@ -16,6 +17,8 @@ pub mod progress;
 
 use std::path::{Path, PathBuf};
 
+use critvel_core::failure::Failure;
+use critvel_core::progress::Watch;
 use output::out_dir::OutDir;
 
 pub use critvel_case::Subcommand;
@@ -32,6 +35,17 @@ pub enum Outcome {
     /// far are written, marked as partial, with the checkpoint to resume from (the binary exits
     /// with [`interrupt::EXIT_CODE`]).
     Interrupted,
+}
+
+/// The kind of a failed run's error: a number that is not finite reaching an output
+/// ([`output::finite::NumericalFailure`]) or a numerical failure of the core is
+/// [`Failure::Numerical`], a stop asked for through the watch [`Failure::Stopped`], anything
+/// else (bad input, an I/O error) [`Failure::Input`].
+pub fn failure(e: &anyhow::Error) -> Failure {
+    if e.chain().any(|c| c.is::<output::finite::NumericalFailure>()) {
+        return Failure::Numerical;
+    }
+    critvel_core::failure::classify_chain(e.chain()).unwrap_or(Failure::Input)
 }
 
 /// The output folder of a run of `case` when none is given: `out/<case file stem>/`.
@@ -59,7 +73,15 @@ pub struct Options {
 /// output folder (`options.out`, [`default_out`] when `None`) and the run's estimated cost
 /// before anything is computed, computes, writes every output into the folder (replacing it
 /// as a whole) and prints the text report on stdout, or the summary JSON with `options.json`.
-pub fn run(command: Subcommand, case_path: &Path, options: &Options) -> anyhow::Result<Outcome> {
+/// The long methods report their progress to `watch` and stop when it asks them to: `fem`
+/// with its outputs so far ([`Outcome::Interrupted`]), the others with the error
+/// [`critvel_core::progress::Stopped`] and nothing written.
+pub fn run(
+    command: Subcommand,
+    case_path: &Path,
+    options: &Options,
+    watch: &dyn Watch,
+) -> anyhow::Result<Outcome> {
     let Options {
         out,
         json,
@@ -91,10 +113,10 @@ pub fn run(command: Subcommand, case_path: &Path, options: &Options) -> anyhow::
                 commands::speed::Outcome::NoCrossing => Outcome::NoCrossing,
             })
         }
-        Subcommand::Screen => commands::screen::run(case_path, &case, out, json)?,
-        Subcommand::Study => commands::study::run(case_path, &case, out, json)?,
-        Subcommand::Daf => commands::daf::run(case_path, &case, out, json)?,
-        Subcommand::Fem => return commands::fem::run(case_path, &case, out, json, resume),
+        Subcommand::Screen => commands::screen::run(case_path, &case, out, json, watch)?,
+        Subcommand::Study => commands::study::run(case_path, &case, out, json, watch)?,
+        Subcommand::Daf => commands::daf::run(case_path, &case, out, json, watch)?,
+        Subcommand::Fem => return commands::fem::run(case_path, &case, out, json, resume, watch),
     }
     Ok(Outcome::Done)
 }

@@ -3,8 +3,9 @@
 //! Exit codes: 0 success (also when the reader of stdout goes away early, a broken pipe: the
 //! outputs are written by then); 1 invalid input or I/O error (a full disk, stdout included);
 //! 2 usage error (from clap); 3 the computation ran but found no critical speed (outputs are
-//! still written); 4 numerical failure: a result that is not finite (NaN, infinity) reached an
-//! output, and no output folder is written; 130 `fem` stopped by Ctrl-C or SIGTERM (128 + SIGINT,
+//! still written); 4 numerical failure on valid input (a result that is not finite reached an
+//! output, a 3D run became unstable, a mode search or a static solution did not converge:
+//! `critvel_core::failure`), and no output folder is written; 130 `fem` stopped by Ctrl-C or SIGTERM (128 + SIGINT,
 //! what a shell reports for a process that SIGINT ends): the outputs so far are written into
 //! `--out`, marked `"complete": false`, with `checkpoint.bin` for `--resume`. `screen` exits with 0 once every site is computed,
 //! whether or not sites fail: failures are results.
@@ -22,9 +23,9 @@ use std::process::ExitCode;
 use anyhow::anyhow;
 use clap::{Args, Parser, Subcommand};
 use critvel_cli::interrupt;
-use critvel_cli::output::finite::NumericalFailure;
 use critvel_cli::output::{eprint_line, StdoutClosed};
 use critvel_cli::Outcome;
+use critvel_core::failure::Failure;
 
 /// Critical velocity of high-speed railway lines: how fast a train may run over a given track and
 /// ground before the ground "breaks the sound barrier".
@@ -35,7 +36,8 @@ use critvel_cli::Outcome;
 /// (CSV, JSON, PNG/SVG) into --out, which it replaces as a whole once every file is written (a
 /// failed run leaves it as it was). Exit codes: 0 success, 1 invalid input or I/O
 /// error, 2 bad command line, 3 no critical speed found (speed; outputs written), 4 numerical
-/// failure (a result that is not finite; nothing written), 130 fem interrupted by Ctrl-C or
+/// failure (a result that is not finite, an unstable 3D run, a search that did not converge;
+/// nothing written), 130 fem interrupted by Ctrl-C or
 /// SIGTERM (the outputs so far written, marked partial; resume with --resume). compare reads
 /// the output folders of earlier fem or daf runs instead and writes their overlay and table.
 #[derive(Parser)]
@@ -216,7 +218,7 @@ struct CommonArgs {
 }
 
 fn run(cli: Cli) -> anyhow::Result<ExitCode> {
-    let (command, args, resume) = match cli.command {
+    let (command, args, resume, stop) = match cli.command {
         Command::Compare(args) => {
             critvel_cli::commands::compare::run(&critvel_cli::commands::compare::Compare {
                 folders: args.folders,
@@ -226,14 +228,14 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
             })?;
             return Ok(ExitCode::SUCCESS);
         }
-        Command::Speed(args) => (critvel_cli::Subcommand::Speed, args, None),
-        Command::Screen(args) => (critvel_cli::Subcommand::Screen, args, None),
-        Command::Study(args) => (critvel_cli::Subcommand::Study, args, None),
-        Command::Daf(args) => (critvel_cli::Subcommand::Daf, args, None),
+        Command::Speed(args) => (critvel_cli::Subcommand::Speed, args, None, None),
+        Command::Screen(args) => (critvel_cli::Subcommand::Screen, args, None, None),
+        Command::Study(args) => (critvel_cli::Subcommand::Study, args, None, None),
+        Command::Daf(args) => (critvel_cli::Subcommand::Daf, args, None, None),
         Command::Fem(FemArgs { common, resume }) => {
             // Only the 3D run has step boundaries to stop at; the others end at once.
-            interrupt::install().map_err(|e| anyhow!("cannot handle Ctrl-C: {e}"))?;
-            (critvel_cli::Subcommand::Fem, common, resume)
+            let stop = interrupt::install().map_err(|e| anyhow!("cannot handle Ctrl-C: {e}"))?;
+            (critvel_cli::Subcommand::Fem, common, resume, Some(stop))
         }
     };
     if args.max_minutes.is_nan() || args.max_minutes <= 0.0 {
@@ -251,7 +253,8 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
             force: args.force,
         },
     };
-    let outcome = critvel_cli::run(command, &args.case, &options)?;
+    let watch = critvel_cli::progress::Terminal::new(stop);
+    let outcome = critvel_cli::run(command, &args.case, &options, &watch)?;
     Ok(match outcome {
         Outcome::Done => ExitCode::SUCCESS,
         Outcome::NoCrossing => {
@@ -275,10 +278,10 @@ fn main() -> ExitCode {
         Err(e) if e.chain().any(|c| c.is::<StdoutClosed>()) => ExitCode::SUCCESS,
         Err(e) => {
             eprint_line(&format!("error: {e:#}"));
-            if e.chain().any(|c| c.is::<NumericalFailure>()) {
-                ExitCode::from(4)
-            } else {
-                ExitCode::from(1)
+            match critvel_cli::failure(&e) {
+                Failure::Numerical => ExitCode::from(4),
+                Failure::Stopped => ExitCode::from(interrupt::EXIT_CODE),
+                Failure::Input => ExitCode::from(1),
             }
         }
     }

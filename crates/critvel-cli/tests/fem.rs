@@ -501,6 +501,34 @@ fn time_step_above_the_stable_step() {
     );
 }
 
+/// The small case with both clays at 100 kPa (resolved at `max_frequency` = 0.5 Hz) under two
+/// 10 MN axles, the largest loads the input ranges take, for 0.4 s: a valid case whose rail
+/// runs past the 1 m divergence bound of the time loop (at about 0.23 s).
+fn overloaded_on_mud() -> String {
+    let case = edit(
+        SMALL,
+        "load = 180e3 }, { position = 2.7, load = 180e3",
+        "load = 1e7 }, { position = 2.7, load = 1e7",
+    );
+    let case = edit(&case, "youngs_modulus = 20e6", "youngs_modulus = 1e5");
+    let case = edit(&case, "youngs_modulus = 80e6", "youngs_modulus = 1e5");
+    let case = edit(&case, "duration = 0.15", "duration = 0.4");
+    edit(&case, "speed = 40.0\n", "speed = 40.0\nmax_frequency = 0.5\n")
+}
+
+/// A run that diverges in the time loop is a numerical failure: exit code 4 (not 1, bad
+/// input), the message of the divergence, no panic and no outputs.
+#[test]
+fn a_diverged_run_is_a_numerical_failure_with_exit_code_4() {
+    let dir = scratch("fem-diverged");
+    let (out, o) = fem_run(&dir, &overloaded_on_mud(), false);
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(4), "{err}");
+    assert!(err.contains("became unstable") && err.contains("the rail deflection reached"), "{err}");
+    assert!(!err.contains("panicked"), "{err}");
+    assert!(!out.exists(), "a failed run writes no output folder");
+}
+
 #[test]
 fn receiver_outside_the_mesh() {
     expect_error(

@@ -14,6 +14,7 @@ use std::hint::black_box;
 
 use common::{ledsgard_profile, ledsgard_soil_foundation, ledsgard_track};
 use criterion::{criterion_group, criterion_main, Criterion};
+use critvel_core::progress::Unwatched;
 use critvel_core::methods::equivalent_linear::{EquivalentLinearSettings, IterationStart};
 use critvel_core::methods::semi_analytical::equivalent_linear::{
     equivalent_linear_curve, strain_points, DafEquivalentLinear,
@@ -60,7 +61,7 @@ fn benches(c: &mut Criterion) {
         b.iter(|| black_box(respond(&track, &train, &ground, 56.0, grid)))
     });
     group.bench_function("x2000_ledsgard_daf_30_speeds", |b| {
-        b.iter(|| black_box(daf_curve(&track, &train, &ground, &cases, grid, &|| {}).unwrap()))
+        b.iter(|| black_box(daf_curve(&track, &train, &ground, &cases, grid, &Unwatched).unwrap()))
     });
     // The ground: the linear run of the equivalent-linear iteration at 56 m/s (the rail and
     // the strains at the 32 sample points of the Ledsgård layers), and two displacement
@@ -150,7 +151,7 @@ fn benches(c: &mut Criterion) {
                         &options,
                         &chain,
                         grid,
-                        &|| {},
+                        &Unwatched,
                     )
                     .unwrap(),
                 )

@@ -22,6 +22,8 @@
 //!     a run described by [`methods::fem::spec::FemSpec`];
 //! - [`numerics`]: small numerical building blocks (bracketed root finding, the eigenvalues
 //!   of small symmetric matrices for the stable time steps);
+//! - [`progress`]: the [`progress::Watch`] through which the long methods report progress and
+//!   are asked to stop;
 //! - [`analytical`]: closed-form references (half-space Green's function, Boussinesq,
 //!   Winkler beam) for the tests and the validation record.
 //!
@@ -31,12 +33,16 @@
 //! Errors are typed: [`ParameterError`] (a key, its value and the rule it breaks) for inputs,
 //! and per method a `#[non_exhaustive]` enum that adds its numerical failures
 //! ([`methods::dispersion::DispersionError`], [`methods::study::StudyError`],
-//! [`methods::semi_analytical::SemiAnalyticalError`], [`methods::fem::FemError`]).
+//! [`methods::semi_analytical::SemiAnalyticalError`], [`methods::fem::FemError`]);
+//! [`failure::classify`] tells bad input from a numerical failure and from a stop the caller
+//! asked for, the same for every front end.
 
 pub mod analytical;
 pub mod error;
+pub mod failure;
 pub mod methods;
 pub mod numerics;
 pub mod physics;
+pub mod progress;
 
 pub use error::ParameterError;

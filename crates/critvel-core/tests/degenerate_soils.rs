@@ -19,6 +19,7 @@ mod common;
 
 use std::time::{Duration, Instant};
 
+use critvel_core::progress::Unwatched;
 use critvel_core::methods::equivalent_linear::{EquivalentLinearSettings, IterationStart};
 use critvel_core::methods::semi_analytical::equivalent_linear::DafEquivalentLinear;
 use critvel_core::methods::semi_analytical::field::{FieldPlane, Plane};
@@ -105,7 +106,7 @@ fn spec(profile: Profile, speeds: Vec<f64>, points: Vec<FieldPoint>) -> DafSpec 
 }
 
 fn run(spec: &DafSpec) -> DafCurve {
-    spec.validate().unwrap().run(&|| {}).unwrap()
+    spec.validate().unwrap().run(&Unwatched).unwrap()
 }
 
 fn peak(v: &[f64]) -> f64 {

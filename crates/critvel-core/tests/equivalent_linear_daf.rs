@@ -9,6 +9,7 @@
 //! - started from the speed below it, a speed whose fixed point is its neighbour's converges in
 //!   one run to the same tolerance, where the small-strain start takes several.
 
+use critvel_core::progress::Unwatched;
 use critvel_core::methods::equivalent_linear::{EquivalentLinearSettings, IterationStart};
 use critvel_core::methods::semi_analytical::equivalent_linear::{
     DafEquivalentLinear, SpeedEquivalentLinear,
@@ -62,12 +63,12 @@ fn curves_at_one_give_the_linear_curve_exactly() {
     let linear = spec(profile.clone(), speeds.clone(), None)
         .validate()
         .unwrap()
-        .run(&|| {})
+        .run(&Unwatched)
         .unwrap();
     let iterated = spec(profile, speeds, Some(eql))
         .validate()
         .unwrap()
-        .run(&|| {})
+        .run(&Unwatched)
         .unwrap();
     assert_eq!(iterated.reference, linear.reference);
     for (e, (a, b)) in iterated
@@ -101,7 +102,7 @@ fn homogeneous_half_space_reaches_the_closed_form_fixed_point() {
         let r = spec(profile.clone(), vec![0.01], Some(eql))
             .validate()
             .unwrap()
-            .run(&|| {})
+            .run(&Unwatched)
             .unwrap();
         r.equivalent_linear[0].result.clone()
     };
@@ -151,7 +152,7 @@ fn a_speed_started_from_its_neighbour_needs_one_run_to_the_same_fixed_point() {
         spec(profile.clone(), vec![0.02, 0.01], Some(eql))
             .validate()
             .unwrap()
-            .run(&|| {})
+            .run(&Unwatched)
             .unwrap()
             .equivalent_linear
     };
@@ -224,7 +225,7 @@ fn a_damping_that_the_curve_replaces_changes_nothing() {
         spec(profile, vec![40.0], Some(eql))
             .validate()
             .unwrap()
-            .run(&|| {})
+            .run(&Unwatched)
             .unwrap()
     };
     let a = run(0.03, 0.03);

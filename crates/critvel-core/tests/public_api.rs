@@ -6,6 +6,7 @@
 
 mod common;
 
+use critvel_core::progress::Unwatched;
 use critvel_core::analytical::{winkler_critical_speed, winkler_undamped_daf};
 use critvel_core::methods::dispersion::{critical_speed, linear_grid, DispersionOptions};
 use critvel_core::methods::fem::receivers::Receiver;
@@ -63,7 +64,7 @@ fn daf_curve_of_a_winkler_beam() {
             foundation: bed.clone(),
         })
         .collect();
-    let curve = daf_curve(&track, &train, &bed, &cases, grid, &|| {}).unwrap();
+    let curve = daf_curve(&track, &train, &bed, &cases, grid, &Unwatched).unwrap();
     for (daf, a) in curve.daf().iter().zip([0.3, 0.7]) {
         // 1 %: the window and wavenumber grid's truncation (tests/semi_analytical.rs).
         let exact = winkler_undamped_daf(a);

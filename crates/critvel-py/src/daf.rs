@@ -1,6 +1,5 @@
 //! `daf`: the DAF curve of a moving train by the semi-analytical method (thesis ch. 5).
 
-use critvel_cli::progress::Progress;
 use critvel_core::methods::semi_analytical::spec::{DafSpec, Ground};
 use critvel_core::methods::semi_analytical::DafCurve;
 use critvel_core::physics::train::Train as CoreTrain;
@@ -144,10 +143,7 @@ pub fn daf(
         field: None,
     };
     let run = spec.validate().map_err(|e| errors::semi_analytical(&e))?;
-    let curve = watched(py, progress, move |_| {
-        let p = Progress::new(run.cases.len() as u64, "daf");
-        run.run(&|| p.inc(1))
-    })?
+    let curve = watched(py, progress, move |w| run.run(w))?
     .map_err(|e| errors::semi_analytical(&e))?;
     Ok(DafResult { curve })
 }

@@ -3,7 +3,6 @@
 use std::path::PathBuf;
 
 use critvel_case::Case;
-use critvel_cli::commands::speed::summary::{no_crossing_message, warnings};
 use critvel_core::methods::dispersion::{
     critical_speed as core_critical_speed, DispersionOptions, DispersionResult as CoreResult,
     PERMISSIBLE_FRACTION,
@@ -139,16 +138,13 @@ impl DispersionResult {
     /// trapped, crossings bracketed but not located), as `critvel speed` reports them.
     #[getter]
     fn warnings(&self) -> Vec<String> {
-        warnings(&self.result)
+        self.result.warnings().iter().map(ToString::to_string).collect()
     }
 
     /// Why there is no critical speed (None when there is one).
     #[getter]
     fn message(&self) -> Option<String> {
-        match self.result.critical() {
-            Some(_) => None,
-            None => Some(no_crossing_message(&self.result)),
-        }
+        self.result.no_crossing().map(|n| n.to_string())
     }
 
     fn __repr__(&self) -> String {

@@ -4,13 +4,15 @@
 //! [`NumericalError`] for a method that failed numerically on valid input.
 
 use critvel_cli::output::finite::NumericalFailure;
+use critvel_core::failure::Failure;
 use critvel_core::methods::dispersion::DispersionError;
-use critvel_core::methods::fem::passage::Diverged;
-use critvel_core::methods::fem::FemError;
 use critvel_core::methods::semi_analytical::SemiAnalyticalError;
 use critvel_core::methods::study::StudyError;
+use critvel_core::progress::Stopped;
 use critvel_core::ParameterError;
-use pyo3::exceptions::{PyFileNotFoundError, PyOSError, PyRuntimeError, PyValueError};
+use pyo3::exceptions::{
+    PyFileNotFoundError, PyKeyboardInterrupt, PyOSError, PyRuntimeError, PyValueError,
+};
 use pyo3::prelude::*;
 
 pyo3::create_exception!(
@@ -67,6 +69,11 @@ pub fn semi_analytical(e: &SemiAnalyticalError) -> PyErr {
     }
 }
 
+/// A method stopped on request (Ctrl-C): `KeyboardInterrupt`.
+pub fn stopped(e: &Stopped) -> PyErr {
+    PyKeyboardInterrupt::new_err(e.to_string())
+}
+
 /// An error of a study that stops it (drawing the profiles).
 pub fn study(e: &StudyError) -> PyErr {
     match e {
@@ -108,19 +115,7 @@ pub fn command(e: &anyhow::Error) -> PyErr {
             };
         }
         let numerical = cause.is::<NumericalFailure>()
-            || matches!(
-                cause.downcast_ref::<DispersionError>(),
-                Some(DispersionError::Mode(_))
-            )
-            || matches!(
-                cause.downcast_ref::<SemiAnalyticalError>(),
-                Some(SemiAnalyticalError::NotFinite { .. })
-            )
-            || cause.is::<Diverged>()
-            || matches!(
-                cause.downcast_ref::<FemError>(),
-                Some(FemError::Diverged(_) | FemError::NotConverged { .. })
-            );
+            || critvel_core::failure::classify(cause) == Some(Failure::Numerical);
         if numerical {
             return NumericalError::new_err(message);
         }

@@ -44,7 +44,7 @@ pub fn run<'py>(
             loaded.subcommand().map_err(|e| errors::command(&e))?
         }
     };
-    let (outcome, printed) = watched(py, progress, move |_| {
+    let (outcome, printed) = watched(py, progress, move |w| {
         captured(|| {
             let options = critvel_cli::Options {
                 out,
@@ -52,7 +52,7 @@ pub fn run<'py>(
                 resume: None,
                 budget: critvel_cli::cost::Budget { max_minutes, force },
             };
-            critvel_cli::run(command, &case, &options)
+            critvel_cli::run(command, &case, &options, w)
         })
     })?;
     let warn = py.import("warnings")?.getattr("warn")?;

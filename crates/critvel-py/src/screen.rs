@@ -1,12 +1,12 @@
 //! `screen`: the dispersion method for many sites under one or more tracks against a line
-//! speed (thesis §4.5), the computation of `critvel screen` (`commands::screen::compute`).
+//! speed (thesis §4.5), the computation of `critvel screen` (`critvel_core::methods::screening`).
 
 use std::path::PathBuf;
 
 use critvel_case::sites::{self, Site, SiteColumns, Stiffness};
-use critvel_case::NamedTrack;
-use critvel_cli::commands::screen::compute::{screen as compute, Status};
+use critvel_core::methods::screening::{screen, Row, Status};
 use critvel_core::error::positive;
+use critvel_core::physics::track::Track;
 use numpy::PyArray1;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -98,18 +98,15 @@ pub fn screen_sites<'py>(
     if tracks.is_empty() {
         return Err(errors::input("give at least one track"));
     }
-    let mut named: Vec<NamedTrack> = Vec::with_capacity(tracks.len());
+    let mut named: Vec<(String, Track)> = Vec::with_capacity(tracks.len());
     for (i, (name, t)) in tracks.iter().enumerate() {
-        if named.iter().any(|n| &n.name == name) {
+        if named.iter().any(|(n, _)| n == name) {
             return Err(errors::input(format!(
                 "tracks[{}]: the track name \"{name}\" is used twice: give each track its own name",
                 i + 1
             )));
         }
-        named.push(NamedTrack {
-            name: name.clone(),
-            track: track::extract(t)?.1,
-        });
+        named.push((name.clone(), track::extract(t)?.1));
     }
     let formulation = inputs::formulation(formulation)?;
     let frequencies = inputs::frequencies(frequencies.as_ref())?;
@@ -121,12 +118,15 @@ pub fn screen_sites<'py>(
         }
         SitesArg::Columns(table) => sites_of_columns(&table)?,
     };
-    let (sites, rows) = watched(py, progress, move |_| {
-        let rows = compute(&sites, &named, &frequencies, formulation, line_speed);
+    let (sites, rows) = watched(py, progress, move |w| {
+        let soils: Vec<_> = sites.iter().map(Site::soil).collect();
+        let tracks: Vec<&Track> = named.iter().map(|(_, t)| t).collect();
+        let rows = screen(&soils, &tracks, &frequencies, formulation, line_speed, w);
         (sites, rows)
     })?;
+    let rows = rows.map_err(|e| errors::stopped(&e))?;
     let table = PyDict::new(py);
-    let floats = |f: &dyn Fn(&critvel_cli::commands::screen::compute::Row) -> Option<f64>| {
+    let floats = |f: &dyn Fn(&Row) -> Option<f64>| {
         PyArray1::from_vec(py, rows.iter().map(|r| f(r).unwrap_or(f64::NAN)).collect())
     };
     let ids: Vec<&str> = rows.iter().map(|r| sites[r.site].id.as_str()).collect();
@@ -137,13 +137,16 @@ pub fn screen_sites<'py>(
         floats(&|r| r.critical.map(|c| c.frequency)),
     )?;
     table.set_item("permissible_speed", floats(&|r| r.permissible_speed))?;
-    let passed: Vec<bool> = rows.iter().map(|r| r.status == Status::Passed).collect();
+    let passed: Vec<bool> = rows.iter().map(|r| r.status() == Status::Passed).collect();
     table.set_item("pass", PyArray1::from_vec(py, passed))?;
     let names: Vec<&str> = rows.iter().map(|r| tracks[r.track].0.as_str()).collect();
     table.set_item("track", names)?;
     table.set_item("chainage_m", floats(&|r| sites[r.site].chainage))?;
     table.set_item("margin_m_s", floats(&|r| r.margin))?;
-    let reasons: Vec<Option<&str>> = rows.iter().map(|r| r.reason.as_deref()).collect();
+    let reasons: Vec<Option<String>> = rows
+        .iter()
+        .map(|r| r.failure.as_ref().map(ToString::to_string))
+        .collect();
     table.set_item("reason", reasons)?;
     Ok(table)
 }

@@ -4,7 +4,7 @@
 //! serial run bit for bit.
 
 use critvel_case::study::SiteSection;
-use critvel_cli::progress::Progress;
+use critvel_core::progress::Watch as _;
 use critvel_core::methods::dispersion::DispersionOptions;
 use critvel_core::methods::study::random_profiles::{ProfileDistribution, Sample};
 use critvel_core::methods::study::stochastic_site::StochasticSite;
@@ -101,10 +101,13 @@ pub fn study_profiles<'py>(
         formulation: inputs::formulation(formulation)?,
     };
     let frequencies = inputs::frequencies(frequencies.as_ref())?;
-    let computed = watched(py, progress, |_| {
-        let p = Progress::new(indices.len() as u64, "study");
+    let computed = watched(py, progress, |w| {
+        w.start("study", indices.len() as u64);
         let mut rows = Vec::with_capacity(indices.len());
         for chunk in indices.chunks(CHUNK) {
+            if w.stop_requested() {
+                break;
+            }
             let drawn: Vec<Sample> = chunk
                 .par_iter()
                 .map(|&i| source.sample(seed, i))
@@ -118,7 +121,7 @@ pub fn study_profiles<'py>(
                     by_track.iter().map(|t| t[k].clone()).collect::<Vec<_>>(),
                 ));
             }
-            p.inc(chunk.len() as u64);
+            w.advance(chunk.len() as u64);
         }
         Ok::<_, StudyError>(rows)
     })?

@@ -1,25 +1,23 @@
 //! Long computations off the interpreter's thread: the work runs on its own thread without the
 //! GIL while the calling thread checks for Ctrl-C (`PyErr::check_signals`) and shows the
-//! progress every 100 ms. Ctrl-C sets a flag that the work sees at its next progress point
-//! (each site, profile, speed or 16 time steps): it unwinds from there, its output folder is
-//! removed as a failed run's is, and the call raises `KeyboardInterrupt`.
+//! progress every 100 ms. The work reports to a [`Watch`], the core's
+//! [`critvel_core::progress::Watch`]; Ctrl-C asks it to stop, which the work sees at its next
+//! unit (each site, profile, speed or 16 time steps) and ends there as the command line's
+//! Ctrl-C would (no outputs, or a 3D run's outputs so far marked partial), and the call raises
+//! `KeyboardInterrupt`.
 
 use std::io::Write as _;
-use std::panic::{catch_unwind, resume_unwind, AssertUnwindSafe};
+use std::panic::resume_unwind;
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::sync::{Arc, Condvar, Mutex};
 use std::time::{Duration, Instant};
 
-use critvel_cli::progress::{observed, Observer};
 use pyo3::prelude::*;
 
 /// How often the calling thread looks for Ctrl-C and redraws the progress.
 const TICK: Duration = Duration::from_millis(100);
 /// Runs shorter than this show no progress (as the command line's bars).
 const QUIET: Duration = Duration::from_secs(1);
-
-/// The unwinding payload of a cancelled run.
-struct Cancelled;
 
 /// The state of a run, shared by the work and the calling thread.
 #[derive(Default)]
@@ -34,13 +32,6 @@ pub struct Watch {
 }
 
 impl Watch {
-    /// Unwinds out of the work if the run was cancelled (a progress point).
-    pub fn check(&self) {
-        if self.cancelled.load(Ordering::Relaxed) {
-            resume_unwind(Box::new(Cancelled));
-        }
-    }
-
     /// Marks the work finished and wakes the calling thread.
     fn set_finished(&self) {
         if let Ok(mut f) = self.finished.lock() {
@@ -70,19 +61,21 @@ impl Watch {
     }
 }
 
-impl Observer for Watch {
+impl critvel_core::progress::Watch for Watch {
     fn start(&self, label: &str, total: u64) {
         if let Ok(mut l) = self.label.lock() {
             *l = label.to_string();
         }
         self.total.store(total, Ordering::Relaxed);
         self.done.store(0, Ordering::Relaxed);
-        self.check();
     }
 
-    fn advance(&self, steps: u64) {
-        self.done.fetch_add(steps, Ordering::Relaxed);
-        self.check();
+    fn advance(&self, units: u64) {
+        self.done.fetch_add(units, Ordering::Relaxed);
+    }
+
+    fn stop_requested(&self) -> bool {
+        self.cancelled.load(Ordering::Relaxed)
     }
 }
 
@@ -174,10 +167,10 @@ fn write_stderr(py: Python<'_>, text: &str) -> PyResult<()> {
     Ok(())
 }
 
-/// Runs `work` on its own thread without the GIL, with every progress of the command line's
-/// layer (and the work's own [`Watch::check`] points) reported to the calling thread, which
-/// shows it as `progress` says and stops the work on Ctrl-C or when the progress callback
-/// raises (that exception is raised then).
+/// Runs `work` on its own thread without the GIL, with its [`Watch`] read by the calling
+/// thread, which shows the progress as `progress` says and asks the work to stop on Ctrl-C or
+/// when the progress callback raises (that exception is raised then, whatever the work
+/// returned).
 pub fn watched<R: Send>(
     py: Python<'_>,
     progress: ProgressArg,
@@ -189,10 +182,15 @@ pub fn watched<R: Send>(
     std::thread::scope(|s| {
         let w = watch.clone();
         let handle = s.spawn(move || {
-            let observer: Arc<dyn Observer> = w.clone();
-            let r = catch_unwind(AssertUnwindSafe(|| observed(observer, || work(&w))));
-            w.set_finished();
-            r
+            // Wakes the calling thread also when the work panics.
+            struct Finished<'a>(&'a Watch);
+            impl Drop for Finished<'_> {
+                fn drop(&mut self) {
+                    self.0.set_finished();
+                }
+            }
+            let _finished = Finished(&w);
+            work(&w)
         });
         let mut raised: Option<PyErr> = None;
         loop {
@@ -214,10 +212,9 @@ pub fn watched<R: Send>(
             .join()
             .unwrap_or_else(|payload| resume_unwind(payload));
         show.clear(py)?;
-        match (outcome, raised) {
-            (_, Some(e)) => Err(e),
-            (Ok(r), None) => Ok(r),
-            (Err(payload), None) => resume_unwind(payload),
+        match raised {
+            Some(e) => Err(e),
+            None => Ok(outcome),
         }
     })
 }

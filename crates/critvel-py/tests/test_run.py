@@ -1,6 +1,6 @@
 """Case files through their subcommands (``critvel.run``): the summary as a dict, the outputs
-written as by the command line, the progress reported, and Ctrl-C stopping a 3D run cleanly
-with the output folder left as it was."""
+written as by the command line, the progress reported, Ctrl-C stopping a 3D run as the
+command line's does, and a diverged 3D run raising NumericalError."""
 
 import json
 import os
@@ -9,6 +9,7 @@ import subprocess
 import sys
 import textwrap
 import time
+from pathlib import Path
 
 import pytest
 
@@ -78,7 +79,7 @@ CHILD = textwrap.dedent(
     try:
         critvel.run(case, out=out, progress=progress)
     except KeyboardInterrupt:
-        left = [n for n in os.listdir(os.path.dirname(out)) if n.startswith(os.path.basename(out))]
+        left = sorted(n for n in os.listdir(os.path.dirname(out)) if n.startswith(os.path.basename(out)))
         print("interrupted", left, flush=True)
         sys.exit(0)
     print("finished", flush=True)
@@ -87,7 +88,7 @@ CHILD = textwrap.dedent(
 )
 
 
-def test_ctrl_c_stops_a_fem_run_and_leaves_no_output(examples, tmp_path):
+def test_ctrl_c_stops_a_fem_run_with_its_outputs_so_far(examples, tmp_path):
     case = short_fem(examples, tmp_path, 5.0)  # minutes of stepping if not stopped
     out = tmp_path / "out"
     child = subprocess.Popen([sys.executable, "-c", CHILD, str(case), str(out)],
@@ -103,7 +104,31 @@ def test_ctrl_c_stops_a_fem_run_and_leaves_no_output(examples, tmp_path):
         stopped_after = time.monotonic() - sent
     finally:
         child.kill()
-    assert last == "interrupted []", last
+    # As the command line's Ctrl-C: the outputs so far, marked partial, with the checkpoint.
+    assert last == "interrupted ['out']", last
     assert child.returncode == 0
     assert stopped_after < 10, stopped_after
-    assert not out.exists()
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["complete"] is False and "interrupted" in summary["partial"]
+    assert (out / "checkpoint.bin").is_file()
+
+
+def test_a_diverged_fem_run_raises_numerical_error(tmp_path):
+    # tests/common/fem_small.toml with both clays at 100 kPa under two 10 MN axles for 0.4 s
+    # (as crates/critvel-cli/tests/fem.rs): the rail passes the 1 m divergence bound.
+    small = Path(__file__).resolve().parents[2] / "critvel-cli/tests/common/fem_small.toml"
+    text = small.read_text()
+    for old, new in [
+        ("load = 180e3 }, { position = 2.7, load = 180e3", "load = 1e7 }, { position = 2.7, load = 1e7"),
+        ("youngs_modulus = 20e6", "youngs_modulus = 1e5"),
+        ("youngs_modulus = 80e6", "youngs_modulus = 1e5"),
+        ("duration = 0.15", "duration = 0.4"),
+        ("speed = 40.0\n", "speed = 40.0\nmax_frequency = 0.5\n"),
+    ]:
+        assert old in text, old
+        text = text.replace(old, new, 1)
+    case = tmp_path / "mud.toml"
+    case.write_text(text)
+    with pytest.raises(critvel.NumericalError, match="became unstable"):
+        critvel.run(case, out=tmp_path / "out", progress=False)
+    assert not (tmp_path / "out").exists()

@@ -17,4 +17,5 @@ pub mod fem;
 pub mod indicators;
 pub mod moving_load;
 pub mod semi_analytical;
+pub mod screening;
 pub mod study;

@@ -11,7 +11,7 @@ mod summary;
 use std::path::Path;
 use std::time::Instant;
 
-use anyhow::Result;
+use anyhow::{Context, Result};
 use critvel_core::analytical::winkler_critical_speed;
 use critvel_core::methods::dispersion::{critical_speed, DispersionOptions};
 use critvel_core::methods::semi_analytical::{DafCurve, LEAD};
@@ -22,7 +22,7 @@ use critvel_core::physics::track::Track;
 use crate::output::csv_file::CsvFile;
 use crate::output::out_dir::OutDir;
 use crate::output::{emit_summary, eprint_line};
-use crate::progress::Progress;
+use critvel_core::progress::Watch;
 use critvel_case::daf::{daf_case, DafCase};
 use critvel_case::Case;
 
@@ -36,18 +36,20 @@ pub(crate) type MethodOne = Result<Option<(f64, f64)>, String>;
 
 /// Runs the semi-analytical method on `case`, writes the outputs into `out`, prints the report
 /// (or the JSON summary when `json` is set).
-pub fn run(case_path: &Path, case: &Case, mut out: OutDir, json: bool) -> Result<()> {
+pub fn run(
+    case_path: &Path,
+    case: &Case,
+    mut out: OutDir,
+    json: bool,
+    watch: &dyn Watch,
+) -> Result<()> {
     let start = Instant::now();
     let daf = daf_case(case)?;
     for w in &daf.warnings {
         eprint_line(&format!("warning: {w}"));
     }
-    let progress = Progress::new(daf.run.cases.len() as u64, "daf");
-    let curve = daf
-        .run
-        .run(&|| progress.inc(1))
-        .map_err(|e| anyhow::anyhow!("daf: {e}"))?;
-    progress.finish();
+    // Typed in the chain: a front end tells a numerical failure or a stop from bad input.
+    let curve = daf.run.run(watch).context("daf")?;
     let method_one = method_one(case, &daf);
     let wall = start.elapsed().as_secs_f64();
 

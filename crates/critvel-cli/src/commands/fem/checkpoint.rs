@@ -27,7 +27,7 @@ use critvel_core::methods::fem::state::{StateReader, StateWriter};
 use critvel_core::methods::fem::track_model::TrackModel;
 
 use super::snapshots::Snapshots;
-use crate::interrupt;
+use critvel_core::progress::Watch;
 use critvel_case::fem::FemCase;
 
 /// The checkpoint's file name in a run's folder.
@@ -214,8 +214,8 @@ impl Control {
 
     /// Why the run stops after soil step `step`, if it does: Ctrl-C or SIGTERM, or the
     /// testing aid.
-    pub(super) fn stop(&self, step: u64) -> Option<&'static str> {
-        if interrupt::requested() {
+    pub(super) fn stop(&self, step: u64, watch: &dyn Watch) -> Option<&'static str> {
+        if watch.stop_requested() {
             Some("interrupted by Ctrl-C or SIGTERM")
         } else if self.stop_after == Some(step) {
             Some("stopped by CRITVEL_STOP_AFTER_STEP")

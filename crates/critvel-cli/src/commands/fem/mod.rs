@@ -17,7 +17,7 @@ mod summary;
 use std::path::Path;
 use std::time::Instant;
 
-use anyhow::{anyhow, bail, Result};
+use anyhow::{bail, Context, Result};
 use critvel_core::methods::fem::equivalent_linear::FemEquivalentLinearResult;
 use critvel_core::methods::fem::passage::PassageResult;
 use critvel_core::methods::fem::soil_record::SoilRecord;
@@ -29,7 +29,7 @@ use crate::output::csv_file::CsvFile;
 use crate::output::emit_summary;
 use crate::output::finite::{first_non_finite, NumericalFailure};
 use crate::output::out_dir::OutDir;
-use crate::progress::Progress;
+use critvel_core::progress::Watch;
 use crate::Outcome;
 use checkpoint::{Control, Saved};
 use critvel_case::fem::{fem_cases, FemCase};
@@ -112,6 +112,7 @@ fn one_pass(
     dir: &Path,
     label: &str,
     checkpoints: Checkpoints,
+    watch: &dyn Watch,
 ) -> Result<(FemPass, Extras)> {
     let start = Instant::now();
     let (mut model, probes) = run.build()?;
@@ -119,7 +120,7 @@ fn one_pass(
     let gravity = if run.gravity {
         Some(
             statics::self_weight(&model, 1e-8)
-                .map_err(|e| anyhow!("the self-weight state: {e}"))?,
+                .context("the self-weight state")?,
         )
     } else {
         None
@@ -140,14 +141,14 @@ fn one_pass(
     };
     let setup = start.elapsed().as_secs_f64();
     let (first, total) = pass.steps();
-    let progress = Progress::new(total, label);
-    progress.inc(first);
+    watch.start(label, total);
+    watch.advance(first);
     let mut control = Control::new(fem, !matches!(checkpoints, Checkpoints::Off))?;
     let stepping = Instant::now();
     let mut partial = None;
     while !pass.is_done() {
         if let Err(e) = pass.step(&mut model) {
-            progress.finish();
+            watch.finish();
             // Typed (the message is its own): callers tell a numerical failure from bad input.
             return Err(anyhow::Error::new(e));
         }
@@ -155,9 +156,9 @@ fn one_pass(
         snaps.after_step(&model, step);
         recorder.after_step(model.track.soil(), step);
         if step.is_multiple_of(16) {
-            progress.inc(16);
+            watch.advance(16);
         }
-        if let Some(why) = control.stop(step) {
+        if let Some(why) = control.stop(step, watch) {
             if control.enabled() {
                 checkpoint::write(dir, fem, &model, &pass, &recorder, &mut snaps)?;
             }
@@ -172,7 +173,7 @@ fn one_pass(
             checkpoint::write(dir, fem, &model, &pass, &recorder, &mut snaps)?;
         }
     }
-    progress.finish();
+    watch.finish();
     let stepped = pass.steps().0 - first;
     // A complete run whose energy balance does not close is a numerical failure, not a result.
     let result = pass.finish_checked(&model).map_err(anyhow::Error::new)?;
@@ -204,6 +205,7 @@ pub fn run(
     mut out: OutDir,
     json: bool,
     resume: Option<&Path>,
+    watch: &dyn Watch,
 ) -> Result<Outcome> {
     let start = Instant::now();
     let several = case.raw.fem.as_ref().is_some_and(|f| f.speeds.is_some());
@@ -244,6 +246,7 @@ pub fn run(
             "fem",
             start,
             checkpoints,
+            watch,
         )?;
         let outcome = match one.partial {
             None => Outcome::Done,
@@ -252,7 +255,7 @@ pub fn run(
         emit_summary(out, &one.summary, json, || one.report)?;
         return Ok(outcome);
     }
-    speeds::run(case_path, case, &cases, out, &dir, &shown, json, start)
+    speeds::run(case_path, case, &cases, out, &dir, &shown, json, start, watch)
 }
 
 /// One speed's run: its summary (checked finite) and text report, and its peaks.
@@ -284,10 +287,11 @@ fn run_speed(
     label: &str,
     start: Instant,
     checkpoints: Checkpoints,
+    watch: &dyn Watch,
 ) -> Result<SpeedRun> {
     let (last, extras, eql) = match fem.run.equivalent_linear {
         None => {
-            let (pass, extras) = one_pass(fem, &fem.run, dir, label, checkpoints)?;
+            let (pass, extras) = one_pass(fem, &fem.run, dir, label, checkpoints, watch)?;
             (pass, extras, None)
         }
         Some(e) => {
@@ -303,7 +307,7 @@ fn run_speed(
                     // The earlier run's snapshot writer finishes before the next run starts.
                     drop(kept.take());
                     let label = format!("{label}, equivalent-linear run {n} (at most {most})");
-                    let (pass, mut extras) = one_pass(fem, run, dir, &label, Checkpoints::Off)?;
+                    let (pass, mut extras) = one_pass(fem, run, dir, &label, Checkpoints::Off, watch)?;
                     extras.partial = extras
                         .partial
                         .map(|why| format!("equivalent-linear run {n}: {why}"));

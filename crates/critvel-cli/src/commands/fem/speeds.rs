@@ -20,6 +20,7 @@ use anyhow::{anyhow, Context, Result};
 use critvel_core::methods::equivalent_linear::IterationStart;
 use critvel_core::methods::fem::equivalent_linear::FemEquivalentLinearResult;
 use critvel_core::methods::fem::statics;
+use critvel_core::progress::{Unwatched, Watch};
 use plotters::style::RGBColor;
 use serde::Serialize;
 
@@ -102,13 +103,14 @@ pub(super) fn run(
     shown: &Path,
     json: bool,
     start: Instant,
+    watch: &dyn Watch,
 ) -> Result<Outcome> {
     let first = &cases[0];
     let (model, _) = first.run.build()?;
     let rail = model.track.rail();
     let node = (rail.deflections().len() - 1) / 2;
     let line = statics::rail_influence(&model, node, 1e-8)
-        .map_err(|e| anyhow!("the quasi-static reference (the rail's static line): {e}"))?;
+        .context("the quasi-static reference (the rail's static line)")?;
     let reference = line.quasi_static_peak(rail.element_length(), &first.run.passage.wheels);
     drop(model);
     let mut speeds = Vec::new();
@@ -150,6 +152,7 @@ pub(super) fn run(
             &label,
             Instant::now(),
             Checkpoints::Off,
+            watch,
         )?;
         write_file(
             &sub.join("summary.json"),
@@ -222,7 +225,7 @@ fn semi_analytical(case: &Case) -> Option<Result<Vec<SemiAnalyticalJson>>> {
     }
     Some((|| {
         let daf = daf_case(case)?;
-        let curve = daf.run.run(&|| {}).map_err(|e| anyhow!("daf: {e}"))?;
+        let curve = daf.run.run(&Unwatched).map_err(|e| anyhow!("daf: {e}"))?;
         let mut rows: Vec<SemiAnalyticalJson> = curve
             .speeds
             .iter()

@@ -1,10 +1,10 @@
 //! `critvel screen`: the dispersion method (thesis ch. 4) for many sites along a line, each
 //! under every track of the case, against the line speed and the permissible 70 % (§4.5).
 //!
-//! [`sites`] reads the sites file, [`compute`] runs the sites in parallel; [`summary`] builds
+//! The case crate's `sites` reads the sites file, the core's
+//! [`critvel_core::methods::screening`] runs the sites in parallel; [`summary`] builds
 //! `summary.json`, [`report`] the text report and [`figure`] the plot along the line.
 
-pub mod compute;
 mod figure;
 mod report;
 mod summary;
@@ -17,7 +17,8 @@ use anyhow::Result;
 use crate::output::csv_file::{cell, CsvFile};
 use crate::output::emit_summary;
 use crate::output::out_dir::OutDir;
-use compute::{Row, Status};
+use critvel_core::methods::screening::{screen, Row, Status};
+use critvel_core::progress::Watch;
 use critvel_case::screen::Screen;
 use critvel_case::sites::{self, Site};
 use critvel_case::Case;
@@ -39,13 +40,13 @@ impl Screening<'_> {
     fn count(&self, status: Status, track: Option<usize>) -> usize {
         self.rows
             .iter()
-            .filter(|r| r.status == status && track.is_none_or(|t| r.track == t))
+            .filter(|r| r.status() == status && track.is_none_or(|t| r.track == t))
             .count()
     }
 
     /// Rows that do not pass, in file order.
     fn failing(&self) -> impl Iterator<Item = &Row> {
-        self.rows.iter().filter(|r| r.status != Status::Passed)
+        self.rows.iter().filter(|r| r.status() != Status::Passed)
     }
 
     /// Rows with a margin, smallest margin first (ties in file order).
@@ -58,17 +59,26 @@ impl Screening<'_> {
 
 /// Screens every site of the case's sites file, writes the outputs into `out` and prints the
 /// report (or the JSON summary when `json` is set) on stdout.
-pub fn run(case_path: &Path, case: &Case, mut out: OutDir, json: bool) -> Result<()> {
+pub fn run(
+    case_path: &Path,
+    case: &Case,
+    mut out: OutDir,
+    json: bool,
+    watch: &dyn Watch,
+) -> Result<()> {
     let start = Instant::now();
     let setup = Screen::from_case(case, case_path)?;
     let sites = sites::read(&setup.sites)?;
-    let rows = compute::screen(
-        &sites,
-        &case.tracks,
+    let soils: Vec<_> = sites.iter().map(Site::soil).collect();
+    let tracks: Vec<_> = case.tracks.iter().map(|t| &t.track).collect();
+    let rows = screen(
+        &soils,
+        &tracks,
         &case.frequencies,
         case.formulation,
         setup.line_speed,
-    );
+        watch,
+    )?;
     let screening = Screening {
         sites,
         case,
@@ -117,7 +127,7 @@ fn screening_csv(path: &Path, s: &Screening<'_>) -> Result<()> {
             &cell(r.critical.map(|c| c.speed)),
             &cell(r.critical.map(|c| c.frequency)),
             &cell(r.permissible_speed),
-            if r.status == Status::Passed {
+            if r.status() == Status::Passed {
                 "true"
             } else {
                 "false"
@@ -125,7 +135,7 @@ fn screening_csv(path: &Path, s: &Screening<'_>) -> Result<()> {
             &s.case.tracks[r.track].name,
             &cell(site.chainage),
             &cell(r.margin),
-            r.reason.as_deref().unwrap_or(""),
+            &r.failure.as_ref().map_or(String::new(), ToString::to_string),
         ])?;
     }
     csv.finish()

@@ -4,7 +4,7 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
-use super::compute::{Row, Status};
+use critvel_core::methods::screening::{Row, Status};
 use super::Screening;
 use crate::commands::speed::kmh;
 use critvel_case::screen::Screen;
@@ -113,7 +113,7 @@ pub(super) fn report(setup: &Screen, s: &Screening<'_>, out: &Path, wall: f64) -
                 o,
                 "{}  {}",
                 row_line(s, r),
-                r.reason.as_deref().unwrap_or("")
+                r.failure.as_ref().map_or(String::new(), ToString::to_string)
             );
         }
         if failing.len() > MAX_LISTED {

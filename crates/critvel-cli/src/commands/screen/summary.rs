@@ -7,7 +7,7 @@ use std::path::Path;
 use critvel_core::methods::dispersion::PERMISSIBLE_FRACTION;
 use serde::Serialize;
 
-use super::compute::{Row, Status};
+use critvel_core::methods::screening::{Row, Status};
 use super::Screening;
 use crate::commands::speed::kmh;
 use crate::commands::speed::summary::TrackJson;
@@ -91,7 +91,7 @@ pub(super) struct RowJson<'a> {
     /// "passed", "failed" or "error".
     pub status: &'static str,
     /// Why the row does not pass; null when it passes.
-    pub reason: Option<&'a str>,
+    pub reason: Option<String>,
 }
 
 /// A resolved track with its name.
@@ -137,8 +137,8 @@ fn row_json<'a>(s: &'a Screening<'_>, r: &'a Row) -> RowJson<'a> {
         critical_frequency: r.critical.map(|c| c.frequency),
         permissible_speed: r.permissible_speed,
         margin: r.margin,
-        status: status_label(r.status),
-        reason: r.reason.as_deref(),
+        status: status_label(r.status()),
+        reason: r.failure.as_ref().map(ToString::to_string),
     }
 }
 

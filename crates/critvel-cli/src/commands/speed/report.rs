@@ -5,7 +5,7 @@ use std::path::Path;
 use critvel_core::methods::dispersion::{DispersionResult, PERMISSIBLE_FRACTION};
 
 use super::kmh;
-use super::summary::{no_crossing_message, warnings, SpeedSummary};
+use super::summary::SpeedSummary;
 use critvel_case::Case;
 
 pub(super) fn report(
@@ -39,7 +39,9 @@ pub(super) fn report(
             );
         }
         None => {
-            let _ = writeln!(s, "  NO CRITICAL SPEED: {}", no_crossing_message(r));
+            if let Some(why) = r.no_crossing() {
+                let _ = writeln!(s, "  NO CRITICAL SPEED: {why}");
+            }
         }
     }
     if r.rescanned {
@@ -49,7 +51,7 @@ pub(super) fn report(
              recomputed by full scans"
         );
     }
-    for w in warnings(r) {
+    for w in r.warnings() {
         let _ = writeln!(s, "  WARNING: {w}");
     }
     let _ = writeln!(s, "\n  crossings (track branch x soil mode):");

@@ -306,8 +306,8 @@ pub(super) fn summary<'a>(
         permissible_speed_kmh: crit.map(|c| kmh(PERMISSIBLE_FRACTION * c.speed)),
         permissible_fraction: PERMISSIBLE_FRACTION,
         intersections: r.crossings.iter().map(CrossingJson::from).collect(),
-        message: crit.is_none().then(|| no_crossing_message(r)),
-        warnings: warnings(r),
+        message: r.no_crossing().map(|n| n.to_string()),
+        warnings: r.warnings().iter().map(ToString::to_string).collect(),
         soil_curves_rescanned: r.rescanned,
         line_speed: line_speed_json(case, profile, crit.as_ref()),
         layers: layers_json(case, profile),
@@ -325,27 +325,7 @@ pub(super) fn summary<'a>(
     }
 }
 
-/// Numerical conditions the user must know about (not errors: the outputs are still valid).
-pub fn warnings(r: &DispersionResult) -> Vec<String> {
-    let mut w = Vec::new();
-    let untrapped = r.untrapped_frequencies();
-    if let (Some(a), Some(b)) = (untrapped.first(), untrapped.last()) {
-        w.push(format!(
-            "the fundamental soil mode is not trapped (faster than the half-space shear wave, it leaks) at {} of {} \
-             grid frequencies, between {a} and {b} Hz: no soil curve and no crossing there",
-            untrapped.len(),
-            r.frequencies.len()
-        ));
-    }
-    for u in &r.unlocated {
-        w.push(format!(
-            "a crossing of track branch {} with soil mode {} lies between {} and {} Hz but could not be \
-             located (a curve ends inside the interval): refine [frequencies]",
-            u.track_branch, u.soil_mode, u.frequency_range.0, u.frequency_range.1
-        ));
-    }
-    w
-}
+
 
 /// The resolved track: its `kind` and its parameters (SI units, under the case-file keys), as
 /// in `input.track_resolved`.
@@ -375,21 +355,4 @@ impl<'a> From<&'a Track> for TrackJson<'a> {
         };
         Self { kind, parameters }
     }
-}
-
-fn fmt_range(v: Option<(f64, f64)>) -> String {
-    v.map_or("none".into(), |(a, b)| format!("{a:.1}-{b:.1} m/s"))
-}
-
-pub fn no_crossing_message(r: &DispersionResult) -> String {
-    let track = range(r.track.iter().filter_map(|t| t[0]));
-    let soil = range(r.soil[0].iter().flatten().copied());
-    format!(
-        "no crossing of the track curve with the fundamental soil mode between {} and {} Hz: \
-         track phase velocity {}, soil fundamental mode {}; widen [frequencies]",
-        r.frequencies[0],
-        r.frequencies[r.frequencies.len() - 1],
-        fmt_range(track),
-        fmt_range(soil),
-    )
 }

@@ -9,7 +9,7 @@ use std::fmt::Write as _;
 use std::path::Path;
 use std::time::Instant;
 
-use anyhow::{anyhow, Result};
+use anyhow::{anyhow, Context, Result};
 use critvel_core::methods::dispersion::{Crossing, DispersionOptions, PERMISSIBLE_FRACTION};
 use critvel_core::methods::study::random_profiles::{ProfileDistribution, Rejection, Sample};
 use critvel_core::methods::study::statistics::{summarize, Summary};
@@ -22,7 +22,7 @@ use rayon::prelude::*;
 use crate::output::csv_file::{cell, CsvFile};
 use crate::output::emit_summary;
 use crate::output::out_dir::OutDir;
-use crate::progress::Progress;
+use critvel_core::progress::{Stopped, Watch};
 use critvel_case::study::{Study, SOIL_POISSON};
 use critvel_case::{track, track_kind_has_key, Case};
 
@@ -163,7 +163,13 @@ fn plan(
 }
 
 /// Runs the study on `case`, writes the outputs into `out`, prints the report or the JSON.
-pub fn run(case_path: &Path, case: &Case, mut out: OutDir, json_out: bool) -> Result<()> {
+pub fn run(
+    case_path: &Path,
+    case: &Case,
+    mut out: OutDir,
+    json_out: bool,
+    watch: &dyn Watch,
+) -> Result<()> {
     let start = Instant::now();
     let study = case
         .raw
@@ -183,10 +189,10 @@ pub fn run(case_path: &Path, case: &Case, mut out: OutDir, json_out: bool) -> Re
         (Some(file), _) => read_profiles(&case_path.parent().unwrap_or(Path::new(".")).join(file))?,
         (None, Some(site)) => site
             .generate(study.count, study.seed)
-            .map_err(|e| anyhow!("study: {e}"))?,
+            .context("study")?,
         (None, None) => ProfileDistribution::default()
             .generate(study.count, study.seed)
-            .map_err(|e| anyhow!("study: {e}"))?,
+            .context("study")?,
     };
     let profiles: Vec<Profile> = samples.iter().map(|s| s.profile.clone()).collect();
     let options = DispersionOptions {
@@ -197,10 +203,11 @@ pub fn run(case_path: &Path, case: &Case, mut out: OutDir, json_out: bool) -> Re
         formulation: case.formulation,
     };
     let (runs, soils) = plan(case, &study, &profiles)?;
-    let progress = Progress::new(runs.len() as u64 * profiles.len() as u64, "study");
+    watch.start("study", runs.len() as u64 * profiles.len() as u64);
     // One soil computation per profile and soil set, shared by all the runs on that set.
     let mut outcomes: Vec<Option<Vec<Result<Crossing, StudyError>>>> = vec![None; runs.len()];
     for (k, soil) in soils.iter().enumerate() {
+        Stopped::check(watch)?;
         let members: Vec<usize> = (0..runs.len()).filter(|&i| runs[i].soil == k).collect();
         let tracks: Vec<Track> = members.iter().map(|&i| runs[i].track.clone()).collect();
         for (i, o) in
@@ -210,7 +217,7 @@ pub fn run(case_path: &Path, case: &Case, mut out: OutDir, json_out: bool) -> Re
         {
             outcomes[*i] = Some(o);
         }
-        progress.inc((members.len() * soil.len()) as u64);
+        watch.advance((members.len() * soil.len()) as u64);
     }
     let variants: Vec<Variant> = runs
         .into_iter()
@@ -222,7 +229,7 @@ pub fn run(case_path: &Path, case: &Case, mut out: OutDir, json_out: bool) -> Re
             outcomes: o.unwrap_or_default(),
         })
         .collect();
-    progress.finish();
+    watch.finish();
     let wall = start.elapsed().as_secs_f64();
 
     let shown = out.shown().to_path_buf();

@@ -1,7 +1,6 @@
 //! The errors of the 3D method: an input that breaks a rule (with the key, the value and the
 //! rule), and the numerical failures of a run.
 
-use super::passage::Diverged;
 use crate::error::ParameterError;
 
 /// Why a 3D model could not be built or run.
@@ -67,4 +66,19 @@ impl FemError {
             rule: rule.into(),
         }
     }
+}
+
+/// A run that became unstable (a numerical failure, not a result): a displacement of the rail
+/// or of the soil beyond 1 m (or not finite), or, at the end, an energy balance that
+/// does not close ([`super::passage::EnergyBalance::check`]).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("the run became unstable at t = {time:.4} s (soil step {step}): {what}: lower the safety factor or the time step, or check the loads and the soil for a response beyond 1 m")]
+pub struct Diverged {
+    pub time: f64,
+    pub step: u64,
+    /// The largest rail deflection (m) or soil displacement (m) when one diverged; NaN when the
+    /// energy balance failed.
+    pub deflection: f64,
+    /// What diverged, as a phrase ("the rail deflection reached 1.2e0 m").
+    pub what: String,
 }

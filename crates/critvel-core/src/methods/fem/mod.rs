@@ -56,6 +56,6 @@ pub mod track_model;
 pub mod vehicle;
 
 pub use constraints::BodyShape;
-pub use error::FemError;
+pub use error::{Diverged, FemError};
 pub use explicit::{Explicit, Precision};
 pub use model::{Face, Faces, FemMaterial, Model, StiffnessDamping, VOID};

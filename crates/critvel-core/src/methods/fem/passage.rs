@@ -17,6 +17,7 @@ use super::state::{StateError, StateReader, StateWriter};
 use super::track_model::TrackModel;
 use super::vehicle::{QuarterCar, QuarterCarState};
 use crate::error::{non_negative, positive, ParameterError};
+use super::error::Diverged;
 
 /// The moving loads.
 #[derive(Debug, Clone, PartialEq)]
@@ -212,21 +213,6 @@ pub struct PassageResult {
     /// With quarter cars: the smallest and largest contact force (N) of a wheel fully on the
     /// model (0: the wheel lost contact).
     pub contact: Option<(f64, f64)>,
-}
-
-/// A run that became unstable (a numerical failure, not a result): a displacement of the rail
-/// or of the soil beyond [`UNSTABLE`] (or not finite), or, at the end, an energy balance that
-/// does not close ([`EnergyBalance::check`]).
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("the run became unstable at t = {time:.4} s (soil step {step}): {what}; lower the safety factor or the time step")]
-pub struct Diverged {
-    pub time: f64,
-    pub step: u64,
-    /// The largest rail deflection (m) or soil displacement (m) when one diverged; NaN when the
-    /// energy balance failed.
-    pub deflection: f64,
-    /// What diverged, as a phrase ("the rail deflection reached 1.2e0 m").
-    pub what: String,
 }
 
 /// A rail deflection or soil displacement (m) no train produces: beyond it the run is taken

@@ -32,6 +32,7 @@ use crate::physics::soil::thin_layer::ThinLayerSoil;
 use crate::physics::soil::{Layer, Material, Profile};
 use crate::physics::track::Track;
 use crate::physics::train::Train;
+use crate::progress::{Stopped, Watch};
 
 /// `[daf.equivalent_linear]`: the iteration's settings and each layer's curve.
 #[derive(Debug, Clone, PartialEq)]
@@ -121,7 +122,8 @@ pub fn softened(profile: &Profile, states: &[LayerState]) -> Result<Profile, Par
 /// Iterates each speed of `speeds` (m/s) to its equivalent-linear moduli and returns, per
 /// speed, the iteration and the final rail response (in the order given). Speeds that start
 /// from the small-strain moduli run in parallel; with [`IterationStart::PreviousSpeed`] they run
-/// in increasing order, each run's wavenumbers in parallel.
+/// in increasing order, each run's wavenumbers in parallel. `watch` advances by one after
+/// each speed and is asked before each whether to stop ([`SemiAnalyticalError::Stopped`]).
 #[allow(clippy::too_many_arguments)]
 pub fn equivalent_linear_curve(
     track: &Track,
@@ -132,7 +134,7 @@ pub fn equivalent_linear_curve(
     options: &DafEquivalentLinear,
     speeds: &[f64],
     grid: WavenumberGrid,
-    progress: &(dyn Fn() + Sync),
+    watch: &dyn Watch,
 ) -> Result<Vec<(SpeedEquivalentLinear, SpeedResponse)>, SemiAnalyticalError> {
     let sampled = strain_points(profile, contact_half_width, options.depths_per_layer);
     let points: Vec<FieldPoint> = sampled.iter().map(|&(_, p)| p).collect();
@@ -144,6 +146,7 @@ pub fn equivalent_linear_curve(
     // One speed's iteration from `start`: the result, the last run's rail response, and the
     // rail of a run on the small-strain soil when one was made (the linear response).
     let iterated = |speed: f64, start: &[LayerState]| {
+        Stopped::check(watch)?;
         let mut last = None;
         let mut linear = None;
         let result = iterate_from(
@@ -176,7 +179,7 @@ pub fn equivalent_linear_curve(
                 Ok::<_, SemiAnalyticalError>(strain)
             },
         )?;
-        progress();
+        watch.advance(1);
         let rail = last.expect("the iteration runs the model at least once");
         Ok::<_, SemiAnalyticalError>(Run {
             result,

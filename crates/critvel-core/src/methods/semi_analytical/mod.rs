@@ -58,6 +58,7 @@ use crate::methods::moving_load::{moving_frame_response, MovingFrameResponse, Wa
 use crate::physics::foundation::Foundation;
 use crate::physics::track::Track;
 use crate::physics::train::Train;
+use crate::progress::{Stopped, Watch};
 use equivalent_linear::SpeedEquivalentLinear;
 use ground::GroundResponse;
 use ray_table::RayTable;
@@ -105,6 +106,9 @@ pub enum SemiAnalyticalError {
         /// The train speed (m/s); [`QUASI_STATIC_SPEED`] for the reference.
         speed: f64,
     },
+    /// The caller asked the run to stop ([`crate::progress::Watch::stop_requested`]).
+    #[error(transparent)]
+    Stopped(#[from] Stopped),
 }
 
 /// One speed and the ground the train runs on at that speed (its moduli possibly reduced).
@@ -237,15 +241,16 @@ fn in_window(train: &Train, r: MovingFrameResponse) -> (Vec<f64>, Vec<f64>) {
 }
 
 /// The DAF curve of `train` on `track`: the quasi-static solution over `reference` and one response
-/// per entry of `cases`, computed in parallel; `progress` is called after each speed. A
-/// response that is not finite is an error ([`SemiAnalyticalError::NotFinite`]).
+/// per entry of `cases`, computed in parallel; `watch` advances by one after each speed and is
+/// asked before each whether to stop ([`SemiAnalyticalError::Stopped`]). A response that is
+/// not finite is an error ([`SemiAnalyticalError::NotFinite`]).
 pub fn daf_curve(
     track: &Track,
     train: &Train,
     reference: &Foundation,
     cases: &[SpeedCase],
     grid: WavenumberGrid,
-    progress: &(dyn Fn() + Sync),
+    watch: &dyn Watch,
 ) -> Result<DafCurve, SemiAnalyticalError> {
     if cases.is_empty() {
         return Err(ParameterError::new("speeds", 0.0, "give at least one speed (m/s)").into());
@@ -257,8 +262,9 @@ pub fn daf_curve(
     let speeds = cases
         .par_iter()
         .map(|c| {
+            Stopped::check(watch)?;
             let r = respond(track, train, &c.foundation, c.speed, grid);
-            progress();
+            watch.advance(1);
             finite(r)
         })
         .collect::<Result<_, _>>()?;
@@ -325,7 +331,7 @@ mod tests {
     fn inputs_numerical_failures_and_grid_size_are_told_apart() {
         let grid = WavenumberGrid { n: 1024, dk: 0.02 };
         let run = |track: &Track, speeds: &[f64]| {
-            daf_curve(track, &one_axle(), &bed(), &at(speeds), grid, &|| {}).unwrap_err()
+            daf_curve(track, &one_axle(), &bed(), &at(speeds), grid, &Unwatched).unwrap_err()
         };
         let key = |e: SemiAnalyticalError| match e {
             SemiAnalyticalError::Parameter(p) => p.name,

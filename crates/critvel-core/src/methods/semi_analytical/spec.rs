@@ -53,6 +53,7 @@ use crate::physics::soil::thin_layer::ThinLayerSoil;
 use crate::physics::soil::Profile;
 use crate::physics::track::Track;
 use crate::physics::train::Train;
+use crate::progress::Watch;
 
 /// The ground under the track.
 #[derive(Debug, Clone, PartialEq)]
@@ -447,9 +448,17 @@ impl DafSpec {
 }
 
 impl DafRun {
-    /// The DAF curve, `progress` called after each speed: with equivalent-linear soil each
-    /// speed iterated to its moduli, and the receivers' histories on the final ground.
-    pub fn run(&self, progress: &(dyn Fn() + Sync)) -> Result<DafCurve, SemiAnalyticalError> {
+    /// The DAF curve, `watch` told of each speed (a stage labelled "daf" of one unit per speed)
+    /// and asked before each whether to stop: with equivalent-linear soil each speed iterated
+    /// to its moduli, and the receivers' histories on the final ground.
+    pub fn run(&self, watch: &dyn Watch) -> Result<DafCurve, SemiAnalyticalError> {
+        watch.start("daf", self.cases.len() as u64);
+        let curve = self.run_watched(watch);
+        watch.finish();
+        curve
+    }
+
+    fn run_watched(&self, watch: &dyn Watch) -> Result<DafCurve, SemiAnalyticalError> {
         let mut curve = match (
             &self.equivalent_linear,
             &self.profile,
@@ -469,7 +478,7 @@ impl DafRun {
                     eql,
                     &speeds,
                     self.grid,
-                    progress,
+                    watch,
                 )?;
                 for (e, rail) in iterated {
                     curve.speeds.push(finite(rail)?);
@@ -483,7 +492,7 @@ impl DafRun {
                 &self.reference,
                 &self.cases,
                 self.grid,
-                progress,
+                watch,
             )?,
         };
         if !self.receivers.is_empty() {

@@ -43,6 +43,10 @@
 //! # Ok::<(), critvel_core::methods::dispersion::DispersionError>(())
 //! ```
 
+mod diagnosis;
+
+pub use diagnosis::{DispersionWarning, NoCrossing};
+
 use crate::error::{positive, ParameterError};
 use crate::numerics::roots::brent;
 use crate::physics::soil::dispersion::modes::Seed;
