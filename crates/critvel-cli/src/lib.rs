@@ -42,7 +42,9 @@ pub enum Outcome {
 /// [`Failure::Numerical`], a stop asked for through the watch [`Failure::Stopped`], anything
 /// else (bad input, an I/O error) [`Failure::Input`].
 pub fn failure(e: &anyhow::Error) -> Failure {
-    if e.chain().any(|c| c.is::<output::finite::NumericalFailure>()) {
+    if e.chain()
+        .any(|c| c.is::<output::finite::NumericalFailure>())
+    {
         return Failure::Numerical;
     }
     critvel_core::failure::classify_chain(e.chain()).unwrap_or(Failure::Input)

@@ -513,7 +513,11 @@ fn overloaded_on_mud() -> String {
     let case = edit(&case, "youngs_modulus = 20e6", "youngs_modulus = 1e5");
     let case = edit(&case, "youngs_modulus = 80e6", "youngs_modulus = 1e5");
     let case = edit(&case, "duration = 0.15", "duration = 0.4");
-    edit(&case, "speed = 40.0\n", "speed = 40.0\nmax_frequency = 0.5\n")
+    edit(
+        &case,
+        "speed = 40.0\n",
+        "speed = 40.0\nmax_frequency = 0.5\n",
+    )
 }
 
 /// A run that diverges in the time loop is a numerical failure: exit code 4 (not 1, bad
@@ -524,7 +528,10 @@ fn a_diverged_run_is_a_numerical_failure_with_exit_code_4() {
     let (out, o) = fem_run(&dir, &overloaded_on_mud(), false);
     let err = stderr(&o);
     assert_eq!(o.status.code(), Some(4), "{err}");
-    assert!(err.contains("became unstable") && err.contains("the rail deflection reached"), "{err}");
+    assert!(
+        err.contains("became unstable") && err.contains("the rail deflection reached"),
+        "{err}"
+    );
     assert!(!err.contains("panicked"), "{err}");
     assert!(!out.exists(), "a failed run writes no output folder");
 }

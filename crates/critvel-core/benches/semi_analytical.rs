@@ -14,7 +14,6 @@ use std::hint::black_box;
 
 use common::{ledsgard_profile, ledsgard_soil_foundation, ledsgard_track};
 use criterion::{criterion_group, criterion_main, Criterion};
-use critvel_core::progress::Unwatched;
 use critvel_core::methods::equivalent_linear::{EquivalentLinearSettings, IterationStart};
 use critvel_core::methods::semi_analytical::equivalent_linear::{
     equivalent_linear_curve, strain_points, DafEquivalentLinear,
@@ -27,6 +26,7 @@ use critvel_core::physics::soil::modulus_reduction::{DarendeliInputs, ModulusCur
 use critvel_core::physics::soil::strip_field::FieldPoint;
 use critvel_core::physics::soil::thin_layer::ThinLayerSoil;
 use critvel_core::physics::train::Train;
+use critvel_core::progress::Unwatched;
 
 /// The speeds of examples/ledsgard.toml (m/s).
 const SPEEDS: [f64; 30] = [

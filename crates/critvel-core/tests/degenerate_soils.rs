@@ -19,7 +19,6 @@ mod common;
 
 use std::time::{Duration, Instant};
 
-use critvel_core::progress::Unwatched;
 use critvel_core::methods::equivalent_linear::{EquivalentLinearSettings, IterationStart};
 use critvel_core::methods::semi_analytical::equivalent_linear::DafEquivalentLinear;
 use critvel_core::methods::semi_analytical::field::{FieldPlane, Plane};
@@ -29,6 +28,7 @@ use critvel_core::physics::soil::modulus_reduction::{DarendeliInputs, ModulusCur
 use critvel_core::physics::soil::strip_field::FieldPoint;
 use critvel_core::physics::soil::{Layer, Material, Profile};
 use critvel_core::physics::train::{Axle, Train};
+use critvel_core::progress::Unwatched;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 

@@ -9,7 +9,6 @@
 //! - started from the speed below it, a speed whose fixed point is its neighbour's converges in
 //!   one run to the same tolerance, where the small-strain start takes several.
 
-use critvel_core::progress::Unwatched;
 use critvel_core::methods::equivalent_linear::{EquivalentLinearSettings, IterationStart};
 use critvel_core::methods::semi_analytical::equivalent_linear::{
     DafEquivalentLinear, SpeedEquivalentLinear,
@@ -19,6 +18,7 @@ use critvel_core::physics::soil::modulus_reduction::{DarendeliInputs, ModulusCur
 use critvel_core::physics::soil::{Layer, Material, Profile};
 use critvel_core::physics::track::{BeamTrack, Track};
 use critvel_core::physics::train::{Axle, Train};
+use critvel_core::progress::Unwatched;
 
 fn spec(ground: Profile, speeds: Vec<f64>, eql: Option<DafEquivalentLinear>) -> DafSpec {
     DafSpec {

@@ -6,7 +6,6 @@
 
 mod common;
 
-use critvel_core::progress::Unwatched;
 use critvel_core::analytical::{winkler_critical_speed, winkler_undamped_daf};
 use critvel_core::methods::dispersion::{critical_speed, linear_grid, DispersionOptions};
 use critvel_core::methods::fem::receivers::Receiver;
@@ -20,6 +19,7 @@ use critvel_core::methods::semi_analytical::{daf_curve, SpeedCase};
 use critvel_core::physics::foundation::{Foundation, WinklerFoundation};
 use critvel_core::physics::track::{BeamTrack, Track};
 use critvel_core::physics::train::{Axle, Train};
+use critvel_core::progress::Unwatched;
 
 fn one_axle(load: f64) -> Train {
     Train::new(vec![Axle {

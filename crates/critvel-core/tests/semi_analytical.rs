@@ -4,7 +4,6 @@ mod common;
 
 use common::{ledsgard_profile, ledsgard_soil_foundation as soil, ledsgard_track};
 
-use critvel_core::progress::Unwatched;
 use critvel_core::analytical::{winkler_critical_speed, winkler_undamped_daf};
 use critvel_core::methods::moving_load::WavenumberGrid;
 use critvel_core::methods::semi_analytical::grid::{automatic_grid, GridOverrides};
@@ -13,6 +12,7 @@ use critvel_core::physics::foundation::{Foundation, WinklerFoundation};
 use critvel_core::physics::soil::{Layer, Material, Profile};
 use critvel_core::physics::track::{BeamTrack, Track};
 use critvel_core::physics::train::{Axle, Train};
+use critvel_core::progress::Unwatched;
 
 fn beam_on_winkler(damping: f64) -> (Track, Foundation) {
     (
@@ -78,7 +78,15 @@ fn winkler_beam_daf_and_critical_speed_match_the_closed_forms() {
     let (track, bed) = beam_on_winkler(0.05 * 2.0 * (KW * MASS).sqrt());
     let ratios = [0.90, 0.94, 0.97, 1.0, 1.03, 1.06, 1.10];
     let speeds: Vec<f64> = ratios.iter().map(|r| r * c_cr).collect();
-    let curve = daf_curve(&track, &train, &bed, &cases(&speeds, &bed), grid, &Unwatched).unwrap();
+    let curve = daf_curve(
+        &track,
+        &train,
+        &bed,
+        &cases(&speeds, &bed),
+        grid,
+        &Unwatched,
+    )
+    .unwrap();
     let daf = curve.daf();
     let best = (0..daf.len())
         .max_by(|&i, &j| daf[i].total_cmp(&daf[j]))

@@ -143,7 +143,7 @@ pub fn daf(
         field: None,
     };
     let run = spec.validate().map_err(|e| errors::semi_analytical(&e))?;
-    let curve = watched(py, progress, move |w| run.run(w))?
-    .map_err(|e| errors::semi_analytical(&e))?;
+    let curve =
+        watched(py, progress, move |w| run.run(w))?.map_err(|e| errors::semi_analytical(&e))?;
     Ok(DafResult { curve })
 }

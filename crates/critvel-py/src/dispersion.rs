@@ -138,7 +138,11 @@ impl DispersionResult {
     /// trapped, crossings bracketed but not located), as `critvel speed` reports them.
     #[getter]
     fn warnings(&self) -> Vec<String> {
-        self.result.warnings().iter().map(ToString::to_string).collect()
+        self.result
+            .warnings()
+            .iter()
+            .map(ToString::to_string)
+            .collect()
     }
 
     /// Why there is no critical speed (None when there is one).

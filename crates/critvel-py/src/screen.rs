@@ -4,8 +4,8 @@
 use std::path::PathBuf;
 
 use critvel_case::sites::{self, Site, SiteColumns, Stiffness};
-use critvel_core::methods::screening::{screen, Row, Status};
 use critvel_core::error::positive;
+use critvel_core::methods::screening::{screen, Row, Status};
 use critvel_core::physics::track::Track;
 use numpy::PyArray1;
 use pyo3::prelude::*;

@@ -4,13 +4,13 @@
 //! serial run bit for bit.
 
 use critvel_case::study::SiteSection;
-use critvel_core::progress::Watch as _;
 use critvel_core::methods::dispersion::DispersionOptions;
 use critvel_core::methods::study::random_profiles::{ProfileDistribution, Sample};
 use critvel_core::methods::study::stochastic_site::StochasticSite;
 use critvel_core::methods::study::{critical_speeds, StudyError};
 use critvel_core::physics::soil::dispersion::ModeSearch;
 use critvel_core::physics::track::Track;
+use critvel_core::progress::Watch as _;
 use numpy::{PyArray1, PyReadonlyArray1};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;

@@ -16,6 +16,6 @@ pub mod equivalent_linear;
 pub mod fem;
 pub mod indicators;
 pub mod moving_load;
-pub mod semi_analytical;
 pub mod screening;
+pub mod semi_analytical;
 pub mod study;

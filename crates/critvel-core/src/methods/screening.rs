@@ -125,7 +125,9 @@ impl Row {
 
     /// Passed, failed or error.
     pub fn status(&self) -> Status {
-        self.failure.as_ref().map_or(Status::Passed, ScreenFailure::status)
+        self.failure
+            .as_ref()
+            .map_or(Status::Passed, ScreenFailure::status)
     }
 }
 

@@ -22,9 +22,9 @@ use critvel_core::physics::track::Track;
 use crate::output::csv_file::CsvFile;
 use crate::output::out_dir::OutDir;
 use crate::output::{emit_summary, eprint_line};
-use critvel_core::progress::Watch;
 use critvel_case::daf::{daf_case, DafCase};
 use critvel_case::Case;
+use critvel_core::progress::Watch;
 
 /// The `method` of a `critvel daf` summary.json (what `critvel compare` tells its folders by).
 pub const METHOD: &str = "semi-analytical (thesis ch. 5)";

@@ -27,8 +27,8 @@ use critvel_core::methods::fem::state::{StateReader, StateWriter};
 use critvel_core::methods::fem::track_model::TrackModel;
 
 use super::snapshots::Snapshots;
-use critvel_core::progress::Watch;
 use critvel_case::fem::FemCase;
+use critvel_core::progress::Watch;
 
 /// The checkpoint's file name in a run's folder.
 pub(super) const FILE: &str = "checkpoint.bin";

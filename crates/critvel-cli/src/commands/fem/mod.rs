@@ -29,11 +29,11 @@ use crate::output::csv_file::CsvFile;
 use crate::output::emit_summary;
 use crate::output::finite::{first_non_finite, NumericalFailure};
 use crate::output::out_dir::OutDir;
-use critvel_core::progress::Watch;
 use crate::Outcome;
 use checkpoint::{Control, Saved};
 use critvel_case::fem::{fem_cases, FemCase};
 use critvel_case::Case;
+use critvel_core::progress::Watch;
 use snapshots::Snapshots;
 
 pub(crate) use summary::peaks;
@@ -118,10 +118,7 @@ fn one_pass(
     let (mut model, probes) = run.build()?;
     let mut recorder = run.recorder(&model)?;
     let gravity = if run.gravity {
-        Some(
-            statics::self_weight(&model, 1e-8)
-                .context("the self-weight state")?,
-        )
+        Some(statics::self_weight(&model, 1e-8).context("the self-weight state")?)
     } else {
         None
     };
@@ -255,7 +252,9 @@ pub fn run(
         emit_summary(out, &one.summary, json, || one.report)?;
         return Ok(outcome);
     }
-    speeds::run(case_path, case, &cases, out, &dir, &shown, json, start, watch)
+    speeds::run(
+        case_path, case, &cases, out, &dir, &shown, json, start, watch,
+    )
 }
 
 /// One speed's run: its summary (checked finite) and text report, and its peaks.
@@ -307,7 +306,8 @@ fn run_speed(
                     // The earlier run's snapshot writer finishes before the next run starts.
                     drop(kept.take());
                     let label = format!("{label}, equivalent-linear run {n} (at most {most})");
-                    let (pass, mut extras) = one_pass(fem, run, dir, &label, Checkpoints::Off, watch)?;
+                    let (pass, mut extras) =
+                        one_pass(fem, run, dir, &label, Checkpoints::Off, watch)?;
                     extras.partial = extras
                         .partial
                         .map(|why| format!("equivalent-linear run {n}: {why}"));

@@ -17,11 +17,11 @@ use anyhow::Result;
 use crate::output::csv_file::{cell, CsvFile};
 use crate::output::emit_summary;
 use crate::output::out_dir::OutDir;
-use critvel_core::methods::screening::{screen, Row, Status};
-use critvel_core::progress::Watch;
 use critvel_case::screen::Screen;
 use critvel_case::sites::{self, Site};
 use critvel_case::Case;
+use critvel_core::methods::screening::{screen, Row, Status};
+use critvel_core::progress::Watch;
 
 /// The screening of one case: its sites, line speed and rows.
 pub struct Screening<'a> {
@@ -135,7 +135,9 @@ fn screening_csv(path: &Path, s: &Screening<'_>) -> Result<()> {
             &s.case.tracks[r.track].name,
             &cell(site.chainage),
             &cell(r.margin),
-            &r.failure.as_ref().map_or(String::new(), ToString::to_string),
+            &r.failure
+                .as_ref()
+                .map_or(String::new(), ToString::to_string),
         ])?;
     }
     csv.finish()

@@ -4,10 +4,10 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
-use critvel_core::methods::screening::{Row, Status};
 use super::Screening;
 use crate::commands::speed::kmh;
 use critvel_case::screen::Screen;
+use critvel_core::methods::screening::{Row, Status};
 
 /// Failing rows listed in the report; the rest are in `screening.csv` and `summary.json`.
 const MAX_LISTED: usize = 20;
@@ -113,7 +113,9 @@ pub(super) fn report(setup: &Screen, s: &Screening<'_>, out: &Path, wall: f64) -
                 o,
                 "{}  {}",
                 row_line(s, r),
-                r.failure.as_ref().map_or(String::new(), ToString::to_string)
+                r.failure
+                    .as_ref()
+                    .map_or(String::new(), ToString::to_string)
             );
         }
         if failing.len() > MAX_LISTED {

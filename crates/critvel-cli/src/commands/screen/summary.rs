@@ -7,13 +7,13 @@ use std::path::Path;
 use critvel_core::methods::dispersion::PERMISSIBLE_FRACTION;
 use serde::Serialize;
 
-use critvel_core::methods::screening::{Row, Status};
 use super::Screening;
 use crate::commands::speed::kmh;
 use crate::commands::speed::summary::TrackJson;
 use crate::output::Tool;
 use critvel_case::screen::Screen;
 use critvel_case::CaseFile;
+use critvel_core::methods::screening::{Row, Status};
 
 /// `summary.json` of `critvel screen`.
 #[derive(Serialize)]

@@ -325,8 +325,6 @@ pub(super) fn summary<'a>(
     }
 }
 
-
-
 /// The resolved track: its `kind` and its parameters (SI units, under the case-file keys), as
 /// in `input.track_resolved`.
 #[derive(Serialize)]

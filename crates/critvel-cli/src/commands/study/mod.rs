@@ -22,9 +22,9 @@ use rayon::prelude::*;
 use crate::output::csv_file::{cell, CsvFile};
 use crate::output::emit_summary;
 use crate::output::out_dir::OutDir;
-use critvel_core::progress::{Stopped, Watch};
 use critvel_case::study::{Study, SOIL_POISSON};
 use critvel_case::{track, track_kind_has_key, Case};
+use critvel_core::progress::{Stopped, Watch};
 
 /// One run of all profiles: a track, possibly with a swept parameter.
 pub struct Variant {
@@ -187,9 +187,7 @@ pub fn run(
     }
     let samples: Vec<Sample> = match (&study.profiles, &study.site) {
         (Some(file), _) => read_profiles(&case_path.parent().unwrap_or(Path::new(".")).join(file))?,
-        (None, Some(site)) => site
-            .generate(study.count, study.seed)
-            .context("study")?,
+        (None, Some(site)) => site.generate(study.count, study.seed).context("study")?,
         (None, None) => ProfileDistribution::default()
             .generate(study.count, study.seed)
             .context("study")?,

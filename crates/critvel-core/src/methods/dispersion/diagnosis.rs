@@ -20,9 +20,8 @@ pub struct NoCrossing {
 
 impl fmt::Display for NoCrossing {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        let speeds = |v: Option<(f64, f64)>| {
-            v.map_or("none".into(), |(a, b)| format!("{a:.1}-{b:.1} m/s"))
-        };
+        let speeds =
+            |v: Option<(f64, f64)>| v.map_or("none".into(), |(a, b)| format!("{a:.1}-{b:.1} m/s"));
         write!(
             f,
             "no crossing of the track curve with the fundamental soil mode between {} and {} Hz: \
@@ -111,7 +110,12 @@ impl DispersionResult {
                 range: (*a, *b),
             });
         }
-        w.extend(self.unlocated.iter().copied().map(DispersionWarning::Unlocated));
+        w.extend(
+            self.unlocated
+                .iter()
+                .copied()
+                .map(DispersionWarning::Unlocated),
+        );
         w
     }
 }

@@ -12,12 +12,12 @@
 //! force F staying on the rigid rail.
 
 use super::beam::RailBeam;
+use super::error::Diverged;
 use super::receivers::Probe;
 use super::state::{StateError, StateReader, StateWriter};
 use super::track_model::TrackModel;
 use super::vehicle::{QuarterCar, QuarterCarState};
 use crate::error::{non_negative, positive, ParameterError};
-use super::error::Diverged;
 
 /// The moving loads.
 #[derive(Debug, Clone, PartialEq)]

@@ -296,6 +296,7 @@ mod tests {
     use crate::physics::foundation::WinklerFoundation;
     use crate::physics::track::BeamTrack;
     use crate::physics::train::Axle;
+    use crate::progress::Unwatched;
 
     fn beam(rail_mass: f64) -> Track {
         Track::Beam(BeamTrack {
