@@ -547,9 +547,9 @@ fn check_value<'a>(
 pub fn markdown() -> String {
     let mut text = String::from(
         "# Input ranges\n\n\
-         <!-- Written by `crates/critvel-cli/src/case/ranges.rs` (`markdown`); the test \
+         <!-- Written by `crates/critvel-case/src/ranges.rs` (`markdown`); the test \
          `docs_input_ranges_md_is_the_table` keeps this file equal to it: regenerate with \
-         `CRITVEL_WRITE_DOCS=1 cargo test -p critvel-cli docs_input_ranges`. -->\n\n\
+         `CRITVEL_WRITE_DOCS=1 cargo test -p critvel-case docs_input_ranges`. -->\n\n\
          Every numeric key of a case file must lie in the closed range below; a value outside \
          is refused when the file is read, with the key, the value and the range \
          (exit code 1). The ranges are those of a physically meaningful railway case, widened \
@@ -681,8 +681,8 @@ mod tests {
         let written = std::fs::read_to_string(path).unwrap_or_default();
         assert!(
             written == markdown(),
-            "docs/input-ranges.md differs from the tables of case/ranges.rs: regenerate it with \
-             CRITVEL_WRITE_DOCS=1 cargo test -p critvel-cli docs_input_ranges"
+            "docs/input-ranges.md differs from the tables of crates/critvel-case/src/ranges.rs: regenerate it with \
+             CRITVEL_WRITE_DOCS=1 cargo test -p critvel-case docs_input_ranges"
         );
     }
 }

@@ -104,7 +104,7 @@ fn fem_folders_give_the_receivers_peaks_and_changes_exactly() {
     }
     let summary: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
-    assert_eq!(summary["tool"]["command"], "compare");
+    assert_eq!(summary["provenance"]["command"], "compare");
     assert_eq!(summary["kind"], "fem");
     assert_eq!(summary["receiver"], "rail");
     assert_eq!(summary["reference"], s(&a));
@@ -234,7 +234,7 @@ fn refusals_name_the_folder_file_or_key_and_write_nothing() {
     std::fs::create_dir_all(&speed).unwrap();
     std::fs::write(
         speed.join("summary.json"),
-        r#"{"tool": {"name": "critvel", "command": "speed"}}"#,
+        r#"{"provenance": {"tool": "critvel", "command": "speed"}}"#,
     )
     .unwrap();
     refuse(&[&fem, &speed], &[], &["\"method\"", "critvel speed"]);

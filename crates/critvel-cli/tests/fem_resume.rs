@@ -14,9 +14,9 @@ use std::time::{Duration, Instant};
 use common::*;
 use serde_json::Value;
 
-/// The summary's fields that measure the machine, not the run.
+/// The summary's fields that measure the machine (and the date), not the run.
 const TIMING: [&str; 5] = [
-    "wall_time",
+    "provenance",
     "setup_time",
     "stepping_time",
     "element_updates_per_second",

@@ -101,7 +101,7 @@ fn example_gives_the_counts_in_its_header() {
     assert_eq!(counts["rows"], 58);
     assert_eq!(counts["passed"], 46);
     assert!((v["line_speed"].as_f64().unwrap() - 200.0 / 3.6).abs() < 1e-12);
-    assert_eq!(v["tool"]["command"], "screen");
+    assert_eq!(v["provenance"]["command"], "screen");
     // The broken site S15 is among the failing rows, with its reason.
     let failing = v["failing"].as_array().unwrap();
     assert_eq!(failing.len(), 12);
@@ -112,12 +112,12 @@ fn example_gives_the_counts_in_its_header() {
         .as_str()
         .unwrap()
         .contains("poisson_ratio = 0.5"));
-    // summary.json on disk equals the --json output (but for the wall time).
+    // summary.json on disk equals the --json output (but for the provenance: wall time, date).
     let mut disk: Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
     let mut printed = v.clone();
-    disk["wall_time_s"] = Value::Null;
-    printed["wall_time_s"] = Value::Null;
+    disk["provenance"] = Value::Null;
+    printed["provenance"] = Value::Null;
     assert_eq!(disk, printed);
     let csv = std::fs::read_to_string(out.join("screening.csv")).unwrap();
     assert!(csv.starts_with(&format!("{CONTRACT},track,chainage_m,margin_m_s,reason\n")));

@@ -57,8 +57,18 @@ fn outputs_follow_the_contract() {
     let disk: Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
     assert_eq!(disk["critical_speed"], v["critical_speed"]);
-    assert_eq!(v["tool"]["name"], "critvel");
-    assert!(v["wall_time_s"].as_f64().unwrap() >= 0.0);
+    let p = &v["provenance"];
+    assert_eq!(p["tool"], "critvel");
+    assert_eq!(p["command"], "speed");
+    assert_eq!(p["version"], env!("CARGO_PKG_VERSION"));
+    assert!(p["threads"].as_u64().unwrap() >= 1);
+    assert!(p["wall_time_s"].as_f64().unwrap() >= 0.0);
+    assert!(p["precision"].is_null() && p["kernel"].is_null());
+    let date = p["finished_utc"].as_str().unwrap();
+    assert!(
+        date.len() == 20 && date.starts_with("20") && date.ends_with('Z'),
+        "{date}"
+    );
     // Line speed indicators (200 km/h on Profile 3).
     let ls = &v["line_speed"];
     assert!((ls["speed"].as_f64().unwrap() - 200.0 / 3.6).abs() < 1e-9);

@@ -193,3 +193,48 @@ fn quasi_static_limit_is_the_static_solution_and_ledsgard_converges() {
         "amplified at 56 m/s"
     );
 }
+
+/// A watch that counts the units reported and asks for a stop once `stop_after` are done.
+struct Counting {
+    done: std::sync::atomic::AtomicU64,
+    stop_after: u64,
+}
+
+impl critvel_core::progress::Watch for Counting {
+    fn advance(&self, units: u64) {
+        self.done
+            .fetch_add(units, std::sync::atomic::Ordering::SeqCst);
+    }
+    fn stop_requested(&self) -> bool {
+        self.done.load(std::sync::atomic::Ordering::SeqCst) >= self.stop_after
+    }
+}
+
+/// The curve reports one unit per speed to its watch, and a watch that asks for a stop gets
+/// [`SemiAnalyticalError::Stopped`], not a curve.
+#[test]
+fn the_curve_reports_each_speed_and_stops_when_asked() {
+    use critvel_core::methods::semi_analytical::SemiAnalyticalError;
+    let (track, bed) = beam_on_winkler(0.05 * 2.0 * (KW * MASS).sqrt());
+    let train = single_load();
+    let grid = automatic_grid(&train, &track, &bed, GridOverrides::default()).unwrap();
+    let speeds = cases(&[20.0, 40.0, 60.0], &bed);
+    let all = Counting {
+        done: 0.into(),
+        stop_after: u64::MAX,
+    };
+    let curve = daf_curve(&track, &train, &bed, &speeds, grid, &all).unwrap();
+    assert_eq!(curve.speeds.len(), 3);
+    assert_eq!(all.done.into_inner(), 3);
+    let asked = Counting {
+        done: 0.into(),
+        stop_after: 0,
+    };
+    let e = daf_curve(&track, &train, &bed, &speeds, grid, &asked).unwrap_err();
+    assert!(matches!(e, SemiAnalyticalError::Stopped(_)), "{e}");
+    assert_eq!(
+        asked.done.into_inner(),
+        0,
+        "no speed is computed once a stop is asked"
+    );
+}

@@ -27,7 +27,7 @@ def short_fem(examples, tmp_path, duration):
 def test_speed_returns_its_summary_and_writes_its_outputs(examples, tmp_path):
     out = tmp_path / "speed"
     summary = critvel.run(examples / "profile3-ballasted.toml", out=out)
-    assert summary["tool"]["command"] == "speed"
+    assert summary["provenance"]["command"] == "speed"
     assert json.loads((out / "summary.json").read_text()) == summary
     assert (out / "dispersion.csv").is_file() and (out / "dispersion.png").is_file()
     assert abs(critvel.speed(examples / "profile3-ballasted.toml").critical_speed / 78.22 - 1) < 2e-3
@@ -37,10 +37,10 @@ def test_every_subcommand_is_found_from_the_case(examples, tmp_path):
     seen = []
     screen = critvel.run(examples / "screen-line.toml", out=tmp_path / "screen",
                          progress=lambda label, done, total: seen.append((label, done, total)))
-    assert screen["tool"]["command"] == "screen"
+    assert screen["provenance"]["command"] == "screen"
     assert (tmp_path / "screen" / "screening.csv").is_file()
     study = critvel.run(examples / "study-site.toml", out=tmp_path / "study", progress=False)
-    assert study["tool"]["command"] == "study"
+    assert study["provenance"]["command"] == "study"
     # The cost budget of --max-minutes / --force.
     with pytest.raises(ValueError, match="estimated at about"):
         critvel.run(examples / "study-site.toml", out=tmp_path / "tiny", max_minutes=1e-6,
@@ -48,9 +48,9 @@ def test_every_subcommand_is_found_from_the_case(examples, tmp_path):
     assert not (tmp_path / "tiny").exists()
     forced = critvel.run(examples / "study-site.toml", out=tmp_path / "forced",
                          max_minutes=1e-6, force=True, progress=False)
-    assert forced["tool"]["command"] == "study"
+    assert forced["provenance"]["command"] == "study"
     daf = critvel.run(examples / "winkler-beam.toml", out=tmp_path / "daf", progress=False)
-    # daf and fem summaries name no tool: their own keys tell them.
+    assert daf["provenance"]["command"] == "daf"
     assert "wavenumber_grid" in daf and (tmp_path / "daf" / "peaks.csv").is_file()
 
 
@@ -60,6 +60,9 @@ def test_fem_runs_with_its_progress(examples, tmp_path):
                           progress=lambda label, done, total: seen.append((label, done, total)))
     assert summary["steps"] > 0 and summary["max_downward"] > 0
     assert (tmp_path / "fem" / "receivers.csv").is_file()
+    provenance = summary["provenance"]
+    assert provenance["command"] == "fem" and provenance["precision"] in ("single", "double")
+    assert provenance["kernel"] in ("avx2-fma", "portable")
     if seen:  # reported every 100 ms: a run shorter than that reports nothing
         assert all(label == "fem" and total >= summary["steps"] - 16 for label, _, total in seen)
 

@@ -22,26 +22,81 @@ pub fn write_file(path: &Path, text: &str) -> Result<()> {
     std::fs::write(path, text).with_context(|| format!("cannot write {}", path.display()))
 }
 
-/// The `tool` entry of a summary: the program, its version and the subcommand that ran.
+/// The `provenance` entry of every summary: what ran, on what, and for how long.
 #[derive(Serialize)]
-pub struct Tool {
+pub struct Provenance {
     /// "critvel".
-    pub name: &'static str,
+    pub tool: &'static str,
     /// The crate version.
     pub version: &'static str,
-    /// The subcommand: "speed", "screen", "study".
+    /// The subcommand: "speed", "screen", "study", "daf", "fem", "compare".
     pub command: &'static str,
+    /// The threads of the computation (rayon's pool).
+    pub threads: usize,
+    /// Seconds from reading the case to the summary.
+    pub wall_time_s: f64,
+    /// When the run finished, UTC, ISO 8601 to the second.
+    pub finished_utc: String,
+    /// The 3D element kernel's arithmetic, "single" or "double"; null for the other methods.
+    pub precision: Option<&'static str>,
+    /// The 3D element kernel's code path on this CPU, "avx2-fma" or "portable"; null for the
+    /// other methods.
+    pub kernel: Option<&'static str>,
 }
 
-impl Tool {
-    /// This build of critvel running `command`.
-    pub fn new(command: &'static str) -> Self {
+impl Provenance {
+    /// This build of critvel running `command`, which took `wall_time_s` seconds.
+    pub fn new(command: &'static str, wall_time_s: f64) -> Self {
         Self {
-            name: "critvel",
+            tool: "critvel",
             version: env!("CARGO_PKG_VERSION"),
             command,
+            threads: rayon::current_num_threads(),
+            wall_time_s,
+            finished_utc: utc_now(),
+            precision: None,
+            kernel: None,
         }
     }
+
+    /// The same, for a 3D run with its kernel's `precision` and code path `kernel`.
+    pub fn with_kernel(self, precision: &'static str, kernel: &'static str) -> Self {
+        Self {
+            precision: Some(precision),
+            kernel: Some(kernel),
+            ..self
+        }
+    }
+}
+
+/// The time now, UTC, as `YYYY-MM-DDThh:mm:ssZ`: the days since 1970-01-01 turned into a civil
+/// date by H. Hinnant's `civil_from_days` (proleptic Gregorian calendar,
+/// <https://howardhinnant.github.io/date_algorithms.html>).
+fn utc_now() -> String {
+    let secs = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map_or(0, |d| d.as_secs());
+    utc(secs)
+}
+
+/// [`utc_now`] for `secs` seconds after 1970-01-01T00:00:00Z.
+fn utc(secs: u64) -> String {
+    let (days, rest) = ((secs / 86_400) as i64, secs % 86_400);
+    let z = days + 719_468;
+    let era = z.div_euclid(146_097);
+    let doe = z - era * 146_097;
+    let yoe = (doe - doe / 1460 + doe / 36_524 - doe / 146_096) / 365;
+    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
+    let mp = (5 * doy + 2) / 153;
+    let day = doy - (153 * mp + 2) / 5 + 1;
+    let month = if mp < 10 { mp + 3 } else { mp - 9 };
+    let year = yoe + era * 400 + i64::from(month <= 2);
+    format!(
+        "{year:04}-{month:02}-{day:02}T{:02}:{:02}:{:02}Z",
+        rest / 3600,
+        rest % 3600 / 60,
+        rest % 60
+    )
 }
 
 /// Writes `summary` to `summary.json` in the run's output folder, replaces `--out` with that
@@ -150,6 +205,15 @@ pub fn eprint_line(line: &str) {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn utc_dates_follow_the_calendar() {
+        assert_eq!(utc(0), "1970-01-01T00:00:00Z");
+        // A leap day of a century year divisible by 400 (951 782 400 s, from Python's
+        // datetime) and the last second of 2026 (20 818 days after 1970-01-01).
+        assert_eq!(utc(951_782_400), "2000-02-29T00:00:00Z");
+        assert_eq!(utc(20_818 * 86_400 + 86_399), "2026-12-31T23:59:59Z");
+    }
 
     #[test]
     fn captured_text_is_not_printed_and_the_capture_ends_with_the_call() {

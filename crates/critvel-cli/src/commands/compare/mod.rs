@@ -20,7 +20,7 @@ use anyhow::{bail, Result};
 use serde::Serialize;
 
 use crate::output::out_dir::OutDir;
-use crate::output::{emit_summary, Tool};
+use crate::output::{emit_summary, Provenance};
 use folder::{Folder, Kind, Peak, Receiver};
 
 /// The output folder of `critvel compare` when none is given.
@@ -60,7 +60,8 @@ struct Compared {
 /// `summary.json` of `critvel compare`: mm, m/s, per cent.
 #[derive(Serialize)]
 struct CompareSummary<'a> {
-    tool: Tool,
+    /// What ran, on what, for how long.
+    provenance: Provenance,
     /// The folders' kind: "fem" (one speed), "fem-speeds" or "daf".
     kind: &'static str,
     /// The receiver compared (single-speed fem runs); null for peaks against speed.
@@ -76,6 +77,7 @@ struct CompareSummary<'a> {
 /// writes comparison.csv, comparison.md, comparison.png/svg and summary.json into `out`
 /// (replacing it as a whole), and prints the report or the summary JSON.
 pub fn run(args: &Compare) -> Result<()> {
+    let start = std::time::Instant::now();
     if args.folders.len() < 2 {
         bail!(
             "compare needs at least two folders, the first the reference (got {})",
@@ -145,7 +147,7 @@ pub fn run(args: &Compare) -> Result<()> {
         None => figures::peaks(&runs, &dir)?,
     }
     let summary = CompareSummary {
-        tool: Tool::new("compare"),
+        provenance: Provenance::new("compare", start.elapsed().as_secs_f64()),
         kind: kind.name(),
         receiver: receiver.as_deref(),
         folders: runs

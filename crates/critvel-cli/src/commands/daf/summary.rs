@@ -9,6 +9,7 @@ use serde::Serialize;
 
 use super::MethodOne;
 use crate::commands::speed::summary::{layers_json, LayerJson, TrackJson};
+use crate::output::Provenance;
 use critvel_case::daf::DafCase;
 use critvel_case::Case;
 
@@ -51,8 +52,8 @@ pub(super) struct DafSummary<'a> {
     /// Where the histories' time 0 lies.
     pub history_start: String,
     pub units: Units,
-    /// Seconds of the computation.
-    pub wall_time_s: f64,
+    /// What ran, on what, for how long.
+    pub provenance: Provenance,
 }
 
 /// One speed of the DAF curve.
@@ -240,7 +241,7 @@ pub(super) fn summary<'a>(
         },
         history_start: format!("time 0: the train front {LEAD} m before the observation point"),
         units: UNITS,
-        wall_time_s: wall,
+        provenance: Provenance::new("daf", wall),
     }
 }
 

@@ -28,7 +28,7 @@ use super::{run_speed, Checkpoints, SpeedRun};
 use crate::output::csv_file::CsvFile;
 use crate::output::out_dir::OutDir;
 use crate::output::plot::{Curve, LineChart, Marker};
-use crate::output::{emit_summary, write_file};
+use crate::output::{emit_summary, write_file, Provenance};
 use crate::Outcome;
 use critvel_case::daf::daf_case;
 use critvel_case::fem::FemCase;
@@ -88,7 +88,8 @@ struct CurveSummary<'a> {
     /// Why the semi-analytical curve is missing, when the case has a [daf] table but it
     /// could not be computed.
     semi_analytical_error: Option<String>,
-    wall_time: f64,
+    /// What ran, on what, for how long: with the element kernel's precision and code path.
+    provenance: Provenance,
 }
 
 /// Runs every case (one per speed) into its subfolder of `dir` and writes the curve;
@@ -112,6 +113,7 @@ pub(super) fn run(
     let line = statics::rail_influence(&model, node, 1e-8)
         .context("the quasi-static reference (the rail's static line)")?;
     let reference = line.quasi_static_peak(rail.element_length(), &first.run.passage.wheels);
+    let kernel = super::summary::kernel_of(&model);
     drop(model);
     let mut speeds = Vec::new();
     let mut reports = Vec::new();
@@ -211,7 +213,8 @@ pub(super) fn run(
         speeds,
         semi_analytical: semi,
         semi_analytical_error: semi_error,
-        wall_time: start.elapsed().as_secs_f64(),
+        provenance: Provenance::new("fem", start.elapsed().as_secs_f64())
+            .with_kernel(kernel.0, kernel.1),
     };
     emit_summary(out, &summary, json, || report(&summary, &reports, shown))?;
     Ok(outcome)

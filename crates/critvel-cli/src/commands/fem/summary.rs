@@ -5,6 +5,7 @@ use std::path::Path;
 
 use critvel_core::methods::fem::sleepers::{SleeperKind, SleeperSides};
 use critvel_core::methods::fem::track_model::TrackModel;
+use critvel_core::methods::fem::Precision;
 use serde::Serialize;
 
 use critvel_core::methods::fem::stress::hooke;
@@ -13,6 +14,7 @@ use critvel_core::physics::soil::strain::{deviator_q, mean_stress_p, octahedral_
 use super::snapshots::Snapshots;
 use super::soil::{mode_name, LayerIterationJson};
 use super::{Run, RunStats, SoilReport};
+use crate::output::Provenance;
 use critvel_case::Case;
 
 /// The largest downward value and the largest rise of a history (m, >= 0).
@@ -77,13 +79,11 @@ pub(super) struct FemSummary<'a> {
     /// and a beam sleeper's bending modes (null otherwise).
     pub sleeper_bending: Option<&'static str>,
     pub sleeper_modes: Option<usize>,
-    /// Seconds: set-up and time loop together, each, and the loop's soil element updates per
-    /// second.
-    pub wall_time: f64,
+    /// Seconds: the set-up and the time loop, and the loop's soil element updates per second
+    /// (the whole run's wall time and the threads are in `provenance`).
     pub setup_time: f64,
     pub stepping_time: f64,
     pub element_updates_per_second: f64,
-    pub threads: usize,
     /// Peak resident memory (bytes), where the OS reports it.
     pub peak_memory_bytes: Option<u64>,
     pub energy: EnergyJson,
@@ -103,6 +103,8 @@ pub(super) struct FemSummary<'a> {
     pub soil: Option<SoilJson<'a>>,
     /// The equivalent-linear iteration; null for a linear soil.
     pub equivalent_linear: Option<EquivalentLinearJson<'a>>,
+    /// What ran, on what, for how long: with the element kernel's precision and code path.
+    pub provenance: Provenance,
 }
 
 /// The soil's records: per stress point its largest stress increments (Pa, compression +)
@@ -357,11 +359,9 @@ pub(super) fn summary<'a>(
             .filter(|s| s.kind == SleeperKind::Embedded)
             .map(|s| if s.beam.is_some() { "beam" } else { "rigid" }),
         sleeper_modes: model.sleepers.and_then(|s| s.beam).map(|b| b.modes),
-        wall_time: stats.total,
         setup_time: stats.setup,
         stepping_time: stats.stepping,
         element_updates_per_second: updates_per_second(model, stats),
-        threads: rayon::current_num_threads(),
         peak_memory_bytes: stats.peak_memory,
         energy: EnergyJson {
             work_by_loads: e.work,
@@ -421,7 +421,21 @@ pub(super) fn summary<'a>(
                 history: rows,
             }
         }),
+        provenance: {
+            let (precision, path) = kernel_of(model);
+            Provenance::new("fem", stats.total).with_kernel(precision, path)
+        },
     }
+}
+
+/// The element kernel of `model`: its precision ("single", "double") and code path.
+pub(super) fn kernel_of(model: &TrackModel) -> (&'static str, &'static str) {
+    let soil = model.track.soil();
+    let precision = match soil.precision() {
+        Precision::Single => "single",
+        Precision::Double => "double",
+    };
+    (precision, soil.kernel_path())
 }
 
 /// The stress points' peaks and the strains by layer; None when nothing was recorded.

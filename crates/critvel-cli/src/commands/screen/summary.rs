@@ -10,7 +10,7 @@ use serde::Serialize;
 use super::Screening;
 use crate::commands::speed::kmh;
 use crate::commands::speed::summary::TrackJson;
-use crate::output::Tool;
+use crate::output::Provenance;
 use critvel_case::screen::Screen;
 use critvel_case::CaseFile;
 use critvel_core::methods::screening::{Row, Status};
@@ -18,7 +18,8 @@ use critvel_core::methods::screening::{Row, Status};
 /// `summary.json` of `critvel screen`.
 #[derive(Serialize)]
 pub(super) struct ScreenSummary<'a> {
-    pub tool: Tool,
+    /// What ran, on what, for how long.
+    pub provenance: Provenance,
     /// The case file, as given on the command line.
     pub case_file: String,
     pub title: &'a Option<String>,
@@ -37,8 +38,6 @@ pub(super) struct ScreenSummary<'a> {
     pub smallest_margins: Vec<RowJson<'a>>,
     /// Every row that does not pass, in file order.
     pub failing: Vec<RowJson<'a>>,
-    /// Seconds of the whole run.
-    pub wall_time_s: f64,
     pub input: ScreenInput<'a>,
 }
 
@@ -174,7 +173,7 @@ pub(super) fn summary<'a>(
 ) -> ScreenSummary<'a> {
     let case = s.case;
     ScreenSummary {
-        tool: Tool::new("screen"),
+        provenance: Provenance::new("screen", wall),
         case_file: case_path.display().to_string(),
         title: &case.raw.title,
         sites_file: setup.sites.display().to_string(),
@@ -200,7 +199,6 @@ pub(super) fn summary<'a>(
             .map(|r| row_json(s, r))
             .collect(),
         failing: s.failing().map(|r| row_json(s, r)).collect(),
-        wall_time_s: wall,
         input: ScreenInput {
             case: &case.raw,
             sites_file: setup.sites.display().to_string(),

@@ -1,5 +1,5 @@
 //! `summary.json` of `critvel speed`: every number of the report, machine readable, with the
-//! resolved input, tool version and wall time.
+//! resolved input and the provenance (tool, version, threads, wall time).
 
 use std::path::Path;
 
@@ -13,13 +13,14 @@ use critvel_core::physics::track::{BallastedTrack, BeamTrack, SlabTrack, Track};
 use serde::Serialize;
 
 use super::{kmh, range};
-use crate::output::Tool;
+use crate::output::Provenance;
 use critvel_case::{Case, CaseFile};
 
 /// `summary.json` of `critvel speed`.
 #[derive(Serialize)]
 pub(super) struct SpeedSummary<'a> {
-    pub tool: Tool,
+    /// What ran, on what, for how long.
+    pub provenance: Provenance,
     /// The case file, as given on the command line.
     pub case_file: String,
     pub title: &'a Option<String>,
@@ -44,8 +45,6 @@ pub(super) struct SpeedSummary<'a> {
     pub layers: Vec<LayerJson>,
     pub curves: CurvesJson,
     pub input: SpeedInput<'a>,
-    /// Seconds of the computation.
-    pub wall_time_s: f64,
 }
 
 /// One crossing: speed (m/s, km/h), frequency (Hz), soil mode and track branch (0 first).
@@ -296,7 +295,7 @@ pub(super) fn summary<'a>(
 ) -> SpeedSummary<'a> {
     let crit = r.critical();
     SpeedSummary {
-        tool: Tool::new("speed"),
+        provenance: Provenance::new("speed", wall),
         case_file: case_path.display().to_string(),
         title: &case.raw.title,
         critical_speed: crit.map(|c| c.speed),
@@ -321,7 +320,6 @@ pub(super) fn summary<'a>(
             soil_modes: case.modes,
             formulation: format!("{:?}", case.formulation),
         },
-        wall_time_s: wall,
     }
 }
 

@@ -11,14 +11,15 @@ use critvel_core::methods::study::statistics::Summary;
 use serde::Serialize;
 
 use super::{probability_below, Variant};
-use crate::output::Tool;
+use crate::output::Provenance;
 use critvel_case::study::Study;
 use critvel_case::Case;
 
 /// `summary.json` of `critvel study`.
 #[derive(Serialize)]
 pub(super) struct StudySummary<'a> {
-    pub tool: Tool,
+    /// What ran, on what, for how long.
+    pub provenance: Provenance,
     /// The case file, as given on the command line.
     pub case_file: String,
     /// Profiles run.
@@ -34,8 +35,6 @@ pub(super) struct StudySummary<'a> {
     /// The critical speed (m/s) the line speed needs: line speed / 0.7.
     pub required_critical_speed: Option<f64>,
     pub variants: Vec<VariantJson<'a>>,
-    /// Seconds of the whole run.
-    pub wall_time_s: f64,
 }
 
 /// One variant: its track, swept parameter (`baseline` when none) and value, how many
@@ -71,7 +70,7 @@ pub(super) fn summary<'a>(
         *rejected_draws.entry(r.label()).or_default() += 1;
     }
     StudySummary {
-        tool: Tool::new("study"),
+        provenance: Provenance::new("study", wall),
         case_file: case_path.display().to_string(),
         count: samples.len(),
         seed: study.seed,
@@ -96,6 +95,5 @@ pub(super) fn summary<'a>(
                 probability_below_required: required.and_then(|r| probability_below(v, r)),
             })
             .collect(),
-        wall_time_s: wall,
     }
 }

@@ -209,6 +209,12 @@ impl Explicit {
         self.mirror_all();
     }
 
+    /// The element kernel's code path on this CPU: "avx2-fma" (AVX2 and FMA detected at run
+    /// time: the vectorised kernel) or "portable".
+    pub fn kernel_path(&self) -> &'static str {
+        self.kernel.path()
+    }
+
     /// The arithmetic of the element kernel.
     pub fn precision(&self) -> Precision {
         if self.single.is_some() {

@@ -133,6 +133,18 @@ pub(crate) fn single_index(plane: usize, d: usize) -> usize {
     n + (2 * (n / plane) + c) * plane
 }
 
+impl ElementKernel {
+    /// The element kernel's code path on this CPU: "avx2-fma" (the vectorised kernel) or
+    /// "portable".
+    pub(crate) fn path(&self) -> &'static str {
+        if self.avx2 {
+            "avx2-fma"
+        } else {
+            "portable"
+        }
+    }
+}
+
 /// Whether the vectorised element kernel can run on this CPU.
 fn avx2_available() -> bool {
     #[cfg(target_arch = "x86_64")]

@@ -27,6 +27,7 @@
 //! use critvel_core::physics::foundation::{Foundation, WinklerFoundation};
 //! use critvel_core::physics::track::{BeamTrack, Track};
 //! use critvel_core::physics::train::{Axle, Train};
+//! use critvel_core::progress::Unwatched;
 //!
 //! let track = Track::Beam(BeamTrack {
 //!     rail_bending_stiffness: 12.9e6, // N m2
@@ -38,7 +39,7 @@
 //! let grid = automatic_grid(&train, &track, &bed, GridOverrides::default())?;
 //! let speed = 0.5 * winkler_critical_speed(40e6, 12.9e6, 610.0); // m/s
 //! let cases = [SpeedCase { speed, foundation: bed.clone() }];
-//! let curve = daf_curve(&track, &train, &bed, &cases, grid, &|| {})?;
+//! let curve = daf_curve(&track, &train, &bed, &cases, grid, &Unwatched)?; // no progress, no cancellation
 //! assert!((curve.daf()[0] - 1.155).abs() < 0.01);
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```

@@ -9,6 +9,7 @@
 //! use critvel_core::methods::semi_analytical::spec::{DafSpec, Ground};
 //! use critvel_core::physics::foundation::WinklerFoundation;
 //! use critvel_core::physics::track::{BeamTrack, Track};
+//! use critvel_core::progress::Unwatched;
 //! use critvel_core::physics::train::Train;
 //!
 //! let spec = DafSpec {
@@ -29,7 +30,7 @@
 //!     receivers: Vec::new(),
 //!     field: None,
 //! };
-//! let curve = spec.validate()?.run(&|| {})?;
+//! let curve = spec.validate()?.run(&Unwatched)?;
 //! assert!(curve.daf()[1] > curve.daf()[0]); // closer to the critical speed, 104 m/s
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
