@@ -2,14 +2,17 @@
 //! sizes before anything large is allocated, and a clear refusal, naming the keys that drive
 //! it, when the time is beyond `--max-minutes` (default [`DEFAULT_MAX_MINUTES`]) or the
 //! memory beyond what the machine has free; `--force` runs it anyway. The rates are measured
-//! on the reference machine (docs/performance.md, "Cost estimates"); an estimate is good to a
-//! factor of a few, enough to tell an hour from a week.
+//! on the reference machine (docs/performance.md, "Cost estimates"): the shipped examples'
+//! estimates are within a factor of 2 of their measured runs there (`tests/estimates.rs`
+//! checks it on the small ones on the machine that runs it), and an unusual case's run within 3
+//! times its estimate.
 //!
 //! `speed` and `screen` need no estimate: their sizes are bounded by the input ranges (at most
 //! 100 000 frequencies and 20 modes) and by the sites file's size limit.
 
 use anyhow::{bail, Result};
 use critvel_core::methods::fem::cost::Cost;
+use critvel_core::methods::fem::Precision;
 
 use crate::Subcommand;
 use critvel_case::fem::fem_cases;
@@ -18,12 +21,22 @@ use critvel_case::{daf::daf_case, study::SOIL_POISSON, Case};
 /// Estimated minutes beyond which a run is refused unless `--force`.
 pub const DEFAULT_MAX_MINUTES: f64 = 60.0;
 
-/// The 3D kernel's element updates per second on one core: the thesis-sized Ledsgård run
-/// makes 6.98e9 updates in 214 s on two cores (16 M per second per core), rounded down.
-const ELEMENT_UPDATES_PER_CORE_SECOND: f64 = 15e6;
+/// The 3D element kernel's updates per second on one core, by precision, and the rail's
+/// element updates per second (one thread: the rail steps on one), fitted on 2026-12-25 (AMD
+/// EPYC VM, both cores, quiet) to the time loops of `examples/fem-quick.toml` and
+/// `examples/ledsgard-3d-reduced.toml` in both precisions (step time = elements / (rate x
+/// cores) + rail elements x substeps / rail rate; single 48.8 M, double 33.3 M, the rail
+/// 2.8e7 either way) and of the thesis-sized `ledsgard-3d-51ms-thesis.toml` (44 M single) and
+/// `ledsgard-3d-51ms.toml` (35 M single, beam sleepers), rounded down so that the larger
+/// models are met (docs/performance.md, "Cost estimates").
+const ELEMENT_UPDATES_PER_CORE_SECOND_SINGLE: f64 = 40e6;
+const ELEMENT_UPDATES_PER_CORE_SECOND_DOUBLE: f64 = 27e6;
+const RAIL_UPDATES_PER_SECOND: f64 = 2.8e7;
 
-/// The rail's element updates per second (one core: the rail steps on one thread).
-const RAIL_UPDATES_PER_SECOND: f64 = 1e8;
+/// Seconds of a 3D passage besides its time loop: building the model, the outputs (CSV,
+/// figures, VTK): 0.1-0.2 s for the small test case of 6 400 elements, 0.3 s for the 337 507 of
+/// `ledsgard-3d-51ms.toml`.
+const FEM_PASSAGE_SECONDS: f64 = 0.2;
 
 /// Seconds of one core per unit of [`critvel_core::methods::semi_analytical::spec::DafWork`]
 /// (panels x sublayers of one k_eq evaluation per speed, which stands for the evaluations of
@@ -124,17 +137,25 @@ fn fem(case: &Case) -> Result<Option<Estimate>> {
 /// [`fem`] on `cores` cores.
 fn fem_on(case: &Case, cores: f64) -> Result<Option<Estimate>> {
     let cases = fem_cases(case)?;
-    let (mut updates, mut rail, mut most_bytes, mut passes_total) = (0.0, 0.0, 0.0_f64, 0);
+    let (mut seconds, mut updates, mut most_bytes, mut passes_total) = (0.0, 0.0, 0.0_f64, 0.0);
     // The largest passage, for the message.
     let mut largest: Option<Cost> = None;
     for (i, fem) in cases.iter().enumerate() {
-        let (cost, mut passes) = fem.run.cost()?;
+        let (cost, most) = fem.run.cost()?;
         // The speeds are in increasing order: the first is a chain's lowest.
-        if let Some(e) = fem.run.equivalent_linear {
-            passes = e.start.estimated_runs(passes, i == 0);
-        }
-        updates += passes as f64 * cost.element_updates();
-        rail += passes as f64 * cost.rail_updates();
+        let passes = match fem.run.equivalent_linear {
+            Some(e) => e.start.estimated_runs(most, i == 0),
+            None => most as f64,
+        };
+        let rate = match cost.precision {
+            Precision::Single => ELEMENT_UPDATES_PER_CORE_SECOND_SINGLE,
+            Precision::Double => ELEMENT_UPDATES_PER_CORE_SECOND_DOUBLE,
+        };
+        seconds += passes
+            * (cost.element_updates() / (rate * cores)
+                + cost.rail_updates() / RAIL_UPDATES_PER_SECOND
+                + FEM_PASSAGE_SECONDS);
+        updates += passes * cost.element_updates();
         most_bytes = most_bytes.max(cost.bytes);
         passes_total += passes;
         if largest.is_none_or(|l| cost.element_updates() > l.element_updates()) {
@@ -144,16 +165,15 @@ fn fem_on(case: &Case, cores: f64) -> Result<Option<Estimate>> {
     let Some(cost) = largest else {
         return Ok(None);
     };
-    let seconds =
-        updates / (ELEMENT_UPDATES_PER_CORE_SECOND * cores) + rail / RAIL_UPDATES_PER_SECOND;
     Ok(Some(Estimate {
         seconds,
         bytes: most_bytes,
         detail: format!(
-            "{passes_total} passage{} of up to {} elements ({} along, {} across, {} deep) x \
-             {} soil steps of {} s, {} element updates at {} M per second on each of {} cores; \
-             the rail: {} elements x {} substeps per soil step",
-            if passes_total == 1 { "" } else { "s" },
+            "{} passage{} of up to {} elements ({} along, {} across, {} deep) x \
+             {} soil steps of {} s, {} element updates at {} M per second on each of {} cores \
+             ({} precision); the rail: {} elements x {} substeps per soil step at {} M per second",
+            short(passes_total),
+            if passes_total == 1.0 { "" } else { "s" },
             cost.elements,
             cost.shape[0],
             cost.shape[1],
@@ -161,10 +181,18 @@ fn fem_on(case: &Case, cores: f64) -> Result<Option<Estimate>> {
             short(cost.steps),
             short(cost.time_step),
             short(updates),
-            ELEMENT_UPDATES_PER_CORE_SECOND / 1e6,
+            match cost.precision {
+                Precision::Single => ELEMENT_UPDATES_PER_CORE_SECOND_SINGLE,
+                Precision::Double => ELEMENT_UPDATES_PER_CORE_SECOND_DOUBLE,
+            } / 1e6,
             cores,
+            match cost.precision {
+                Precision::Single => "single",
+                Precision::Double => "double",
+            },
             cost.rail_elements,
-            cost.substeps
+            cost.substeps,
+            RAIL_UPDATES_PER_SECOND / 1e6
         ),
         keys: "larger elements (fem.mesh.x_element, fem.mesh.y_element, \
                fem.layers[].element_size, fem.rail.element_length), a smaller model (fem.mesh.length, fem.mesh.width, \

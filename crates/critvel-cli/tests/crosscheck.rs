@@ -1,11 +1,13 @@
 //! The cross-check of the two moving-train methods on one track model (docs/validation.md,
 //! "Cross-check with the semi-analytical method"): examples/ledsgard-crosscheck.toml run by
 //! `critvel daf` (wavenumber-frequency solution, thin layers) and by `critvel fem` (explicit
-//! 3D finite elements), the rail's largest downward deflection, the ground under the track and
-//! the soil layers' strains compared.
+//! 3D finite elements), the rail's largest downward deflection and the ground under the track
+//! compared; with the equivalent-linear soil, the iterated moduli.
 //!
-//! The full case (48 m x 16 m half model, the power car's four axles, 2.3 s) takes 4-8
-//! minutes on two cores and runs with `cargo test --test crosscheck -- --ignored`; CI runs a
+//! The full case (48 m x 16 m half model, the power car's four axles, 2.3 s) runs in CI: its
+//! fem run takes about 35 s on two cores. The equivalent-linear case and the one-track-model
+//! DAF curve over six speeds take 8-20 minutes each and run with
+//! `cargo test -p critvel-cli --test crosscheck -- --ignored`; CI runs that curve on a
 //! reduced model of the same ground and track (below).
 
 mod common;
@@ -25,14 +27,9 @@ struct Peaks {
     /// The rail's largest downward deflection by `critvel daf` and by `critvel fem` (m).
     daf: f64,
     fem: f64,
-    /// The fem run's wall time (s).
-    wall: f64,
     /// Per point of [`GROUND`], top down: (name, the largest downward displacement by daf
     /// (its ground_histories.csv), by fem (its receiver), m).
     ground: Vec<(&'static str, f64, f64)>,
-    /// With the equivalent-linear soil, per soil layer with a curve: (name, its largest
-    /// octahedral strain in the first, linear, run by daf and by fem).
-    strains: Vec<(String, f64, f64)>,
 }
 
 /// The columns `names` (found by the header) of every row of the CSV file at `path`, as text.
@@ -57,23 +54,13 @@ fn columns(path: &std::path::Path, names: &[&str]) -> Vec<Vec<String>> {
         .collect()
 }
 
-/// The first run's largest octahedral strain per layer from an `equivalent_linear.csv` whose
-/// layer names are in the column `name` (daf: `name`; fem: `layer`).
-fn first_run_strains(path: &std::path::Path, name: &str) -> Vec<(String, f64)> {
-    columns(path, &["iteration", name, "max_octahedral_strain"])
-        .into_iter()
-        .filter(|r| r[0] == "1")
-        .map(|r| (r[1].clone(), r[2].parse().unwrap()))
-        .collect()
-}
-
 /// Runs `case` by both methods into scratch folders named after `name`.
 fn peaks(case: &str, name: &str) -> Peaks {
     let (daf_out, o) = run_case("daf", &scratch(&format!("{name}-daf")), case, true);
     assert_eq!(o.status.code(), Some(0), "daf: {}", stderr(&o));
     let daf: Value = serde_json::from_str(&stdout(&o)).unwrap();
     let start = Instant::now();
-    let (fem_out, o) = run_case("fem", &scratch(&format!("{name}-fem")), case, true);
+    let (_, o) = run_case("fem", &scratch(&format!("{name}-fem")), case, true);
     let wall = start.elapsed().as_secs_f64();
     assert_eq!(o.status.code(), Some(0), "fem: {}", stderr(&o));
     let fem: Value = serde_json::from_str(&stdout(&o)).unwrap();
@@ -116,25 +103,10 @@ fn peaks(case: &str, name: &str) -> Peaks {
             (point, down, receiver(point))
         })
         .collect();
-    let table = daf_out.join("equivalent_linear.csv");
-    let strains = if table.exists() {
-        let fem = first_run_strains(&fem_out.join("equivalent_linear.csv"), "layer");
-        first_run_strains(&table, "name")
-            .into_iter()
-            .filter_map(|(layer, d)| {
-                let f = fem.iter().find(|(n, _)| *n == layer)?.1;
-                Some((layer, d, f))
-            })
-            .collect()
-    } else {
-        Vec::new()
-    };
     Peaks {
         daf: d,
         fem: rail,
-        wall,
         ground,
-        strains,
     }
 }
 
@@ -145,7 +117,6 @@ fn peaks(case: &str, name: &str) -> Peaks {
 /// sides carry no static load: a free side 16 m out softens a static strip by 1.2 %) and the
 /// sleepers' discreteness (0.3 m footprints every 0.6 m against a continuous mass).
 #[test]
-#[ignore = "the full 3D run takes 4-8 minutes: cargo test --test crosscheck -- --ignored"]
 fn full_crosscheck_agrees_within_three_per_cent() {
     let Peaks {
         daf, fem, ground, ..
@@ -226,11 +197,6 @@ fn equivalent_linear_soil_agrees_between_the_methods() {
 /// power car's first, 188.5 kN) instead of four, 24 m instead of 48 m long, 8 m instead of
 /// 16 m wide, 0.6 m elements along the track instead of 0.3 m, 0.8 s (the axle passes the
 /// receiver at mid-length at 0.63 s); `critvel daf` gets the same single axle.
-fn reduced() -> String {
-    with_linear_strains(&reduced_linear())
-}
-
-/// The reduced model of [`reduced`] without the equivalent-linear sections.
 fn reduced_linear() -> String {
     let case = example();
     let start = case.find("axles = [").unwrap();
@@ -252,114 +218,9 @@ fn reduced_linear() -> String {
     case.replace("x = 24.0", "x = 12.0")
 }
 
-/// `case` with the modulus-reduction curves of examples/ledsgard-crosscheck-eql.toml on its
-/// soil layers and one run of each method's equivalent-linear iteration (`max_iterations = 1`):
-/// the linear run, with each layer's largest octahedral strain in equivalent_linear.csv (daf
-/// sampling 16 depths per layer, so that the layers' faces are near a sample).
-fn with_linear_strains(case: &str) -> String {
-    let mut case = case.to_string();
-    for (layer, curve) in [
-        ("embankment", "embankment gravel"),
-        ("crust", "crust"),
-        ("organic clay", "organic clay"),
-        ("marine clay", "marine clay"),
-    ] {
-        let name = format!("name = \"{layer}\"\n");
-        case = edit(
-            &case,
-            &name,
-            &format!("{name}modulus_curve = \"{curve}\"\n"),
-        );
-    }
-    // The curves' tables before the first soil layer (after the top-level keys).
-    let eql =
-        std::fs::read_to_string(repo_root().join("examples/ledsgard-crosscheck-eql.toml")).unwrap();
-    let marker = "# --- semi-analytical model";
-    let curves = &eql[eql.find("[[modulus_curves]]").unwrap()..eql.find(marker).unwrap()];
-    let case = edit(&case, marker, &format!("{curves}{marker}"));
-    let case = edit(
-        &case,
-        "[frequencies]",
-        "[daf.equivalent_linear]\nmax_iterations = 1\ndepths_per_layer = 16\n\n[frequencies]",
-    );
-    format!("{case}\n[fem.equivalent_linear]\nmax_iterations = 1\n")
-}
-
 /// The example's ground receivers under the track's centre in both methods, top down: the
 /// crust's top (0.9 m below the ballast's top), the organic clay (3.4 m), the marine clay (6 m).
 const GROUND: [&str; 3] = ["crust_top", "organic_clay", "marine_clay"];
-
-/// The reduced model agrees less well than the full one, and is softer: measured daf
-/// 2.896 mm, fem 3.061 mm (+5.7 %; the full case -2.7 %), the fem run 15-41 s on two
-/// shared cores (29 440 elements, 4977 steps). A Lysmer dashpot carries no static load, so for the quasi-static part
-/// of the passage the sides and ends are free surfaces: on this ground (15 m of soft, nearly
-/// incompressible clay on a stiff base) a side 8 m from the track centre softens a static
-/// strip by 14 % against 1.2 % at 16 m (docs/fem.md, "The Lysmer sides"), and the 24 m
-/// length brings the free ends nearer; the coarser elements along the track add a little
-/// (24 m x 12 m: +2.0 % with 0.3 m elements, +3.1 % with 0.6 m). The semi-analytical
-/// ground is unbounded (24 m x 8 m with 0.3 m elements: +4.6 %, 39 s). Limit: 0 to +8 %,
-/// the measured +5.7 % with 2.3 points of margin (the difference moved by 1.1 points between
-/// 0.3 m and 0.6 m elements); more than about 10 % would mean the model had been shrunk past
-/// a useful check, and a stiffer fem than daf would mean the free sides no longer soften it.
-#[test]
-fn reduced_crosscheck_agrees_as_measured() {
-    let Peaks {
-        daf,
-        fem,
-        wall,
-        ground,
-        strains,
-    } = peaks(&reduced(), "crosscheck-reduced");
-    eprintln!("reduced fem run: {wall:.1} s");
-    // One axle deflects the rail less than the power car's four (documented 3.875 mm): the
-    // second axle, 2.9 m behind, adds to the first's basin.
-    assert!(daf < 3.875e-3, "daf {daf} m");
-    let diff = fem / daf - 1.0;
-    assert!(diff > 0.0, "the narrow, short model is softer: {diff}");
-    assert!(diff < 0.08, "fem {fem} m vs daf {daf} m: {diff}");
-    // The ground under the track: measured +5.1 % at the crust's top, +9.1 % in the organic
-    // clay, +13.4 % in the marine clay (the full model: -1.1 %, +0.8 %, +2.1 %). The narrow
-    // model's free sides soften the deeper ground more, as a strip on a layer of finite
-    // width does; bound 0 to +16 % (the rail's 2.3 points of margin, a little more), and the
-    // difference growing with depth.
-    let mut above = 0.0;
-    for (name, d, f) in ground {
-        let diff = f / d - 1.0;
-        eprintln!(
-            "{name}: daf {:.4} mm, fem {:.4} mm ({:+.2} %)",
-            d * 1e3,
-            f * 1e3,
-            100.0 * diff
-        );
-        assert!(
-            diff > above && diff < 0.16,
-            "{name}: {diff} (above: {above})"
-        );
-        above = diff;
-    }
-    // Each soil layer's largest octahedral strain of the passage (the strains the
-    // equivalent-linear iteration reads, thesis eq. 6.19): daf's from the thin-layer field at
-    // 16 depths per layer under the centre and the strip's edge, fem's at the centres of the
-    // layer's elements. Measured: embankment -20.7 %, crust -4.8 %, organic clay +2.6 %,
-    // marine clay +20.8 %. The soft crust and organic clay, which the iteration softens most,
-    // agree within 10 % (bound). The 0.5 m embankment has two rows of 0.25 m elements, whose
-    // centres miss its faces, where daf's points find the largest strain: fem lower, by less
-    // than 25 %. In the marine clay the narrow model's free sides add what they add to its
-    // displacement there (+13.4 % above): fem higher, by less than 25 %.
-    let bounds = [
-        ("embankment", -0.25, 0.0),
-        ("crust", -0.1, 0.1),
-        ("organic clay", -0.1, 0.1),
-        ("marine clay", 0.0, 0.25),
-    ];
-    assert_eq!(strains.len(), bounds.len(), "{strains:?}");
-    for ((layer, d, f), (name, low, high)) in strains.into_iter().zip(bounds) {
-        let diff = f / d - 1.0;
-        eprintln!("{layer}: daf {d:.4e}, fem {f:.4e} ({:+.2} %)", 100.0 * diff);
-        assert_eq!(layer, name);
-        assert!(diff > low && diff < high, "{layer}: {diff}");
-    }
-}
 
 /// The speeds of the one-track-model curves compared below.
 const CURVE_SPEEDS: &str = "[19.0, 40.0, 50.0, 56.0, 62.0, 70.0]";

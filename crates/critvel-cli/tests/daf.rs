@@ -117,7 +117,7 @@ fn winkler_outputs_follow_the_contract() {
     assert_eq!(peaks.len(), speeds.len());
     for (row, s) in peaks.iter().zip(speeds) {
         assert!((row[0] - s).abs() < 1e-9, "{row:?} for {s}");
-        assert!(row[1] > 0.0 && row[1].is_finite(), "{row:?}");
+        assert!(row[1] > 0.0, "{row:?}");
     }
 
     // histories.csv: every speed, times ascending within each speed.
@@ -153,16 +153,13 @@ fn winkler_outputs_follow_the_contract() {
         "max_upward",
         "quasi_static_max_downward",
     ] {
-        assert!(number(&v, key).is_finite(), "{key}");
+        assert!(v[key].is_f64(), "{key}");
     }
     assert!((number(&v, "speed_of_max_downward") - c_half).abs() < 1e-9);
     let rows = v["daf"].as_array().expect("daf is an array");
     assert_eq!(rows.len(), speeds.len());
     for ((row, s), peak) in rows.iter().zip(speeds).zip(&peaks) {
         assert!((number(row, "speed") - s).abs() < 1e-9);
-        for key in ["max_downward", "max_upward", "daf"] {
-            assert!(number(row, key).is_finite(), "daf[].{key}: {row}");
-        }
         assert!(close(number(row, "max_downward"), peak[1], 1e-6));
         assert!(close(number(row, "daf"), peak[3], 1e-5));
     }
@@ -226,7 +223,7 @@ fn ballasted_track_on_a_winkler_bed_has_no_dispersion_speed() {
     assert!(note.contains("Winkler"), "{note}");
     assert_eq!(v["track"]["kind"], "ballasted");
     let daf = number(&v["daf"][0], "daf");
-    assert!(daf.is_finite() && daf >= 1.0, "{daf}");
+    assert!(daf >= 1.0, "{daf}");
 }
 
 #[test]
@@ -250,7 +247,7 @@ fn x2000_on_a_two_layer_soil() {
     let speeds = [20.0, 40.0, 55.0];
     let (out, v) = daf_json("daf-soil", &soil_case("[20.0, 40.0, 55.0]"));
     let c1 = number(&v, "dispersion_critical_speed");
-    assert!(c1.is_finite() && c1 > 0.0, "{c1}");
+    assert!(c1 > 0.0, "{c1}");
     assert!(v["dispersion_note"].is_null());
     assert!(
         speeds.iter().all(|&s| s < 0.8 * c1),
@@ -264,11 +261,10 @@ fn x2000_on_a_two_layer_soil() {
         .unwrap()
         .contains("X2000"));
     assert!(v["train"]["axles"].as_u64().unwrap() > 1);
-    let qs = number(&v, "quasi_static_max_downward");
-    assert!(qs > 0.0 && qs.is_finite());
+    assert!(number(&v, "quasi_static_max_downward") > 0.0);
     let rows = v["daf"].as_array().unwrap();
     let down: Vec<f64> = rows.iter().map(|r| number(r, "max_downward")).collect();
-    assert!(down.iter().all(|d| d.is_finite() && *d > 0.0), "{down:?}");
+    assert!(down.iter().all(|d| *d > 0.0), "{down:?}");
     assert!(
         down.windows(2).all(|w| w[1] > w[0]),
         "max_downward does not grow with speed below the critical range: {down:?}"

@@ -1,13 +1,19 @@
-//! The cost estimate against the measured run on unusual cases: no run may take more than
-//! three times its estimate (docs/performance.md, "Cost estimates"). The estimate is read
-//! from the refusal that `--max-minutes` prints, then the run is timed; the cases run one
-//! after another in one test, so that they do not share the cores.
+//! The cost estimate against the measured run, on the machine that runs the tests
+//! (docs/performance.md, "Cost estimates"): the small shipped examples within a factor of 2
+//! either way, and no unusual case more than three times its estimate. The estimate is read
+//! from the refusal that `--max-minutes` prints, then the run is timed; the cases of a test run
+//! one after another, so that they do not share the cores, and the two tests one after the
+//! other (a lock), since the test harness runs tests in parallel.
 
 mod common;
 
+use std::sync::Mutex;
 use std::time::Instant;
 
 use common::*;
+
+/// Held by each test while it times runs.
+static CORES: Mutex<()> = Mutex::new(());
 
 const LEDSGARD: &str = include_str!("../../../examples/ledsgard.toml");
 const LEDSGARD_EQL: &str = include_str!("../../../examples/ledsgard-eql.toml");
@@ -72,8 +78,59 @@ fn estimate(command: &str, dir: &std::path::Path, case: &str) -> f64 {
         }
 }
 
+/// Runs `case` by `command` in `dir` after reading its estimate: (estimate, measured), s.
+fn estimated_and_measured(command: &str, dir: &std::path::Path, case: &str) -> (f64, f64) {
+    let estimated = estimate(command, dir, case);
+    let start = Instant::now();
+    let (_, o) = run_case(command, dir, case, false);
+    let took = start.elapsed().as_secs_f64();
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    (estimated, took)
+}
+
+/// The shipped examples small enough for CI, each estimate within a factor of 2 of its run
+/// (measured 2026-12-25, AMD EPYC VM, two cores: `fem-quick.toml` 3.2 s against 3.4 s,
+/// in double precision 3.2 s against 3.5 s; the small test case 0.3 s against 0.3 s;
+/// `ledsgard.toml` 4.4 s against 4.6 s; `study-thesis.toml` 1.8 s against 2.0 s).
+#[test]
+fn the_small_examples_run_within_twice_their_estimates() {
+    let _cores = CORES.lock().unwrap_or_else(|e| e.into_inner());
+    let example =
+        |name: &str| std::fs::read_to_string(repo_root().join("examples").join(name)).unwrap();
+    let quick = example("fem-quick.toml");
+    let cases: Vec<(&str, &str, String)> = vec![
+        ("fem", "examples/fem-quick.toml", quick.clone()),
+        (
+            "fem",
+            "examples/fem-quick.toml in double precision",
+            quick.replacen("[fem]\n", "[fem]\nprecision = \"double\"\n", 1),
+        ),
+        (
+            "fem",
+            "the small test case (set-up and outputs)",
+            SMALL.to_string(),
+        ),
+        ("daf", "examples/ledsgard.toml", LEDSGARD.to_string()),
+        (
+            "study",
+            "examples/study-thesis.toml",
+            example("study-thesis.toml"),
+        ),
+    ];
+    for (i, (command, what, case)) in cases.iter().enumerate() {
+        let (estimated, took) =
+            estimated_and_measured(command, &scratch(&format!("estimates-shipped-{i}")), case);
+        eprintln!("{what}: estimated {estimated:.1} s, took {took:.1} s");
+        assert!(
+            took <= 2.0 * estimated && took >= 0.5 * estimated,
+            "{what}: took {took:.2} s against its estimate of {estimated:.2} s: more than a factor 2 off"
+        );
+    }
+}
+
 #[test]
 fn no_run_takes_more_than_three_times_its_estimate() {
+    let _cores = CORES.lock().unwrap_or_else(|e| e.into_inner());
     let one_speed = at_speeds(LEDSGARD_EQL, "[40.0]");
     let cases: Vec<(&str, &str, String)> = vec![
         // A hyperbolic curve at 1e-8 softens the embankment 1e4-fold after one run; before
@@ -105,13 +162,9 @@ fn no_run_takes_more_than_three_times_its_estimate() {
         ),
     ];
     for (i, (command, what, case)) in cases.iter().enumerate() {
-        let dir = scratch(&format!("estimates-{i}"));
-        let estimated = estimate(command, &dir, case);
-        let start = Instant::now();
-        let (_, o) = run_case(command, &dir, case, false);
-        let took = start.elapsed().as_secs_f64();
+        let (estimated, took) =
+            estimated_and_measured(command, &scratch(&format!("estimates-{i}")), case);
         eprintln!("{what}: estimated {estimated:.1} s, took {took:.1} s");
-        assert_eq!(o.status.code(), Some(0), "{what}: {}", stderr(&o));
         assert!(
             took <= 3.0 * estimated,
             "{what}: took {took:.1} s, more than 3 x its estimate {estimated:.1} s"

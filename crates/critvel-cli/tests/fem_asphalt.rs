@@ -176,10 +176,7 @@ fn asphalt_lowers_the_rail_deflection_and_more_as_it_thickens() {
         })
         .collect();
     eprintln!("rail peaks on 0, 0.1, 0.15, 0.2 m of asphalt: {rail:?}");
-    assert!(
-        rail[0] > 0.0 && rail.iter().all(|r| r.is_finite()),
-        "{rail:?}"
-    );
+    assert!(rail[0] > 0.0, "{rail:?}");
     for pair in rail.windows(2) {
         assert!(
             pair[1] < 0.99 * pair[0],

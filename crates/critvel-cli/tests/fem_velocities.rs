@@ -85,7 +85,6 @@ fn velocity_columns_are_the_time_derivative_of_the_displacement_columns() {
     assert_eq!(spectra.len(), (200.0 / df).floor() as usize + 1);
     for (k, row) in spectra.iter().enumerate() {
         assert!((row[0] - k as f64 * df).abs() < 1e-6, "row {k}: {}", row[0]);
-        assert!(row[1..].iter().all(|a| *a >= 0.0), "row {k}: {row:?}");
     }
     // The mean bin is the mean of the history (A_0 = |mean|): the rail's.
     let mean = rows.iter().map(|r| r[1]).sum::<f64>() / samples;

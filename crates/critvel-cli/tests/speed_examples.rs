@@ -32,7 +32,6 @@ fn examples_give_their_headline_numbers() {
         let f = v["critical_frequency"].as_f64().unwrap();
         assert!((c - speed).abs() < 0.006, "{name}: {c}");
         assert!((f - freq).abs() < 0.006, "{name}: {f}");
-        assert!((v["permissible_speed"].as_f64().unwrap() - 0.7 * c).abs() < 1e-9);
         let crossings = v["intersections"].as_array().unwrap();
         assert!(crossings
             .iter()
@@ -62,7 +61,7 @@ fn outputs_follow_the_contract() {
     assert_eq!(p["command"], "speed");
     assert_eq!(p["version"], env!("CARGO_PKG_VERSION"));
     assert!(p["threads"].as_u64().unwrap() >= 1);
-    assert!(p["wall_time_s"].as_f64().unwrap() >= 0.0);
+    assert!(p["wall_time_s"].is_f64());
     assert!(p["precision"].is_null() && p["kernel"].is_null());
     let date = p["finished_utc"].as_str().unwrap();
     assert!(

@@ -152,13 +152,14 @@ fn lysmer_base_absorbs_a_normally_incident_wave() {
 #[test]
 fn undamped_energy_is_conserved() {
     // A block with a fixed base released from a deformed shape: the central-difference energy
-    // E = 1/2 v(n-1/2) M v(n+1/2) + 1/2 u(n) K u(n) is constant (drift < 0.1 % over 10^4 steps),
-    // with the kernel in double and in single precision (E read in f64 from the f64 state).
-    // Single: the f32 forces act like a load of 1e-7 of the element forces, random from step
-    // to step, and the state is f64, so the energy wanders but does not drift: measured
-    // 2.5e-7 over 10^4 steps, bound 1e-5 (double: 2.6e-15).
-    energy_drift_below(Precision::Double, 1e-3);
-    energy_drift_below(Precision::Single, 1e-5);
+    // E = 1/2 v(n-1/2) M v(n+1/2) + 1/2 u(n) K u(n) is constant, with the kernel in double and
+    // in single precision (E read in f64 from the f64 state). Double: constant to rounding,
+    // measured 2.6e-15 over 10^4 steps, bound 5e-14 (the rounding of 10^4 steps, about 1e-16
+    // each, may add up to 1e-14 on another CPU or code path). Single: the f32 forces act like a
+    // load of 1e-7 of the element forces, random from step to step, and the state is f64, so
+    // the energy wanders but does not drift: measured 2.5e-7, bound 2.5e-6.
+    energy_drift_below(Precision::Double, 5e-14);
+    energy_drift_below(Precision::Single, 2.5e-6);
 }
 
 fn energy_drift_below(precision: Precision, bound: f64) {

@@ -142,7 +142,7 @@ fn single_precision_gives_the_double_precision_passage() {
     // The kernel in f32 (`Precision::Single`), u, v and their update in f64: each step's
     // internal forces differ by about 1e-7 of the element forces, so the rail's history
     // (embedded rigid and flexible sleepers, constant loads and quarter cars) must stay
-    // within 1e-5 of its peak of the double-precision run: measured 6e-8 to 8e-8 (the
+    // within 1e-6 of its peak of the double-precision run: measured 6e-8 to 8e-8 (the
     // f64 state keeps the roundings from accumulating), where a 0.5 % difference of the
     // peak is what a user may accept. An error in the f32 copies of any node (a body's,
     // a nudged footprint's) is of the size of the deflection or grows without bound.
@@ -163,7 +163,7 @@ fn single_precision_gives_the_double_precision_passage() {
             worst / peak
         );
         assert!(peak > 1e-4, "the rail deflects: {peak}");
-        assert!(worst <= 1e-5 * peak, "{kind:?}: {worst:e} of {peak:e}");
+        assert!(worst <= 1e-6 * peak, "{kind:?}: {worst:e} of {peak:e}");
     }
 }
 

@@ -174,16 +174,23 @@ pub enum IterationStart {
 
 impl IterationStart {
     /// The runs a cost estimate counts for a speed with `max_iterations`: all of them from
-    /// small strain (and for a chain's lowest speed, `first`), half of them rounded up for a
-    /// speed started from the one below it (measured: such speeds took 1 to 4 runs where a
-    /// chain's first took 3 to 4; docs/performance.md, "Cost estimates").
-    pub fn estimated_runs(self, max_iterations: usize, first: bool) -> usize {
+    /// small strain (and for a chain's lowest speed, `first`), and at most
+    /// [`FOLLOWING_SPEED_RUNS`] for a speed started from the one below it.
+    pub fn estimated_runs(self, max_iterations: usize, first: bool) -> f64 {
         match self {
-            IterationStart::PreviousSpeed if !first => max_iterations.div_ceil(2),
-            _ => max_iterations,
+            IterationStart::PreviousSpeed if !first => {
+                (max_iterations as f64).min(FOLLOWING_SPEED_RUNS)
+            }
+            _ => max_iterations as f64,
         }
     }
 }
+
+/// The runs a speed started from the converged soil of the speed below it takes, for cost
+/// estimates: measured 1.24 on average (1 to 4) over the 29 such speeds of
+/// `examples/ledsgard-eql.toml` and about 1.6 over the 7 of `examples/ledsgard-3d-daf-eql.toml`
+/// (docs/performance.md, "Cost estimates"), rounded up to 1.5.
+pub const FOLLOWING_SPEED_RUNS: f64 = 1.5;
 
 /// Runs the equivalent-linear iteration from the small-strain states: [`iterate_from`] from
 /// [`initial_states`].

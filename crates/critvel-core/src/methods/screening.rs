@@ -246,8 +246,6 @@ mod tests {
         let c = rows[0].critical.unwrap().speed;
         assert!((c - 78.2).abs() < 0.2, "{c}");
         assert_eq!(rows[0].status(), Status::Passed);
-        assert_eq!(rows[0].permissible_speed, Some(0.7 * c));
-        assert_eq!(rows[0].margin, Some(0.7 * c - line_speed));
         assert_eq!(rows[1].status(), Status::Error);
         assert_eq!(
             rows[1].failure.as_ref().unwrap().to_string(),

@@ -39,6 +39,8 @@ pub struct Cost {
     pub substeps: f64,
     /// Memory of the built model (bytes).
     pub bytes: f64,
+    /// The element kernel's arithmetic (its rate differs: docs/performance.md).
+    pub precision: Precision,
 }
 
 impl Cost {
@@ -91,5 +93,6 @@ pub fn estimate(spec: &TrackModelSpec, duration: f64) -> Result<Cost, FemError> 
                 Precision::Double => 0.0,
                 Precision::Single => SINGLE_BYTES_PER_NODE * grid.node_count() as f64,
             },
+        precision: spec.precision,
     })
 }

@@ -538,14 +538,18 @@ pub struct DafWork {
     pub ground: f64,
 }
 
+/// The work of one run of a speed's equivalent-linear iteration in units of a linear speed's
+/// (the strains at depth at strain accuracy): measured 4.5 on `examples/ledsgard-eql.toml` (its
+/// 40 runs over 30 speeds in 53 s on two cores) and 6-10 on single runs of it at 19, 40 and
+/// 56 m/s (their set-up and outputs included; docs/performance.md, "Cost estimates").
+pub const EQUIVALENT_LINEAR_RUN_WORK: f64 = 6.0;
+
 impl DafRun {
     /// The work of the run, for cost estimates: per speed, the work of one k_eq evaluation
     /// ([`SoilFoundation::evaluation_work`]) at the grid's largest wavenumber on the ray
-    /// omega = k1 c, where it is largest; an equivalent-linear speed counts `max_iterations`
-    /// runs, each 20 times a linear speed's (the strains at depth at strain accuracy: measured
-    /// on `examples/ledsgard-eql.toml`, 2.9 s per run and speed against 0.14 s), or, started
-    /// from the speed below it (`IterationStart::PreviousSpeed`, every speed but the lowest),
-    /// half of them rounded up (such speeds took 1 to 4 runs on that example, the lowest 4).
+    /// omega = k1 c, where it is largest; an equivalent-linear speed counts the runs of
+    /// [`crate::methods::equivalent_linear::IterationStart::estimated_runs`] (`max_iterations` from small strain, at most 1.5
+    /// from the speed below it), each [`EQUIVALENT_LINEAR_RUN_WORK`] times a linear speed's.
     /// Nothing on a Winkler bed, whose k_eq is a closed form.
     pub fn work(&self) -> DafWork {
         let k_max = self.grid.dk * (self.grid.n / 2) as f64;
@@ -559,7 +563,7 @@ impl DafRun {
                 let runs = e
                     .start
                     .estimated_runs(e.settings.max_iterations, speed <= lowest);
-                20.0 * runs as f64
+                EQUIVALENT_LINEAR_RUN_WORK * runs
             })
         };
         let light = self.light_damping_factor();

@@ -525,8 +525,8 @@ mod tests {
                 worst[2] = worst[2].max((from_surface[2 * node] - r.radial).norm() / scale);
             }
         }
-        // Both hold to the roundoff of two solves (1.4e-13 measured).
-        assert!(worst.iter().all(|&w| w < 1e-9), "{worst:?}");
+        // Both hold to the roundoff of two solves (1.4e-13 measured; bound 14 times that).
+        assert!(worst.iter().all(|&w| w < 2e-12), "{worst:?}");
     }
 
     #[test]

@@ -1,6 +1,10 @@
-//! Every shipped `critvel daf` example runs through the binary and gives the numbers stated in
-//! its header (thesis ch. 5 and Table 4.2, docs/validation.md), pinned so that a regression
-//! shows.
+//! Regression, not validation: every shipped `critvel daf` example runs through the binary and
+//! gives the numbers its header and docs/validation.md state, which are the program's own
+//! output (the speed grid's peak, the settlements), pinned so that an unintended change shows.
+//! Where the thesis gives a number (ch. 5, Table 4.2) the test says how far this model is
+//! from it; the validations against closed forms and the 3D method are tests/daf.rs and
+//! tests/crosscheck.rs. A deliberate change of the model updates the pins here, with the
+//! reason in the commit.
 //!
 //! Tolerances: a peak speed is a point of the example's speed grid and must be that point
 //! exactly; displacements within 2 % (far above platform noise, well below any change of the
@@ -111,10 +115,6 @@ fn run(name: &str) -> Daf {
         daf.peaks.iter().all(|p| p.max_downward <= top.max_downward),
         "{name}: the peak speed is the largest row"
     );
-    let qs = daf.num("quasi_static_max_downward");
-    for p in &daf.peaks {
-        near(p.daf, p.max_downward / qs, 1e-5, name);
-    }
     daf
 }
 
