@@ -37,6 +37,26 @@ pub enum Outcome {
     Interrupted,
 }
 
+/// What a run gives back: how it came out, its summary as summary.json holds it (the value and
+/// its text) and its text report. The binary prints the report, or the summary with `--json`;
+/// the Python package returns the summary.
+#[derive(Debug, Clone)]
+pub struct Report {
+    pub outcome: Outcome,
+    pub summary: serde_json::Value,
+    /// The summary as written to summary.json (pretty JSON).
+    pub json: String,
+    /// The text report.
+    pub text: String,
+}
+
+impl Report {
+    /// The same report with `outcome`.
+    pub fn with_outcome(self, outcome: Outcome) -> Self {
+        Self { outcome, ..self }
+    }
+}
+
 /// The kind of a failed run's error: a number that is not finite reaching an output
 /// ([`output::finite::NumericalFailure`]) or a numerical failure of the core is
 /// [`Failure::Numerical`], a stop asked for through the watch [`Failure::Stopped`], anything
@@ -63,8 +83,6 @@ pub fn default_out(case: &Path) -> PathBuf {
 pub struct Options {
     /// The output folder ([`default_out`] when `None`).
     pub out: Option<PathBuf>,
-    /// Print the summary JSON instead of the text report.
-    pub json: bool,
     /// `fem` only: the folder of an interrupted run whose checkpoint the run continues from.
     pub resume: Option<PathBuf>,
     /// What the run may cost ([`cost`]).
@@ -74,7 +92,7 @@ pub struct Options {
 /// Runs `command` on the case file at `case_path`: reads and validates the case, checks the
 /// output folder (`options.out`, [`default_out`] when `None`) and the run's estimated cost
 /// before anything is computed, computes, writes every output into the folder (replacing it
-/// as a whole) and prints the text report on stdout, or the summary JSON with `options.json`.
+/// as a whole) and returns the run's [`Report`].
 /// The long methods report their progress to `watch` and stop when it asks them to: `fem`
 /// with its outputs so far ([`Outcome::Interrupted`]), the others with the error
 /// [`critvel_core::progress::Stopped`] and nothing written.
@@ -83,14 +101,13 @@ pub fn run(
     case_path: &Path,
     options: &Options,
     watch: &dyn Watch,
-) -> anyhow::Result<Outcome> {
+) -> anyhow::Result<Report> {
     let Options {
         out,
-        json,
         resume,
         budget,
     } = options;
-    let (json, resume) = (*json, resume.as_deref());
+    let resume = resume.as_deref();
     if resume.is_some() && command != Subcommand::Fem {
         anyhow::bail!(
             "--resume continues an interrupted critvel fem run; {} has no checkpoints",
@@ -109,16 +126,10 @@ pub fn run(
     )?;
     cost::check(command, &case, *budget)?;
     match command {
-        Subcommand::Speed => {
-            return Ok(match commands::speed::run(case_path, &case, out, json)? {
-                commands::speed::Outcome::Found => Outcome::Done,
-                commands::speed::Outcome::NoCrossing => Outcome::NoCrossing,
-            })
-        }
-        Subcommand::Screen => commands::screen::run(case_path, &case, out, json, watch)?,
-        Subcommand::Study => commands::study::run(case_path, &case, out, json, watch)?,
-        Subcommand::Daf => commands::daf::run(case_path, &case, out, json, watch)?,
-        Subcommand::Fem => return commands::fem::run(case_path, &case, out, json, resume, watch),
+        Subcommand::Speed => commands::speed::run(case_path, &case, out),
+        Subcommand::Screen => commands::screen::run(case_path, &case, out, watch),
+        Subcommand::Study => commands::study::run(case_path, &case, out, watch),
+        Subcommand::Daf => commands::daf::run(case_path, &case, out, watch),
+        Subcommand::Fem => commands::fem::run(case_path, &case, out, resume, watch),
     }
-    Ok(Outcome::Done)
 }

@@ -23,8 +23,8 @@ use std::process::ExitCode;
 use anyhow::anyhow;
 use clap::{Args, Parser, Subcommand};
 use critvel_cli::interrupt;
-use critvel_cli::output::{eprint_line, StdoutClosed};
-use critvel_cli::Outcome;
+use critvel_cli::output::{eprint_line, print_stdout, StdoutClosed};
+use critvel_cli::{Outcome, Report};
 use critvel_core::failure::Failure;
 
 /// Critical velocity of high-speed railway lines: how fast a train may run over a given track and
@@ -220,12 +220,13 @@ struct CommonArgs {
 fn run(cli: Cli) -> anyhow::Result<ExitCode> {
     let (command, args, resume, stop) = match cli.command {
         Command::Compare(args) => {
-            critvel_cli::commands::compare::run(&critvel_cli::commands::compare::Compare {
-                folders: args.folders,
-                out: args.out,
-                receiver: args.receiver,
-                json: args.json,
-            })?;
+            let report =
+                critvel_cli::commands::compare::run(&critvel_cli::commands::compare::Compare {
+                    folders: args.folders,
+                    out: args.out,
+                    receiver: args.receiver,
+                })?;
+            print(&report, args.json)?;
             return Ok(ExitCode::SUCCESS);
         }
         Command::Speed(args) => (critvel_cli::Subcommand::Speed, args, None, None),
@@ -246,7 +247,6 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
     }
     let options = critvel_cli::Options {
         out: args.out,
-        json: args.json,
         resume,
         budget: critvel_cli::cost::Budget {
             max_minutes: args.max_minutes,
@@ -254,8 +254,9 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
         },
     };
     let watch = critvel_cli::progress::Terminal::new(stop);
-    let outcome = critvel_cli::run(command, &args.case, &options, &watch)?;
-    Ok(match outcome {
+    let report = critvel_cli::run(command, &args.case, &options, &watch)?;
+    print(&report, args.json)?;
+    Ok(match report.outcome {
         Outcome::Done => ExitCode::SUCCESS,
         Outcome::NoCrossing => {
             eprint_line(
@@ -268,6 +269,15 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
             ExitCode::from(interrupt::EXIT_CODE)
         }
     })
+}
+
+/// Prints the run's text report on stdout, or its summary JSON with `json` (and nothing else).
+fn print(report: &Report, json: bool) -> anyhow::Result<()> {
+    if json {
+        print_stdout(&format!("{}\n", report.json))
+    } else {
+        print_stdout(&report.text)
+    }
 }
 
 fn main() -> ExitCode {

@@ -1,7 +1,7 @@
 //! The command line's [`Watch`]: a progress bar on stderr, only when stderr is a terminal
 //! (never in pipes, files or CI logs) and only once a stage has lasted a second (short runs
 //! stay quiet), and the stop request of Ctrl-C or SIGTERM ([`crate::interrupt`]), which the
-//! methods read at their next unit boundary.
+//! methods read at their next unit boundary. Warnings go to stderr as `warning: ...`.
 
 use std::io::IsTerminal;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -10,6 +10,8 @@ use std::time::{Duration, Instant};
 
 use critvel_core::progress::Watch;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+
+use crate::output::eprint_line;
 
 /// Stages shorter than this show no bar.
 const QUIET: Duration = Duration::from_secs(1);
@@ -89,6 +91,15 @@ impl Watch for Terminal {
 
     fn stop_requested(&self) -> bool {
         self.stop.as_ref().is_some_and(|s| s.load(Ordering::SeqCst))
+    }
+
+    /// `warning: message` on stderr, above the bar when one is drawn.
+    fn warn(&self, message: &str) {
+        let line = format!("warning: {message}");
+        match self.current() {
+            Some(b) => b.bar.suspend(|| eprint_line(&line)),
+            None => eprint_line(&line),
+        }
     }
 }
 

@@ -24,6 +24,11 @@ pub trait Watch: Sync {
     /// The current stage has ended (a bar may be cleared).
     fn finish(&self) {}
 
+    /// Something the caller should know about the run that does not stop it (a sentence).
+    fn warn(&self, message: &str) {
+        let _ = message;
+    }
+
     /// Whether the caller asks the method to stop at its next unit boundary.
     fn stop_requested(&self) -> bool {
         false

@@ -3,9 +3,9 @@
 use std::path::PathBuf;
 
 use critvel_case::Case;
-use critvel_cli::output::captured;
 use critvel_cli::{Outcome, Subcommand};
 use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyList};
 
 use crate::errors;
 use crate::watch::{watched, ProgressArg};
@@ -44,23 +44,52 @@ pub fn run<'py>(
             loaded.subcommand().map_err(|e| errors::command(&e))?
         }
     };
-    let (outcome, printed) = watched(py, progress, move |w| {
-        captured(|| {
-            let options = critvel_cli::Options {
-                out,
-                json: true,
-                resume: None,
-                budget: critvel_cli::cost::Budget { max_minutes, force },
-            };
-            critvel_cli::run(command, &case, &options, w)
-        })
+    let (report, warnings) = watched(py, progress, move |w| {
+        let options = critvel_cli::Options {
+            out,
+            resume: None,
+            budget: critvel_cli::cost::Budget { max_minutes, force },
+        };
+        let report = critvel_cli::run(command, &case, &options, w);
+        (report, w.take_warnings())
     })?;
     let warn = py.import("warnings")?.getattr("warn")?;
-    for line in &printed.stderr {
-        warn.call1((line.trim_start_matches("warning: "),))?;
+    for line in &warnings {
+        warn.call1((line.as_str(),))?;
     }
-    if outcome.map_err(|e| errors::command(&e))? == Outcome::NoCrossing {
+    let report = report.map_err(|e| errors::command(&e))?;
+    if report.outcome == Outcome::NoCrossing {
         warn.call1(("critvel speed: no critical speed found (see the summary's message)",))?;
     }
-    py.import("json")?.call_method1("loads", (printed.stdout,))
+    to_python(py, &report.summary)
+}
+
+/// A JSON value as the Python value `json.loads` gives for it (dict, list, str, int, float,
+/// bool, None).
+fn to_python<'py>(py: Python<'py>, value: &serde_json::Value) -> PyResult<Bound<'py, PyAny>> {
+    use serde_json::Value;
+    Ok(match value {
+        Value::Null => py.None().into_bound(py),
+        Value::Bool(b) => b.into_pyobject(py)?.to_owned().into_any(),
+        Value::Number(n) => match (n.as_i64(), n.as_u64()) {
+            (Some(i), _) => i.into_pyobject(py)?.into_any(),
+            (None, Some(u)) => u.into_pyobject(py)?.into_any(),
+            _ => n.as_f64().unwrap_or(f64::NAN).into_pyobject(py)?.into_any(),
+        },
+        Value::String(s) => s.into_pyobject(py)?.into_any(),
+        Value::Array(items) => {
+            let list = PyList::empty(py);
+            for item in items {
+                list.append(to_python(py, item)?)?;
+            }
+            list.into_any()
+        }
+        Value::Object(map) => {
+            let dict = PyDict::new(py);
+            for (k, v) in map {
+                dict.set_item(k, to_python(py, v)?)?;
+            }
+            dict.into_any()
+        }
+    })
 }

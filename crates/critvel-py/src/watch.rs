@@ -26,12 +26,22 @@ pub struct Watch {
     label: Mutex<String>,
     total: AtomicU64,
     done: AtomicU64,
+    /// The run's warnings, in order.
+    warnings: Mutex<Vec<String>>,
     /// Whether the work has returned (or unwound), and its signal.
     finished: Mutex<bool>,
     finish: Condvar,
 }
 
 impl Watch {
+    /// The warnings the work has given so far (taken).
+    pub fn take_warnings(&self) -> Vec<String> {
+        self.warnings
+            .lock()
+            .map(|mut w| std::mem::take(&mut *w))
+            .unwrap_or_default()
+    }
+
     /// Marks the work finished and wakes the calling thread.
     fn set_finished(&self) {
         if let Ok(mut f) = self.finished.lock() {
@@ -76,6 +86,12 @@ impl critvel_core::progress::Watch for Watch {
 
     fn stop_requested(&self) -> bool {
         self.cancelled.load(Ordering::Relaxed)
+    }
+
+    fn warn(&self, message: &str) {
+        if let Ok(mut w) = self.warnings.lock() {
+            w.push(message.to_string());
+        }
     }
 }
 

@@ -7,13 +7,13 @@ pub mod out_dir;
 pub mod plot;
 pub mod vtk;
 
-use std::cell::RefCell;
 use std::io::Write;
 use std::path::Path;
 
 use anyhow::{anyhow, Context, Result};
 use serde::Serialize;
 
+use crate::{Outcome, Report};
 use finite::{first_non_finite, NumericalFailure};
 use out_dir::OutDir;
 
@@ -100,30 +100,31 @@ fn utc(secs: u64) -> String {
 }
 
 /// Writes `summary` to `summary.json` in the run's output folder, replaces `--out` with that
-/// folder ([`OutDir::commit`]), then prints the summary on stdout when `json` is set (and
-/// nothing else), else the text report that `report` builds. The summary goes through a
-/// `serde_json::Value`, whose objects keep their keys sorted: every object of the file lists
-/// its keys in alphabetical order, whatever the order of the struct's fields. A NaN or an
-/// infinity anywhere in the summary (which JSON lacks, and serde_json would write as null) is a
-/// [`NumericalFailure`]: nothing is committed; `None` is written as null.
+/// folder ([`OutDir::commit`]) and returns the run's [`Report`]: the summary and the text report
+/// that `report` builds. The summary goes through a `serde_json::Value`, whose objects keep
+/// their keys sorted: every object of the file lists its keys in alphabetical order, whatever
+/// the order of the struct's fields. A NaN or an infinity anywhere in the summary (which JSON
+/// lacks, and serde_json would write as null) is a [`NumericalFailure`]: nothing is committed;
+/// `None` is written as null.
 pub fn emit_summary(
     mut out: OutDir,
     summary: &impl Serialize,
-    json: bool,
     report: impl FnOnce() -> String,
-) -> Result<()> {
+) -> Result<Report> {
     if let Some(at) = first_non_finite(summary) {
         return Err(NumericalFailure(format!("summary.json: {at}")).into());
     }
-    let text = serde_json::to_string_pretty(&serde_json::to_value(summary)?)?;
+    let value = serde_json::to_value(summary)?;
+    let json = serde_json::to_string_pretty(&value)?;
     let dir = out.create()?;
-    write_file(&dir.join("summary.json"), &text)?;
+    write_file(&dir.join("summary.json"), &json)?;
     out.commit()?;
-    if json {
-        print_stdout(&format!("{text}\n"))
-    } else {
-        print_stdout(&report())
-    }
+    Ok(Report {
+        outcome: Outcome::Done,
+        summary: value,
+        json,
+        text: report(),
+    })
 }
 
 /// Stdout was closed by its reader (a broken pipe, `critvel ... | head -1`): `main` ends the
@@ -139,49 +140,9 @@ impl std::fmt::Display for StdoutClosed {
 
 impl std::error::Error for StdoutClosed {}
 
-/// What the runs inside [`captured`] printed on this thread.
-#[derive(Debug, Clone, Default, PartialEq, Eq)]
-pub struct Captured {
-    /// Everything [`print_stdout`] was given (the report, or the summary JSON).
-    pub stdout: String,
-    /// The lines [`eprint_line`] was given (warnings), in order.
-    pub stderr: Vec<String>,
-}
-
-thread_local! {
-    static CAPTURE: RefCell<Option<Captured>> = const { RefCell::new(None) };
-}
-
-/// Runs `f` with [`print_stdout`] and [`eprint_line`] on this thread collecting their text
-/// instead of writing it (for callers that are not a terminal program: the Python package);
-/// returns what `f` returned and what it printed. Nested calls are not supported: the inner
-/// one takes the text.
-pub fn captured<R>(f: impl FnOnce() -> R) -> (R, Captured) {
-    struct Stop;
-    impl Drop for Stop {
-        fn drop(&mut self) {
-            CAPTURE.with(|c| c.borrow_mut().take());
-        }
-    }
-    CAPTURE.with(|c| *c.borrow_mut() = Some(Captured::default()));
-    let stop = Stop;
-    let r = f();
-    let text = CAPTURE.with(|c| c.borrow_mut().take()).unwrap_or_default();
-    drop(stop);
-    (r, text)
-}
-
-/// Appends to the capture of [`captured`]: `Some(())` when one is running on this thread.
-fn capture(add: impl FnOnce(&mut Captured)) -> Option<()> {
-    CAPTURE.with(|c| c.borrow_mut().as_mut().map(add))
-}
-
 /// Writes `text` on stdout and flushes it: a broken pipe is [`StdoutClosed`], any other failure
 /// (a full disk) an error saying so.
 pub fn print_stdout(text: &str) -> Result<()> {
-    if capture(|c| c.stdout.push_str(text)).is_some() {
-        return Ok(());
-    }
     let mut stdout = std::io::stdout().lock();
     match stdout
         .write_all(text.as_bytes())
@@ -196,9 +157,6 @@ pub fn print_stdout(text: &str) -> Result<()> {
 /// Writes one line on stderr (a warning, an error), ignoring a failure to write it: there is
 /// nowhere left to report that.
 pub fn eprint_line(line: &str) {
-    if capture(|c| c.stderr.push(line.to_string())).is_some() {
-        return;
-    }
     let _ = writeln!(std::io::stderr().lock(), "{line}");
 }
 
@@ -213,23 +171,5 @@ mod tests {
         // datetime) and the last second of 2026 (20 818 days after 1970-01-01).
         assert_eq!(utc(951_782_400), "2000-02-29T00:00:00Z");
         assert_eq!(utc(20_818 * 86_400 + 86_399), "2026-12-31T23:59:59Z");
-    }
-
-    #[test]
-    fn captured_text_is_not_printed_and_the_capture_ends_with_the_call() {
-        let (r, text) = captured(|| {
-            print_stdout("report\n").unwrap();
-            eprint_line("warning: w");
-            7
-        });
-        assert_eq!(r, 7);
-        assert_eq!(
-            text,
-            Captured {
-                stdout: "report\n".to_string(),
-                stderr: vec!["warning: w".to_string()],
-            }
-        );
-        assert!(capture(|_| ()).is_none());
     }
 }

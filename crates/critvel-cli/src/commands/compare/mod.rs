@@ -21,6 +21,7 @@ use serde::Serialize;
 
 use crate::output::out_dir::OutDir;
 use crate::output::{emit_summary, Provenance};
+use crate::Report;
 use folder::{Folder, Kind, Peak, Receiver};
 
 /// The output folder of `critvel compare` when none is given.
@@ -36,8 +37,6 @@ pub struct Compare {
     /// The receiver of single-speed fem runs (a name of their `[[fem.receivers]]`); `None`:
     /// the first folder's first receiver on the rail.
     pub receiver: Option<String>,
-    /// Print summary.json on stdout instead of the text report.
-    pub json: bool,
 }
 
 /// A run's data as compared.
@@ -75,8 +74,8 @@ struct CompareSummary<'a> {
 
 /// Runs `critvel compare`: reads every folder, checks that they are of one kind and match,
 /// writes comparison.csv, comparison.md, comparison.png/svg and summary.json into `out`
-/// (replacing it as a whole), and prints the report or the summary JSON.
-pub fn run(args: &Compare) -> Result<()> {
+/// (replacing it as a whole), and returns the report.
+pub fn run(args: &Compare) -> Result<Report> {
     let start = std::time::Instant::now();
     if args.folders.len() < 2 {
         bail!(
@@ -158,7 +157,7 @@ pub fn run(args: &Compare) -> Result<()> {
         rows: &rows,
     };
     let shown = out.shown().to_path_buf();
-    emit_summary(out, &summary, args.json, || {
+    emit_summary(out, &summary, || {
         report(&runs, kind, &caption, &rows, &shown)
     })
 }

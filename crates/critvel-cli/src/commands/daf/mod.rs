@@ -20,8 +20,9 @@ use critvel_core::physics::soil::dispersion::ModeSearch;
 use critvel_core::physics::track::Track;
 
 use crate::output::csv_file::CsvFile;
+use crate::output::emit_summary;
 use crate::output::out_dir::OutDir;
-use crate::output::{emit_summary, eprint_line};
+use crate::Report;
 use critvel_case::daf::{daf_case, DafCase};
 use critvel_case::Case;
 use critvel_core::progress::Watch;
@@ -34,19 +35,13 @@ pub const METHOD: &str = "semi-analytical (thesis ch. 5)";
 /// cross, `Err(reason)` when it does not apply.
 pub(crate) type MethodOne = Result<Option<(f64, f64)>, String>;
 
-/// Runs the semi-analytical method on `case`, writes the outputs into `out`, prints the report
-/// (or the JSON summary when `json` is set).
-pub fn run(
-    case_path: &Path,
-    case: &Case,
-    mut out: OutDir,
-    json: bool,
-    watch: &dyn Watch,
-) -> Result<()> {
+/// Runs the semi-analytical method on `case` (its warnings to `watch`), writes the outputs into
+/// `out` and returns the report.
+pub fn run(case_path: &Path, case: &Case, mut out: OutDir, watch: &dyn Watch) -> Result<Report> {
     let start = Instant::now();
     let daf = daf_case(case)?;
     for w in &daf.warnings {
-        eprint_line(&format!("warning: {w}"));
+        watch.warn(w);
     }
     // Typed in the chain: a front end tells a numerical failure or a stop from bad input.
     let curve = daf.run.run(watch).context("daf")?;
@@ -69,10 +64,9 @@ pub fn run(
     figures::histories(&daf, &curve, &dir)?;
     figures::peaks(case, &daf, &curve, &method_one, &dir)?;
     let summary = summary::summary(case_path, case, &daf, &curve, &method_one, wall);
-    emit_summary(out, &summary, json, || {
+    emit_summary(out, &summary, || {
         summary::report(case, &daf, &curve, &method_one, &shown, wall)
-    })?;
-    Ok(())
+    })
 }
 
 fn method_one(case: &Case, daf: &DafCase) -> MethodOne {

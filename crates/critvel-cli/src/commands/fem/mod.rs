@@ -29,7 +29,7 @@ use crate::output::csv_file::CsvFile;
 use crate::output::emit_summary;
 use crate::output::finite::{first_non_finite, NumericalFailure};
 use crate::output::out_dir::OutDir;
-use crate::Outcome;
+use crate::{Outcome, Report};
 use checkpoint::{Control, Saved};
 use critvel_case::fem::{fem_cases, FemCase};
 use critvel_case::Case;
@@ -193,17 +193,15 @@ fn one_pass(
 
 /// Runs the 3D model on `case` (each of `speeds` in a subfolder of its own, with peaks.csv
 /// and the figure at the top), from the checkpoint in `resume` when given, writes the outputs
-/// into `out` and prints the report (or the JSON summary when `json` is set):
-/// [`Outcome::Interrupted`] when Ctrl-C stopped it (the outputs so far written, marked
+/// into `out` and returns the report: [`Outcome::Interrupted`] when `watch` asked it to stop (the outputs so far written, marked
 /// partial).
 pub fn run(
     case_path: &Path,
     case: &Case,
     mut out: OutDir,
-    json: bool,
     resume: Option<&Path>,
     watch: &dyn Watch,
-) -> Result<Outcome> {
+) -> Result<Report> {
     let start = Instant::now();
     let several = case.raw.fem.as_ref().is_some_and(|f| f.speeds.is_some());
     let cases = fem_cases(case)?;
@@ -249,12 +247,10 @@ pub fn run(
             None => Outcome::Done,
             Some(_) => Outcome::Interrupted,
         };
-        emit_summary(out, &one.summary, json, || one.report)?;
-        return Ok(outcome);
+        let report = emit_summary(out, &one.summary, || one.report)?;
+        return Ok(report.with_outcome(outcome));
     }
-    speeds::run(
-        case_path, case, &cases, out, &dir, &shown, json, start, watch,
-    )
+    speeds::run(case_path, case, &cases, out, &dir, &shown, start, watch)
 }
 
 /// One speed's run: its summary (checked finite) and text report, and its peaks.

@@ -29,7 +29,7 @@ use crate::output::csv_file::CsvFile;
 use crate::output::out_dir::OutDir;
 use crate::output::plot::{Curve, LineChart, Marker};
 use crate::output::{emit_summary, write_file, Provenance};
-use crate::Outcome;
+use crate::{Outcome, Report};
 use critvel_case::daf::daf_case;
 use critvel_case::fem::FemCase;
 use critvel_case::Case;
@@ -102,10 +102,9 @@ pub(super) fn run(
     out: OutDir,
     dir: &Path,
     shown: &Path,
-    json: bool,
     start: Instant,
     watch: &dyn Watch,
-) -> Result<Outcome> {
+) -> Result<Report> {
     let first = &cases[0];
     let (model, _) = first.run.build()?;
     let rail = model.track.rail();
@@ -216,8 +215,8 @@ pub(super) fn run(
         provenance: Provenance::new("fem", start.elapsed().as_secs_f64())
             .with_kernel(kernel.0, kernel.1),
     };
-    emit_summary(out, &summary, json, || report(&summary, &reports, shown))?;
-    Ok(outcome)
+    let report = emit_summary(out, &summary, || report(&summary, &reports, shown))?;
+    Ok(report.with_outcome(outcome))
 }
 
 /// `critvel daf`'s peaks of the same case when it holds `[daf]` with a soil and a track: None

@@ -17,6 +17,7 @@ use anyhow::Result;
 use crate::output::csv_file::{cell, CsvFile};
 use crate::output::emit_summary;
 use crate::output::out_dir::OutDir;
+use crate::Report;
 use critvel_case::screen::Screen;
 use critvel_case::sites::{self, Site};
 use critvel_case::Case;
@@ -57,15 +58,9 @@ impl Screening<'_> {
     }
 }
 
-/// Screens every site of the case's sites file, writes the outputs into `out` and prints the
-/// report (or the JSON summary when `json` is set) on stdout.
-pub fn run(
-    case_path: &Path,
-    case: &Case,
-    mut out: OutDir,
-    json: bool,
-    watch: &dyn Watch,
-) -> Result<()> {
+/// Screens every site of the case's sites file, writes the outputs into `out` and returns the
+/// report.
+pub fn run(case_path: &Path, case: &Case, mut out: OutDir, watch: &dyn Watch) -> Result<Report> {
     let start = Instant::now();
     let setup = Screen::from_case(case, case_path)?;
     let sites = sites::read(&setup.sites)?;
@@ -96,10 +91,9 @@ pub fn run(
         &dir.join("screening.svg"),
     )?;
     let summary = summary::summary(case_path, &setup, &screening, wall);
-    emit_summary(out, &summary, json, || {
+    emit_summary(out, &summary, || {
         report::report(&setup, &screening, &shown, wall)
-    })?;
-    Ok(())
+    })
 }
 
 /// `screening.csv`: one row per site and track; speeds m/s, frequency Hz, chainage m; empty

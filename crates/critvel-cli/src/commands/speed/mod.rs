@@ -18,19 +18,12 @@ use critvel_core::physics::track::Track;
 use crate::output::csv_file::{cell, CsvFile};
 use crate::output::emit_summary;
 use crate::output::out_dir::OutDir;
+use crate::{Outcome, Report};
 use critvel_case::Case;
 
-/// Outcome of the command for the exit code.
-pub enum Outcome {
-    /// A critical speed was found.
-    Found,
-    /// No crossing in the frequency range (outputs written, exit code non-zero).
-    NoCrossing,
-}
-
-/// Runs the dispersion method on `case`, writes the outputs into `out`, prints the report
-/// (or the JSON summary when `json` is set) on stdout.
-pub fn run(case_path: &Path, case: &Case, mut out: OutDir, json: bool) -> Result<Outcome> {
+/// Runs the dispersion method on `case`, writes the outputs into `out` and returns the report
+/// ([`Outcome::NoCrossing`] when the curves do not cross).
+pub fn run(case_path: &Path, case: &Case, mut out: OutDir) -> Result<Report> {
     let start = Instant::now();
     let options = DispersionOptions {
         search: ModeSearch {
@@ -55,14 +48,14 @@ pub fn run(case_path: &Path, case: &Case, mut out: OutDir, json: bool) -> Result
         &dir.join("dispersion.svg"),
     )?;
     let summary = summary::summary(case_path, case, profile, track, &result, wall);
-    emit_summary(out, &summary, json, || {
+    let report = emit_summary(out, &summary, || {
         report::report(case, &result, &summary, &shown)
     })?;
-    Ok(if result.critical().is_some() {
-        Outcome::Found
+    Ok(report.with_outcome(if result.critical().is_some() {
+        Outcome::Done
     } else {
         Outcome::NoCrossing
-    })
+    }))
 }
 
 /// `dispersion.csv`: per grid frequency (Hz), the track's phase velocity (m/s), each soil

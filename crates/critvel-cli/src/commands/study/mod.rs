@@ -22,6 +22,7 @@ use rayon::prelude::*;
 use crate::output::csv_file::{cell, CsvFile};
 use crate::output::emit_summary;
 use crate::output::out_dir::OutDir;
+use crate::Report;
 use critvel_case::study::{Study, SOIL_POISSON};
 use critvel_case::{track, track_kind_has_key, Case};
 use critvel_core::progress::{Stopped, Watch};
@@ -162,14 +163,8 @@ fn plan(
     Ok((out, soils))
 }
 
-/// Runs the study on `case`, writes the outputs into `out`, prints the report or the JSON.
-pub fn run(
-    case_path: &Path,
-    case: &Case,
-    mut out: OutDir,
-    json_out: bool,
-    watch: &dyn Watch,
-) -> Result<()> {
+/// Runs the study on `case`, writes the outputs into `out` and returns the report.
+pub fn run(case_path: &Path, case: &Case, mut out: OutDir, watch: &dyn Watch) -> Result<Report> {
     let start = Instant::now();
     let study = case
         .raw
@@ -277,10 +272,9 @@ pub fn run(
     let written: Vec<Result<()>> = writes.into_par_iter().map(|write| write()).collect();
     written.into_iter().collect::<Result<()>>()?;
     let summary = summary::summary(case_path, case, &study, &samples, &variants, wall);
-    emit_summary(out, &summary, json_out, || {
+    emit_summary(out, &summary, || {
         report(case, &study, &samples, &variants, &shown)
-    })?;
-    Ok(())
+    })
 }
 
 /// Profiles from a sites-format file (every site must be valid).
