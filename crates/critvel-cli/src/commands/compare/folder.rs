@@ -128,7 +128,7 @@ impl Folder {
         wrong_type(&file, &summary, "method", "text", Value::is_string)?;
         let Some(method) = summary.get("method").and_then(Value::as_str) else {
             let by = summary
-                .pointer("/tool/command")
+                .pointer("/provenance/command")
                 .and_then(Value::as_str)
                 .map_or(String::new(), |c| {
                     format!(" (it was written by critvel {c})")
