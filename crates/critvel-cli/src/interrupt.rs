@@ -6,12 +6,13 @@
 //! The binary installs the handler ([`install`]) for `fem` only: the other subcommands have no
 //! step boundary to stop at and keep the default behaviour (they end at once). The request
 //! reaches the run through the flag [`install`] returns, which the binary hands to its
-//! [`crate::progress::Terminal`] watch; a library caller brings its own watch.
+//! [`crate::terminal::Terminal`] watch; a library caller brings its own watch. A module of the
+//! binary: the library and the Python package link no `ctrlc`.
 
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 
-use crate::output::eprint_line;
+use critvel_cli::output::eprint_line;
 
 /// The exit code of a run stopped by Ctrl-C or SIGTERM: 128 + 2 (SIGINT), what a shell
 /// reports for a process that SIGINT ended, so that scripts see an interruption whichever way

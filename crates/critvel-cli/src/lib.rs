@@ -1,6 +1,7 @@
-//! The `critvel` command as a library: the subcommands ([`commands`]),
-//! their outputs ([`output`]) and progress reporting ([`progress`]). The `critvel` binary parses
-//! its command line and calls [`run`]; the Python package calls the same [`run`] for
+//! The `critvel` command as a library: the subcommands ([`commands`]) and their outputs
+//! ([`output`]), reporting progress to the caller's [`Watch`]. The `critvel` binary parses
+//! its command line, brings a progress bar and the Ctrl-C handler (its own modules: the library
+//! links neither `clap`, `indicatif` nor `ctrlc`) and calls [`run`]; the Python package calls the same [`run`] for
 //! `critvel.run(...)`, so a case file gives the same outputs from either. `critvel compare`,
 //! which reads earlier runs' output folders instead of a case file, is
 //! [`commands::compare::run`] (not a [`Subcommand`], which are the commands of a case file).
@@ -11,9 +12,7 @@
 
 pub mod commands;
 pub mod cost;
-pub mod interrupt;
 pub mod output;
-pub mod progress;
 
 use std::path::{Path, PathBuf};
 
@@ -31,9 +30,9 @@ pub enum Outcome {
     /// `speed` only: the curves do not cross in the frequency range (outputs written; the
     /// binary exits with 3).
     NoCrossing,
-    /// `fem` only: stopped by Ctrl-C or SIGTERM ([`interrupt`]) before the end; the outputs so
-    /// far are written, marked as partial, with the checkpoint to resume from (the binary exits
-    /// with [`interrupt::EXIT_CODE`]).
+    /// `fem` only: stopped before the end because the watch asked it to (the binary's Ctrl-C
+    /// or SIGTERM); the outputs so far are written, marked as partial, with the checkpoint to
+    /// resume from (the binary exits with 130).
     Interrupted,
 }
 

@@ -17,12 +17,14 @@
 // table, not a Rust item, and `<case file stem>` a placeholder, not HTML.
 #![allow(rustdoc::broken_intra_doc_links, rustdoc::invalid_html_tags)]
 
+mod interrupt;
+mod terminal;
+
 use std::path::PathBuf;
 use std::process::ExitCode;
 
 use anyhow::anyhow;
 use clap::{Args, Parser, Subcommand};
-use critvel_cli::interrupt;
 use critvel_cli::output::{eprint_line, print_stdout, StdoutClosed};
 use critvel_cli::{Outcome, Report};
 use critvel_core::failure::Failure;
@@ -253,7 +255,7 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
             force: args.force,
         },
     };
-    let watch = critvel_cli::progress::Terminal::new(stop);
+    let watch = terminal::Terminal::new(stop);
     let report = critvel_cli::run(command, &args.case, &options, &watch)?;
     print(&report, args.json)?;
     Ok(match report.outcome {

@@ -1,7 +1,8 @@
 //! The command line's [`Watch`]: a progress bar on stderr, only when stderr is a terminal
 //! (never in pipes, files or CI logs) and only once a stage has lasted a second (short runs
 //! stay quiet), and the stop request of Ctrl-C or SIGTERM ([`crate::interrupt`]), which the
-//! methods read at their next unit boundary. Warnings go to stderr as `warning: ...`.
+//! methods read at their next unit boundary. Warnings go to stderr as `warning: ...`. A module
+//! of the binary: the library and the Python package link no `indicatif`.
 
 use std::io::IsTerminal;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -11,7 +12,7 @@ use std::time::{Duration, Instant};
 use critvel_core::progress::Watch;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
-use crate::output::eprint_line;
+use critvel_cli::output::eprint_line;
 
 /// Stages shorter than this show no bar.
 const QUIET: Duration = Duration::from_secs(1);
