@@ -8,9 +8,9 @@ use anyhow::Result;
 use critvel_core::methods::fem::passage::PassageResult;
 use critvel_core::methods::fem::receivers::Receiver;
 
-use super::spectra::Spectra;
 use crate::output::plot::{Curve, LineChart, COLORS};
 use critvel_case::fem::FemCase;
+use critvel_core::methods::fem::spectra::ReceiverSpectra;
 
 /// The receivers of each panel: the rail and sleeper receivers ("track"), then the ground
 /// receivers ("ground"); a group without receivers is left out.
@@ -107,7 +107,7 @@ pub(super) fn rail_history(fem: &FemCase, result: &PassageResult, out: &Path) ->
 /// `spectra.png/svg`: the amplitude spectra of the receivers' displacements (mm) and, when
 /// recorded, of their velocities (mm/s) beside them, from 0 Hz to the highest frequency
 /// written; the track receivers in the first row, the ground receivers in the second.
-pub(super) fn spectra(fem: &FemCase, spectra: &Spectra, out: &Path) -> Result<()> {
+pub(super) fn spectra(fem: &FemCase, spectra: &ReceiverSpectra, out: &Path) -> Result<()> {
     let f = &spectra.frequencies;
     let x_range = (0.0, f.last().copied().unwrap_or(0.0).max(1e-6));
     let mut quantities = vec![("displacement", "amplitude (mm)", &spectra.displacement)];

@@ -33,6 +33,7 @@ use crate::{Outcome, Report};
 use checkpoint::{Control, Saved};
 use critvel_case::fem::{fem_cases, FemCase};
 use critvel_case::Case;
+use critvel_core::methods::fem::spectra::ReceiverSpectra;
 use critvel_core::progress::Watch;
 use snapshots::Snapshots;
 
@@ -55,7 +56,7 @@ pub(super) struct Run<'a> {
     pub gravity: &'a Option<SelfWeight>,
     pub soil: &'a SoilReport,
     /// The receivers' spectra, when asked for.
-    pub spectra: Option<&'a spectra::Spectra>,
+    pub spectra: Option<&'a ReceiverSpectra>,
     /// Why the run stopped before its end (Ctrl-C), when it did, and whether it wrote a
     /// checkpoint to resume from.
     pub partial: Option<&'a str>,
@@ -342,9 +343,9 @@ fn run_speed(
     receivers_csv(&dir.join("receivers.csv"), fem, &result)?;
     envelope_csv(&dir.join("envelope.csv"), &model, &result)?;
     figures::rail_history(fem, &result, dir)?;
-    let spectra = spectra::Spectra::of(fem, &model, &result)?;
+    let spectra = spectra::of(fem, &model, &result)?;
     if let Some(s) = &spectra {
-        s.write(fem, dir)?;
+        spectra::write(s, fem, dir)?;
     }
     let gravity_stress = gravity
         .as_ref()

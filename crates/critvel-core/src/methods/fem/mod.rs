@@ -48,6 +48,7 @@ pub mod sleeper_beam;
 pub mod sleepers;
 pub mod soil_record;
 pub mod spec;
+pub mod spectra;
 mod stability;
 pub mod state;
 pub mod statics;
