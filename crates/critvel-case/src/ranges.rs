@@ -1,31 +1,17 @@
-//! The physically meaningful range of every numeric case-file key, enforced when the case file
-//! is read: a value outside it is refused with the key, the value and the range, before any
-//! computation. Inside the ranges every command either gives a finite result, reports a
-//! numerical failure, or (for the largest models) refuses by its cost estimate; outside them
-//! no method is trusted. The table is docs/input-ranges.md ([`markdown`] writes it; a test
-//! keeps the two equal).
-//!
-//! The ranges are wider than any railway case needs (a soil of 1 kPa to 1 TPa, layers of 1 mm
-//! to 1 km, speeds to 1 000 m/s) and narrow enough to keep the numbers representable: the
-//! fuzzed values that broke the methods (1e-300, 1e300, 2^63-1) all lie far outside.
-//! The requirements that are not a range (`poisson_ratio` < 0.5, `min` < `max`, a layer
-//! inside the mesh) stay with the keys' own checks.
+//! The range of every numeric case-file key, enforced when the case file is read: a value
+//! outside it is refused with the key (as the file writes it), the value and the range, before
+//! any computation. The quantities and their ranges are the core's trusted domain
+//! ([`critvel_core::domain`], with the reasons); this table maps the keys onto them. It is
+//! docs/input-ranges.md ([`markdown`] writes it; a test keeps the two equal).
 
 use anyhow::Result;
-use critvel_core::ParameterError;
-
-/// The closed interval a key's value must lie in.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Range {
-    pub min: f64,
-    pub max: f64,
-    /// SI unit as docs/case-files.md writes it ("-" for a pure number).
-    pub unit: &'static str,
-}
-
-const fn r(min: f64, max: f64, unit: &'static str) -> Range {
-    Range { min, max, unit }
-}
+use critvel_core::domain::{
+    range as r, Bound, Range, BENDING_STIFFNESS, DAMPING_PER_LENGTH, DASHPOT, DENSITY, DISTANCE,
+    ELEMENT_SIZE, FEM_DAMPING, FEM_SIZE, FREQUENCY, HYSTERETIC_DAMPING, ITERATIONS,
+    LAYER_THICKNESS, MASS, MASS_PER_LENGTH, MODULUS, POINT_COUNT, POISSON, POSITION, RATIO,
+    SHEAR_WAVE_SPEED, SPEED, SPEED_KMH, SPRING, STEP_COUNT, STRAIN, STRAIN_RATIO, TIME, TOLERANCE,
+    TRACK, TRACK_LENGTH,
+};
 
 /// The values a key takes: one range for every number under it, or (arrays of pairs such as
 /// `g_ratio = [[strain, ratio], ...]`) one range per position in the innermost array.
@@ -37,63 +23,6 @@ pub enum Values {
     /// is read, which knows the parameter).
     Swept,
 }
-
-// Quantities shared by several keys.
-const MODULUS: Range = r(1e3, 1e12, "Pa");
-const SHEAR_WAVE_SPEED: Range = r(1.0, 1e4, "m/s");
-const POISSON: Range = r(0.0, 0.499, "-");
-const DENSITY: Range = r(1.0, 3e4, "kg/m3");
-const HYSTERETIC_DAMPING: Range = r(0.0, 0.49, "-");
-const FEM_DAMPING: Range = r(0.0, 0.49, "-");
-const LAYER_THICKNESS: Range = r(1e-3, 1e3, "m");
-const BENDING_STIFFNESS: Range = r(1.0, 1e12, "N m2");
-const MASS_PER_LENGTH: Range = r(0.1, 1e5, "kg/m");
-const STIFFNESS_PER_LENGTH: Range = r(0.0, 1e12, "N/m per m");
-const DAMPING_PER_LENGTH: Range = r(0.0, 1e9, "N s/m per m");
-const TRACK_LENGTH: Range = r(1e-3, 50.0, "m");
-const SPEED: Range = r(0.1, 1e3, "m/s");
-const SPEED_KMH: Range = r(0.36, 3.6e3, "km/h");
-const FREQUENCY: Range = r(1e-3, 1e4, "Hz");
-const POINT_COUNT: Range = r(2.0, 1e5, "-");
-const POSITION: Range = r(-1e5, 1e5, "m");
-const DISTANCE: Range = r(0.0, 1e5, "m");
-const TIME: Range = r(0.0, 1e3, "s");
-const STEP_COUNT: Range = r(1.0, 1e9, "-");
-const TOLERANCE: Range = r(1e-6, 1.0, "-");
-const ITERATIONS: Range = r(1.0, 100.0, "-");
-const STRAIN_RATIO: Range = r(0.01, 1.0, "-");
-const STRAIN: Range = r(1e-8, 1.0, "-");
-const RATIO: Range = r(0.0, 1.0, "-");
-const FEM_SIZE: Range = r(1e-3, 1e4, "m");
-const ELEMENT_SIZE: Range = r(1e-3, 1e3, "m");
-const MASS: Range = r(0.1, 1e6, "kg");
-const SPRING: Range = r(1.0, 1e12, "N/m");
-const DASHPOT: Range = r(0.0, 1e9, "N s/m");
-
-/// The track keys (`[track]` and every `[[tracks]]` entry), also the ranges of the sweeps that
-/// name them.
-const TRACK: &[(&str, Values)] = &[
-    ("rail_bending_stiffness", Values::All(BENDING_STIFFNESS)),
-    ("rail_mass", Values::All(MASS_PER_LENGTH)),
-    ("railpad_stiffness", Values::All(r(1.0, 1e12, "N/m per m"))),
-    ("railpad_damping", Values::All(DAMPING_PER_LENGTH)),
-    ("half_width", Values::All(r(0.05, 50.0, "m"))),
-    ("foundation_stiffness", Values::All(STIFFNESS_PER_LENGTH)),
-    ("sleeper_mass", Values::All(MASS_PER_LENGTH)),
-    ("ballast_height", Values::All(r(0.01, 10.0, "m"))),
-    ("ballast_youngs_modulus", Values::All(MODULUS)),
-    ("ballast_density", Values::All(DENSITY)),
-    ("ballast_alpha", Values::All(r(0.1, 10.0, "-"))),
-    ("ballast_damping", Values::All(HYSTERETIC_DAMPING)),
-    ("slab_height", Values::All(r(0.01, 10.0, "m"))),
-    ("slab_youngs_modulus", Values::All(MODULUS)),
-    ("slab_density", Values::All(DENSITY)),
-    ("slab_bending_stiffness", Values::All(BENDING_STIFFNESS)),
-    ("slab_mass", Values::All(MASS_PER_LENGTH)),
-    ("slab_layers[].height", Values::All(r(0.01, 10.0, "m"))),
-    ("slab_layers[].youngs_modulus", Values::All(MODULUS)),
-    ("slab_layers[].density", Values::All(DENSITY)),
-];
 
 /// Every other numeric key, by its path: `[]` stands for any entry of an array (of tables or
 /// of numbers).
@@ -364,7 +293,7 @@ const KEYS: &[(&str, Values)] = &[
 /// The entry of `pattern` (as the tables write it), if there is one.
 fn entry(pattern: &str) -> Option<Values> {
     if let Some(track_key) = pattern.strip_prefix("track.") {
-        return TRACK.iter().find(|(k, _)| *k == track_key).map(|(_, v)| *v);
+        return critvel_core::domain::track_range(track_key).map(Values::All);
     }
     KEYS.iter().find(|(k, _)| *k == pattern).map(|(_, v)| *v)
 }
@@ -383,49 +312,6 @@ pub fn of(pattern: &str) -> Option<Range> {
     match entry(pattern) {
         Some(Values::All(range)) => Some(range),
         _ => None,
-    }
-}
-
-impl Range {
-    /// Checks `value` of the key `key` (as the user reads it, `soil.layers[2].density`).
-    pub fn check(&self, key: &str, value: f64) -> Result<()> {
-        if value.is_nan() || value < self.min || value > self.max {
-            // Typed, so that the Python package raises it with its key and value.
-            return Err(ParameterError::new(
-                key,
-                value,
-                format!(
-                    "outside the range critvel accepts, {} to {}{} (docs/input-ranges.md)",
-                    Bound(self.min),
-                    Bound(self.max),
-                    self.unit_suffix()
-                ),
-            )
-            .into());
-        }
-        Ok(())
-    }
-
-    fn unit_suffix(&self) -> String {
-        match self.unit {
-            "-" => String::new(),
-            unit => format!(" {unit}"),
-        }
-    }
-}
-
-/// A range's bound as the table writes it: `1000`, `0.001`, `1e12` (scientific from 1e5 on
-/// and below 1e-3).
-struct Bound(f64);
-
-impl std::fmt::Display for Bound {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        let v = self.0;
-        if v != 0.0 && !(1e-3..1e5).contains(&v.abs()) {
-            write!(f, "{v:e}")
-        } else {
-            write!(f, "{v}")
-        }
     }
 }
 
@@ -562,7 +448,9 @@ pub fn markdown() -> String {
          column. The `[track]` keys apply to every `[[tracks]]` entry and to the values of a \
          `[[study.sweep]]` that names them; `soil.poisson_ratio` sweeps take \
          `soil.layers[].poisson_ratio`'s. The sites and profiles files' columns take the \
-         `soil.layers[]` ranges.\n\n\
+         `soil.layers[]` ranges. The library holds its own input objects to the same ranges \
+         (`critvel_core::domain`): the Python package's `Layer`, `HalfSpace` and tracks, and \
+         the semi-analytical spec's soil, track and speeds.\n\n\
          | key | unit | min | max |\n|---|---|---|---|\n",
     );
     let row = |key: &str, unit: &str, min: &str, max: &str| {
@@ -578,11 +466,11 @@ pub fn markdown() -> String {
     };
     for (key, values) in TRACK
         .iter()
-        .map(|(k, v)| (format!("track.{k}"), v))
-        .chain(KEYS.iter().map(|(k, v)| (k.to_string(), v)))
+        .map(|(k, r)| (format!("track.{k}"), Values::All(*r)))
+        .chain(KEYS.iter().map(|(k, v)| (k.to_string(), *v)))
     {
         match values {
-            Values::All(range) => text.push_str(&ranged(&key, range)),
+            Values::All(range) => text.push_str(&ranged(&key, &range)),
             Values::Columns(columns) => {
                 for (i, range) in columns.iter().enumerate() {
                     text.push_str(&ranged(&format!("{key} column {}", i + 1), range));
@@ -657,9 +545,10 @@ mod tests {
 
     #[test]
     fn the_bounds_themselves_are_accepted() {
-        for (_, values) in TRACK.iter().chain(KEYS) {
+        let track = TRACK.iter().map(|(_, r)| Values::All(*r));
+        for values in track.chain(KEYS.iter().map(|(_, v)| *v)) {
             let ranges: Vec<Range> = match values {
-                Values::All(range) => vec![*range],
+                Values::All(range) => vec![range],
                 Values::Columns(columns) => columns.to_vec(),
                 Values::Swept => Vec::new(),
             };

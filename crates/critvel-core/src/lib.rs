@@ -22,6 +22,7 @@
 //!     a run described by [`methods::fem::spec::FemSpec`];
 //! - [`numerics`]: small numerical building blocks (bracketed root finding, the eigenvalues
 //!   of small symmetric matrices for the stable time steps);
+//! - [`domain`]: the trusted range of every input quantity, checked by the input objects;
 //! - [`progress`]: the [`progress::Watch`] through which the long methods report progress and
 //!   are asked to stop;
 //! - [`analytical`]: closed-form references (half-space Green's function, Boussinesq,
@@ -38,6 +39,7 @@
 //! asked for, the same for every front end.
 
 pub mod analytical;
+pub mod domain;
 pub mod error;
 pub mod failure;
 pub mod methods;

@@ -238,3 +238,40 @@ fn the_curve_reports_each_speed_and_stops_when_asked() {
         "no speed is computed once a stop is asked"
     );
 }
+
+/// A library caller's spec is held to the trusted domain as a case file is (docs/input-ranges.md):
+/// a half-space at nu = 0.4995, which `Material::new` takes (< 0.5), and a speed of 2 km/s.
+#[test]
+fn a_spec_outside_the_trusted_domain_is_refused_with_the_case_files_message() {
+    use critvel_core::methods::semi_analytical::spec::{DafSpec, Ground};
+    let spec = |half_space: Material, speed: f64| DafSpec {
+        track: common::table41_ballasted(),
+        train: single_load(),
+        ground: Ground::Soil(Profile::half_space(half_space)),
+        speeds: vec![speed],
+        layers_per_wavelength: None,
+        contact_half_width: None,
+        window_length: None,
+        max_wavenumber: None,
+        modulus_factors: Vec::new(),
+        equivalent_linear: None,
+        receivers: Vec::new(),
+        field: None,
+    };
+    let near_incompressible = Material::new(75e6, 0.4995, 2000.0, 0.05).unwrap();
+    let e = spec(near_incompressible, 40.0)
+        .validate()
+        .unwrap_err()
+        .to_string();
+    assert_eq!(
+        e,
+        "soil: half-space: poisson_ratio = 0.4995: outside the range critvel accepts, 0 to 0.499 (docs/input-ranges.md)"
+    );
+    let soil = Material::new(75e6, 0.35, 2000.0, 0.05).unwrap();
+    let e = spec(soil, 2000.0).validate().unwrap_err().to_string();
+    assert!(
+        e.starts_with("daf.speeds[1] = 2000: outside the range"),
+        "{e}"
+    );
+    assert!(spec(soil, 40.0).validate().is_ok());
+}

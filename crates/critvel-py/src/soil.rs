@@ -1,12 +1,15 @@
 //! The layered soil (thesis eq. 2.1-2.3): `Layer`, `HalfSpace` and `Soil`.
 
+use critvel_core::domain;
 use critvel_core::physics::soil::{Layer as CoreLayer, Material, Profile};
 use numpy::PyArray1;
 use pyo3::prelude::*;
 
 use crate::{errors, Reduced};
 
-/// The material of a layer or half-space from Young's modulus or the shear-wave speed.
+/// The material of a layer or half-space from Young's modulus or the shear-wave speed, each
+/// value first held to the trusted domain (`critvel_core::domain`) as a case file's layer is,
+/// with the same message.
 fn material(
     youngs_modulus: Option<f64>,
     shear_wave_speed: Option<f64>,
@@ -14,9 +17,9 @@ fn material(
     density: f64,
     damping: f64,
 ) -> PyResult<Material> {
-    match (youngs_modulus, shear_wave_speed) {
-        (Some(e), None) => Material::new(e, poisson_ratio, density, damping),
-        (None, Some(vs)) => Material::from_shear_wave_speed(vs, poisson_ratio, density, damping),
+    let stiffness = match (youngs_modulus, shear_wave_speed) {
+        (Some(e), None) => domain::MODULUS.check("youngs_modulus", e),
+        (None, Some(vs)) => domain::SHEAR_WAVE_SPEED.check("shear_wave_speed", vs),
         (Some(_), Some(_)) => {
             return Err(errors::input(
                 "give either youngs_modulus or shear_wave_speed, not both",
@@ -27,8 +30,21 @@ fn material(
                 "youngs_modulus (Pa) or shear_wave_speed (m/s) is required",
             ))
         }
-    }
-    .map_err(|e| errors::parameter(&e))
+    };
+    stiffness
+        .and_then(|()| domain::POISSON.check("poisson_ratio", poisson_ratio))
+        .and_then(|()| domain::DENSITY.check("density", density))
+        .and_then(|()| domain::HYSTERETIC_DAMPING.check("damping", damping))
+        .and_then(|()| match (youngs_modulus, shear_wave_speed) {
+            (Some(e), _) => Material::new(e, poisson_ratio, density, damping),
+            (None, vs) => Material::from_shear_wave_speed(
+                vs.unwrap_or(f64::NAN),
+                poisson_ratio,
+                density,
+                damping,
+            ),
+        })
+        .map_err(|e| errors::parameter(&e))
 }
 
 /// The `#[pymethods]` of `Layer` or `HalfSpace`: the given ones and the material's properties
@@ -107,7 +123,9 @@ impl Layer {
     ) -> PyResult<Self> {
         let (nu, rho) = required(poisson_ratio, density)?;
         let material = material(youngs_modulus, shear_wave_speed, nu, rho, damping)?;
-        let layer = CoreLayer::new(thickness, material).map_err(|e| errors::parameter(&e))?;
+        let layer = CoreLayer::new(thickness, material)
+            .and_then(|l| domain::LAYER_THICKNESS.check("thickness", l.thickness).map(|()| l))
+            .map_err(|e| errors::parameter(&e))?;
         Ok(Self {
             thickness: layer.thickness,
             material,

@@ -8,9 +8,14 @@ import critvel
 
 
 def test_a_layer_names_the_key_and_value():
-    with pytest.raises(ValueError, match=r"poisson_ratio = 0\.5: must be >= 0 and < 0\.5") as e:
-        critvel.Layer(2.0, 30e6, 0.5, 2000.0)
-    assert (e.value.key, e.value.value) == ("poisson_ratio", 0.5)
+    # The trusted domain of a case file's layer (docs/input-ranges.md), with its message.
+    for nu in (0.5, 0.4995):
+        with pytest.raises(ValueError, match=r"poisson_ratio = 0\.(5|4995): outside the range critvel accepts, 0 to 0\.499 \(docs/input-ranges\.md\)") as e:
+            critvel.Layer(2.0, 30e6, nu, 2000.0)
+        assert (e.value.key, e.value.value) == ("poisson_ratio", nu)
+    assert critvel.Layer(2.0, 30e6, 0.499, 2000.0).poisson_ratio == 0.499
+    with pytest.raises(ValueError, match=r"youngs_modulus = 100: outside the range critvel accepts, 1000 to 1e12 Pa"):
+        critvel.Layer(2.0, 100.0, 0.3, 2000.0)
     with pytest.raises(ValueError, match="density = -1") as e:
         critvel.HalfSpace(75e6, 0.4, -1.0)
     assert e.value.key == "density"

@@ -45,6 +45,7 @@ use super::{
     daf_curve, finite, respond, DafCurve, SemiAnalyticalError, SpeedCase, QUASI_STATIC_SPEED,
 };
 use crate::analytical::winkler_critical_speed;
+use crate::domain;
 use crate::error::{positive, ParameterError};
 use crate::methods::equivalent_linear::LayerState;
 use crate::methods::moving_load::WavenumberGrid;
@@ -138,9 +139,11 @@ impl DafSpec {
                 "is empty: give at least one train speed (m/s)",
             ));
         }
+        self.track.validate().map_err(|e| e.within("track"))?;
         for (i, &v) in self.speeds.iter().enumerate() {
             let key = format!("daf.speeds[{}]", i + 1);
             positive(&key, v)?;
+            domain::SPEED.check(&key, v)?;
             // A speed twice would be two rows of one speed (with the equivalent-linear chain,
             // two different ones: the second started from the first's states).
             if let Some(j) = self.speeds[..i].iter().position(|&w| w == v) {
@@ -181,6 +184,7 @@ impl DafSpec {
                 (Foundation::Winkler(*w), None)
             }
             Ground::Soil(p) => {
+                p.check_domain().map_err(|e| e.within("soil"))?;
                 self.layers_damped(p)?;
                 let b = self.contact_half_width()?;
                 (soil(p, b, per_wavelength)?, Some(b))

@@ -9,6 +9,7 @@ pub mod strain;
 pub mod strip_field;
 pub mod thin_layer;
 
+use crate::domain;
 use crate::error::{non_negative, positive, ParameterError};
 
 /// An isotropic linear elastic material.
@@ -91,6 +92,15 @@ impl Material {
     pub fn rayleigh_wave_speed(&self) -> f64 {
         rayleigh::rayleigh_speed_ratio(self.poisson_ratio) * self.shear_wave_speed()
     }
+
+    /// Checks the material against the trusted domain ([`crate::domain`]): E, nu, rho and the
+    /// damping ratio each within its range (a case file's soil layer is held to the same).
+    pub fn check_domain(&self) -> Result<(), ParameterError> {
+        domain::MODULUS.check("youngs_modulus", self.youngs_modulus)?;
+        domain::POISSON.check("poisson_ratio", self.poisson_ratio)?;
+        domain::DENSITY.check("density", self.density)?;
+        domain::HYSTERETIC_DAMPING.check("damping", self.damping)
+    }
 }
 
 fn check_poisson(nu: f64) -> Result<(), ParameterError> {
@@ -123,6 +133,13 @@ impl Layer {
             material,
         })
     }
+
+    /// Checks the layer against the trusted domain ([`crate::domain`]): its thickness and its
+    /// material.
+    pub fn check_domain(&self) -> Result<(), ParameterError> {
+        domain::LAYER_THICKNESS.check("thickness", self.thickness)?;
+        self.material.check_domain()
+    }
 }
 
 /// A horizontally layered soil: finite layers, top to bottom, over a homogeneous half-space.
@@ -136,6 +153,19 @@ impl Profile {
     /// A profile of `layers` (top first; may be empty) over `half_space`.
     pub fn new(layers: Vec<Layer>, half_space: Material) -> Self {
         Self { layers, half_space }
+    }
+
+    /// Checks every layer and the half-space against the trusted domain ([`crate::domain`]);
+    /// the error names the layer (`layer 2: density`, `half-space: poisson_ratio`).
+    pub fn check_domain(&self) -> Result<(), ParameterError> {
+        for (i, layer) in self.layers.iter().enumerate() {
+            layer
+                .check_domain()
+                .map_err(|e| e.within(&format!("layer {}", i + 1)))?;
+        }
+        self.half_space
+            .check_domain()
+            .map_err(|e| e.within("half-space"))
     }
 
     /// A homogeneous half-space.

@@ -53,6 +53,7 @@ impl BallastedTrack {
 
     /// Checks every parameter: stiffnesses, masses and lengths > 0; damping and foundation >= 0;
     /// the ballast damping ratio < 0.5.
+    /// Then each within its range of the trusted domain ([`crate::domain::TRACK`]).
     pub fn validate(&self) -> Result<(), ParameterError> {
         positive("rail_bending_stiffness", self.rail_bending_stiffness)?;
         positive("rail_mass", self.rail_mass)?;
@@ -73,7 +74,20 @@ impl BallastedTrack {
                 "must be < 0.5",
             ));
         }
-        Ok(())
+        crate::domain::check_track(&[
+            ("rail_bending_stiffness", self.rail_bending_stiffness),
+            ("rail_mass", self.rail_mass),
+            ("railpad_stiffness", self.railpad_stiffness),
+            ("railpad_damping", self.railpad_damping),
+            ("sleeper_mass", self.sleeper_mass),
+            ("ballast_height", self.ballast_height),
+            ("ballast_youngs_modulus", self.ballast_youngs_modulus),
+            ("ballast_density", self.ballast_density),
+            ("half_width", self.half_width),
+            ("ballast_alpha", self.ballast_alpha),
+            ("foundation_stiffness", self.foundation_stiffness),
+            ("ballast_damping", self.ballast_damping),
+        ])
     }
 
     /// Ballast column terms at omega: (E A kappa, cos(kappa h_b), sin(kappa h_b)) with

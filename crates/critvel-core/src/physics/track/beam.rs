@@ -18,11 +18,16 @@ pub struct BeamTrack {
 
 impl BeamTrack {
     /// Checks every parameter: stiffness and mass > 0; foundation >= 0.
+    /// Then each within its range of the trusted domain ([`crate::domain::TRACK`]).
     pub fn validate(&self) -> Result<(), ParameterError> {
         positive("rail_bending_stiffness", self.rail_bending_stiffness)?;
         positive("rail_mass", self.rail_mass)?;
         non_negative("foundation_stiffness", self.foundation_stiffness)?;
-        Ok(())
+        crate::domain::check_track(&[
+            ("rail_bending_stiffness", self.rail_bending_stiffness),
+            ("rail_mass", self.rail_mass),
+            ("foundation_stiffness", self.foundation_stiffness),
+        ])
     }
 
     /// The root x = k1^4 = (omega^2 m - k_f) / EI of EI k1^4 - omega^2 m + k_f = 0; not

@@ -50,6 +50,16 @@ pub enum Track {
 pub type TrackRoots = [Option<f64>; 2];
 
 impl Track {
+    /// Checks the track's parameters: their signs and the trusted domain (each kind's
+    /// `validate`).
+    pub fn validate(&self) -> Result<(), crate::error::ParameterError> {
+        match self {
+            Self::Ballasted(t) => t.validate(),
+            Self::Slab(t) => t.validate(),
+            Self::Beam(t) => t.validate(),
+        }
+    }
+
     /// Phase velocities (m/s) of the track's branches at `frequency` (Hz).
     pub fn phase_velocities(&self, frequency: f64) -> TrackRoots {
         let omega = 2.0 * std::f64::consts::PI * frequency;

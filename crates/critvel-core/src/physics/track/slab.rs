@@ -80,6 +80,7 @@ impl SlabTrack {
     }
 
     /// Checks every parameter: stiffnesses and masses > 0; damping and foundation >= 0.
+    /// Then each within its range of the trusted domain ([`crate::domain::TRACK`]).
     pub fn validate(&self) -> Result<(), ParameterError> {
         positive("rail_bending_stiffness", self.rail_bending_stiffness)?;
         positive("rail_mass", self.rail_mass)?;
@@ -88,7 +89,15 @@ impl SlabTrack {
         positive("slab_bending_stiffness", self.slab_bending_stiffness)?;
         positive("slab_mass", self.slab_mass)?;
         non_negative("foundation_stiffness", self.foundation_stiffness)?;
-        Ok(())
+        crate::domain::check_track(&[
+            ("rail_bending_stiffness", self.rail_bending_stiffness),
+            ("rail_mass", self.rail_mass),
+            ("railpad_stiffness", self.railpad_stiffness),
+            ("railpad_damping", self.railpad_damping),
+            ("slab_bending_stiffness", self.slab_bending_stiffness),
+            ("slab_mass", self.slab_mass),
+            ("foundation_stiffness", self.foundation_stiffness),
+        ])
     }
 
     /// The two roots x = k1^4 of det D = 0 (eq. 4.2), a quadratic
