@@ -24,7 +24,7 @@ fn spec(ground: Profile, speeds: Vec<f64>, eql: Option<DafEquivalentLinear>) -> 
     DafSpec {
         track: Track::Beam(BeamTrack {
             rail_bending_stiffness: 1e4, // N m2: negligible against the ground
-            rail_mass: 0.0,
+            rail_mass: 0.1, // kg/m: the least the trusted domain takes, negligible as well
             foundation_stiffness: 0.0,
         }),
         train: Train::new(vec![Axle {
@@ -99,7 +99,7 @@ fn homogeneous_half_space_reaches_the_closed_form_fixed_point() {
             depths_per_layer: 3,
             start: IterationStart::SmallStrain,
         };
-        let r = spec(profile.clone(), vec![0.01], Some(eql))
+        let r = spec(profile.clone(), vec![0.1], Some(eql))
             .validate()
             .unwrap()
             .run(&Unwatched)
@@ -149,7 +149,7 @@ fn a_speed_started_from_its_neighbour_needs_one_run_to_the_same_fixed_point() {
             start,
         };
         // Given in decreasing order: the chain still runs them in increasing speed.
-        spec(profile.clone(), vec![0.02, 0.01], Some(eql))
+        spec(profile.clone(), vec![0.2, 0.1], Some(eql))
             .validate()
             .unwrap()
             .run(&Unwatched)
@@ -169,11 +169,11 @@ fn a_speed_started_from_its_neighbour_needs_one_run_to_the_same_fixed_point() {
         assert_eq!(e.started_from, None);
         assert_eq!(e.result.iterations.len(), 3, "speed {}", e.speed);
     }
-    // Previous speed: 0.01 m/s from small strain, as above; 0.02 m/s from its proposals
+    // Previous speed: 0.1 m/s from small strain, as above; 0.2 m/s from its proposals
     // (0.7017), whose change is c (0.7058 - 0.7017) / 0.7017 = 0.2 % <= 5 %: one run.
     assert_eq!(warm[1].started_from, None);
     assert_eq!(warm[1].result.iterations, cold[1].result.iterations);
-    assert_eq!(warm[0].started_from, Some(0.01));
+    assert_eq!(warm[0].started_from, Some(0.1));
     assert_eq!(warm[0].result.iterations.len(), 1);
     assert!(warm[0].result.converged);
     let proposal = warm[1].result.iterations[2].layers[0].g_ratio;

@@ -20,6 +20,7 @@ use std::time::Instant;
 use anyhow::{bail, Context, Result};
 use critvel_core::methods::fem::equivalent_linear::FemEquivalentLinearResult;
 use critvel_core::methods::fem::passage::PassageResult;
+use critvel_core::methods::fem::receivers::Probe;
 use critvel_core::methods::fem::soil_record::SoilRecord;
 use critvel_core::methods::fem::spec::{FemPass, FemRun};
 use critvel_core::methods::fem::statics::{self, SelfWeight};
@@ -99,6 +100,14 @@ struct Extras {
     partial: Option<String>,
 }
 
+/// What a speed's run starts from: the model already built from its description (a linear
+/// soil), the iteration of the speed below it (`start = "previous_speed"`), or nothing.
+pub(super) enum Start<'a> {
+    Built(Box<(TrackModel, Vec<Probe>)>),
+    Iterated(&'a FemEquivalentLinearResult),
+    Fresh,
+}
+
 /// Whether a run writes checkpoints, and the one it continues from.
 #[derive(Clone, Copy)]
 enum Checkpoints<'a> {
@@ -107,16 +116,21 @@ enum Checkpoints<'a> {
     Resume(&'a Saved),
 }
 
+#[allow(clippy::too_many_arguments)]
 fn one_pass(
     fem: &FemCase,
     run: &FemRun,
+    built: Option<(TrackModel, Vec<Probe>)>,
     dir: &Path,
     label: &str,
     checkpoints: Checkpoints,
     watch: &dyn Watch,
 ) -> Result<(FemPass, Extras)> {
     let start = Instant::now();
-    let (mut model, probes) = run.build()?;
+    let (mut model, probes) = match built {
+        Some(built) => built,
+        None => run.build()?,
+    };
     let mut recorder = run.recorder(&model)?;
     let gravity = if run.gravity {
         Some(statics::self_weight(&model, 1e-8).context("the self-weight state")?)
@@ -216,10 +230,18 @@ pub fn run(
         ),
         Some(from) => Some(Saved::read(from, &cases[0])?),
     };
-    // Check the models and their soil records before anything is written.
-    for fem in &cases {
-        let (model, _) = fem.run.build()?;
-        fem.run.recorder(&model)?;
+    // Check the models and their soil records before anything is written. The speeds of a
+    // curve share one model description: one model is built, each speed's passage checked on
+    // it; that model then serves the first passage (one speed) or the quasi-static line.
+    let built = cases[0].run.build()?;
+    cases[0].run.recorder(&built.0)?;
+    for fem in &cases[1..] {
+        if fem.run.spec == cases[0].run.spec {
+            fem.run.check_passage(&built.0)?;
+        } else {
+            let (model, _) = fem.run.build()?;
+            fem.run.recorder(&model)?;
+        }
     }
     // Snapshots are written during the run: into the run's own folder, which replaces --out
     // only once everything is written.
@@ -236,7 +258,7 @@ pub fn run(
             case_path,
             case,
             fem,
-            None,
+            Start::Built(Box::new(built)),
             &dir,
             &shown,
             "fem",
@@ -251,7 +273,9 @@ pub fn run(
         let report = emit_summary(out, &one.summary, || one.report)?;
         return Ok(report.with_outcome(outcome));
     }
-    speeds::run(case_path, case, &cases, out, &dir, &shown, start, watch)
+    speeds::run(
+        case_path, case, &cases, built, out, &dir, &shown, start, watch,
+    )
 }
 
 /// One speed's run: its summary (checked finite) and text report, and its peaks.
@@ -277,7 +301,7 @@ fn run_speed(
     case_path: &Path,
     case: &Case,
     fem: &FemCase,
-    from: Option<&FemEquivalentLinearResult>,
+    from: Start,
     dir: &Path,
     shown: &Path,
     label: &str,
@@ -287,7 +311,11 @@ fn run_speed(
 ) -> Result<SpeedRun> {
     let (last, extras, eql) = match fem.run.equivalent_linear {
         None => {
-            let (pass, extras) = one_pass(fem, &fem.run, dir, label, checkpoints, watch)?;
+            let built = match from {
+                Start::Built(built) => Some(*built),
+                _ => None,
+            };
+            let (pass, extras) = one_pass(fem, &fem.run, built, dir, label, checkpoints, watch)?;
             (pass, extras, None)
         }
         Some(e) => {
@@ -297,6 +325,10 @@ fn run_speed(
             // iteration: its pass is kept apart and the outputs are those of that run.
             let mut kept: Option<Extras> = None;
             let mut stopped: Option<FemPass> = None;
+            let from = match &from {
+                Start::Iterated(outcome) => Some(*outcome),
+                _ => None,
+            };
             let iterated = fem
                 .run
                 .run_equivalent_linear(from, |run, n| -> Result<FemPass> {
@@ -304,7 +336,7 @@ fn run_speed(
                     drop(kept.take());
                     let label = format!("{label}, equivalent-linear run {n} (at most {most})");
                     let (pass, mut extras) =
-                        one_pass(fem, run, dir, &label, Checkpoints::Off, watch)?;
+                        one_pass(fem, run, None, dir, &label, Checkpoints::Off, watch)?;
                     extras.partial = extras
                         .partial
                         .map(|why| format!("equivalent-linear run {n}: {why}"));

@@ -19,12 +19,14 @@ use std::time::Instant;
 use anyhow::{anyhow, Context, Result};
 use critvel_core::methods::equivalent_linear::IterationStart;
 use critvel_core::methods::fem::equivalent_linear::FemEquivalentLinearResult;
+use critvel_core::methods::fem::receivers::Probe;
 use critvel_core::methods::fem::statics;
+use critvel_core::methods::fem::track_model::TrackModel;
 use critvel_core::progress::{Unwatched, Watch};
 use plotters::style::RGBColor;
 use serde::Serialize;
 
-use super::{run_speed, Checkpoints, SpeedRun};
+use super::{run_speed, Checkpoints, SpeedRun, Start};
 use crate::output::csv_file::CsvFile;
 use crate::output::out_dir::OutDir;
 use crate::output::plot::{Curve, LineChart, Marker};
@@ -92,13 +94,15 @@ struct CurveSummary<'a> {
     provenance: Provenance,
 }
 
-/// Runs every case (one per speed) into its subfolder of `dir` and writes the curve;
+/// Runs every case (one per speed) into its subfolder of `dir` and writes the curve, the
+/// quasi-static line on `built` (the model of the first speed, from the checks);
 /// [`Outcome::Interrupted`] when Ctrl-C stopped a speed.
 #[allow(clippy::too_many_arguments)]
 pub(super) fn run(
     case_path: &Path,
     case: &Case,
     cases: &[FemCase],
+    built: (TrackModel, Vec<Probe>),
     out: OutDir,
     dir: &Path,
     shown: &Path,
@@ -106,7 +110,7 @@ pub(super) fn run(
     watch: &dyn Watch,
 ) -> Result<Report> {
     let first = &cases[0];
-    let (model, _) = first.run.build()?;
+    let (model, _) = built;
     let rail = model.track.rail();
     let node = (rail.deflections().len() - 1) / 2;
     let line = statics::rail_influence(&model, node, 1e-8)
@@ -147,7 +151,9 @@ pub(super) fn run(
             case_path,
             case,
             fem,
-            previous.as_ref().map(|p| &p.1),
+            previous
+                .as_ref()
+                .map_or(Start::Fresh, |p| Start::Iterated(&p.1)),
             &sub,
             &shown.join(&folder),
             &label,

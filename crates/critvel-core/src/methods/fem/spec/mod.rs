@@ -457,9 +457,7 @@ impl FemRun {
     /// the passage's loads checked against the rail's step. Errors are located in `fem`.
     pub fn build(&self) -> Result<(TrackModel, Vec<Probe>), FemError> {
         let model = track_model::build(&self.spec).map_err(|e| e.within("fem"))?;
-        self.passage
-            .check_step(model.track.rail().time_steps().1)
-            .map_err(|e| e.within("fem"))?;
+        self.check_passage(&model)?;
         let probes = self
             .receivers
             .iter()
@@ -500,6 +498,15 @@ impl FemRun {
     ) -> Result<(TrackModel, PassageResult), FemError> {
         let pass = self.run_recorded(observer)?;
         Ok((pass.model, pass.result))
+    }
+
+    /// Checks this run's passage against `model`, built from the same model description (its
+    /// rail's step): the check [`FemRun::build`] makes, for the speeds of a curve, which share
+    /// one model.
+    pub fn check_passage(&self, model: &TrackModel) -> Result<(), FemError> {
+        self.passage
+            .check_step(model.track.rail().time_steps().1)
+            .map_err(|e| FemError::from(e.within("fem")))
     }
 
     /// The recorder of the soil outputs on `model` (built from this run); errors name the
