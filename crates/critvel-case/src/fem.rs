@@ -491,38 +491,7 @@ fn fem_spec(case: &Case, f: &FemSection) -> Result<(FemSpec, Train, String)> {
         .enumerate()
         .map(|(i, l)| layer(case, &format!("fem.layers[{}]", i + 1), l))
         .collect::<Result<_>>()?;
-    let regions = f
-        .regions
-        .iter()
-        .flatten()
-        .enumerate()
-        .map(|(i, r)| {
-            let loc = format!("fem.regions[{}]", i + 1);
-            let material = if r.void.unwrap_or(false) {
-                let g = &r.material;
-                let keys = [
-                    g.youngs_modulus,
-                    g.poisson_ratio,
-                    g.density,
-                    g.damping,
-                    g.rayleigh_alpha,
-                    g.rayleigh_beta,
-                ];
-                if keys.iter().any(Option::is_some) {
-                    bail!("{loc}: a void region has no material keys (youngs_modulus, poisson_ratio, density, damping, rayleigh_alpha, rayleigh_beta)");
-                }
-                None
-            } else {
-                Some(material(&loc, &r.material)?)
-            };
-            Ok(FemRegion {
-                name: r.name.clone(),
-                min: r.min,
-                max: r.max,
-                material,
-            })
-        })
-        .collect::<Result<_>>()?;
+    let regions = regions(f)?;
     let column_layouts = f
         .columns
         .iter()
@@ -530,56 +499,7 @@ fn fem_spec(case: &Case, f: &FemSection) -> Result<(FemSpec, Train, String)> {
         .enumerate()
         .map(|(i, c)| columns(&format!("fem.columns[{}]", i + 1), c))
         .collect::<Result<_>>()?;
-    let sleepers = match &f.sleepers {
-        None => None,
-        Some(s) => Some(SleeperKeys {
-            kind: choice(
-                "fem.sleepers.kind",
-                s.kind.as_deref(),
-                SleeperKind::Embedded,
-                &[
-                    ("embedded", SleeperKind::Embedded),
-                    ("flexible", SleeperKind::Flexible),
-                ],
-            )?,
-            width: s.width,
-            half_length: s.half_length,
-            height: s.height,
-            mass: s.mass,
-            sides: s
-                .sides
-                .as_deref()
-                .map(|sides| {
-                    choice(
-                        "fem.sleepers.sides",
-                        Some(sides),
-                        SleeperSides::Free,
-                        &[
-                            ("free", SleeperSides::Free),
-                            ("bonded", SleeperSides::Bonded),
-                        ],
-                    )
-                })
-                .transpose()?,
-            bending: s
-                .bending
-                .as_deref()
-                .map(|bending| {
-                    choice(
-                        "fem.sleepers.bending",
-                        Some(bending),
-                        SleeperBending::Rigid,
-                        &[
-                            ("rigid", SleeperBending::Rigid),
-                            ("beam", SleeperBending::Beam),
-                        ],
-                    )
-                })
-                .transpose()?,
-            youngs_modulus: s.youngs_modulus,
-            modes: s.modes,
-        }),
-    };
+    let sleepers = f.sleepers.as_ref().map(sleeper_keys).transpose()?;
     let receivers = match &f.receivers {
         None => None,
         Some(entries) => Some(
@@ -652,20 +572,7 @@ fn fem_spec(case: &Case, f: &FemSection) -> Result<(FemSpec, Train, String)> {
             spectra: out.spectra.unwrap_or(false),
             spectra_max_frequency: out.spectra_max_frequency,
         },
-        soil: SoilOutputKeys {
-            stress_points: f
-                .stress_points
-                .iter()
-                .flatten()
-                .map(|p| (p.name.clone(), p.position))
-                .collect(),
-            strains: f.strains.as_ref().map(|s| StrainKeys {
-                depths: s.depths.clone().unwrap_or_default(),
-                y: s.y,
-                time: s.time,
-                every: s.every,
-            }),
-        },
+        soil: soil_outputs(f),
         equivalent_linear: match &f.equivalent_linear {
             None => None,
             Some(e) => Some(equivalent_linear(e)?),
@@ -673,6 +580,111 @@ fn fem_spec(case: &Case, f: &FemSection) -> Result<(FemSpec, Train, String)> {
     };
     let (train, train_label) = train(case, "fem")?;
     Ok((spec, train, train_label))
+}
+
+/// `[[fem.regions]]`: boxes of their own material, or void.
+fn regions(f: &FemSection) -> Result<Vec<FemRegion>> {
+    f
+        .regions
+        .iter()
+        .flatten()
+        .enumerate()
+        .map(|(i, r)| {
+            let loc = format!("fem.regions[{}]", i + 1);
+            let material = if r.void.unwrap_or(false) {
+                let g = &r.material;
+                let keys = [
+                    g.youngs_modulus,
+                    g.poisson_ratio,
+                    g.density,
+                    g.damping,
+                    g.rayleigh_alpha,
+                    g.rayleigh_beta,
+                ];
+                if keys.iter().any(Option::is_some) {
+                    bail!("{loc}: a void region has no material keys (youngs_modulus, poisson_ratio, density, damping, rayleigh_alpha, rayleigh_beta)");
+                }
+                None
+            } else {
+                Some(material(&loc, &r.material)?)
+            };
+            Ok(FemRegion {
+                name: r.name.clone(),
+                min: r.min,
+                max: r.max,
+                material,
+            })
+        })
+        .collect::<Result<_>>()
+}
+
+/// `[fem.sleepers]`: the strings read into their choices (errors name the keys).
+fn sleeper_keys(s: &SleeperSection) -> Result<SleeperKeys> {
+    Ok(SleeperKeys {
+        kind: choice(
+            "fem.sleepers.kind",
+            s.kind.as_deref(),
+            SleeperKind::Embedded,
+            &[
+                ("embedded", SleeperKind::Embedded),
+                ("flexible", SleeperKind::Flexible),
+            ],
+        )?,
+        width: s.width,
+        half_length: s.half_length,
+        height: s.height,
+        mass: s.mass,
+        sides: s
+            .sides
+            .as_deref()
+            .map(|sides| {
+                choice(
+                    "fem.sleepers.sides",
+                    Some(sides),
+                    SleeperSides::Free,
+                    &[
+                        ("free", SleeperSides::Free),
+                        ("bonded", SleeperSides::Bonded),
+                    ],
+                )
+            })
+            .transpose()?,
+        bending: s
+            .bending
+            .as_deref()
+            .map(|bending| {
+                choice(
+                    "fem.sleepers.bending",
+                    Some(bending),
+                    SleeperBending::Rigid,
+                    &[
+                        ("rigid", SleeperBending::Rigid),
+                        ("beam", SleeperBending::Beam),
+                    ],
+                )
+            })
+            .transpose()?,
+        youngs_modulus: s.youngs_modulus,
+        modes: s.modes,
+    })
+}
+
+/// The soil's records: `[[fem.stress_points]]` and `[fem.strains]`.
+fn soil_outputs(f: &FemSection) -> SoilOutputKeys {
+    SoilOutputKeys {
+        stress_points: f
+            .stress_points
+            .iter()
+            .flatten()
+            .map(|p| (p.name.clone(), p.position))
+            .collect(),
+        strains: f.strains.as_ref().map(|s| StrainKeys {
+            depths: s.depths.clone().unwrap_or_default(),
+            y: s.y,
+            time: s.time,
+            every: s.every,
+        }),
+    }
 }
 
 /// `[fem.equivalent_linear]` validated (errors name its keys).

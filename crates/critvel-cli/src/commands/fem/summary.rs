@@ -15,7 +15,10 @@ use super::snapshots::Snapshots;
 use super::soil::{mode_name, LayerIterationJson};
 use super::{Run, RunStats, SoilReport};
 use crate::output::Provenance;
+use critvel_case::fem::FemCase;
 use critvel_case::Case;
+use critvel_core::methods::fem::passage::PassageResult;
+use critvel_core::methods::fem::spectra::ReceiverSpectra;
 
 /// The largest downward value and the largest rise of a history (m, >= 0).
 pub(crate) fn peaks(h: &[f64]) -> (f64, f64) {
@@ -266,50 +269,6 @@ pub(super) fn summary<'a>(
     let soil = model.track.soil();
     let g = soil.grid();
     let [ex, ey, ez] = g.shape();
-    let receivers = fem
-        .run
-        .receivers
-        .iter()
-        .zip(&result.histories)
-        .enumerate()
-        .map(|(i, ((name, r), h))| {
-            let (down, up) = peaks(h);
-            let velocity = result.velocities.get(i).map(|v| peaks(v));
-            ReceiverJson {
-                name,
-                location: format!("{r:?}"),
-                max_downward: down,
-                max_upward: up,
-                max_downward_velocity: velocity.map(|v| v.0),
-                max_upward_velocity: velocity.map(|v| v.1),
-            }
-        })
-        .collect();
-    let spectra = run.spectra.map(|s| SpectraJson {
-        file: "spectra.csv",
-        samples: s.samples,
-        interval: s.interval,
-        frequency_step: s.frequency_step,
-        nyquist: s.nyquist,
-        max_frequency: s.frequencies.last().copied().unwrap_or(0.0),
-        receivers: fem
-            .run
-            .receivers
-            .iter()
-            .enumerate()
-            .map(|(i, (name, _))| {
-                let d = s.peak(&s.displacement[i]);
-                let v = s.velocity.get(i).and_then(|a| s.peak(a));
-                SpectrumPeakJson {
-                    name,
-                    displacement_peak_frequency: d.map(|p| p.0),
-                    displacement_peak: d.map(|p| p.1),
-                    velocity_peak_frequency: v.map(|p| p.0),
-                    velocity_peak: v.map(|p| p.1),
-                }
-            })
-            .collect(),
-    });
     let e = &result.energy;
     let files = |list: &'a [(f64, String)]| -> Vec<SnapshotJson<'a>> {
         list.iter()
@@ -369,16 +328,7 @@ pub(super) fn summary<'a>(
             strain_at_end: e.strain,
             dissipated_and_radiated: e.dissipated(),
         },
-        vehicles: if fem.run.passage.vehicles.is_empty() {
-            VehiclesJson::Loads("moving constant loads")
-        } else {
-            VehiclesJson::QuarterCars {
-                model: "quarter car per wheel with Hertz contact (eq. 6.17-6.18)",
-                contact_force_min: result.contact.map(|(lo, _)| lo),
-                contact_force_max: result.contact.map(|(_, hi)| hi),
-                loss_of_contact: result.contact.map(|(lo, _)| lo <= 0.0),
-            }
-        },
+        vehicles: vehicles_json(fem, result),
         self_weight: gravity.as_ref().map(|s| SelfWeightJson {
             file: "gravity.vtr",
             rail_settlement_mean: mean(&s.rail),
@@ -392,8 +342,8 @@ pub(super) fn summary<'a>(
             iterations: s.iterations,
             residual: s.residual,
         }),
-        receivers,
-        spectra,
+        receivers: receivers_json(fem, result),
+        spectra: run.spectra.map(|s| spectra_json(fem, s)),
         surface_snapshots: files(&snaps.series),
         volume_snapshots: files(&snaps.volumes),
         contour_time: snaps.contour.as_ref().map(|c| c.time),
@@ -402,30 +352,96 @@ pub(super) fn summary<'a>(
             elements_per_wavelength: fem.run.elements_per_wavelength,
         },
         soil: soil_json(soil_report),
-        equivalent_linear: soil_report.equivalent_linear.as_ref().map(|(o, rows)| {
-            let last = o.result.iterations.len();
-            EquivalentLinearJson {
-                mode: mode_name(o.mode),
-                converged: o.result.converged,
-                beyond_range: o.result.beyond_range.map(|l| l + 1),
-                iterations: last,
-                tolerance: fem
-                    .run
-                    .equivalent_linear
-                    .map_or(0.0, |e| e.settings.tolerance),
-                strain_ratio: fem
-                    .run
-                    .equivalent_linear
-                    .map_or(0.0, |e| e.settings.strain_ratio),
-                layers: rows.iter().filter(|r| r.iteration == last).collect(),
-                history: rows,
-            }
-        }),
+        equivalent_linear: equivalent_linear_json(fem, soil_report),
         provenance: {
             let (precision, path) = kernel_of(model);
             Provenance::new("fem", stats.total).with_kernel(precision, path)
         },
     }
+}
+
+/// Each receiver's largest displacements (and velocities, when recorded).
+fn receivers_json<'a>(fem: &'a FemCase, result: &PassageResult) -> Vec<ReceiverJson<'a>> {
+    fem.run
+        .receivers
+        .iter()
+        .zip(&result.histories)
+        .enumerate()
+        .map(|(i, ((name, r), h))| {
+            let (down, up) = peaks(h);
+            let velocity = result.velocities.get(i).map(|v| peaks(v));
+            ReceiverJson {
+                name,
+                location: format!("{r:?}"),
+                max_downward: down,
+                max_upward: up,
+                max_downward_velocity: velocity.map(|v| v.0),
+                max_upward_velocity: velocity.map(|v| v.1),
+            }
+        })
+        .collect()
+}
+
+/// The spectra's sampling and each receiver's spectral peaks.
+fn spectra_json<'a>(fem: &'a FemCase, s: &ReceiverSpectra) -> SpectraJson<'a> {
+    SpectraJson {
+        file: "spectra.csv",
+        samples: s.samples,
+        interval: s.interval,
+        frequency_step: s.frequency_step,
+        nyquist: s.nyquist,
+        max_frequency: s.frequencies.last().copied().unwrap_or(0.0),
+        receivers: fem
+            .run
+            .receivers
+            .iter()
+            .enumerate()
+            .map(|(i, (name, _))| {
+                let d = s.peak(&s.displacement[i]);
+                let v = s.velocity.get(i).and_then(|a| s.peak(a));
+                SpectrumPeakJson {
+                    name,
+                    displacement_peak_frequency: d.map(|p| p.0),
+                    displacement_peak: d.map(|p| p.1),
+                    velocity_peak_frequency: v.map(|p| p.0),
+                    velocity_peak: v.map(|p| p.1),
+                }
+            })
+            .collect(),
+    }
+}
+
+/// How the wheels load the rail: constant loads, or quarter cars with their contact forces.
+fn vehicles_json(fem: &FemCase, result: &PassageResult) -> VehiclesJson {
+    if fem.run.passage.vehicles.is_empty() {
+        return VehiclesJson::Loads("moving constant loads");
+    }
+    VehiclesJson::QuarterCars {
+        model: "quarter car per wheel with Hertz contact (eq. 6.17-6.18)",
+        contact_force_min: result.contact.map(|(lo, _)| lo),
+        contact_force_max: result.contact.map(|(_, hi)| hi),
+        loss_of_contact: result.contact.map(|(lo, _)| lo <= 0.0),
+    }
+}
+
+/// The equivalent-linear iteration's outcome and history; None for a linear soil.
+fn equivalent_linear_json<'a>(
+    fem: &FemCase,
+    report: &'a SoilReport,
+) -> Option<EquivalentLinearJson<'a>> {
+    let (o, rows) = report.equivalent_linear.as_ref()?;
+    let last = o.result.iterations.len();
+    let settings = fem.run.equivalent_linear.map(|e| e.settings);
+    Some(EquivalentLinearJson {
+        mode: mode_name(o.mode),
+        converged: o.result.converged,
+        beyond_range: o.result.beyond_range.map(|l| l + 1),
+        iterations: last,
+        tolerance: settings.map_or(0.0, |s| s.tolerance),
+        strain_ratio: settings.map_or(0.0, |s| s.strain_ratio),
+        layers: rows.iter().filter(|r| r.iteration == last).collect(),
+        history: rows,
+    })
 }
 
 /// The element kernel of `model`: its precision ("single", "double") and code path.
