@@ -33,6 +33,14 @@ const ELEMENT_UPDATES_PER_CORE_SECOND_SINGLE: f64 = 40e6;
 const ELEMENT_UPDATES_PER_CORE_SECOND_DOUBLE: f64 = 27e6;
 const RAIL_UPDATES_PER_SECOND: f64 = 2.8e7;
 
+/// The element kernel's updates per second on one core in `precision`.
+fn element_rate(precision: Precision) -> f64 {
+    match precision {
+        Precision::Single => ELEMENT_UPDATES_PER_CORE_SECOND_SINGLE,
+        Precision::Double => ELEMENT_UPDATES_PER_CORE_SECOND_DOUBLE,
+    }
+}
+
 /// Seconds of a 3D passage besides its time loop: building the model, the outputs (CSV,
 /// figures, VTK): 0.1-0.2 s for the small test case of 6 400 elements, 0.3 s for the 337 507 of
 /// `ledsgard-3d-51ms.toml`.
@@ -147,12 +155,8 @@ fn fem_on(case: &Case, cores: f64) -> Result<Option<Estimate>> {
             Some(e) => e.start.estimated_runs(most, i == 0),
             None => most as f64,
         };
-        let rate = match cost.precision {
-            Precision::Single => ELEMENT_UPDATES_PER_CORE_SECOND_SINGLE,
-            Precision::Double => ELEMENT_UPDATES_PER_CORE_SECOND_DOUBLE,
-        };
         seconds += passes
-            * (cost.element_updates() / (rate * cores)
+            * (cost.element_updates() / (element_rate(cost.precision) * cores)
                 + cost.rail_updates() / RAIL_UPDATES_PER_SECOND
                 + FEM_PASSAGE_SECONDS);
         updates += passes * cost.element_updates();
@@ -181,15 +185,9 @@ fn fem_on(case: &Case, cores: f64) -> Result<Option<Estimate>> {
             short(cost.steps),
             short(cost.time_step),
             short(updates),
-            match cost.precision {
-                Precision::Single => ELEMENT_UPDATES_PER_CORE_SECOND_SINGLE,
-                Precision::Double => ELEMENT_UPDATES_PER_CORE_SECOND_DOUBLE,
-            } / 1e6,
+            element_rate(cost.precision) / 1e6,
             cores,
-            match cost.precision {
-                Precision::Single => "single",
-                Precision::Double => "double",
-            },
+            cost.precision.name(),
             cost.rail_elements,
             cost.substeps,
             RAIL_UPDATES_PER_SECOND / 1e6

@@ -36,20 +36,23 @@ pub enum Outcome {
     Interrupted,
 }
 
-/// What a run gives back: how it came out, its summary as summary.json holds it (the value and
-/// its text) and its text report. The binary prints the report, or the summary with `--json`;
-/// the Python package returns the summary.
+/// What a run gives back: how it came out, its summary as summary.json holds it and its text
+/// report. The binary prints the report, or the summary with `--json`; the Python package
+/// returns the summary.
 #[derive(Debug, Clone)]
 pub struct Report {
     pub outcome: Outcome,
     pub summary: serde_json::Value,
-    /// The summary as written to summary.json (pretty JSON).
-    pub json: String,
     /// The text report.
     pub text: String,
 }
 
 impl Report {
+    /// The summary as summary.json holds it (pretty JSON).
+    pub fn json(&self) -> String {
+        output::summary_text(&self.summary)
+    }
+
     /// The same report with `outcome`.
     pub fn with_outcome(self, outcome: Outcome) -> Self {
         Self { outcome, ..self }

@@ -276,7 +276,7 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
 /// Prints the run's text report on stdout, or its summary JSON with `json` (and nothing else).
 fn print(report: &Report, json: bool) -> anyhow::Result<()> {
     if json {
-        print_stdout(&format!("{}\n", report.json))
+        print_stdout(&format!("{}\n", report.json()))
     } else {
         print_stdout(&report.text)
     }

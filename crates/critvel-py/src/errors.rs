@@ -3,7 +3,6 @@
 //! fault, its `key`, `value` and `rule` as attributes; `OSError` for files; and
 //! [`NumericalError`] for a method that failed numerically on valid input.
 
-use critvel_cli::output::finite::NumericalFailure;
 use critvel_core::failure::Failure;
 use critvel_core::methods::dispersion::DispersionError;
 use critvel_core::methods::semi_analytical::SemiAnalyticalError;
@@ -49,37 +48,46 @@ pub fn input(message: impl Into<String>) -> PyErr {
     value_error(message.into(), None)
 }
 
+/// An error of the core as the core classifies it ([`critvel_core::failure::classify`]): a
+/// numerical failure is [`NumericalError`], a stop `KeyboardInterrupt`, bad input `ValueError`
+/// (with the parameter, when one is at fault).
+fn core(e: &(dyn std::error::Error + 'static), parameter: Option<&ParameterError>) -> PyErr {
+    match critvel_core::failure::classify(e) {
+        Some(Failure::Numerical) => NumericalError::new_err(e.to_string()),
+        Some(Failure::Stopped) => PyKeyboardInterrupt::new_err(e.to_string()),
+        _ => value_error(e.to_string(), parameter),
+    }
+}
+
 /// An error of the dispersion method: the grid and the options are input, the mode search's
 /// failures numerical.
 pub fn dispersion(e: &DispersionError) -> PyErr {
     match e {
-        DispersionError::Parameter(p) => parameter(p),
-        DispersionError::Grid(_) => input(e.to_string()),
-        _ => NumericalError::new_err(e.to_string()),
+        DispersionError::Parameter(p) => core(e, Some(p)),
+        _ => core(e, None),
     }
 }
 
 /// An error of the semi-analytical method: a displacement that is not finite is numerical,
-/// the rest is input.
+/// a stop is `KeyboardInterrupt`, the rest is input.
 pub fn semi_analytical(e: &SemiAnalyticalError) -> PyErr {
     match e {
-        SemiAnalyticalError::Parameter(p) => parameter(p),
-        SemiAnalyticalError::NotFinite { .. } => NumericalError::new_err(e.to_string()),
-        _ => input(e.to_string()),
+        SemiAnalyticalError::Parameter(p) => core(e, Some(p)),
+        _ => core(e, None),
     }
 }
 
 /// A method stopped on request (Ctrl-C): `KeyboardInterrupt`.
 pub fn stopped(e: &Stopped) -> PyErr {
-    PyKeyboardInterrupt::new_err(e.to_string())
+    core(e, None)
 }
 
 /// An error of a study that stops it (drawing the profiles).
 pub fn study(e: &StudyError) -> PyErr {
     match e {
-        StudyError::Parameter(p) => parameter(p),
+        StudyError::Parameter(p) => core(e, Some(p)),
         StudyError::Dispersion(d) => dispersion(d),
-        _ => input(e.to_string()),
+        _ => core(e, None),
     }
 }
 
@@ -114,12 +122,13 @@ pub fn command(e: &anyhow::Error) -> PyErr {
                 _ => PyOSError::new_err(message),
             };
         }
-        let numerical = cause.is::<NumericalFailure>()
-            || critvel_core::failure::classify(cause) == Some(Failure::Numerical);
-        if numerical {
-            return NumericalError::new_err(message);
+    }
+    match critvel_cli::failure(e) {
+        Failure::Numerical => NumericalError::new_err(message),
+        Failure::Stopped => PyKeyboardInterrupt::new_err(message),
+        Failure::Input => {
+            let p = e.chain().find_map(|c| c.downcast_ref::<ParameterError>());
+            value_error(message, p)
         }
     }
-    let p = e.chain().find_map(|c| c.downcast_ref::<ParameterError>());
-    value_error(message, p)
 }

@@ -1,6 +1,5 @@
 //! The layered soil (thesis eq. 2.1-2.3): `Layer`, `HalfSpace` and `Soil`.
 
-use critvel_core::domain;
 use critvel_core::physics::soil::{Layer as CoreLayer, Material, Profile};
 use numpy::PyArray1;
 use pyo3::prelude::*;
@@ -17,9 +16,11 @@ fn material(
     density: f64,
     damping: f64,
 ) -> PyResult<Material> {
-    let stiffness = match (youngs_modulus, shear_wave_speed) {
-        (Some(e), None) => domain::MODULUS.check("youngs_modulus", e),
-        (None, Some(vs)) => domain::SHEAR_WAVE_SPEED.check("shear_wave_speed", vs),
+    match (youngs_modulus, shear_wave_speed) {
+        (Some(e), None) => Material::new_in_domain(e, poisson_ratio, density, damping),
+        (None, Some(vs)) => {
+            Material::from_shear_wave_speed_in_domain(vs, poisson_ratio, density, damping)
+        }
         (Some(_), Some(_)) => {
             return Err(errors::input(
                 "give either youngs_modulus or shear_wave_speed, not both",
@@ -30,21 +31,8 @@ fn material(
                 "youngs_modulus (Pa) or shear_wave_speed (m/s) is required",
             ))
         }
-    };
-    stiffness
-        .and_then(|()| domain::POISSON.check("poisson_ratio", poisson_ratio))
-        .and_then(|()| domain::DENSITY.check("density", density))
-        .and_then(|()| domain::HYSTERETIC_DAMPING.check("damping", damping))
-        .and_then(|()| match (youngs_modulus, shear_wave_speed) {
-            (Some(e), _) => Material::new(e, poisson_ratio, density, damping),
-            (None, vs) => Material::from_shear_wave_speed(
-                vs.unwrap_or(f64::NAN),
-                poisson_ratio,
-                density,
-                damping,
-            ),
-        })
-        .map_err(|e| errors::parameter(&e))
+    }
+    .map_err(|e| errors::parameter(&e))
 }
 
 /// The `#[pymethods]` of `Layer` or `HalfSpace`: the given ones and the material's properties
@@ -124,7 +112,7 @@ impl Layer {
         let (nu, rho) = required(poisson_ratio, density)?;
         let material = material(youngs_modulus, shear_wave_speed, nu, rho, damping)?;
         let layer = CoreLayer::new(thickness, material)
-            .and_then(|l| domain::LAYER_THICKNESS.check("thickness", l.thickness).map(|()| l))
+            .and_then(|l| l.check_domain().map(|()| l))
             .map_err(|e| errors::parameter(&e))?;
         Ok(Self {
             thickness: layer.thickness,

@@ -115,16 +115,20 @@ pub fn emit_summary(
         return Err(NumericalFailure(format!("summary.json: {at}")).into());
     }
     let value = serde_json::to_value(summary)?;
-    let json = serde_json::to_string_pretty(&value)?;
     let dir = out.create()?;
-    write_file(&dir.join("summary.json"), &json)?;
+    write_file(&dir.join("summary.json"), &summary_text(&value))?;
     out.commit()?;
     Ok(Report {
         outcome: Outcome::Done,
         summary: value,
-        json,
         text: report(),
     })
+}
+
+/// A summary's text as summary.json holds it: pretty JSON (a `Value`'s keys are strings, so
+/// it always serialises).
+pub fn summary_text(summary: &serde_json::Value) -> String {
+    serde_json::to_string_pretty(summary).unwrap_or_default()
 }
 
 /// Stdout was closed by its reader (a broken pipe, `critvel ... | head -1`): `main` ends the

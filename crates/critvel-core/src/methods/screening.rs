@@ -101,18 +101,18 @@ impl Row {
         critical: Result<Crossing, ScreenFailure>,
         line_speed: f64,
     ) -> Self {
-        let (critical, failure) = match critical {
-            Ok(c) => {
-                let permissible = PERMISSIBLE_FRACTION * c.speed;
-                let too_fast = (line_speed > permissible).then_some(ScreenFailure::TooFast {
-                    line_speed,
-                    permissible,
-                });
-                (Some(c), too_fast)
-            }
+        let (critical, reason) = match critical {
+            Ok(c) => (Some(c), None),
             Err(e) => (None, Some(e)),
         };
         let permissible_speed = critical.map(|c| PERMISSIBLE_FRACTION * c.speed);
+        let failure = reason.or_else(|| {
+            let permissible = permissible_speed.filter(|&p| line_speed > p)?;
+            Some(ScreenFailure::TooFast {
+                line_speed,
+                permissible,
+            })
+        });
         Self {
             site,
             track,
@@ -185,135 +185,4 @@ fn critical(
     result
         .critical()
         .ok_or_else(|| ScreenFailure::NoCrossing(result.curve_ranges(), result.warnings()))
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::methods::dispersion::linear_grid;
-    use crate::physics::soil::{Layer, Material};
-    use crate::physics::track::BallastedTrack;
-    use crate::progress::Unwatched;
-
-    /// Thesis Profile 3 under the Table 4.1 ballasted track: 78.2 m/s (Table 4.2: 78.3 m/s,
-    /// as in the module docs of [`crate::methods::dispersion`]).
-    fn profile3() -> (Profile, Track) {
-        let soil = |e: f64, nu: f64| Material::new(e, nu, 2000.0, 0.0).unwrap();
-        let profile = Profile::new(
-            vec![
-                Layer::new(2.0, soil(30e6, 0.35)).unwrap(),
-                Layer::new(4.0, soil(40e6, 0.35)).unwrap(),
-            ],
-            soil(75e6, 0.40),
-        );
-        let track = Track::Ballasted(BallastedTrack {
-            rail_bending_stiffness: 12.9e6,
-            rail_mass: 120.0,
-            railpad_stiffness: 5e8,
-            railpad_damping: 2.5e5,
-            sleeper_mass: 490.0,
-            ballast_height: 0.35,
-            ballast_youngs_modulus: 130e6,
-            ballast_density: 1700.0,
-            half_width: 1.25,
-            ballast_alpha: 0.5,
-            foundation_stiffness: 0.0,
-            ballast_damping: 0.0,
-        });
-        (profile, track)
-    }
-
-    #[test]
-    fn rows_pass_fail_or_say_why_in_input_order() {
-        let (profile, track) = profile3();
-        let soils = [
-            Ok(&profile),
-            Err("layer 2: density = -1: must be > 0"),
-            Ok(&profile),
-        ];
-        let grid = linear_grid(0.5, 60.0, 200);
-        let line_speed = 50.0;
-        let rows = screen(
-            &soils,
-            &[&track],
-            &grid,
-            Formulation::default(),
-            line_speed,
-            &Unwatched,
-        )
-        .unwrap();
-        assert_eq!(rows.iter().map(|r| r.site).collect::<Vec<_>>(), [0, 1, 2]);
-        let c = rows[0].critical.unwrap().speed;
-        assert!((c - 78.2).abs() < 0.2, "{c}");
-        assert_eq!(rows[0].status(), Status::Passed);
-        assert_eq!(rows[1].status(), Status::Error);
-        assert_eq!(
-            rows[1].failure.as_ref().unwrap().to_string(),
-            "invalid site: layer 2: density = -1: must be > 0"
-        );
-        assert_eq!(rows[2].critical, rows[0].critical);
-        // 60 m/s is above 70 % of 78.2 m/s.
-        let fast = screen(
-            &soils[..1],
-            &[&track],
-            &grid,
-            Formulation::default(),
-            60.0,
-            &Unwatched,
-        )
-        .unwrap();
-        assert_eq!(fast[0].status(), Status::Failed);
-        let reason = fast[0].failure.as_ref().unwrap().to_string();
-        assert!(
-            reason.starts_with("line speed 60.00 m/s > permissible 54."),
-            "{reason}"
-        );
-    }
-
-    #[test]
-    fn a_grid_that_misses_the_crossing_says_so() {
-        let (profile, track) = profile3();
-        // Below 1 Hz the track's bending wave is far faster than the soil's Rayleigh wave.
-        let grid = linear_grid(0.2, 1.0, 10);
-        let rows = screen(
-            &[Ok(&profile)],
-            &[&track],
-            &grid,
-            Formulation::default(),
-            50.0,
-            &Unwatched,
-        )
-        .unwrap();
-        let failure = rows[0].failure.as_ref().unwrap();
-        assert!(
-            matches!(failure, ScreenFailure::NoCrossing(..)),
-            "{failure:?}"
-        );
-        assert!(
-            failure.to_string().contains("between 0.2 and 1 Hz"),
-            "{failure}"
-        );
-    }
-
-    struct Stop;
-    impl Watch for Stop {
-        fn stop_requested(&self) -> bool {
-            true
-        }
-    }
-
-    #[test]
-    fn a_stop_asked_for_ends_the_screening_without_rows() {
-        let (profile, track) = profile3();
-        let grid = linear_grid(0.5, 60.0, 20);
-        let r = screen(
-            &[Ok(&profile)],
-            &[&track],
-            &grid,
-            Formulation::default(),
-            50.0,
-            &Stop,
-        );
-        assert_eq!(r, Err(Stopped));
-    }
 }

@@ -65,45 +65,32 @@ fn csv(spectra: &ReceiverSpectra, names: &[&str], path: &Path) -> Result<()> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use std::f64::consts::PI;
 
     #[test]
-    fn a_pure_sine_receiver_peaks_at_its_frequency_and_amplitude_in_spectra_csv() {
-        // A receiver moving as 0.1 mm sin(2 pi 12 Hz t) (velocity 2 pi 12 Hz x 0.1 mm cos),
-        // sampled every 1 ms for 2 s: 24 whole periods, 0.5 Hz bins (the spectra themselves
-        // are tested in the core, `methods::fem::spectra`: here the file).
-        let (a, f, dt, n) = (1e-4, 12.0, 1e-3, 2000);
-        let t = |i: usize| i as f64 * dt;
-        let u: Vec<f64> = (0..n).map(|i| a * (2.0 * PI * f * t(i)).sin()).collect();
-        let v: Vec<f64> = (0..n)
-            .map(|i| 2.0 * PI * f * a * (2.0 * PI * f * t(i)).cos())
-            .collect();
-        let spectra = ReceiverSpectra::new(dt, 50.0, &[u], &[v]).unwrap();
-        assert_eq!(spectra.frequencies.len(), 101, "0 to 50 Hz in 0.5 Hz");
+    fn spectra_csv_has_a_column_per_receiver_and_quantity_to_seven_digits() {
+        // The spectra themselves are tested in the core (`methods::fem::spectra`, a pure sine
+        // to 1e-12); here the file: the header, the frequencies and the amplitudes as written.
+        let spectra = ReceiverSpectra {
+            samples: 4,
+            interval: 0.5,
+            frequency_step: 0.5,
+            nyquist: 1.0,
+            frequencies: vec![0.0, 0.5, 1.0],
+            displacement: vec![vec![1.0e-4, 2.345_678_9e-4, 0.0]],
+            velocity: vec![vec![3.0e-3, 1.0e-3, 7.0e-5]],
+        };
         let dir = std::env::temp_dir().join(format!("critvel-spectra-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
         let path = dir.join("spectra.csv");
         csv(&spectra, &["sine"], &path).unwrap();
         let text = std::fs::read_to_string(&path).unwrap();
         std::fs::remove_dir_all(&dir).unwrap();
-        let mut lines = text.lines();
-        assert_eq!(lines.next(), Some("frequency_hz,sine_m,sine_m_s"));
-        let rows: Vec<Vec<f64>> = lines
-            .map(|l| l.split(',').map(|c| c.parse().unwrap()).collect())
-            .collect();
-        assert_eq!(rows.last().unwrap()[0], 50.0);
-        for (column, amplitude) in [(1, a), (2, 2.0 * PI * f * a)] {
-            let top = rows
-                .iter()
-                .max_by(|p, q| p[column].total_cmp(&q[column]))
-                .unwrap();
-            assert_eq!(top[0], f, "column {column} peaks at {} Hz", top[0]);
-            // The CSV's 7 significant digits; the FFT itself is exact to 1e-12 here.
-            assert!(
-                (top[column] / amplitude - 1.0).abs() < 1e-6,
-                "column {column}: {} against {amplitude}",
-                top[column]
-            );
-        }
+        assert_eq!(
+            text,
+            "frequency_hz,sine_m,sine_m_s\n\
+             0.000000,1.000000e-4,3.000000e-3\n\
+             0.500000,2.345679e-4,1.000000e-3\n\
+             1.000000,0.000000e0,7.000000e-5\n"
+        );
     }
 }

@@ -5,7 +5,6 @@ use std::path::Path;
 
 use critvel_core::methods::fem::sleepers::{SleeperKind, SleeperSides};
 use critvel_core::methods::fem::track_model::TrackModel;
-use critvel_core::methods::fem::Precision;
 use serde::Serialize;
 
 use critvel_core::methods::fem::stress::hooke;
@@ -447,11 +446,7 @@ fn equivalent_linear_json<'a>(
 /// The element kernel of `model`: its precision ("single", "double") and code path.
 pub(super) fn kernel_of(model: &TrackModel) -> (&'static str, &'static str) {
     let soil = model.track.soil();
-    let precision = match soil.precision() {
-        Precision::Single => "single",
-        Precision::Double => "double",
-    };
-    (precision, soil.kernel_path())
+    (soil.precision().name(), soil.kernel_path())
 }
 
 /// The stress points' peaks and the strains by layer; None when nothing was recorded.

@@ -87,11 +87,3 @@ fn dispersion_csv(path: &Path, r: &DispersionResult, track: &Track) -> Result<()
 pub(crate) fn kmh(v: f64) -> f64 {
     v * 3.6
 }
-
-/// (min, max) of the values, `None` when there are none.
-fn range(values: impl Iterator<Item = f64>) -> Option<(f64, f64)> {
-    values.fold(None, |acc, v| match acc {
-        None => Some((v, v)),
-        Some((a, b)) => Some((a.min(v), b.max(v))),
-    })
-}

@@ -12,9 +12,10 @@ use critvel_core::physics::soil::{Material, Profile};
 use critvel_core::physics::track::{BallastedTrack, BeamTrack, SlabTrack, Track};
 use serde::Serialize;
 
-use super::{kmh, range};
+use super::kmh;
 use crate::output::Provenance;
 use critvel_case::{Case, CaseFile};
+use critvel_core::numerics::span;
 
 /// `summary.json` of `critvel speed`.
 #[derive(Serialize)]
@@ -243,7 +244,7 @@ pub(super) struct ModeCurveJson {
 fn curve_ranges(r: &DispersionResult) -> CurvesJson {
     let pair = |v: Option<(f64, f64)>| v.map(|(a, b)| [a, b]);
     let freq_of = |sel: &dyn Fn(usize) -> bool| {
-        pair(range(
+        pair(span(
             r.frequencies
                 .iter()
                 .enumerate()
@@ -257,12 +258,12 @@ fn curve_ranges(r: &DispersionResult) -> CurvesJson {
         .enumerate()
         .map(|(m, mode)| ModeCurveJson {
             soil_mode: m,
-            phase_velocity_range: pair(range(mode.iter().flatten().copied())),
+            phase_velocity_range: pair(span(mode.iter().flatten().copied())),
             frequency_range: freq_of(&|i| mode[i].is_some()),
         })
         .collect();
     CurvesJson {
-        track_phase_velocity_range: pair(range(r.track.iter().filter_map(|t| t[0]))),
+        track_phase_velocity_range: pair(span(r.track.iter().filter_map(|t| t[0]))),
         track_frequency_range: freq_of(&|i| r.track[i][0].is_some()),
         track_stop_band_points: r.track.iter().filter(|t| t[0].is_none()).count(),
         soil_modes,

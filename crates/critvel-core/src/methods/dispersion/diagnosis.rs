@@ -5,6 +5,7 @@
 use std::fmt;
 
 use super::{DispersionResult, Unlocated};
+use crate::numerics::span;
 
 /// Why a result has no critical speed: the track curve and the fundamental soil mode do not
 /// cross on the grid.
@@ -69,14 +70,6 @@ impl fmt::Display for DispersionWarning {
             ),
         }
     }
-}
-
-/// (min, max) of the values, `None` when there are none.
-fn span(values: impl Iterator<Item = f64>) -> Option<(f64, f64)> {
-    values.fold(None, |acc, v| match acc {
-        None => Some((v, v)),
-        Some((a, b)) => Some((a.min(v), b.max(v))),
-    })
 }
 
 impl DispersionResult {

@@ -53,6 +53,16 @@ pub enum Precision {
     Single,
 }
 
+impl Precision {
+    /// The name a case file and a summary give it: "single" or "double".
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Single => "single",
+            Self::Double => "double",
+        }
+    }
+}
+
 /// The f32 copies of u and v that the single-precision kernel reads and the f32 forces it
 /// adds into, in the layout of `kernel::single_index`: written by the nodal update (and
 /// wherever u or v change outside it), so they equal u and v rounded at every step.

@@ -97,10 +97,41 @@ impl Material {
     /// damping ratio each within its range (a case file's soil layer is held to the same).
     pub fn check_domain(&self) -> Result<(), ParameterError> {
         domain::MODULUS.check("youngs_modulus", self.youngs_modulus)?;
-        domain::POISSON.check("poisson_ratio", self.poisson_ratio)?;
-        domain::DENSITY.check("density", self.density)?;
-        domain::HYSTERETIC_DAMPING.check("damping", self.damping)
+        check_domain_but_stiffness(self.poisson_ratio, self.density, self.damping)
     }
+
+    /// [`Material::new`] for an input: each value first held to the trusted domain, with the
+    /// message a case file's layer gets (so that nu = 0.5 reads as outside the range, as
+    /// there).
+    pub fn new_in_domain(
+        youngs_modulus: f64,
+        poisson_ratio: f64,
+        density: f64,
+        damping: f64,
+    ) -> Result<Self, ParameterError> {
+        domain::MODULUS.check("youngs_modulus", youngs_modulus)?;
+        check_domain_but_stiffness(poisson_ratio, density, damping)?;
+        Self::new(youngs_modulus, poisson_ratio, density, damping)
+    }
+
+    /// [`Material::from_shear_wave_speed`] for an input, as [`Material::new_in_domain`].
+    pub fn from_shear_wave_speed_in_domain(
+        shear_wave_speed: f64,
+        poisson_ratio: f64,
+        density: f64,
+        damping: f64,
+    ) -> Result<Self, ParameterError> {
+        domain::SHEAR_WAVE_SPEED.check("shear_wave_speed", shear_wave_speed)?;
+        check_domain_but_stiffness(poisson_ratio, density, damping)?;
+        Self::from_shear_wave_speed(shear_wave_speed, poisson_ratio, density, damping)
+    }
+}
+
+/// nu, rho and the damping ratio within the trusted domain.
+fn check_domain_but_stiffness(nu: f64, density: f64, damping: f64) -> Result<(), ParameterError> {
+    domain::POISSON.check("poisson_ratio", nu)?;
+    domain::DENSITY.check("density", density)?;
+    domain::HYSTERETIC_DAMPING.check("damping", damping)
 }
 
 fn check_poisson(nu: f64) -> Result<(), ParameterError> {
