@@ -6,23 +6,8 @@
 
 use num_complex::Complex64 as C64;
 
+use crate::numerics::principal_decaying;
 use crate::physics::soil::Material;
-
-/// Complex Lamé constants with hysteretic damping, thesis eq. 5.5-5.6 with xi_p = xi_s = xi:
-/// lambda* = lambda (1 + 2 i xi sgn omega), mu* = mu (1 + 2 i xi sgn omega). The sign keeps
-/// u(-k, -omega) = conj u(k, omega), so that time histories are real.
-pub fn damped_lame(material: &Material, omega: f64) -> (C64, C64) {
-    // sgn 0 = 0 (f64::signum would give 1 for +0): the static moduli are real.
-    let sign = if omega > 0.0 {
-        1.0
-    } else if omega < 0.0 {
-        -1.0
-    } else {
-        0.0
-    };
-    let f = C64::new(1.0, 2.0 * material.damping * sign);
-    (material.lame_lambda() * f, material.shear_modulus() * f)
-}
 
 /// Vertical surface displacement of a homogeneous (damped) half-space under a unit vertical
 /// surface point load, in the wavenumber-frequency domain (m / N x m^2), for the radial
@@ -31,14 +16,14 @@ pub fn damped_lame(material: &Material, omega: f64) -> (C64, C64) {
 /// u_zz = -k_s^2 nu_p / (G [(2 k^2 - k_s^2)^2 - 4 k^2 nu_p nu_s]),
 /// nu_p = sqrt(k^2 - k_p^2), nu_s = sqrt(k^2 - k_s^2), k_s = omega / c_s, k_p = omega / c_p,
 ///
-/// with the complex moduli of [`damped_lame`] and the branches Re nu >= 0 (decaying with
+/// with the complex moduli of [`Material::damped_lame`] and the branches Re nu >= 0 (decaying with
 /// depth). Singular at the Rayleigh pole k = omega / c_R when undamped; for omega -> 0 it tends
 /// to [`half_space_static_green`].
 pub fn half_space_surface_green(material: &Material, k: f64, omega: f64) -> C64 {
     if omega == 0.0 {
         return C64::new(half_space_static_green(material, k), 0.0);
     }
-    let (lambda, mu) = damped_lame(material, omega);
+    let (lambda, mu) = material.damped_lame(omega);
     let rho = material.density;
     let ks2 = rho * omega * omega / mu;
     let kp2 = rho * omega * omega / (lambda + 2.0 * mu);
@@ -59,17 +44,6 @@ pub fn half_space_surface_green(material: &Material, k: f64, omega: f64) -> C64 
         (2.0 * x - s).powi(2) - 4.0 * x * nu_p * nu_s
     };
     -ks2 * nu_p / (mu * rayleigh)
-}
-
-/// sqrt with Re >= 0 (the root decaying with depth); for a negative real argument (undamped,
-/// propagating) the root on the positive imaginary axis.
-pub(crate) fn principal_decaying(z: C64) -> C64 {
-    let r = z.sqrt();
-    if r.re < 0.0 {
-        -r
-    } else {
-        r
-    }
 }
 
 /// Static limit of [`half_space_surface_green`]: (1 - nu) / (G k) (m / N x m^2).

@@ -118,7 +118,7 @@ def test_ctrl_c_stops_a_fem_run_with_its_outputs_so_far(examples, tmp_path):
 
 def test_a_diverged_fem_run_raises_numerical_error(tmp_path):
     # tests/common/fem_small.toml with both clays at 100 kPa under two 10 MN axles for 0.4 s
-    # (as crates/critvel-cli/tests/fem.rs): the rail passes the 1 m divergence bound.
+    # (as crates/critvel-cli/tests/suite/fem.rs): the rail passes the 1 m divergence bound.
     small = Path(__file__).resolve().parents[2] / "critvel-cli/tests/common/fem_small.toml"
     text = small.read_text()
     for old, new in [

@@ -8,9 +8,18 @@ pub fn repo_root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
 }
 
-/// A fresh scratch folder for one test.
+/// A fresh scratch folder for one test: `name` within a folder of the calling test file's
+/// own, so that tests of different files, which run at the same time in one binary, never
+/// share one.
+#[track_caller]
 pub fn scratch(name: &str) -> PathBuf {
-    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join(name);
+    let file = Path::new(std::panic::Location::caller().file());
+    let stem = file
+        .file_stem()
+        .map_or("tests".into(), |s| s.to_string_lossy());
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR"))
+        .join(&*stem)
+        .join(name);
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
     dir

@@ -277,86 +277,12 @@ pub fn iterate_from<E: From<ParameterError>>(
     mut run: impl FnMut(&[LayerState]) -> Result<Vec<f64>, E>,
 ) -> Result<EquivalentLinearResult, E> {
     settings.validate()?;
-    let layers = curves.len();
-    for (name, len) in [
-        ("small_strain_damping", small_strain_damping.len()),
-        ("start", start.len()),
-    ] {
-        if len != layers {
-            return Err(ParameterError::new(
-                name,
-                len as f64,
-                format!("must give one value per layer ({layers} curves)"),
-            )
-            .into());
-        }
-    }
-    for (i, &xi) in small_strain_damping.iter().enumerate() {
-        if !(xi.is_finite() && (0.0..0.5).contains(&xi)) {
-            return Err(ParameterError::new(
-                &format!("layer {}: small-strain damping", i + 1),
-                xi,
-                "must be a damping ratio >= 0 and < 0.5",
-            )
-            .into());
-        }
-    }
-    for (i, s) in start.iter().enumerate() {
-        let g = s.modulus_factor;
-        if !(g.is_finite() && g > 0.0 && g <= 1.0) {
-            return Err(ParameterError::new(
-                &format!("layer {}: starting G/G_max", i + 1),
-                g,
-                "must be > 0 and <= 1",
-            )
-            .into());
-        }
-        if !(s.damping.is_finite() && (0.0..0.5).contains(&s.damping)) {
-            return Err(ParameterError::new(
-                &format!("layer {}: starting damping", i + 1),
-                s.damping,
-                "must be a damping ratio >= 0 and < 0.5",
-            )
-            .into());
-        }
-    }
+    check_layers(curves.len(), small_strain_damping, start)?;
     let mut states = start.to_vec();
     let mut iterations = Vec::new();
     loop {
         let strains = run(&states)?;
-        if strains.len() != layers {
-            return Err(ParameterError::new(
-                "strains",
-                strains.len() as f64,
-                format!("the model must return one strain per layer ({layers})"),
-            )
-            .into());
-        }
-        let mut proposals = Vec::with_capacity(layers);
-        for (i, &max_strain) in strains.iter().enumerate() {
-            if !(max_strain.is_finite() && max_strain >= 0.0) {
-                return Err(ParameterError::new(
-                    &format!("layer {}: octahedral shear strain", i + 1),
-                    max_strain,
-                    "must be a finite number >= 0",
-                )
-                .into());
-            }
-            let gamma = effective_strain(max_strain, settings.strain_ratio);
-            let xi0 = small_strain_damping[i];
-            let (g_ratio, damping) = match &curves[i] {
-                Some(curve) => (curve.g_ratio(gamma), curve.damping(gamma, xi0)),
-                None => (1.0, xi0),
-            };
-            proposals.push(LayerIterate {
-                max_strain,
-                effective_strain: gamma,
-                g_ratio,
-                damping,
-                change: relative_change(g_ratio, states[i].modulus_factor)
-                    .max(relative_change(damping, states[i].damping)),
-            });
-        }
+        let proposals = propose(settings, curves, small_strain_damping, &states, &strains)?;
         let beyond_range = proposals
             .iter()
             .position(|p| p.effective_strain > STRAIN_LIMIT);
@@ -383,6 +309,99 @@ pub fn iterate_from<E: From<ParameterError>>(
             });
         }
     }
+}
+
+/// The per-layer inputs of [`iterate_from`] for `layers` layers: one small-strain damping ratio
+/// and one starting state each, each in its range.
+fn check_layers(
+    layers: usize,
+    small_strain_damping: &[f64],
+    start: &[LayerState],
+) -> Result<(), ParameterError> {
+    for (name, len) in [
+        ("small_strain_damping", small_strain_damping.len()),
+        ("start", start.len()),
+    ] {
+        if len != layers {
+            return Err(ParameterError::new(
+                name,
+                len as f64,
+                format!("must give one value per layer ({layers} curves)"),
+            ));
+        }
+    }
+    for (i, &xi) in small_strain_damping.iter().enumerate() {
+        if !(xi.is_finite() && (0.0..0.5).contains(&xi)) {
+            return Err(ParameterError::new(
+                &format!("layer {}: small-strain damping", i + 1),
+                xi,
+                "must be a damping ratio >= 0 and < 0.5",
+            ));
+        }
+    }
+    for (i, s) in start.iter().enumerate() {
+        let g = s.modulus_factor;
+        if !(g.is_finite() && g > 0.0 && g <= 1.0) {
+            return Err(ParameterError::new(
+                &format!("layer {}: starting G/G_max", i + 1),
+                g,
+                "must be > 0 and <= 1",
+            ));
+        }
+        if !(s.damping.is_finite() && (0.0..0.5).contains(&s.damping)) {
+            return Err(ParameterError::new(
+                &format!("layer {}: starting damping", i + 1),
+                s.damping,
+                "must be a damping ratio >= 0 and < 0.5",
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// Each layer's proposal from the largest octahedral strains of the run at `states`: the
+/// effective strain (`strain_ratio` of the largest) read on the layer's curve, or the layer
+/// unchanged without one, and its change against the state it ran with.
+fn propose(
+    settings: &EquivalentLinearSettings,
+    curves: &[Option<ModulusCurve>],
+    small_strain_damping: &[f64],
+    states: &[LayerState],
+    strains: &[f64],
+) -> Result<Vec<LayerIterate>, ParameterError> {
+    let layers = curves.len();
+    if strains.len() != layers {
+        return Err(ParameterError::new(
+            "strains",
+            strains.len() as f64,
+            format!("the model must return one strain per layer ({layers})"),
+        ));
+    }
+    let mut proposals = Vec::with_capacity(layers);
+    for (i, &max_strain) in strains.iter().enumerate() {
+        if !(max_strain.is_finite() && max_strain >= 0.0) {
+            return Err(ParameterError::new(
+                &format!("layer {}: octahedral shear strain", i + 1),
+                max_strain,
+                "must be a finite number >= 0",
+            ));
+        }
+        let gamma = effective_strain(max_strain, settings.strain_ratio);
+        let xi0 = small_strain_damping[i];
+        let (g_ratio, damping) = match &curves[i] {
+            Some(curve) => (curve.g_ratio(gamma), curve.damping(gamma, xi0)),
+            None => (1.0, xi0),
+        };
+        proposals.push(LayerIterate {
+            max_strain,
+            effective_strain: gamma,
+            g_ratio,
+            damping,
+            change: relative_change(g_ratio, states[i].modulus_factor)
+                .max(relative_change(damping, states[i].damping)),
+        });
+    }
+    Ok(proposals)
 }
 
 #[cfg(test)]

@@ -284,8 +284,6 @@ pub(super) struct SpeedRun {
     pub report: String,
     pub max_downward: f64,
     pub max_upward: f64,
-    /// With the iteration: whether it converged, and the runs it made.
-    pub iterations: Option<(bool, usize)>,
     /// With the iteration: its outcome (a start for the next speed).
     pub outcome: Option<FemEquivalentLinearResult>,
     /// Why the run stopped before its end (Ctrl-C), when it did.
@@ -428,10 +426,6 @@ fn run_speed(
         report: summary::report(case_path, case, &run, shown),
         max_downward: result.max_downward,
         max_upward: result.max_upward,
-        iterations: soil_report
-            .equivalent_linear
-            .as_ref()
-            .map(|(o, _)| (o.result.converged, o.result.iterations.len())),
         outcome: soil_report.equivalent_linear.map(|(o, _)| o),
         partial,
     })

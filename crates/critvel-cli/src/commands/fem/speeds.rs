@@ -4,10 +4,9 @@
 //! `critvel daf` curve of the same case beside it when the case holds its tables) and
 //! summary.json.
 //!
-//! The DAF of a speed is its largest rail deflection over the quasi-static one: the largest
-//! static deflection of the rail's middle node as the train's wheels pass over it
-//! ([`statics::RailInfluence::quasi_static_peak`]), on the model of the first speed with the
-//! small-strain soil (as `critvel daf` keeps the small-strain moduli for its reference).
+//! The curve itself is the core's [`speed_curve`]: the DAF of a speed is its largest rail
+//! deflection over the quasi-static one ([`QuasiStatic`], on the model of the first speed with
+//! the small-strain soil); this module runs each speed with its outputs and writes the curve.
 //!
 //! Ctrl-C stops the speed in progress: its folder gets its outputs so far (marked partial), the
 //! speeds after it are not run, and the top folder lists the speeds completed (the curve without
@@ -17,16 +16,15 @@ use std::path::Path;
 use std::time::Instant;
 
 use anyhow::{anyhow, Context, Result};
-use critvel_core::methods::equivalent_linear::IterationStart;
-use critvel_core::methods::fem::equivalent_linear::FemEquivalentLinearResult;
 use critvel_core::methods::fem::receivers::Probe;
-use critvel_core::methods::fem::statics;
+use critvel_core::methods::fem::spec::FemRun;
+use critvel_core::methods::fem::speed_curve::{speed_curve, CurvePoint, QuasiStatic, SpeedPeaks};
 use critvel_core::methods::fem::track_model::TrackModel;
 use critvel_core::progress::{Unwatched, Watch};
 use plotters::style::RGBColor;
 use serde::Serialize;
 
-use super::{run_speed, Checkpoints, SpeedRun, Start};
+use super::{run_speed, Checkpoints, Start};
 use crate::output::csv_file::CsvFile;
 use crate::output::out_dir::OutDir;
 use crate::output::plot::{Curve, LineChart, Marker};
@@ -58,6 +56,22 @@ struct SpeedJson {
     equivalent_linear_beyond_range: Option<usize>,
     /// The speed (m/s) whose last proposals started the iteration; null: small strain.
     equivalent_linear_started_from: Option<f64>,
+}
+
+impl SpeedJson {
+    fn of(p: &CurvePoint) -> Self {
+        Self {
+            speed: p.speed,
+            folder: folder(p.speed),
+            max_downward: p.max_downward,
+            max_upward: p.max_upward,
+            daf: p.daf,
+            equivalent_linear_converged: p.iteration.map(|i| i.converged),
+            equivalent_linear_iterations: p.iteration.map(|i| i.runs),
+            equivalent_linear_beyond_range: p.iteration.and_then(|i| i.beyond_range).map(|l| l + 1),
+            equivalent_linear_started_from: p.started_from,
+        }
+    }
 }
 
 /// A `critvel daf` peak of the same case (m/s, m, m).
@@ -94,9 +108,9 @@ struct CurveSummary<'a> {
     provenance: Provenance,
 }
 
-/// Runs every case (one per speed) into its subfolder of `dir` and writes the curve, the
-/// quasi-static line on `built` (the model of the first speed, from the checks);
-/// [`Outcome::Interrupted`] when Ctrl-C stopped a speed.
+/// Runs every case (one per speed) into its subfolder of `dir` and writes the curve
+/// ([`speed_curve`]), its quasi-static reference on `built` (the model of the first speed, from
+/// the checks); [`Outcome::Interrupted`] when Ctrl-C stopped a speed.
 #[allow(clippy::too_many_arguments)]
 pub(super) fn run(
     case_path: &Path,
@@ -111,51 +125,32 @@ pub(super) fn run(
 ) -> Result<Report> {
     let first = &cases[0];
     let (model, _) = built;
-    let rail = model.track.rail();
-    let node = (rail.deflections().len() - 1) / 2;
-    let line = statics::rail_influence(&model, node, 1e-8)
+    let reference = QuasiStatic::on(&model, &first.run.passage.wheels)
         .context("the quasi-static reference (the rail's static line)")?;
-    let reference = line.quasi_static_peak(rail.element_length(), &first.run.passage.wheels);
     let kernel = super::summary::kernel_of(&model);
     drop(model);
-    let mut speeds = Vec::new();
+    let runs: Vec<&FemRun> = cases.iter().map(|c| &c.run).collect();
     let mut reports = Vec::new();
     let mut partial = None;
-    // The previous speed's iteration, the start of the next one's (`start = "previous_speed"`).
-    let mut previous: Option<(f64, FemEquivalentLinearResult)> = None;
-    for (i, fem) in cases.iter().enumerate() {
+    let curve = speed_curve(&runs, reference, |i, from| -> Result<_> {
+        let fem = &cases[i];
         let v = fem.run.passage.speed;
-        let folder = format!("speed-{v}");
-        let sub = dir.join(&folder);
+        let sub = dir.join(folder(v));
         std::fs::create_dir_all(&sub)
             .with_context(|| format!("cannot create output folder {}", sub.display()))?;
-        // The curve's time left, from the speeds done so far, heads each run's bar.
-        let left = match i {
-            0 => String::new(),
-            _ => {
-                let per_speed = start.elapsed().as_secs_f64() / i as f64;
-                let rest = per_speed * (cases.len() - i) as f64;
-                format!(", {} left in the curve", crate::cost::duration(rest))
-            }
-        };
-        let label = format!("fem, speed {} of {} ({v} m/s{left})", i + 1, cases.len());
-        let SpeedRun {
-            summary,
-            report,
-            max_downward,
-            max_upward,
-            iterations,
-            outcome,
-            partial: stopped,
-        } = run_speed(
+        let label = format!(
+            "fem, speed {} of {} ({v} m/s{})",
+            i + 1,
+            cases.len(),
+            time_left(start, i, cases.len())
+        );
+        let one = run_speed(
             case_path,
             case,
             fem,
-            previous
-                .as_ref()
-                .map_or(Start::Fresh, |p| Start::Iterated(&p.1)),
+            from.map_or(Start::Fresh, Start::Iterated),
             &sub,
-            &shown.join(&folder),
+            &shown.join(folder(v)),
             &label,
             Instant::now(),
             Checkpoints::Off,
@@ -163,37 +158,25 @@ pub(super) fn run(
         )?;
         write_file(
             &sub.join("summary.json"),
-            &serde_json::to_string_pretty(&summary)?,
+            &serde_json::to_string_pretty(&one.summary)?,
         )?;
-        reports.push(report);
-        if let Some(why) = stopped {
+        reports.push(one.report);
+        if let Some(why) = one.partial {
             partial = Some(format!(
                 "speed {} of {} ({v} m/s): {why}",
                 i + 1,
                 cases.len()
             ));
-            break;
+            return Ok(None);
         }
-        speeds.push(SpeedJson {
-            speed: v,
-            folder,
-            max_downward,
-            max_upward,
-            daf: max_downward / reference,
-            equivalent_linear_converged: iterations.map(|i| i.0),
-            equivalent_linear_iterations: iterations.map(|i| i.1),
-            equivalent_linear_beyond_range: outcome
-                .as_ref()
-                .and_then(|o| o.result.beyond_range)
-                .map(|l| l + 1),
-            equivalent_linear_started_from: previous.as_ref().map(|p| p.0),
-        });
-        let chained = fem.run.equivalent_linear.map(|e| e.start);
-        previous = outcome
-            .filter(|_| chained == Some(IterationStart::PreviousSpeed))
-            .map(|o| (v, o));
-    }
-    let (semi, semi_error) = match semi_analytical(case).filter(|_| partial.is_none()) {
+        Ok(Some(SpeedPeaks {
+            max_downward: one.max_downward,
+            max_upward: one.max_upward,
+            equivalent_linear: one.outcome,
+        }))
+    })?;
+    let speeds: Vec<SpeedJson> = curve.points.iter().map(SpeedJson::of).collect();
+    let (semi, semi_error) = match semi_analytical(case).filter(|_| curve.complete()) {
         None => (None, None),
         Some(Ok(s)) => (Some(s), None),
         Some(Err(e)) => (None, Some(format!("{e:#}"))),
@@ -211,9 +194,9 @@ pub(super) fn run(
         case: case_path.display().to_string(),
         method: super::SPEEDS_METHOD,
         train: &first.train_label,
-        quasi_static_max_downward: reference,
-        quasi_static_iterations: line.iterations,
-        complete: partial.is_none(),
+        quasi_static_max_downward: curve.reference.max_downward,
+        quasi_static_iterations: curve.reference.iterations,
+        complete: curve.complete(),
         partial,
         speeds,
         semi_analytical: semi,
@@ -223,6 +206,22 @@ pub(super) fn run(
     };
     let report = emit_summary(out, &summary, || report(&summary, &reports, shown))?;
     Ok(report.with_outcome(outcome))
+}
+
+/// The output folder of speed `v` (m/s), relative to the top one.
+fn folder(v: f64) -> String {
+    format!("speed-{v}")
+}
+
+/// The curve's time left after `done` of `total` speeds, from the time they took since
+/// `start`, for the head of the next one's bar (empty before the first).
+fn time_left(start: Instant, done: usize, total: usize) -> String {
+    if done == 0 {
+        return String::new();
+    }
+    let per_speed = start.elapsed().as_secs_f64() / done as f64;
+    let rest = per_speed * (total - done) as f64;
+    format!(", {} left in the curve", crate::cost::duration(rest))
 }
 
 /// `critvel daf`'s peaks of the same case when it holds `[daf]` with a soil and a track: None

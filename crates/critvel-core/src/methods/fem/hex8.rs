@@ -25,7 +25,7 @@
 //! is shared by all elements of the same size and Poisson's ratio, scaled by their mu.
 //! Checks: rigid-body motions, uniform strain (patch test), symmetry here; a cantilever in
 //! bending against Timoshenko's closed form and a nearly incompressible layered block against
-//! the thin-layer series in tests/fem_static.rs.
+//! the thin-layer series in tests/suite/fem_static.rs.
 //!
 //! Node order: a = ix + 2 iy + 4 iz with ix, iy, iz in {0, 1} the low/high side on each axis;
 //! DOF 3a + c for the component c (x, y, z).

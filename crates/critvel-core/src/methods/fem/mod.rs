@@ -19,7 +19,9 @@
 //!   elements), [`coupled`] (the rail on railpads on the hexahedral model, subcycled),
 //!   [`sleepers`] (embedded and flexible sleepers), [`track_model`] (the coupled half model of
 //!   §6.2 from one description), [`vehicle`] (the quarter car with Hertz contact), [`passage`]
-//!   (the train's passage and the energy balance) and [`receivers`] (where histories are read);
+//!   (the train's passage and the energy balance), [`receivers`] (where histories are read)
+//!   and [`speed_curve`] (a DAF curve over several speeds against the quasi-static reference,
+//!   fig. 6.20);
 //! - the **soil's response**: [`stress`] (strain and stress recovered in the elements),
 //!   [`soil_record`] (stress points, the largest octahedral strains, strains along the track)
 //!   and [`equivalent_linear`] (the soil's moduli and damping iterated to the strains, §6.5.1);
@@ -49,6 +51,7 @@ pub mod sleepers;
 pub mod soil_record;
 pub mod spec;
 pub mod spectra;
+pub mod speed_curve;
 mod stability;
 pub mod state;
 pub mod statics;

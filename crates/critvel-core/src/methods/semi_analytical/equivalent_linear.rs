@@ -136,9 +136,16 @@ pub fn equivalent_linear_curve(
     grid: WavenumberGrid,
     watch: &dyn Watch,
 ) -> Result<Vec<(SpeedEquivalentLinear, SpeedResponse)>, SemiAnalyticalError> {
-    let sampled = strain_points(profile, contact_half_width, options.depths_per_layer);
-    let points: Vec<FieldPoint> = sampled.iter().map(|&(_, p)| p).collect();
-    let layers = profile.layers().len() + 1;
+    let model = StrainModel {
+        track,
+        train,
+        profile,
+        contact_half_width,
+        per_wavelength,
+        grid,
+        sampled: strain_points(profile, contact_half_width, options.depths_per_layer),
+    };
+    let points: Vec<FieldPoint> = model.sampled.iter().map(|&(_, p)| p).collect();
     let damping: Vec<f64> = profile.materials().map(|m| m.damping).collect();
     // The small-strain soil: the curves' own small-strain damping where they replace the
     // layer's (the first run of a speed from small strain, and the linear response).
@@ -155,23 +162,7 @@ pub fn equivalent_linear_curve(
             &damping,
             start,
             |states| {
-                let soil = ThinLayerSoil::new(&softened(profile, states)?, per_wavelength)?;
-                let foundation = SoilFoundation::new(soil, contact_half_width)?;
-                let (rail, ground) = rail_and_ground(
-                    track,
-                    train,
-                    &foundation,
-                    speed,
-                    grid,
-                    &points,
-                    true,
-                    Accuracy::Strains,
-                )?;
-                let mut strain = vec![0.0_f64; layers];
-                for ((layer, _), h) in sampled.iter().zip(&ground.points) {
-                    let g = h.max_octahedral_strain.expect("strains were asked");
-                    strain[*layer] = strain[*layer].max(g);
-                }
+                let (rail, strain) = model.run(speed, states, &points)?;
                 if states == small.as_slice() {
                     linear = Some(rail.clone());
                 }
@@ -193,24 +184,7 @@ pub fn equivalent_linear_curve(
             .par_iter()
             .map(|&speed| iterated(speed, &small))
             .collect::<Result<_, _>>()?,
-        IterationStart::PreviousSpeed => {
-            let mut order: Vec<usize> = (0..speeds.len()).collect();
-            order.sort_by(|&a, &b| speeds[a].total_cmp(&speeds[b]));
-            let mut runs: Vec<Option<Run>> = (0..speeds.len()).map(|_| None).collect();
-            let mut start = (small.clone(), None);
-            for i in order {
-                let run = iterated(speeds[i], &start.0)?;
-                let next = run.result.proposals();
-                runs[i] = Some(Run {
-                    started_from: start.1,
-                    ..run
-                });
-                start = (next, Some(speeds[i]));
-            }
-            runs.into_iter()
-                .map(|r| r.expect("every speed was run"))
-                .collect()
-        }
+        IterationStart::PreviousSpeed => chained(speeds, &small, iterated)?,
     };
     // The small-strain rail of the speeds whose iteration did not run on that soil.
     let linear_ground = Foundation::Soil(SoilFoundation::new(
@@ -235,6 +209,76 @@ pub fn equivalent_linear_curve(
             )
         })
         .collect())
+}
+
+/// The speeds' iterations in increasing order of speed, each from the last proposals of the
+/// one below it (the first from `small`), returned in the order of `speeds`.
+fn chained(
+    speeds: &[f64],
+    small: &[LayerState],
+    iterated: impl Fn(f64, &[LayerState]) -> Result<Run, SemiAnalyticalError>,
+) -> Result<Vec<Run>, SemiAnalyticalError> {
+    let mut order: Vec<usize> = (0..speeds.len()).collect();
+    order.sort_by(|&a, &b| speeds[a].total_cmp(&speeds[b]));
+    let mut runs: Vec<Option<Run>> = (0..speeds.len()).map(|_| None).collect();
+    let mut start = (small.to_vec(), None);
+    for i in order {
+        let run = iterated(speeds[i], &start.0)?;
+        let next = run.result.proposals();
+        runs[i] = Some(Run {
+            started_from: start.1,
+            ..run
+        });
+        start = (next, Some(speeds[i]));
+    }
+    Ok(runs
+        .into_iter()
+        .map(|r| r.expect("every speed was run"))
+        .collect())
+}
+
+/// What one run of the iteration evaluates: the track and train on the soil at given states,
+/// and the soil's largest octahedral strain per layer at the sampled points.
+struct StrainModel<'a> {
+    track: &'a Track,
+    train: &'a Train,
+    profile: &'a Profile,
+    contact_half_width: f64,
+    per_wavelength: f64,
+    grid: WavenumberGrid,
+    /// (layer index, point) of every point sampled for the strains.
+    sampled: Vec<(usize, FieldPoint)>,
+}
+
+impl StrainModel<'_> {
+    /// The rail response at `speed` (m/s) on the soil at `states`, and each layer's (and the
+    /// half-space's) largest octahedral shear strain over the sampled points (`points`, the
+    /// sampled points alone).
+    fn run(
+        &self,
+        speed: f64,
+        states: &[LayerState],
+        points: &[FieldPoint],
+    ) -> Result<(SpeedResponse, Vec<f64>), SemiAnalyticalError> {
+        let soil = ThinLayerSoil::new(&softened(self.profile, states)?, self.per_wavelength)?;
+        let foundation = SoilFoundation::new(soil, self.contact_half_width)?;
+        let (rail, ground) = rail_and_ground(
+            self.track,
+            self.train,
+            &foundation,
+            speed,
+            self.grid,
+            points,
+            true,
+            Accuracy::Strains,
+        )?;
+        let mut strain = vec![0.0_f64; self.profile.layers().len() + 1];
+        for ((layer, _), h) in self.sampled.iter().zip(&ground.points) {
+            let g = h.max_octahedral_strain.expect("strains were asked");
+            strain[*layer] = strain[*layer].max(g);
+        }
+        Ok((rail, strain))
+    }
 }
 
 /// One speed's iteration in [`equivalent_linear_curve`].

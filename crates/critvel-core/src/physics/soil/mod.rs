@@ -9,6 +9,8 @@ pub mod strain;
 pub mod strip_field;
 pub mod thin_layer;
 
+use num_complex::Complex64 as C64;
+
 use crate::domain;
 use crate::error::{non_negative, positive, ParameterError};
 
@@ -74,6 +76,22 @@ impl Material {
     pub fn lame_lambda(&self) -> f64 {
         let nu = self.poisson_ratio;
         self.youngs_modulus * nu / ((1.0 + nu) * (1.0 - 2.0 * nu))
+    }
+
+    /// Complex Lamé constants with hysteretic damping, thesis eq. 5.5-5.6 with xi_p = xi_s = xi:
+    /// lambda* = lambda (1 + 2 i xi sgn omega), mu* = mu (1 + 2 i xi sgn omega). The sign keeps
+    /// u(-k, -omega) = conj u(k, omega), so that time histories are real.
+    pub fn damped_lame(&self, omega: f64) -> (C64, C64) {
+        // sgn 0 = 0 (f64::signum would give 1 for +0): the static moduli are real.
+        let sign = if omega > 0.0 {
+            1.0
+        } else if omega < 0.0 {
+            -1.0
+        } else {
+            0.0
+        };
+        let f = C64::new(1.0, 2.0 * self.damping * sign);
+        (self.lame_lambda() * f, self.shear_modulus() * f)
     }
 
     /// Compression-wave speed V_p (m/s), thesis eq. 2.1.

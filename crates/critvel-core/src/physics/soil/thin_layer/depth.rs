@@ -21,7 +21,7 @@
 use num_complex::Complex64 as C64;
 
 use super::{condense, inv2, mul, sub, sublayer_matrix, transpose, Base, ThinLayerSoil, M2, ZERO};
-use crate::analytical::{damped_lame, principal_decaying};
+use crate::numerics::principal_decaying;
 use crate::physics::soil::Material;
 
 /// The displacement at one depth under a unit vertical surface point load (downward), in the
@@ -59,7 +59,7 @@ impl ThinLayerSoil {
     pub fn response_at_depths(&self, k: f64, omega: f64, depths: &[f64]) -> Vec<DepthResponse> {
         let (stack, termination) = self.sublayers(k, omega);
         // Per layer of the stack: the sublayer matrix (shared by its sublayers) and its blocks.
-        let elements: Vec<_> = stack
+        let elements: Vec<Element> = stack
             .iter()
             .map(|&(material, h, n)| {
                 let e = sublayer_matrix(&material, h, k, omega);
@@ -67,32 +67,7 @@ impl ThinLayerSoil {
                 (e, blocks, h, n)
             })
             .collect();
-        // Upward sweep: the propagator D = -(K_bb + S)^-1 K_bt of every sublayer, bottom first.
-        let mut s: Option<M2> = match termination {
-            Base::HalfSpace(m) => {
-                let (l, mu) = damped_lame(&m, omega);
-                Some(super::half_space_stiffness(l, mu, m.density, k, omega))
-            }
-            Base::Rigid => None,
-        };
-        let count: usize = stack.iter().map(|&(_, _, n)| n).sum();
-        let mut propagators = Vec::with_capacity(count);
-        for (_, (top, off, bottom_block), _, n) in elements.iter().rev() {
-            for _ in 0..*n {
-                let (d, next) = match s {
-                    None => ([[ZERO; 2]; 2], *top),
-                    Some(below) => {
-                        let inv = inv2(&super::add(bottom_block, &below));
-                        let d = neg(&mul(&inv, &transpose(off)));
-                        (d, sub(top, &mul(&mul(off, &inv), &transpose(off))))
-                    }
-                };
-                propagators.push(d);
-                s = Some(next);
-            }
-        }
-        propagators.reverse();
-        let surface = inv2(&s.expect("a rigid base has at least one layer above it"));
+        let (propagators, surface) = upward_sweep(&elements, termination, k, omega);
         let mut u_top = [surface[0][1], surface[1][1]];
         // Downward pass over the sublayers, answering the depths in increasing order. A depth on
         // a node between two sublayers of one layer takes the mean of their slopes (their
@@ -147,23 +122,71 @@ impl ThinLayerSoil {
                 }
             }
         }
-        // At the surface the slopes follow exactly from the tractions of the unit load,
-        // sigma_rz = mu (v_r' - k u_z) = 0 and sigma_zz = lambda (k v_r + u_z') + 2 mu u_z' = -1.
-        let surface_material = match (stack.first(), termination) {
-            (Some(&(material, _, _)), _) => Some(material),
-            (None, Base::HalfSpace(material)) => Some(material),
-            (None, Base::Rigid) => None,
-        };
-        if let Some(material) = surface_material {
-            let (l, mu) = damped_lame(&material, omega);
-            for (r, &z) in out.iter_mut().zip(depths) {
-                if z == 0.0 {
-                    r.radial_slope = k * r.vertical;
-                    r.vertical_slope = (-1.0 - l * k * r.radial) / (l + 2.0 * mu);
+        surface_slopes(&mut out, depths, &stack, termination, k, omega);
+        out
+    }
+}
+
+/// One layer of the stack in [`ThinLayerSoil::response_at_depths`]: its sublayer matrix, that
+/// matrix's condensed blocks (K_tt, K_tb, K_bb), the sublayer thickness (m) and count.
+type Element = ([[C64; 6]; 6], (M2, M2, M2), f64, usize);
+
+/// The upward sweep of [`ThinLayerSoil::response_at_depths`] over `elements`: the propagator D = -(K_bb + S)^-1 K_bt of every sublayer, top
+/// first, S the stiffness below it, and the surface flexibility (K_tt - K_tb D of the top
+/// sublayer)^-1.
+fn upward_sweep(elements: &[Element], termination: Base, k: f64, omega: f64) -> (Vec<M2>, M2) {
+    let mut s: Option<M2> = match termination {
+        Base::HalfSpace(m) => {
+            let (l, mu) = m.damped_lame(omega);
+            Some(super::half_space_stiffness(l, mu, m.density, k, omega))
+        }
+        Base::Rigid => None,
+    };
+    let count: usize = elements.iter().map(|&(_, _, _, n)| n).sum();
+    let mut propagators = Vec::with_capacity(count);
+    for (_, (top, off, bottom_block), _, n) in elements.iter().rev() {
+        for _ in 0..*n {
+            let (d, next) = match s {
+                None => ([[ZERO; 2]; 2], *top),
+                Some(below) => {
+                    let inv = inv2(&super::add(bottom_block, &below));
+                    let d = neg(&mul(&inv, &transpose(off)));
+                    (d, sub(top, &mul(&mul(off, &inv), &transpose(off))))
                 }
+            };
+            propagators.push(d);
+            s = Some(next);
+        }
+    }
+    propagators.reverse();
+    let surface = inv2(&s.expect("a rigid base has at least one layer above it"));
+    (propagators, surface)
+}
+
+/// At the surface the slopes of `out` (at `depths`) follow exactly from the tractions of the
+/// unit load, sigma_rz = mu (v_r' - k u_z) = 0 and sigma_zz = lambda (k v_r + u_z') + 2 mu u_z'
+/// = -1, in the top material of the stack (or the half-space where there is none).
+fn surface_slopes(
+    out: &mut [DepthResponse],
+    depths: &[f64],
+    stack: &[(Material, f64, usize)],
+    termination: Base,
+    k: f64,
+    omega: f64,
+) {
+    let surface_material = match (stack.first(), termination) {
+        (Some(&(material, _, _)), _) => Some(material),
+        (None, Base::HalfSpace(material)) => Some(material),
+        (None, Base::Rigid) => None,
+    };
+    if let Some(material) = surface_material {
+        let (l, mu) = material.damped_lame(omega);
+        for (r, &z) in out.iter_mut().zip(depths) {
+            if z == 0.0 {
+                r.radial_slope = k * r.vertical;
+                r.vertical_slope = (-1.0 - l * k * r.radial) / (l + 2.0 * mu);
             }
         }
-        out
     }
 }
 
@@ -191,7 +214,7 @@ fn half_space_below(
     top: &[C64; 2],
     z: f64,
 ) -> DepthResponse {
-    let (l, mu) = damped_lame(material, omega);
+    let (l, mu) = material.damped_lame(omega);
     let p = l + 2.0 * mu;
     let w2 = omega * omega * material.density;
     let nu_p = principal_decaying(k * k - w2 / p);

@@ -40,8 +40,8 @@ pub use depth::DepthResponse;
 use num_complex::Complex64 as C64;
 
 use super::{Material, Profile};
-use crate::analytical::{damped_lame, principal_decaying};
 use crate::error::ParameterError;
+use crate::numerics::principal_decaying;
 
 type M2 = [[C64; 2]; 2];
 
@@ -188,7 +188,7 @@ impl ThinLayerSoil {
         let (stack, termination) = self.sublayers(k, omega);
         let mut s: Option<M2> = match termination {
             Base::HalfSpace(m) => {
-                let (l, mu) = damped_lame(&m, omega);
+                let (l, mu) = m.damped_lame(omega);
                 Some(half_space_stiffness(l, mu, m.density, k, omega))
             }
             Base::Rigid => None,
@@ -259,7 +259,7 @@ fn sublayer_matrix(material: &Material, h: f64, k: f64, omega: f64) -> [[C64; 6]
         [-2.0 / 3.0, 0.0, 2.0 / 3.0],
         [1.0 / 6.0, -2.0 / 3.0, 0.5],
     ];
-    let (l, m) = damped_lame(material, omega);
+    let (l, m) = material.damped_lame(omega);
     let w2 = omega * omega * material.density;
     // Full 6x6 element matrix, DOF 2a = v_x and 2a + 1 = u_z of node a. Shear and inertia
     // terms integrated exactly:

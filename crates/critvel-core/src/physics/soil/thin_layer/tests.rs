@@ -97,7 +97,7 @@ fn stratum_on_a_rigid_base_follows_the_one_dimensional_rod() {
     let resonance = m.p_wave_speed() / (4.0 * h);
     for f in [0.3 * resonance, resonance, 2.2 * resonance] {
         let omega = 2.0 * PI * f;
-        let (l, mu) = damped_lame(&m, omega);
+        let (l, mu) = m.damped_lame(omega);
         let modulus = l + 2.0 * mu;
         let kappa = omega * (m.density / modulus).sqrt();
         let exact = (kappa * h).tan() / (modulus * kappa);

@@ -1,5 +1,6 @@
 use super::*;
-use crate::analytical::{half_space_static_green_at_depth, principal_decaying};
+use crate::analytical::half_space_static_green_at_depth;
+use crate::numerics::principal_decaying;
 use crate::physics::soil::{Layer, Material, Profile};
 use std::f64::consts::PI;
 
@@ -120,7 +121,7 @@ fn dynamic_half_space_at_depth_follows_its_decaying_modes() {
     let mut worst = [0.0_f64; 3];
     for (k, f) in [(0.5, 5.0), (1.0, 20.0), (0.2, 12.0)] {
         let omega = 2.0 * PI * f;
-        let (l, mu) = damped_lame(&m, omega);
+        let (l, mu) = m.damped_lame(omega);
         let nu_p = principal_decaying(k * k - omega * omega * m.density / (l + 2.0 * mu));
         let nu_s = principal_decaying(k * k - omega * omega * m.density / mu);
         let depths = [0.0, 0.7, 2.0, 4.0, 7.5];
@@ -173,7 +174,7 @@ fn assembled(soil: &ThinLayerSoil, k: f64, omega: f64) -> (Vec<Vec<C64>>, Vec<f6
         }
     }
     if let Base::HalfSpace(m) = termination {
-        let (l, mu) = damped_lame(&m, omega);
+        let (l, mu) = m.damped_lame(omega);
         let s = super::super::half_space_stiffness(l, mu, m.density, k, omega);
         let last = 2 * (nodes - 1);
         for i in 0..2 {
