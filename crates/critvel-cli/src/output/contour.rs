@@ -198,31 +198,36 @@ impl Contour<'_> {
         let err = super::plot::drawing_error::<DB::ErrorType>;
         root.fill(&WHITE).map_err(err)?;
         let vmax = self.limit();
-        let ((x0, x1), (y0, y1)) = self.range();
-
         // Colour bar ticks first: their width sets the room the bar needs on the right.
-        let (bar_ticks, bar_dec) = nice_ticks(-vmax, vmax, 11);
-        let bar_labels: Vec<String> = bar_ticks.iter().map(|&t| fmt_tick(t, bar_dec)).collect();
-        let tick_font: TextStyle = (FONT, TICK_FONT).into();
-        let desc_font: TextStyle = (FONT, DESC_FONT).into();
-        let label_w = bar_labels
-            .iter()
-            .map(|t| root.estimate_text_size(t, &tick_font).map_or(0, |(w, _)| w))
-            .max()
-            .unwrap_or(0);
-        let bar_room =
-            BAR_GAP + BAR_WIDTH + BAR_TICK as u32 + 6 + label_w + 16 + DESC_FONT + 6 + 16;
-
+        let bar = ColourBar::new(&root, vmax);
         let area = root
             .margin(12, 0, 0, 0)
             .titled(&self.title, (FONT, TITLE_FONT))
             .map_err(err)?;
         let (w, _) = area.dim_in_pixel();
-        let (main, _) = area.split_horizontally(w.saturating_sub(bar_room));
+        let (main, _) = area.split_horizontally(w.saturating_sub(bar.room()));
+        let mut chart = self.axes(&main)?;
+        self.draw_field(&mut chart, vmax)?;
+        self.draw_markers(&root, &chart)?;
+        let (px, py) = chart.plotting_area().get_pixel_range();
+        bar.draw(&root, px.end, py, &self.colorbar_label)?;
+        root.present().map_err(err)?;
+        Ok(())
+    }
 
+    /// The chart on `area` with its axes, ticks and labels (no mesh lines).
+    fn axes<'a, DB: DrawingBackend>(
+        &self,
+        area: &'a DrawingArea<DB, Shift>,
+    ) -> Result<Chart<'a, DB>, String>
+    where
+        DB::ErrorType: 'static,
+    {
+        let err = super::plot::drawing_error::<DB::ErrorType>;
+        let ((x0, x1), (y0, y1)) = self.range();
         let (x_ticks, x_dec) = nice_ticks(x0, x1, 13);
         let (y_ticks, y_dec) = nice_ticks(y0, y1, 9);
-        let mut chart = ChartBuilder::on(&main)
+        let mut chart = ChartBuilder::on(area)
             .margin_top(12)
             .margin_left(15)
             .margin_right(5)
@@ -236,6 +241,8 @@ impl Contour<'_> {
             .map_err(err)?;
         let fx = |v: &f64| fmt_tick(*v, x_dec);
         let fy = |v: &f64| fmt_tick(*v, y_dec);
+        let tick_font: TextStyle = (FONT, TICK_FONT).into();
+        let desc_font: TextStyle = (FONT, DESC_FONT).into();
         chart
             .configure_mesh()
             .disable_mesh()
@@ -243,13 +250,25 @@ impl Contour<'_> {
             .y_desc(&self.y_label)
             .x_label_formatter(&fx)
             .y_label_formatter(&fy)
-            .label_style(tick_font.clone())
-            .axis_desc_style(desc_font.clone())
+            .label_style(tick_font)
+            .axis_desc_style(desc_font)
             .set_all_tick_mark_size(BAR_TICK)
             .draw()
             .map_err(err)?;
+        Ok(chart)
+    }
 
-        // The field.
+    /// The field's patches (mirrored below y = 0 for a half model) and the frame around it.
+    fn draw_field<DB: DrawingBackend>(
+        &self,
+        chart: &mut Chart<'_, DB>,
+        vmax: f64,
+    ) -> Result<(), String>
+    where
+        DB::ErrorType: 'static,
+    {
+        let err = super::plot::drawing_error::<DB::ErrorType>;
+        let ((x0, x1), (y0, y1)) = self.range();
         let (px, py) = chart.plotting_area().get_pixel_range();
         let sx = f64::from(px.end - px.start) / (x1 - x0);
         let sy = f64::from(py.end - py.start) / (y1 - y0);
@@ -279,9 +298,21 @@ impl Contour<'_> {
                 BLACK.stroke_width(1),
             )))
             .map_err(err)?;
+        Ok(())
+    }
 
-        // Markers: downward triangles (loads) with labels above, skipping a label that would
-        // overlap the previous one.
+    /// The markers within the plot: downward triangles (loads) with labels above, skipping a
+    /// label that would overlap the previous one.
+    fn draw_markers<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+        chart: &Chart<'_, DB>,
+    ) -> Result<(), String>
+    where
+        DB::ErrorType: 'static,
+    {
+        let err = super::plot::drawing_error::<DB::ErrorType>;
+        let ((x0, x1), (y0, y1)) = self.range();
         let mut last_right = i32::MIN;
         let label_font: TextStyle = (FONT, MARKER_FONT).into();
         let mut markers: Vec<_> = self
@@ -319,10 +350,61 @@ impl Contour<'_> {
             root.draw_text(label, &style, (cx, bottom - 2))
                 .map_err(err)?;
         }
+        Ok(())
+    }
+}
 
-        // Colour bar, aligned with the plot: value +vmax at the top.
-        let (top, bottom) = (py.start, py.end);
-        let left = px.end + BAR_GAP as i32;
+/// The chart of a contour plot: its two tick axes.
+type Chart<'a, DB> = ChartContext<'a, DB, Cartesian2d<TickAxis, TickAxis>>;
+
+/// The colour bar right of the plot: its ticks from -vmax to +vmax, their labels and the widest
+/// label's width (px).
+struct ColourBar {
+    vmax: f64,
+    ticks: Vec<f64>,
+    labels: Vec<String>,
+    label_width: u32,
+}
+
+impl ColourBar {
+    fn new<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, vmax: f64) -> Self {
+        let (ticks, decimals) = nice_ticks(-vmax, vmax, 11);
+        let labels: Vec<String> = ticks.iter().map(|&t| fmt_tick(t, decimals)).collect();
+        let tick_font: TextStyle = (FONT, TICK_FONT).into();
+        let label_width = labels
+            .iter()
+            .map(|t| root.estimate_text_size(t, &tick_font).map_or(0, |(w, _)| w))
+            .max()
+            .unwrap_or(0);
+        ColourBar {
+            vmax,
+            ticks,
+            labels,
+            label_width,
+        }
+    }
+
+    /// The room (px) the bar, its ticks, labels and description take right of the plot.
+    fn room(&self) -> u32 {
+        BAR_GAP + BAR_WIDTH + BAR_TICK as u32 + 6 + self.label_width + 16 + DESC_FONT + 6 + 16
+    }
+
+    /// Draws the bar beside the plot (its right edge at `plot_right`, its pixel rows `rows`),
+    /// aligned with it: value +vmax at the top; `description` rotated right of the labels.
+    fn draw<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+        plot_right: i32,
+        rows: std::ops::Range<i32>,
+        description: &str,
+    ) -> Result<(), String>
+    where
+        DB::ErrorType: 'static,
+    {
+        let err = super::plot::drawing_error::<DB::ErrorType>;
+        let vmax = self.vmax;
+        let (top, bottom) = (rows.start, rows.end);
+        let left = plot_right + BAR_GAP as i32;
         let right = left + BAR_WIDTH as i32;
         let h = f64::from((bottom - top).max(1));
         for r in top..bottom {
@@ -338,10 +420,11 @@ impl Contour<'_> {
             BLACK.stroke_width(1),
         ))
         .map_err(err)?;
+        let tick_font: TextStyle = (FONT, TICK_FONT).into();
         let tick_style = tick_font
             .color(&BLACK)
             .pos(Pos::new(HPos::Left, VPos::Center));
-        for (t, label) in bar_ticks.iter().zip(&bar_labels) {
+        for (t, label) in self.ticks.iter().zip(&self.labels) {
             let r = top + ((vmax - t) / (2.0 * vmax) * h).round() as i32;
             root.draw(&PathElement::new(
                 vec![(right, r), (right + BAR_TICK, r)],
@@ -351,19 +434,14 @@ impl Contour<'_> {
             root.draw_text(label, &tick_style, (right + BAR_TICK + 6, r))
                 .map_err(err)?;
         }
+        let desc_font: TextStyle = (FONT, DESC_FONT).into();
         let desc_style = desc_font
             .color(&BLACK)
             .transform(FontTransform::Rotate270)
             .pos(Pos::new(HPos::Center, VPos::Top));
-        let desc_x = right + BAR_TICK + 6 + label_w as i32 + 16;
-        root.draw_text(
-            &self.colorbar_label,
-            &desc_style,
-            (desc_x, (top + bottom) / 2),
-        )
-        .map_err(err)?;
-
-        root.present().map_err(err)?;
+        let desc_x = right + BAR_TICK + 6 + self.label_width as i32 + 16;
+        root.draw_text(description, &desc_style, (desc_x, (top + bottom) / 2))
+            .map_err(err)?;
         Ok(())
     }
 }

@@ -5,6 +5,7 @@ use std::path::Path;
 use std::sync::Once;
 
 use anyhow::{anyhow, Result};
+use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
@@ -169,8 +170,29 @@ impl LineChart {
     {
         let err = drawing_error::<DB::ErrorType>;
         root.fill(&WHITE).map_err(err)?;
-        let (title, size) = fitted_title(&root, &self.title);
-        let mut chart = ChartBuilder::on(&root)
+        let mut chart = self.axes(&root)?;
+        self.draw_curves(&mut chart)?;
+        self.draw_levels(&mut chart)?;
+        self.draw_markers(&root, &mut chart)?;
+        let labelled = self.curves.iter().any(|c| !c.label.is_empty()) || !self.levels.is_empty();
+        if labelled {
+            self.draw_legend(&mut chart)?;
+        }
+        root.present().map_err(err)?;
+        Ok(())
+    }
+
+    /// The chart on `root` with its title (fitted to the width), axes and grid.
+    fn axes<'a, DB: DrawingBackend>(
+        &self,
+        root: &'a DrawingArea<DB, Shift>,
+    ) -> Result<Chart<'a, DB>, String>
+    where
+        DB::ErrorType: 'static,
+    {
+        let err = drawing_error::<DB::ErrorType>;
+        let (title, size) = fitted_title(root, &self.title);
+        let mut chart = ChartBuilder::on(root)
             .caption(&title, (FONT, size))
             .margin(25)
             .x_label_area_size(70)
@@ -190,6 +212,16 @@ impl LineChart {
             .bold_line_style(RGBColor(200, 200, 200))
             .draw()
             .map_err(err)?;
+        Ok(chart)
+    }
+
+    /// The curves, each as its runs within the y range (solid or dashed), the first run of a
+    /// labelled curve carrying its legend entry.
+    fn draw_curves<DB: DrawingBackend>(&self, chart: &mut Chart<'_, DB>) -> Result<(), String>
+    where
+        DB::ErrorType: 'static,
+    {
+        let err = drawing_error::<DB::ErrorType>;
         let (ymin, ymax) = self.y_range;
         for curve in &self.curves {
             let style = ShapeStyle {
@@ -222,6 +254,15 @@ impl LineChart {
                 }
             }
         }
+        Ok(())
+    }
+
+    /// The levels: dashed horizontal lines across the chart, each with its legend entry.
+    fn draw_levels<DB: DrawingBackend>(&self, chart: &mut Chart<'_, DB>) -> Result<(), String>
+    where
+        DB::ErrorType: 'static,
+    {
+        let err = drawing_error::<DB::ErrorType>;
         for level in &self.levels {
             let style = ShapeStyle {
                 color: level.color.to_rgba(),
@@ -239,13 +280,26 @@ impl LineChart {
                 .label(level.label.clone())
                 .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 30, y)], style));
         }
+        Ok(())
+    }
+
+    /// The markers: red dots with their labels right of them, or left where a label would
+    /// leave the chart.
+    fn draw_markers<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+        chart: &mut Chart<'_, DB>,
+    ) -> Result<(), String>
+    where
+        DB::ErrorType: 'static,
+    {
+        let err = drawing_error::<DB::ErrorType>;
         for m in &self.markers {
             chart
                 .draw_series(std::iter::once(Circle::new((m.x, m.y), 9, RED.filled())))
                 .map_err(err)?;
             let dx = (self.x_range.1 - self.x_range.0) * 0.015;
             let dy = (self.y_range.1 - self.y_range.0) * 0.03;
-            // The label right of the marker, or left of it where it would leave the chart.
             let style = TextStyle::from((FONT, 22).into_font());
             let width = root
                 .estimate_text_size(&m.label, &style)
@@ -265,11 +319,18 @@ impl LineChart {
                 )))
                 .map_err(err)?;
         }
-        let labelled = self.curves.iter().any(|c| !c.label.is_empty()) || !self.levels.is_empty();
-        if !labelled {
-            root.present().map_err(err)?;
-            return Ok(());
-        }
+        Ok(())
+    }
+
+    /// The legend box, in the upper or the lower right corner.
+    fn draw_legend<'a, DB: DrawingBackend + 'a>(
+        &self,
+        chart: &mut Chart<'a, DB>,
+    ) -> Result<(), String>
+    where
+        DB::ErrorType: 'static,
+    {
+        let err = drawing_error::<DB::ErrorType>;
         chart
             .configure_series_labels()
             .label_font((FONT, 20))
@@ -281,11 +342,12 @@ impl LineChart {
                 SeriesLabelPosition::LowerRight
             })
             .draw()
-            .map_err(err)?;
-        root.present().map_err(err)?;
-        Ok(())
+            .map_err(err)
     }
 }
+
+/// The chart of a line chart: two linear f64 axes.
+type Chart<'a, DB> = ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
 
 /// The title and its font size (px) so that it fits the area's width less the margins: 30 px,
 /// smaller down to 16 px for a long title, and cut with an ellipsis below that.
