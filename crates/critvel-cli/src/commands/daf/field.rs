@@ -14,12 +14,16 @@ use critvel_case::Case;
 
 /// Writes the plane's files into `dir`.
 pub(super) fn write(case: &Case, daf: &DafCase, field: &PlaneField, dir: &Path) -> Result<()> {
-    let nx = field.x.len();
     let surface = matches!(field.plane.plane, Plane::Surface { .. });
-    let mut csv = CsvFile::create(
-        &dir.join("field.csv"),
-        ["x_m", "y_m", "depth_m", "u_x_m", "u_y_m", "u_z_m"],
-    )?;
+    field_csv(field, surface, &dir.join("field.csv"))?;
+    field_vtr(field, surface, &dir.join("field.vtr"))?;
+    picture(case, daf, field, surface, dir)
+}
+
+/// `field.csv`: per point of the plane (x fastest) its position and displacement (m).
+fn field_csv(field: &PlaneField, surface: bool, path: &Path) -> Result<()> {
+    let nx = field.x.len();
+    let mut csv = CsvFile::create(path, ["x_m", "y_m", "depth_m", "u_x_m", "u_y_m", "u_z_m"])?;
     for (j, &a) in field.across.iter().enumerate() {
         let (y, depth) = if surface { (a, 0.0) } else { (0.0, a) };
         for (i, &x) in field.x.iter().enumerate() {
@@ -35,7 +39,11 @@ pub(super) fn write(case: &Case, daf: &DafCase, field: &PlaneField, dir: &Path) 
             ])?;
         }
     }
-    csv.finish()?;
+    csv.finish()
+}
+
+/// `field.vtr` (ParaView): the displacement vector and the settlement on the plane.
+fn field_vtr(field: &PlaneField, surface: bool, path: &Path) -> Result<()> {
     // VTK's frame is z up: (u_x, u_y, -u_z).
     let vector: Vec<f64> = (0..field.displacement[0].len())
         .flat_map(|n| {
@@ -58,14 +66,23 @@ pub(super) fn write(case: &Case, daf: &DafCase, field: &PlaneField, dir: &Path) 
             values: &field.displacement[2],
         },
     ];
-    let path = dir.join("field.vtr");
     if surface {
-        vtk::write_plane(&path, &field.x, &field.across, 0.0, &fields)?;
+        vtk::write_plane(path, &field.x, &field.across, 0.0, &fields)
     } else {
-        vtk::write_section(&path, &field.x, 0.0, &field.across, &fields)?;
+        vtk::write_section(path, &field.x, 0.0, &field.across, &fields)
     }
-    // The picture: elevations for the section (depth down), the surface mirrored about the
-    // track centre; the axles marked at the surface.
+}
+
+/// `field.png/svg`: the settlement (mm) as a contour, elevations for the section (depth down),
+/// the surface mirrored about the track centre; the axles marked at the surface.
+fn picture(
+    case: &Case,
+    daf: &DafCase,
+    field: &PlaneField,
+    surface: bool,
+    dir: &Path,
+) -> Result<()> {
+    let nx = field.x.len();
     let mm: Vec<f64> = field.displacement[2].iter().map(|u| u * 1e3).collect();
     let (across, values, y_label): (Vec<f64>, Vec<f64>, &str) = if surface {
         (

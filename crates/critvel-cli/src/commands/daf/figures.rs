@@ -5,7 +5,7 @@
 use std::path::Path;
 
 use anyhow::Result;
-use critvel_core::methods::semi_analytical::DafCurve;
+use critvel_core::methods::semi_analytical::{DafCurve, SpeedResponse};
 use plotters::style::RGBColor;
 
 use super::summary::largest;
@@ -93,71 +93,7 @@ pub(super) fn peaks(
         .map(|r| r.max_downward.max(r.max_upward))
         .fold(curve.reference.max_downward, f64::max)
         * 1e3;
-    let line = |f: &dyn Fn(f64, f64) -> f64| -> Vec<(f64, Option<f64>)> {
-        rows.iter()
-            .map(|r| (r.speed, Some(f(r.max_downward, r.max_upward) * 1e3)))
-            .collect()
-    };
-    let down = largest(curve, |r| r.max_downward);
-    let mut markers = vec![Marker {
-        label: format!("{:.1} mm at {} m/s", down.max_downward * 1e3, down.speed),
-        x: down.speed,
-        y: down.max_downward * 1e3,
-    }];
-    if let Ok(Some((c, _))) = method_one {
-        if (lo - 0.05 * span..=hi + 0.05 * span).contains(c) {
-            markers.push(Marker {
-                label: format!("dispersion method: {c:.1} m/s"),
-                x: *c,
-                y: 0.0,
-            });
-        }
-    }
-    let mut curves = vec![
-        Curve {
-            label: "settlement (max downward)".into(),
-            points: line(&|d, _| d),
-            color: DOWN_COLOR,
-            dashed: false,
-            width: 3,
-        },
-        Curve {
-            label: "uplift (max upward)".into(),
-            points: line(&|_, u| u),
-            color: UP_COLOR,
-            dashed: false,
-            width: 3,
-        },
-    ];
-    // With equivalent-linear soil the solid curves are the iterated ones; the linear run of
-    // each speed (small-strain moduli) is drawn dashed beside them.
-    if !curve.equivalent_linear.is_empty() {
-        let mut linear: Vec<_> = curve.equivalent_linear.iter().map(|e| &e.linear).collect();
-        linear.sort_by(|a, b| a.speed.total_cmp(&b.speed));
-        let dashed = |f: &dyn Fn(f64, f64) -> f64| -> Vec<(f64, Option<f64>)> {
-            linear
-                .iter()
-                .map(|r| (r.speed, Some(f(r.max_downward, r.max_upward) * 1e3)))
-                .collect()
-        };
-        for c in &mut curves {
-            c.label = format!("{}, equivalent-linear soil", c.label);
-        }
-        curves.push(Curve {
-            label: "settlement, linear soil".into(),
-            points: dashed(&|d, _| d),
-            color: DOWN_COLOR,
-            dashed: true,
-            width: 2,
-        });
-        curves.push(Curve {
-            label: "uplift, linear soil".into(),
-            points: dashed(&|_, u| u),
-            color: UP_COLOR,
-            dashed: true,
-            width: 2,
-        });
-    }
+    let x_range = (lo - 0.05 * span, hi + 0.05 * span);
     let top = linear_top(curve).max(top);
     let chart = LineChart {
         title: format!(
@@ -167,9 +103,9 @@ pub(super) fn peaks(
         ),
         x_label: "train speed (m/s)".into(),
         y_label: "peak rail displacement (mm)".into(),
-        x_range: (lo - 0.05 * span, hi + 0.05 * span),
+        x_range,
         y_range: (-0.05 * top, 1.15 * top),
-        curves,
+        curves: peak_curves(curve, &rows),
         levels: vec![Level {
             label: format!(
                 "quasi-static settlement {:.2} mm",
@@ -178,10 +114,85 @@ pub(super) fn peaks(
             y: curve.reference.max_downward * 1e3,
             color: STATIC_COLOR,
         }],
-        markers,
+        markers: peak_markers(curve, method_one, x_range),
         legend_upper: true,
     };
     chart.write(&out.join("peaks.png"), &out.join("peaks.svg"))
+}
+
+/// The settlement and the uplift (mm) of `rows` (sorted by speed) against speed; with
+/// equivalent-linear soil these are the iterated ones, and the linear run of each speed
+/// (small-strain moduli) is drawn dashed beside them.
+fn peak_curves(curve: &DafCurve, rows: &[&SpeedResponse]) -> Vec<Curve> {
+    // (settlement, uplift) of responses against speed.
+    let lines = |rows: &[&SpeedResponse]| -> [Vec<(f64, Option<f64>)>; 2] {
+        let line = |f: &dyn Fn(&SpeedResponse) -> f64| {
+            rows.iter().map(|r| (r.speed, Some(f(r) * 1e3))).collect()
+        };
+        [line(&|r| r.max_downward), line(&|r| r.max_upward)]
+    };
+    let [down, up] = lines(rows);
+    let mut curves = vec![
+        Curve {
+            label: "settlement (max downward)".into(),
+            points: down,
+            color: DOWN_COLOR,
+            dashed: false,
+            width: 3,
+        },
+        Curve {
+            label: "uplift (max upward)".into(),
+            points: up,
+            color: UP_COLOR,
+            dashed: false,
+            width: 3,
+        },
+    ];
+    if curve.equivalent_linear.is_empty() {
+        return curves;
+    }
+    let mut linear: Vec<_> = curve.equivalent_linear.iter().map(|e| &e.linear).collect();
+    linear.sort_by(|a, b| a.speed.total_cmp(&b.speed));
+    for c in &mut curves {
+        c.label = format!("{}, equivalent-linear soil", c.label);
+    }
+    let [down, up] = lines(&linear);
+    curves.push(Curve {
+        label: "settlement, linear soil".into(),
+        points: down,
+        color: DOWN_COLOR,
+        dashed: true,
+        width: 2,
+    });
+    curves.push(Curve {
+        label: "uplift, linear soil".into(),
+        points: up,
+        color: UP_COLOR,
+        dashed: true,
+        width: 2,
+    });
+    curves
+}
+
+/// The largest settlement's marker and, within the chart's `x_range`, the dispersion method's
+/// critical speed.
+fn peak_markers(curve: &DafCurve, method_one: &MethodOne, x_range: (f64, f64)) -> Vec<Marker> {
+    let down = largest(curve, |r| r.max_downward);
+    let mut markers = vec![Marker {
+        label: format!("{:.1} mm at {} m/s", down.max_downward * 1e3, down.speed),
+        x: down.speed,
+        y: down.max_downward * 1e3,
+    }];
+    if let Ok(Some((c, _))) = method_one {
+        if (x_range.0..=x_range.1).contains(c) {
+            markers.push(Marker {
+                label: format!("dispersion method: {c:.1} m/s"),
+                x: *c,
+                y: 0.0,
+            });
+        }
+    }
+    markers
 }
 
 /// The largest peak (mm) of the linear runs of an equivalent-linear curve (0 without one).

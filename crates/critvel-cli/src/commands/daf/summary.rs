@@ -245,6 +245,8 @@ pub(super) fn summary<'a>(
     }
 }
 
+/// The text report of the DAF curve `curve` of `case`, with the dispersion method's critical
+/// speed `method_one`; the outputs in `out`, written in `wall` seconds.
 pub(super) fn report(
     case: &Case,
     daf: &DafCase,
@@ -254,6 +256,26 @@ pub(super) fn report(
     wall: f64,
 ) -> String {
     let mut s = String::new();
+    the_model(&mut s, case, daf, curve);
+    the_curve(&mut s, curve);
+    dispersion_method(&mut s, daf, method_one);
+    if !curve.equivalent_linear.is_empty() {
+        equivalent_linear(&mut s, curve);
+    }
+    let mut files =
+        String::from("histories.csv, peaks.csv, summary.json, histories.png/svg, peaks.png/svg");
+    if !curve.equivalent_linear.is_empty() {
+        files.push_str(", equivalent_linear.csv");
+    }
+    if !curve.ground.is_empty() {
+        files.push_str(", ground_histories.csv");
+    }
+    let _ = writeln!(s, "Outputs in {}: {files} ({wall:.1} s)", out.display());
+    s
+}
+
+/// The title, the train, track and ground, the wavenumber grid and the quasi-static peak.
+fn the_model(s: &mut String, case: &Case, daf: &DafCase, curve: &DafCurve) {
     if let Some(t) = &case.raw.title {
         let _ = writeln!(s, "{t}");
     }
@@ -289,6 +311,10 @@ pub(super) fn report(
         "Quasi-static peak: {:.3} mm\n",
         curve.reference.max_downward * 1e3
     );
+}
+
+/// The table of the peaks (mm) and the DAF per speed, and the largest settlement and uplift.
+fn the_curve(s: &mut String, curve: &DafCurve) {
     let _ = writeln!(s, "  speed (m/s)  down (mm)  up (mm)    DAF");
     for (r, d) in curve.speeds.iter().zip(curve.daf()) {
         let _ = writeln!(
@@ -310,6 +336,11 @@ pub(super) fn report(
         up.max_upward * 1e3,
         up.speed
     );
+}
+
+/// The critical speed of the same case by the dispersion method (or the Winkler beam's closed
+/// form), or why there is none.
+fn dispersion_method(s: &mut String, daf: &DafCase, method_one: &MethodOne) {
     match method_one {
         Ok(Some((c, f))) => {
             let how = if daf.profile().is_some() {
@@ -329,51 +360,44 @@ pub(super) fn report(
             let _ = writeln!(s, "Dispersion method (ch. 4): not applicable ({why})");
         }
     }
-    if !curve.equivalent_linear.is_empty() {
+}
+
+/// Per speed, the equivalent-linear iteration: the final G/G_max per layer, the runs, where it
+/// started from, whether it converged, and the linear run's peak (mm).
+fn equivalent_linear(s: &mut String, curve: &DafCurve) {
+    let _ = writeln!(
+        s,
+        "\nEquivalent-linear soil (G/G_max per layer, top first; the peaks above are the iterated ones):"
+    );
+    for e in &curve.equivalent_linear {
+        let g: Vec<String> = e
+            .result
+            .states
+            .iter()
+            .map(|st| format!("{:.3}", st.modulus_factor))
+            .collect();
         let _ = writeln!(
             s,
-            "\nEquivalent-linear soil (G/G_max per layer, top first; the peaks above are the iterated ones):"
+            "  {:>8.2} m/s: {} after {} run{}{}{}; linear peak {:.3} mm",
+            e.speed,
+            g.join(" "),
+            e.result.iterations.len(),
+            if e.result.iterations.len() == 1 {
+                ""
+            } else {
+                "s"
+            },
+            e.started_from
+                .map_or(String::new(), |v| format!(" from {v} m/s")),
+            match (e.result.converged, e.result.beyond_range) {
+                (true, _) => String::new(),
+                (false, None) => " (NOT converged)".to_string(),
+                (false, Some(l)) => format!(
+                    " (NOT converged: layer {}'s effective strain passed 1 %, beyond the equivalent-linear range)",
+                    l + 1
+                ),
+            },
+            e.linear.max_downward * 1e3
         );
-        for e in &curve.equivalent_linear {
-            let g: Vec<String> = e
-                .result
-                .states
-                .iter()
-                .map(|st| format!("{:.3}", st.modulus_factor))
-                .collect();
-            let _ = writeln!(
-                s,
-                "  {:>8.2} m/s: {} after {} run{}{}{}; linear peak {:.3} mm",
-                e.speed,
-                g.join(" "),
-                e.result.iterations.len(),
-                if e.result.iterations.len() == 1 {
-                    ""
-                } else {
-                    "s"
-                },
-                e.started_from
-                    .map_or(String::new(), |v| format!(" from {v} m/s")),
-                match (e.result.converged, e.result.beyond_range) {
-                    (true, _) => String::new(),
-                    (false, None) => " (NOT converged)".to_string(),
-                    (false, Some(l)) => format!(
-                        " (NOT converged: layer {}'s effective strain passed 1 %, beyond the equivalent-linear range)",
-                        l + 1
-                    ),
-                },
-                e.linear.max_downward * 1e3
-            );
-        }
     }
-    let mut files =
-        String::from("histories.csv, peaks.csv, summary.json, histories.png/svg, peaks.png/svg");
-    if !curve.equivalent_linear.is_empty() {
-        files.push_str(", equivalent_linear.csv");
-    }
-    if !curve.ground.is_empty() {
-        files.push_str(", ground_histories.csv");
-    }
-    let _ = writeln!(s, "Outputs in {}: {files} ({wall:.1} s)", out.display());
-    s
 }

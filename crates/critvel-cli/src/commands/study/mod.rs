@@ -166,6 +166,23 @@ fn plan(
 /// Runs the study on `case`, writes the outputs into `out` and returns the report.
 pub fn run(case_path: &Path, case: &Case, mut out: OutDir, watch: &dyn Watch) -> Result<Report> {
     let start = Instant::now();
+    let (study, samples) = study_and_samples(case_path, case)?;
+    let profiles: Vec<Profile> = samples.iter().map(|s| s.profile.clone()).collect();
+    let variants = variants(case, &study, &profiles, watch)?;
+    let wall = start.elapsed().as_secs_f64();
+
+    let shown = out.shown().to_path_buf();
+    let dir = out.create()?;
+    write_outputs(&dir, &study, &variants, &profiles)?;
+    let summary = summary::summary(case_path, case, &study, &samples, &variants, wall);
+    emit_summary(out, &summary, || {
+        report(case, &study, &samples, &variants, &shown)
+    })
+}
+
+/// The case's `[study]` and its profiles (from its file, its stochastic site or the thesis'
+/// distribution), after the checks that the case is a study.
+fn study_and_samples(case_path: &Path, case: &Case) -> Result<(Study, Vec<Sample>)> {
     let study = case
         .raw
         .study
@@ -187,7 +204,17 @@ pub fn run(case_path: &Path, case: &Case, mut out: OutDir, watch: &dyn Watch) ->
             .generate(study.count, study.seed)
             .context("study")?,
     };
-    let profiles: Vec<Profile> = samples.iter().map(|s| s.profile.clone()).collect();
+    Ok((study, samples))
+}
+
+/// Every planned run over its profiles: the critical crossing of each (fundamental mode only),
+/// one soil computation per profile and soil set, shared by all the runs on that set.
+fn variants(
+    case: &Case,
+    study: &Study,
+    profiles: &[Profile],
+    watch: &dyn Watch,
+) -> Result<Vec<Variant>> {
     let options = DispersionOptions {
         search: ModeSearch {
             modes: 1,
@@ -195,9 +222,8 @@ pub fn run(case_path: &Path, case: &Case, mut out: OutDir, watch: &dyn Watch) ->
         },
         formulation: case.formulation,
     };
-    let (runs, soils) = plan(case, &study, &profiles)?;
+    let (runs, soils) = plan(case, study, profiles)?;
     watch.start("study", runs.len() as u64 * profiles.len() as u64);
-    // One soil computation per profile and soil set, shared by all the runs on that set.
     let mut outcomes: Vec<Option<Vec<Result<Crossing, StudyError>>>> = vec![None; runs.len()];
     for (k, soil) in soils.iter().enumerate() {
         Stopped::check(watch)?;
@@ -212,7 +238,7 @@ pub fn run(case_path: &Path, case: &Case, mut out: OutDir, watch: &dyn Watch) ->
         }
         watch.advance((members.len() * soil.len()) as u64);
     }
-    let variants: Vec<Variant> = runs
+    let variants = runs
         .into_iter()
         .zip(outcomes)
         .map(|(p, o)| Variant {
@@ -223,18 +249,24 @@ pub fn run(case_path: &Path, case: &Case, mut out: OutDir, watch: &dyn Watch) ->
         })
         .collect();
     watch.finish();
-    let wall = start.elapsed().as_secs_f64();
+    Ok(variants)
+}
 
-    let shown = out.shown().to_path_buf();
-    let dir = out.create()?;
-    // The output files do not depend on each other: they are written in parallel (and each
-    // plot draws its PNG and SVG in parallel); the first failure in this order is reported.
+/// results.csv, profiles.csv, histogram.png/svg and per sweep its speed and frequency figures,
+/// into `dir`. The files do not depend on each other: they are written in parallel (and each
+/// plot draws its PNG and SVG in parallel); the first failure in this order is reported.
+fn write_outputs(
+    dir: &Path,
+    study: &Study,
+    variants: &[Variant],
+    profiles: &[Profile],
+) -> Result<()> {
     let mut writes: Vec<Box<dyn FnOnce() -> Result<()> + Send + '_>> = vec![
-        Box::new(|| results_csv(&dir.join("results.csv"), &variants)),
-        Box::new(|| profiles_csv(&dir.join("profiles.csv"), &profiles)),
+        Box::new(|| results_csv(&dir.join("results.csv"), variants)),
+        Box::new(|| profiles_csv(&dir.join("profiles.csv"), profiles)),
         Box::new(|| {
             figures::histogram(
-                &variants,
+                variants,
                 &dir.join("histogram.png"),
                 &dir.join("histogram.svg"),
             )
@@ -263,18 +295,13 @@ pub fn run(case_path: &Path, case: &Case, mut out: OutDir, watch: &dyn Watch) ->
                 dir.join(format!("{stem}.png")),
                 dir.join(format!("{stem}.svg")),
             );
-            let variants = &variants;
             writes.push(Box::new(move || {
                 figures::sweep(variants, &sweep.parameter, quantity, &png, &svg)
             }));
         }
     }
     let written: Vec<Result<()>> = writes.into_par_iter().map(|write| write()).collect();
-    written.into_iter().collect::<Result<()>>()?;
-    let summary = summary::summary(case_path, case, &study, &samples, &variants, wall);
-    emit_summary(out, &summary, || {
-        report(case, &study, &samples, &variants, &shown)
-    })
+    written.into_iter().collect::<Result<()>>()
 }
 
 /// Profiles from a sites-format file (every site must be valid).
@@ -376,6 +403,8 @@ pub(crate) fn probability_below(v: &Variant, required: f64) -> Option<f64> {
         .then(|| speeds.iter().filter(|&&s| s < required).count() as f64 / speeds.len() as f64)
 }
 
+/// The text report of the study: the profiles, the table of the variants' critical speeds and,
+/// with a line speed, the probability of each variant being too slow for it.
 fn report(
     case: &Case,
     study: &Study,
@@ -384,6 +413,18 @@ fn report(
     out: &Path,
 ) -> String {
     let mut s = String::new();
+    profiles_drawn(&mut s, study, samples);
+    speeds_table(&mut s, variants);
+    if let Some(v) = case.line_speed {
+        below_line_speed(&mut s, v, variants);
+    }
+    let _ = writeln!(s, "\n  wrote {}/{{summary.json, results.csv, profiles.csv, histogram.png/svg, sweep-*.png/svg}}", out.display());
+    s
+}
+
+/// Where the profiles come from, how many draws were rejected, and a warning where more draws
+/// fell outside the input ranges than were kept.
+fn profiles_drawn(s: &mut String, study: &Study, samples: &[Sample]) {
     let rejected: usize = samples.iter().map(|x| x.rejected.len()).sum();
     let what = match (&study.profiles, &study.site) {
         (Some(file), _) => format!("profiles from {file}"),
@@ -410,6 +451,11 @@ fn report(
             samples.len()
         );
     }
+}
+
+/// Per variant (track, swept parameter and value): the profiles with a critical speed and its
+/// statistics (m/s).
+fn speeds_table(s: &mut String, variants: &[Variant]) {
     let _ = writeln!(
         s,
         "  {:<14} {:<22} {:>10} {:>7} {:>9} {:>8} {:>8} {:>8} {:>8}",
@@ -435,23 +481,24 @@ fn report(
             cell(|x| x.p95),
         );
     }
-    if let Some(v) = case.line_speed {
-        let required = v / PERMISSIBLE_FRACTION;
-        let _ = writeln!(s, "\n  line speed {v:.2} m/s needs a critical speed of at least {required:.2} m/s (70 % rule):");
-        for var in variants {
-            if let Some(p) = probability_below(var, required) {
-                let label = var.parameter.as_deref().map_or(String::new(), |p| {
-                    format!(" {p} = {}", var.value.unwrap_or(f64::NAN))
-                });
-                let _ = writeln!(
-                    s,
-                    "    {}{label}: P(critical speed below it) = {:.1} %",
-                    var.track,
-                    100.0 * p
-                );
-            }
+}
+
+/// The critical speed the line speed `v` (m/s) needs (70 % rule) and per variant the
+/// probability of a profile's critical speed being below it.
+fn below_line_speed(s: &mut String, v: f64, variants: &[Variant]) {
+    let required = v / PERMISSIBLE_FRACTION;
+    let _ = writeln!(s, "\n  line speed {v:.2} m/s needs a critical speed of at least {required:.2} m/s (70 % rule):");
+    for var in variants {
+        if let Some(p) = probability_below(var, required) {
+            let label = var.parameter.as_deref().map_or(String::new(), |p| {
+                format!(" {p} = {}", var.value.unwrap_or(f64::NAN))
+            });
+            let _ = writeln!(
+                s,
+                "    {}{label}: P(critical speed below it) = {:.1} %",
+                var.track,
+                100.0 * p
+            );
         }
     }
-    let _ = writeln!(s, "\n  wrote {}/{{summary.json, results.csv, profiles.csv, histogram.png/svg, sweep-*.png/svg}}", out.display());
-    s
 }
