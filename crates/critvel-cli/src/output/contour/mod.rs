@@ -4,17 +4,23 @@
 //! Every grid cell is drawn as real rectangles in data coordinates (so graded grids come out
 //! right), split into bilinear subcells where a cell is large on screen. The colour map is
 //! diverging and symmetric about zero: blue for negative values, white at zero, red for positive.
+//!
+//! The axes' round ticks are in [`axis`], the colour bar and its colour map in [`colour_bar`].
 
 use std::path::Path;
 
 use anyhow::{anyhow, bail, Result};
-use plotters::coord::ranged1d::{DefaultFormatting, KeyPointHint};
-use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
+mod axis;
+mod colour_bar;
+
 use super::plot::{register_font, FONT};
+use axis::{fmt_tick, nice_ticks, TickAxis};
+pub(crate) use colour_bar::diverging;
+use colour_bar::ColourBar;
 
 /// Image size (px), PNG and SVG.
 const SIZE: (u32, u32) = (1600, 700);
@@ -357,132 +363,6 @@ impl Contour<'_> {
 /// The chart of a contour plot: its two tick axes.
 type Chart<'a, DB> = ChartContext<'a, DB, Cartesian2d<TickAxis, TickAxis>>;
 
-/// The colour bar right of the plot: its ticks from -vmax to +vmax, their labels and the widest
-/// label's width (px).
-struct ColourBar {
-    vmax: f64,
-    ticks: Vec<f64>,
-    labels: Vec<String>,
-    label_width: u32,
-}
-
-impl ColourBar {
-    fn new<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, vmax: f64) -> Self {
-        let (ticks, decimals) = nice_ticks(-vmax, vmax, 11);
-        let labels: Vec<String> = ticks.iter().map(|&t| fmt_tick(t, decimals)).collect();
-        let tick_font: TextStyle = (FONT, TICK_FONT).into();
-        let label_width = labels
-            .iter()
-            .map(|t| root.estimate_text_size(t, &tick_font).map_or(0, |(w, _)| w))
-            .max()
-            .unwrap_or(0);
-        ColourBar {
-            vmax,
-            ticks,
-            labels,
-            label_width,
-        }
-    }
-
-    /// The room (px) the bar, its ticks, labels and description take right of the plot.
-    fn room(&self) -> u32 {
-        BAR_GAP + BAR_WIDTH + BAR_TICK as u32 + 6 + self.label_width + 16 + DESC_FONT + 6 + 16
-    }
-
-    /// Draws the bar beside the plot (its right edge at `plot_right`, its pixel rows `rows`),
-    /// aligned with it: value +vmax at the top; `description` rotated right of the labels.
-    fn draw<DB: DrawingBackend>(
-        &self,
-        root: &DrawingArea<DB, Shift>,
-        plot_right: i32,
-        rows: std::ops::Range<i32>,
-        description: &str,
-    ) -> Result<(), String>
-    where
-        DB::ErrorType: 'static,
-    {
-        let err = super::plot::drawing_error::<DB::ErrorType>;
-        let vmax = self.vmax;
-        let (top, bottom) = (rows.start, rows.end);
-        let left = plot_right + BAR_GAP as i32;
-        let right = left + BAR_WIDTH as i32;
-        let h = f64::from((bottom - top).max(1));
-        for r in top..bottom {
-            let t = 1.0 - 2.0 * (f64::from(r - top) + 0.5) / h;
-            root.draw(&Rectangle::new(
-                [(left, r), (right, r + 1)],
-                diverging(t).filled(),
-            ))
-            .map_err(err)?;
-        }
-        root.draw(&Rectangle::new(
-            [(left, top), (right, bottom)],
-            BLACK.stroke_width(1),
-        ))
-        .map_err(err)?;
-        let tick_font: TextStyle = (FONT, TICK_FONT).into();
-        let tick_style = tick_font
-            .color(&BLACK)
-            .pos(Pos::new(HPos::Left, VPos::Center));
-        for (t, label) in self.ticks.iter().zip(&self.labels) {
-            let r = top + ((vmax - t) / (2.0 * vmax) * h).round() as i32;
-            root.draw(&PathElement::new(
-                vec![(right, r), (right + BAR_TICK, r)],
-                BLACK.stroke_width(1),
-            ))
-            .map_err(err)?;
-            root.draw_text(label, &tick_style, (right + BAR_TICK + 6, r))
-                .map_err(err)?;
-        }
-        let desc_font: TextStyle = (FONT, DESC_FONT).into();
-        let desc_style = desc_font
-            .color(&BLACK)
-            .transform(FontTransform::Rotate270)
-            .pos(Pos::new(HPos::Center, VPos::Top));
-        let desc_x = right + BAR_TICK + 6 + self.label_width as i32 + 16;
-        root.draw_text(description, &desc_style, (desc_x, (top + bottom) / 2))
-            .map_err(err)?;
-        Ok(())
-    }
-}
-
-/// A linear f64 axis with the given ticks (plotters' own `WithKeyPoints` has no label
-/// formatter).
-struct TickAxis {
-    range: RangedCoordf64,
-    ticks: Vec<f64>,
-}
-
-impl TickAxis {
-    fn new(lo: f64, hi: f64, ticks: Vec<f64>) -> Self {
-        TickAxis {
-            range: (lo..hi).into(),
-            ticks,
-        }
-    }
-}
-
-impl Ranged for TickAxis {
-    type FormatOption = DefaultFormatting;
-    type ValueType = f64;
-
-    fn map(&self, value: &f64, limit: (i32, i32)) -> i32 {
-        self.range.map(value, limit)
-    }
-
-    fn key_points<Hint: KeyPointHint>(&self, hint: Hint) -> Vec<f64> {
-        if hint.weight().allow_light_points() {
-            Vec::new()
-        } else {
-            self.ticks.clone()
-        }
-    }
-
-    fn range(&self) -> std::ops::Range<f64> {
-        self.range.range()
-    }
-}
-
 /// Checks that an axis has finite, strictly increasing nodes.
 fn check_axis(name: &str, axis: &str, nodes: &[f64]) -> Result<()> {
     if let Some(k) = nodes.iter().position(|v| !v.is_finite()) {
@@ -501,68 +381,6 @@ fn check_axis(name: &str, axis: &str, nodes: &[f64]) -> Result<()> {
         );
     }
     Ok(())
-}
-
-/// The diverging colour map for `t` in [-1, 1] (clamped): dark blue at -1, white at 0, dark red
-/// at +1, through lighter tints in between.
-pub(crate) fn diverging(t: f64) -> RGBColor {
-    // Stops at |t| = 0, 0.25, 0.5, 0.75, 1.
-    const RED: [[f64; 3]; 5] = [
-        [255.0, 255.0, 255.0],
-        [252.0, 208.0, 184.0],
-        [240.0, 134.0, 102.0],
-        [208.0, 50.0, 44.0],
-        [165.0, 0.0, 20.0],
-    ];
-    const BLUE: [[f64; 3]; 5] = [
-        [255.0, 255.0, 255.0],
-        [196.0, 220.0, 240.0],
-        [112.0, 168.0, 220.0],
-        [40.0, 100.0, 184.0],
-        [12.0, 42.0, 132.0],
-    ];
-    let t = if t.is_nan() { 0.0 } else { t.clamp(-1.0, 1.0) };
-    let stops = if t < 0.0 { &BLUE } else { &RED };
-    let s = t.abs() * 4.0;
-    let k = (s.floor() as usize).min(3);
-    let f = s - k as f64;
-    let c = |m: usize| (stops[k][m] + (stops[k + 1][m] - stops[k][m]) * f).round() as u8;
-    RGBColor(c(0), c(1), c(2))
-}
-
-/// Ticks at a round step (1, 2 or 5 times a power of ten) within [lo, hi], at most `max_n` of
-/// them (at least 2 where the range allows), and the decimals that step needs.
-fn nice_ticks(lo: f64, hi: f64, max_n: usize) -> (Vec<f64>, usize) {
-    let span = hi - lo;
-    if !span.is_finite() || span <= 0.0 {
-        return (vec![lo], 0);
-    }
-    let mut exp = (span / max_n.max(2) as f64).log10().floor() as i32 - 1;
-    loop {
-        for m in [1.0, 2.0, 5.0] {
-            let step = m * 10f64.powi(exp);
-            let first = (lo / step - 1e-9).ceil() as i64;
-            let last = (hi / step + 1e-9).floor() as i64;
-            if last - first < max_n as i64 {
-                let ticks = (first..=last).map(|k| k as f64 * step).collect();
-                return (ticks, (-exp).max(0) as usize);
-            }
-        }
-        exp += 1;
-    }
-}
-
-/// `v` with `decimals` decimals, never "-0".
-fn fmt_tick(v: f64, decimals: usize) -> String {
-    let s = format!("{v:.decimals$}");
-    if s.trim_start_matches('-')
-        .chars()
-        .all(|c| c == '0' || c == '.')
-    {
-        s.trim_start_matches('-').to_string()
-    } else {
-        s
-    }
 }
 
 #[cfg(test)]
