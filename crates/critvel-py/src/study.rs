@@ -4,7 +4,7 @@
 //! serial run bit for bit.
 
 use critvel_case::study::SiteSection;
-use critvel_core::methods::dispersion::DispersionOptions;
+use critvel_core::methods::dispersion::{Crossing, DispersionOptions};
 use critvel_core::methods::study::random_profiles::{ProfileDistribution, Sample};
 use critvel_core::methods::study::stochastic_site::StochasticSite;
 use critvel_core::methods::study::{critical_speeds, StudyError};
@@ -30,6 +30,21 @@ enum Source {
 }
 
 impl Source {
+    /// The thesis' distribution, or the stochastic site of `site` (the JSON of a
+    /// `[study.site]`).
+    fn from_site(site: Option<&str>) -> PyResult<Self> {
+        match site {
+            None => Ok(Source::Thesis(ProfileDistribution::default())),
+            Some(json) => {
+                let section: SiteSection = serde_json::from_str(json)
+                    .map_err(|e| errors::input(format!("study.site: {e}")))?;
+                Ok(Source::Site(
+                    section.resolve().map_err(|e| errors::command(&e))?,
+                ))
+            }
+        }
+    }
+
     fn sample(&self, seed: u64, index: usize) -> Result<Sample, StudyError> {
         match self {
             Self::Thesis(d) => d.sample(seed, index),
@@ -58,33 +73,8 @@ pub fn study_profiles<'py>(
     formulation: &str,
     progress: ProgressArg,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let indices: Vec<usize> = match (count, &samples) {
-        (Some(_), Some(_)) => return Err(errors::input("give either count or samples, not both")),
-        (Some(n), None) if !(1..=1_000_000).contains(&n) => {
-            return Err(errors::input(format!(
-                "count = {n}: must be between 1 and 1000000"
-            )))
-        }
-        (Some(n), None) => (0..n).collect(),
-        (None, Some(s)) => s
-            .as_array()
-            .iter()
-            .map(|&i| {
-                usize::try_from(i).map_err(|_| {
-                    errors::input(format!("samples: {i} is not a sample index (>= 0)"))
-                })
-            })
-            .collect::<PyResult<_>>()?,
-        (None, None) => (0..1000).collect(),
-    };
-    let source = match site {
-        None => Source::Thesis(ProfileDistribution::default()),
-        Some(json) => {
-            let section: SiteSection = serde_json::from_str(json)
-                .map_err(|e| errors::input(format!("study.site: {e}")))?;
-            Source::Site(section.resolve().map_err(|e| errors::command(&e))?)
-        }
-    };
+    let indices = sample_indices(count, samples.as_ref())?;
+    let source = Source::from_site(site)?;
     let names: Vec<String> = tracks.iter().map(|(n, _)| n.clone()).collect();
     let tracks: Vec<Track> = tracks
         .iter()
@@ -108,25 +98,88 @@ pub fn study_profiles<'py>(
             if w.stop_requested() {
                 break;
             }
-            let drawn: Vec<Sample> = chunk
-                .par_iter()
-                .map(|&i| source.sample(seed, i))
-                .collect::<Result<_, _>>()?;
-            let profiles: Vec<_> = drawn.iter().map(|s| s.profile.clone()).collect();
-            let by_track = critical_speeds(&profiles, &tracks, &frequencies, &options);
-            for (k, s) in drawn.iter().enumerate() {
-                rows.push((
-                    s.profile.layers().len(),
-                    s.rejected.len(),
-                    by_track.iter().map(|t| t[k].clone()).collect::<Vec<_>>(),
-                ));
-            }
+            rows.extend(sample_rows(
+                &source,
+                seed,
+                chunk,
+                &tracks,
+                &frequencies,
+                &options,
+            )?);
             w.advance(chunk.len() as u64);
         }
         Ok::<_, StudyError>(rows)
     })?
     .map_err(|e| errors::study(&e))?;
+    table(py, &indices, &names, &computed)
+}
 
+/// The sample indices: `count` of them from 0, the given `samples`, or 0..1000.
+fn sample_indices(
+    count: Option<usize>,
+    samples: Option<&PyReadonlyArray1<'_, i64>>,
+) -> PyResult<Vec<usize>> {
+    match (count, samples) {
+        (Some(_), Some(_)) => Err(errors::input("give either count or samples, not both")),
+        (Some(n), None) if !(1..=1_000_000).contains(&n) => Err(errors::input(format!(
+            "count = {n}: must be between 1 and 1000000"
+        ))),
+        (Some(n), None) => Ok((0..n).collect()),
+        (None, Some(s)) => s
+            .as_array()
+            .iter()
+            .map(|&i| {
+                usize::try_from(i).map_err(|_| {
+                    errors::input(format!("samples: {i} is not a sample index (>= 0)"))
+                })
+            })
+            .collect(),
+        (None, None) => Ok((0..1000).collect()),
+    }
+}
+
+/// One sample's profile: its finite layers, the draws rejected before it, and per track its
+/// critical crossing or why there is none.
+struct SampleRow {
+    layers: usize,
+    rejected: usize,
+    outcomes: Vec<Result<Crossing, StudyError>>,
+}
+
+/// The samples `chunk` drawn from `source` (in parallel) through every track.
+fn sample_rows(
+    source: &Source,
+    seed: u64,
+    chunk: &[usize],
+    tracks: &[Track],
+    frequencies: &[f64],
+    options: &DispersionOptions,
+) -> Result<Vec<SampleRow>, StudyError> {
+    let drawn: Vec<Sample> = chunk
+        .par_iter()
+        .map(|&i| source.sample(seed, i))
+        .collect::<Result<_, _>>()?;
+    let profiles: Vec<_> = drawn.iter().map(|s| s.profile.clone()).collect();
+    let by_track = critical_speeds(&profiles, tracks, frequencies, options);
+    Ok(drawn
+        .iter()
+        .enumerate()
+        .map(|(k, s)| SampleRow {
+            layers: s.profile.layers().len(),
+            rejected: s.rejected.len(),
+            outcomes: by_track.iter().map(|t| t[k].clone()).collect(),
+        })
+        .collect())
+}
+
+/// The table: one row per sample (`indices`) and track (`names`), as NumPy columns (critical
+/// speed and frequency NaN where there is none) and lists.
+fn table<'py>(
+    py: Python<'py>,
+    indices: &[usize],
+    names: &[String],
+    computed: &[SampleRow],
+) -> PyResult<Bound<'py, PyDict>> {
     let n = computed.len() * names.len();
     let (mut sample, mut track, mut speed, mut frequency, mut reason, mut layers, mut rejected) = (
         Vec::with_capacity(n),
@@ -137,12 +190,12 @@ pub fn study_profiles<'py>(
         Vec::with_capacity(n),
         Vec::with_capacity(n),
     );
-    for (&index, (nl, nr, outcomes)) in indices.iter().zip(&computed) {
-        for (name, o) in names.iter().zip(outcomes) {
+    for (&index, row) in indices.iter().zip(computed) {
+        for (name, o) in names.iter().zip(&row.outcomes) {
             sample.push(index as i64);
             track.push(name.as_str());
-            layers.push(*nl as i64);
-            rejected.push(*nr as i64);
+            layers.push(row.layers as i64);
+            rejected.push(row.rejected as i64);
             match o {
                 Ok(c) => {
                     speed.push(c.speed);
