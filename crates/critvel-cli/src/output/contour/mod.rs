@@ -5,7 +5,7 @@
 //! right), split into bilinear subcells where a cell is large on screen. The colour map is
 //! diverging and symmetric about zero: blue for negative values, white at zero, red for positive.
 //!
-//! The axes' round ticks are in [`axis`], the colour bar and its colour map in [`colour_bar`].
+//! The axes' round ticks are in `axis`, the colour bar and its colour map in `colour_bar`.
 
 use std::path::Path;
 

@@ -8,8 +8,8 @@
 //! the train's part (the model is linear and starts from rest); with `fem.gravity` the
 //! self-weight state's p and q are added in their own columns.
 //!
-//! The stress points ([`stress_points`](mod@stress_points)), the strains ([`strains`]) and the equivalent-linear
-//! iteration ([`equivalent_linear`]).
+//! The stress points (`stress_points`), the strains (`strains`) and the equivalent-linear
+//! iteration (`equivalent_linear`).
 
 mod equivalent_linear;
 mod strains;

@@ -1,5 +1,5 @@
-//! `summary.json` and the text report of `critvel fem`: the records as serialised
-//! ([`schema`]), built from the run ([`build`]), and the report ([`report`]).
+//! `summary.json` and the text report of `critvel fem`: the records as serialised (`schema`),
+//! built from the run (`build`), and the report (`report`).
 
 mod build;
 mod report;
