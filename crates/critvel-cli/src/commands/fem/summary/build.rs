@@ -10,11 +10,15 @@ use critvel_core::methods::fem::stress::hooke;
 use critvel_core::methods::fem::track_model::TrackModel;
 use critvel_core::physics::soil::strain::{deviator_q, mean_stress_p, octahedral_shear_strain};
 
-use super::super::snapshots::Snapshots;
-use super::super::soil::mode_name;
-use super::super::{Run, SoilReport};
-use super::schema::*;
+use super::schema::{
+    EnergyJson, EquivalentLinearJson, FemSummary, LayerStrainJson, MeshJson, ReceiverJson,
+    ResolutionJson, SelfWeightJson, SnapshotJson, SoilJson, SpectraJson, SpectrumPeakJson,
+    StressPointJson, VehiclesJson,
+};
 use super::{kernel_of, mean, peaks, updates_per_second};
+use crate::commands::fem::snapshots::Snapshots;
+use crate::commands::fem::soil::mode_name;
+use crate::commands::fem::{Run, SoilReport};
 use crate::output::Provenance;
 use critvel_case::fem::FemCase;
 use critvel_case::Case;
@@ -41,7 +45,7 @@ pub(in crate::commands::fem) fn summary<'a>(
     FemSummary {
         title: &case.raw.title,
         case: case_path.display().to_string(),
-        method: super::super::METHOD,
+        method: crate::commands::fem::METHOD,
         complete: partial.is_none(),
         partial,
         train: &fem.train_label,

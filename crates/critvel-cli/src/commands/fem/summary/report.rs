@@ -10,10 +10,10 @@ use critvel_core::methods::fem::spectra::ReceiverSpectra;
 use critvel_core::methods::fem::statics::SelfWeight;
 use critvel_core::methods::fem::track_model::TrackModel;
 
-use super::super::soil::mode_name;
-use super::super::{Run, RunStats, SoilReport};
 use super::build::soil_json;
 use super::{mean, peaks, updates_per_second};
+use crate::commands::fem::soil::mode_name;
+use crate::commands::fem::{Run, RunStats, SoilReport};
 use critvel_case::fem::FemCase;
 use critvel_case::Case;
 

@@ -3,7 +3,7 @@
 
 use serde::Serialize;
 
-use super::super::soil::LayerIterationJson;
+use crate::commands::fem::soil::LayerIterationJson;
 use crate::output::Provenance;
 
 /// `summary.json` of `critvel fem`: SI units (m, s, N, J, bytes); displacements downward +.
