@@ -3,15 +3,15 @@
 //! value of every sweep, on the same profiles.
 
 mod figures;
+mod report;
 mod summary;
 
-use std::fmt::Write as _;
 use std::path::Path;
 use std::time::Instant;
 
 use anyhow::{anyhow, Context, Result};
-use critvel_core::methods::dispersion::{Crossing, DispersionOptions, PERMISSIBLE_FRACTION};
-use critvel_core::methods::study::random_profiles::{ProfileDistribution, Rejection, Sample};
+use critvel_core::methods::dispersion::{Crossing, DispersionOptions};
+use critvel_core::methods::study::random_profiles::{ProfileDistribution, Sample};
 use critvel_core::methods::study::statistics::{summarize, Summary};
 use critvel_core::methods::study::{critical_speeds, StudyError};
 use critvel_core::physics::soil::dispersion::ModeSearch;
@@ -166,6 +166,23 @@ fn plan(
 /// Runs the study on `case`, writes the outputs into `out` and returns the report.
 pub fn run(case_path: &Path, case: &Case, mut out: OutDir, watch: &dyn Watch) -> Result<Report> {
     let start = Instant::now();
+    let (study, samples) = study_and_samples(case_path, case)?;
+    let profiles: Vec<Profile> = samples.iter().map(|s| s.profile.clone()).collect();
+    let variants = variants(case, &study, &profiles, watch)?;
+    let wall = start.elapsed().as_secs_f64();
+
+    let shown = out.shown().to_path_buf();
+    let dir = out.create()?;
+    write_outputs(&dir, &study, &variants, &profiles)?;
+    let summary = summary::summary(case_path, case, &study, &samples, &variants, wall);
+    emit_summary(out, &summary, || {
+        report::report(case, &study, &samples, &variants, &shown)
+    })
+}
+
+/// The case's `[study]` and its profiles (from its file, its stochastic site or the thesis'
+/// distribution), after the checks that the case is a study.
+fn study_and_samples(case_path: &Path, case: &Case) -> Result<(Study, Vec<Sample>)> {
     let study = case
         .raw
         .study
@@ -187,7 +204,17 @@ pub fn run(case_path: &Path, case: &Case, mut out: OutDir, watch: &dyn Watch) ->
             .generate(study.count, study.seed)
             .context("study")?,
     };
-    let profiles: Vec<Profile> = samples.iter().map(|s| s.profile.clone()).collect();
+    Ok((study, samples))
+}
+
+/// Every planned run over its profiles: the critical crossing of each (fundamental mode only),
+/// one soil computation per profile and soil set, shared by all the runs on that set.
+fn variants(
+    case: &Case,
+    study: &Study,
+    profiles: &[Profile],
+    watch: &dyn Watch,
+) -> Result<Vec<Variant>> {
     let options = DispersionOptions {
         search: ModeSearch {
             modes: 1,
@@ -195,9 +222,8 @@ pub fn run(case_path: &Path, case: &Case, mut out: OutDir, watch: &dyn Watch) ->
         },
         formulation: case.formulation,
     };
-    let (runs, soils) = plan(case, &study, &profiles)?;
+    let (runs, soils) = plan(case, study, profiles)?;
     watch.start("study", runs.len() as u64 * profiles.len() as u64);
-    // One soil computation per profile and soil set, shared by all the runs on that set.
     let mut outcomes: Vec<Option<Vec<Result<Crossing, StudyError>>>> = vec![None; runs.len()];
     for (k, soil) in soils.iter().enumerate() {
         Stopped::check(watch)?;
@@ -212,7 +238,7 @@ pub fn run(case_path: &Path, case: &Case, mut out: OutDir, watch: &dyn Watch) ->
         }
         watch.advance((members.len() * soil.len()) as u64);
     }
-    let variants: Vec<Variant> = runs
+    let variants = runs
         .into_iter()
         .zip(outcomes)
         .map(|(p, o)| Variant {
@@ -223,18 +249,24 @@ pub fn run(case_path: &Path, case: &Case, mut out: OutDir, watch: &dyn Watch) ->
         })
         .collect();
     watch.finish();
-    let wall = start.elapsed().as_secs_f64();
+    Ok(variants)
+}
 
-    let shown = out.shown().to_path_buf();
-    let dir = out.create()?;
-    // The output files do not depend on each other: they are written in parallel (and each
-    // plot draws its PNG and SVG in parallel); the first failure in this order is reported.
+/// results.csv, profiles.csv, histogram.png/svg and per sweep its speed and frequency figures,
+/// into `dir`. The files do not depend on each other: they are written in parallel (and each
+/// plot draws its PNG and SVG in parallel); the first failure in this order is reported.
+fn write_outputs(
+    dir: &Path,
+    study: &Study,
+    variants: &[Variant],
+    profiles: &[Profile],
+) -> Result<()> {
     let mut writes: Vec<Box<dyn FnOnce() -> Result<()> + Send + '_>> = vec![
-        Box::new(|| results_csv(&dir.join("results.csv"), &variants)),
-        Box::new(|| profiles_csv(&dir.join("profiles.csv"), &profiles)),
+        Box::new(|| results_csv(&dir.join("results.csv"), variants)),
+        Box::new(|| profiles_csv(&dir.join("profiles.csv"), profiles)),
         Box::new(|| {
             figures::histogram(
-                &variants,
+                variants,
                 &dir.join("histogram.png"),
                 &dir.join("histogram.svg"),
             )
@@ -263,18 +295,13 @@ pub fn run(case_path: &Path, case: &Case, mut out: OutDir, watch: &dyn Watch) ->
                 dir.join(format!("{stem}.png")),
                 dir.join(format!("{stem}.svg")),
             );
-            let variants = &variants;
             writes.push(Box::new(move || {
                 figures::sweep(variants, &sweep.parameter, quantity, &png, &svg)
             }));
         }
     }
     let written: Vec<Result<()>> = writes.into_par_iter().map(|write| write()).collect();
-    written.into_iter().collect::<Result<()>>()?;
-    let summary = summary::summary(case_path, case, &study, &samples, &variants, wall);
-    emit_summary(out, &summary, || {
-        report(case, &study, &samples, &variants, &shown)
-    })
+    written.into_iter().collect::<Result<()>>()
 }
 
 /// Profiles from a sites-format file (every site must be valid).
@@ -374,84 +401,4 @@ pub(crate) fn probability_below(v: &Variant, required: f64) -> Option<f64> {
     let speeds = v.speeds();
     (!speeds.is_empty())
         .then(|| speeds.iter().filter(|&&s| s < required).count() as f64 / speeds.len() as f64)
-}
-
-fn report(
-    case: &Case,
-    study: &Study,
-    samples: &[Sample],
-    variants: &[Variant],
-    out: &Path,
-) -> String {
-    let mut s = String::new();
-    let rejected: usize = samples.iter().map(|x| x.rejected.len()).sum();
-    let what = match (&study.profiles, &study.site) {
-        (Some(file), _) => format!("profiles from {file}"),
-        (None, Some(_)) => "profiles of the stochastic site".to_string(),
-        (None, None) => "random profiles (thesis 4.4)".to_string(),
-    };
-    let _ = writeln!(
-        s,
-        "critvel study: {} {what} (seed {}), {rejected} draws rejected",
-        samples.len(),
-        study.seed
-    );
-    let outside = samples
-        .iter()
-        .flat_map(|x| &x.rejected)
-        .filter(|r| **r == Rejection::OutsideLimits)
-        .count();
-    if outside > samples.len() {
-        let _ = writeln!(
-            s,
-            "  warning: {outside} draws fell outside the input ranges of a soil layer, more than the \
-             {} kept: the site's distributions reach far beyond them (check each mean and sd of \
-             study.site.layers), and the profiles follow the distributions truncated to the ranges",
-            samples.len()
-        );
-    }
-    let _ = writeln!(
-        s,
-        "  {:<14} {:<22} {:>10} {:>7} {:>9} {:>8} {:>8} {:>8} {:>8}",
-        "track", "parameter", "value", "found", "mean m/s", "sd", "p5", "p50", "p95"
-    );
-    for v in variants {
-        let st = v.speed_summary();
-        let cell = |f: fn(&Summary) -> f64| {
-            st.as_ref()
-                .map_or("-".to_string(), |x| format!("{:.2}", f(x)))
-        };
-        let _ = writeln!(
-            s,
-            "  {:<14} {:<22} {:>10} {:>7} {:>9} {:>8} {:>8} {:>8} {:>8}",
-            v.track,
-            v.parameter.as_deref().unwrap_or("baseline"),
-            v.value.map_or("-".to_string(), |x| format!("{x}")),
-            v.outcomes.iter().filter(|o| o.is_ok()).count(),
-            cell(|x| x.mean),
-            cell(|x| x.sd),
-            cell(|x| x.p5),
-            cell(|x| x.p50),
-            cell(|x| x.p95),
-        );
-    }
-    if let Some(v) = case.line_speed {
-        let required = v / PERMISSIBLE_FRACTION;
-        let _ = writeln!(s, "\n  line speed {v:.2} m/s needs a critical speed of at least {required:.2} m/s (70 % rule):");
-        for var in variants {
-            if let Some(p) = probability_below(var, required) {
-                let label = var.parameter.as_deref().map_or(String::new(), |p| {
-                    format!(" {p} = {}", var.value.unwrap_or(f64::NAN))
-                });
-                let _ = writeln!(
-                    s,
-                    "    {}{label}: P(critical speed below it) = {:.1} %",
-                    var.track,
-                    100.0 * p
-                );
-            }
-        }
-    }
-    let _ = writeln!(s, "\n  wrote {}/{{summary.json, results.csv, profiles.csv, histogram.png/svg, sweep-*.png/svg}}", out.display());
-    s
 }
