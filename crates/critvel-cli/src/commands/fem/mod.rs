@@ -8,6 +8,7 @@
 
 mod checkpoint;
 mod figures;
+mod passes;
 mod snapshots;
 mod soil;
 mod spectra;
@@ -17,13 +18,13 @@ mod summary;
 use std::path::Path;
 use std::time::Instant;
 
-use anyhow::{bail, Context, Result};
+use anyhow::{bail, Result};
 use critvel_core::methods::fem::equivalent_linear::FemEquivalentLinearResult;
 use critvel_core::methods::fem::passage::PassageResult;
 use critvel_core::methods::fem::receivers::Probe;
 use critvel_core::methods::fem::soil_record::SoilRecord;
-use critvel_core::methods::fem::spec::{FemPass, FemRun};
-use critvel_core::methods::fem::statics::{self, SelfWeight};
+use critvel_core::methods::fem::spec::FemPass;
+use critvel_core::methods::fem::statics::SelfWeight;
 use critvel_core::methods::fem::track_model::TrackModel;
 
 use crate::output::csv_file::CsvFile;
@@ -31,12 +32,12 @@ use crate::output::emit_summary;
 use crate::output::finite::{first_non_finite, NumericalFailure};
 use crate::output::out_dir::OutDir;
 use crate::{Outcome, Report};
-use checkpoint::{Control, Saved};
+use checkpoint::Saved;
 use critvel_case::fem::{fem_cases, FemCase};
 use critvel_case::Case;
 use critvel_core::methods::fem::spectra::ReceiverSpectra;
 use critvel_core::progress::Watch;
-use snapshots::Snapshots;
+use passes::Extras;
 
 pub(crate) use summary::peaks;
 
@@ -85,21 +86,6 @@ pub(super) struct SoilReport {
     pub equivalent_linear: Option<(FemEquivalentLinearResult, Vec<soil::LayerIterationJson>)>,
 }
 
-/// One passage of `run` (the case's, or a run of the equivalent-linear iteration): the model
-/// built (restored from a checkpoint when `checkpoints` resumes one), the self-weight state
-/// when asked, the snapshots written into `dir`, the soil recorded, checkpoints written unless
-/// `checkpoints` is off;
-/// `label` heads the progress bar. Ctrl-C stops it after the step in progress.
-struct Extras {
-    snaps: Snapshots,
-    gravity: Option<SelfWeight>,
-    setup: f64,
-    stepping: f64,
-    stepped: u64,
-    /// Why the passage stopped before its end, when it did.
-    partial: Option<String>,
-}
-
 /// What a speed's run starts from: the model already built from its description (a linear
 /// soil), the iteration of the speed below it (`start = "previous_speed"`), or nothing.
 pub(super) enum Start<'a> {
@@ -114,96 +100,6 @@ enum Checkpoints<'a> {
     Off,
     On,
     Resume(&'a Saved),
-}
-
-#[allow(clippy::too_many_arguments)]
-fn one_pass(
-    fem: &FemCase,
-    run: &FemRun,
-    built: Option<(TrackModel, Vec<Probe>)>,
-    dir: &Path,
-    label: &str,
-    checkpoints: Checkpoints,
-    watch: &dyn Watch,
-) -> Result<(FemPass, Extras)> {
-    let start = Instant::now();
-    let (mut model, probes) = match built {
-        Some(built) => built,
-        None => run.build()?,
-    };
-    let mut recorder = run.recorder(&model)?;
-    let gravity = if run.gravity {
-        Some(statics::self_weight(&model, 1e-8).context("the self-weight state")?)
-    } else {
-        None
-    };
-    let mut pass = run.passage_run(&model, &probes);
-    let mut snaps = match checkpoints {
-        Checkpoints::Off | Checkpoints::On => Snapshots::new(
-            fem,
-            &model,
-            dir,
-            gravity.as_ref().map(|s| s.displacement.as_slice()),
-        )?,
-        Checkpoints::Resume(saved) => {
-            let mut snaps = Snapshots::resumed(fem, &model, dir)?;
-            saved.restore(&mut model, &mut pass, &mut recorder, &mut snaps)?;
-            snaps
-        }
-    };
-    let setup = start.elapsed().as_secs_f64();
-    let (first, total) = pass.steps();
-    watch.start(label, total);
-    watch.advance(first);
-    let mut control = Control::new(fem, !matches!(checkpoints, Checkpoints::Off))?;
-    let stepping = Instant::now();
-    let mut partial = None;
-    while !pass.is_done() {
-        if let Err(e) = pass.step(&mut model) {
-            watch.finish();
-            // Typed (the message is its own): callers tell a numerical failure from bad input.
-            return Err(anyhow::Error::new(e));
-        }
-        let step = pass.steps().0;
-        snaps.after_step(&model, step);
-        recorder.after_step(model.track.soil(), step);
-        if step.is_multiple_of(16) {
-            watch.advance(16);
-        }
-        if let Some(why) = control.stop(step, watch) {
-            if control.enabled() {
-                checkpoint::write(dir, fem, &model, &pass, &recorder, &mut snaps)?;
-            }
-            partial = Some(format!(
-                "{why} at soil step {step} of {total}, t = {:.4} s of {:.4} s",
-                model.track.soil().time().0,
-                run.passage.duration
-            ));
-            break;
-        }
-        if control.checkpoint_due() {
-            checkpoint::write(dir, fem, &model, &pass, &recorder, &mut snaps)?;
-        }
-    }
-    watch.finish();
-    let stepped = pass.steps().0 - first;
-    // A complete run whose energy balance does not close is a numerical failure, not a result.
-    let result = pass.finish_checked(&model).map_err(anyhow::Error::new)?;
-    Ok((
-        FemPass {
-            model,
-            result,
-            record: recorder.finish(),
-        },
-        Extras {
-            snaps,
-            gravity,
-            setup,
-            stepping: stepping.elapsed().as_secs_f64(),
-            stepped,
-            partial,
-        },
-    ))
 }
 
 /// Runs the 3D model on `case` (each of `speeds` in a subfolder of its own, with peaks.csv
@@ -313,44 +209,17 @@ fn run_speed(
                 Start::Built(built) => Some(*built),
                 _ => None,
             };
-            let (pass, extras) = one_pass(fem, &fem.run, built, dir, label, checkpoints, watch)?;
+            let (pass, extras) =
+                passes::one_pass(fem, &fem.run, built, dir, label, checkpoints, watch)?;
             (pass, extras, None)
         }
         Some(e) => {
-            let most = e.settings.max_iterations;
-            // The driver keeps the last run's model; its snapshots (written over the earlier
-            // runs' files) and the rest are kept here. A run stopped by Ctrl-C ends the
-            // iteration: its pass is kept apart and the outputs are those of that run.
-            let mut kept: Option<Extras> = None;
-            let mut stopped: Option<FemPass> = None;
             let from = match &from {
                 Start::Iterated(outcome) => Some(*outcome),
                 _ => None,
             };
-            let iterated = fem
-                .run
-                .run_equivalent_linear(from, |run, n| -> Result<FemPass> {
-                    // The earlier run's snapshot writer finishes before the next run starts.
-                    drop(kept.take());
-                    let label = format!("{label}, equivalent-linear run {n} (at most {most})");
-                    let (pass, mut extras) =
-                        one_pass(fem, run, None, dir, &label, Checkpoints::Off, watch)?;
-                    extras.partial = extras
-                        .partial
-                        .map(|why| format!("equivalent-linear run {n}: {why}"));
-                    let partial = extras.partial.is_some();
-                    kept = Some(extras);
-                    if partial {
-                        stopped = Some(pass);
-                        bail!("stopped");
-                    }
-                    Ok(pass)
-                });
-            match (iterated, stopped) {
-                (Ok((pass, outcome)), _) => (pass, kept.expect("at least one run"), Some(outcome)),
-                (Err(_), Some(pass)) => (pass, kept.expect("the stopped run"), None),
-                (Err(e), None) => return Err(e),
-            }
+            let (pass, extras, outcome) = passes::iterate(fem, &e, from, dir, label, watch)?;
+            (pass, extras, outcome)
         }
     };
     let FemPass {
@@ -377,22 +246,7 @@ fn run_speed(
     if let Some(s) = &spectra {
         spectra::write(s, fem, dir)?;
     }
-    let gravity_stress = gravity
-        .as_ref()
-        .map(|g| soil::gravity_stresses(&record, &model, &g.displacement));
-    soil::stress_points(dir, fem, &record, gravity_stress.as_deref())?;
-    soil::strains_along(dir, fem, &record)?;
-    let depth = soil::depth_profile(fem, &model, &record);
-    soil::strains_depth(dir, fem, &depth)?;
-    soil::soil_volume(dir, &model, &record, eql.as_ref())?;
-    let equivalent_linear = match eql {
-        None => None,
-        Some(outcome) => {
-            let rows = soil::iteration_rows(fem, &outcome);
-            soil::equivalent_linear_csv(dir, &rows)?;
-            Some((outcome, rows))
-        }
-    };
+    let soil_report = soil_outputs(dir, fem, &model, record, gravity.as_ref(), eql)?;
     snaps.finish(fem, &model)?;
     let stats = RunStats {
         setup,
@@ -400,11 +254,6 @@ fn run_speed(
         total: start.elapsed().as_secs_f64(),
         stepped,
         peak_memory: peak_memory(),
-    };
-    let soil_report = SoilReport {
-        record,
-        depth,
-        equivalent_linear,
     };
     let run = Run {
         fem,
@@ -428,6 +277,37 @@ fn run_speed(
         max_upward: result.max_upward,
         outcome: soil_report.equivalent_linear.map(|(o, _)| o),
         partial,
+    })
+}
+
+/// The soil's outputs of a run into `dir` (stress points, strains along the track and with
+/// depth, the soil volume, the iteration's table) and what the summary reports of them.
+fn soil_outputs(
+    dir: &Path,
+    fem: &FemCase,
+    model: &TrackModel,
+    record: SoilRecord,
+    gravity: Option<&SelfWeight>,
+    eql: Option<FemEquivalentLinearResult>,
+) -> Result<SoilReport> {
+    let gravity_stress = gravity.map(|g| soil::gravity_stresses(&record, model, &g.displacement));
+    soil::stress_points(dir, fem, &record, gravity_stress.as_deref())?;
+    soil::strains_along(dir, fem, &record)?;
+    let depth = soil::depth_profile(fem, model, &record);
+    soil::strains_depth(dir, fem, &depth)?;
+    soil::soil_volume(dir, model, &record, eql.as_ref())?;
+    let equivalent_linear = match eql {
+        None => None,
+        Some(outcome) => {
+            let rows = soil::iteration_rows(fem, &outcome);
+            soil::equivalent_linear_csv(dir, &rows)?;
+            Some((outcome, rows))
+        }
+    };
+    Ok(SoilReport {
+        record,
+        depth,
+        equivalent_linear,
     })
 }
 
