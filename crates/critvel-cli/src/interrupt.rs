@@ -12,7 +12,7 @@
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 
-use critvel_cli::output::eprint_line;
+use critvel_app::output::eprint_line;
 
 /// The exit code of a run stopped by Ctrl-C or SIGTERM: 128 + 2 (SIGINT), what a shell
 /// reports for a process that SIGINT ended, so that scripts see an interruption whichever way

@@ -11,7 +11,7 @@
 //! whether or not sites fail: failures are results.
 //!
 //! `--out` is replaced as a whole: a run writes into `<out>.partial-<pid>` beside it and renames
-//! that over `--out` once every file is written ([`critvel_cli::output::out_dir`]); a failed run leaves the
+//! that over `--out` once every file is written ([`critvel_app::output::out_dir`]); a failed run leaves the
 //! previous `--out` untouched.
 // The subcommands' doc comments are their `--help` text, where `[track]` names a case-file
 // table, not a Rust item, and `<case file stem>` a placeholder, not HTML.
@@ -25,8 +25,8 @@ use std::process::ExitCode;
 
 use anyhow::anyhow;
 use clap::{Args, Parser, Subcommand};
-use critvel_cli::output::{eprint_line, print_stdout, StdoutClosed};
-use critvel_cli::{Outcome, Report};
+use critvel_app::output::{eprint_line, print_stdout, StdoutClosed};
+use critvel_app::{Outcome, Report};
 use critvel_core::failure::Failure;
 
 /// Critical velocity of high-speed railway lines: how fast a train may run over a given track and
@@ -173,7 +173,7 @@ struct CompareArgs {
     folders: Vec<PathBuf>,
     /// Output folder, replaced as a whole; refused if it is or holds one of the FOLDERs or
     /// holds files that are not critvel outputs (a non-empty folder without summary.json).
-    #[arg(long, value_name = "DIR", default_value = critvel_cli::commands::compare::DEFAULT_OUT)]
+    #[arg(long, value_name = "DIR", default_value = critvel_app::commands::compare::DEFAULT_OUT)]
     out: PathBuf,
     /// Single-speed fem runs: the receiver compared (a name of [[fem.receivers]], a
     /// receivers.csv column without its _m) [default: the first folder's first receiver on
@@ -211,7 +211,7 @@ struct CommonArgs {
     /// Refuse a run whose cost estimate (made before anything large is allocated: 3D
     /// elements x steps, the semi-analytical thin-layer work, study profiles x variants)
     /// exceeds this many minutes on this machine's cores.
-    #[arg(long, value_name = "MINUTES", default_value_t = critvel_cli::cost::DEFAULT_MAX_MINUTES)]
+    #[arg(long, value_name = "MINUTES", default_value_t = critvel_app::cost::DEFAULT_MAX_MINUTES)]
     max_minutes: f64,
     /// Run even when the cost estimate exceeds --max-minutes or the memory estimate the
     /// machine's free memory.
@@ -223,7 +223,7 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
     let (command, args, resume, stop) = match cli.command {
         Command::Compare(args) => {
             let report =
-                critvel_cli::commands::compare::run(&critvel_cli::commands::compare::Compare {
+                critvel_app::commands::compare::run(&critvel_app::commands::compare::Compare {
                     folders: args.folders,
                     out: args.out,
                     receiver: args.receiver,
@@ -231,14 +231,14 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
             print(&report, args.json)?;
             return Ok(ExitCode::SUCCESS);
         }
-        Command::Speed(args) => (critvel_cli::Subcommand::Speed, args, None, None),
-        Command::Screen(args) => (critvel_cli::Subcommand::Screen, args, None, None),
-        Command::Study(args) => (critvel_cli::Subcommand::Study, args, None, None),
-        Command::Daf(args) => (critvel_cli::Subcommand::Daf, args, None, None),
+        Command::Speed(args) => (critvel_app::Subcommand::Speed, args, None, None),
+        Command::Screen(args) => (critvel_app::Subcommand::Screen, args, None, None),
+        Command::Study(args) => (critvel_app::Subcommand::Study, args, None, None),
+        Command::Daf(args) => (critvel_app::Subcommand::Daf, args, None, None),
         Command::Fem(FemArgs { common, resume }) => {
             // Only the 3D run has step boundaries to stop at; the others end at once.
             let stop = interrupt::install().map_err(|e| anyhow!("cannot handle Ctrl-C: {e}"))?;
-            (critvel_cli::Subcommand::Fem, common, resume, Some(stop))
+            (critvel_app::Subcommand::Fem, common, resume, Some(stop))
         }
     };
     if args.max_minutes.is_nan() || args.max_minutes <= 0.0 {
@@ -247,16 +247,16 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
             args.max_minutes
         );
     }
-    let options = critvel_cli::Options {
+    let options = critvel_app::Options {
         out: args.out,
         resume,
-        budget: critvel_cli::cost::Budget {
+        budget: critvel_app::cost::Budget {
             max_minutes: args.max_minutes,
             force: args.force,
         },
     };
     let watch = terminal::Terminal::new(stop);
-    let report = critvel_cli::run(command, &args.case, &options, &watch)?;
+    let report = critvel_app::run(command, &args.case, &options, &watch)?;
     print(&report, args.json)?;
     Ok(match report.outcome {
         Outcome::Done => ExitCode::SUCCESS,
@@ -290,7 +290,7 @@ fn main() -> ExitCode {
         Err(e) if e.chain().any(|c| c.is::<StdoutClosed>()) => ExitCode::SUCCESS,
         Err(e) => {
             eprint_line(&format!("error: {e:#}"));
-            match critvel_cli::failure(&e) {
+            match critvel_app::failure(&e) {
                 Failure::Numerical => ExitCode::from(4),
                 Failure::Stopped => ExitCode::from(interrupt::EXIT_CODE),
                 Failure::Input => ExitCode::from(1),

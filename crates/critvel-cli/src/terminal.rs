@@ -12,7 +12,7 @@ use std::time::{Duration, Instant};
 use critvel_core::progress::Watch;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
-use critvel_cli::output::eprint_line;
+use critvel_app::output::eprint_line;
 
 /// Stages shorter than this show no bar.
 const QUIET: Duration = Duration::from_secs(1);

@@ -123,7 +123,7 @@ pub fn command(e: &anyhow::Error) -> PyErr {
             };
         }
     }
-    match critvel_cli::failure(e) {
+    match critvel_app::failure(e) {
         Failure::Numerical => NumericalError::new_err(message),
         Failure::Stopped => PyKeyboardInterrupt::new_err(message),
         Failure::Input => {

@@ -2,8 +2,8 @@
 
 use std::path::PathBuf;
 
+use critvel_app::{Outcome, Subcommand};
 use critvel_case::Case;
-use critvel_cli::{Outcome, Subcommand};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
@@ -20,7 +20,7 @@ use crate::watch::{watched, ProgressArg};
 /// `max_minutes` (default 60) is refused with a ValueError naming the keys that drive it,
 /// unless `force=True`, as `--max-minutes` and `--force` do.
 #[pyfunction]
-#[pyo3(signature = (case, out=None, *, command=None, progress=ProgressArg::default(), max_minutes=critvel_cli::cost::DEFAULT_MAX_MINUTES, force=false))]
+#[pyo3(signature = (case, out=None, *, command=None, progress=ProgressArg::default(), max_minutes=critvel_app::cost::DEFAULT_MAX_MINUTES, force=false))]
 pub fn run<'py>(
     py: Python<'py>,
     case: PathBuf,
@@ -45,12 +45,12 @@ pub fn run<'py>(
         }
     };
     let (report, warnings) = watched(py, progress, move |w| {
-        let options = critvel_cli::Options {
+        let options = critvel_app::Options {
             out,
             resume: None,
-            budget: critvel_cli::cost::Budget { max_minutes, force },
+            budget: critvel_app::cost::Budget { max_minutes, force },
         };
-        let report = critvel_cli::run(command, &case, &options, w);
+        let report = critvel_app::run(command, &case, &options, w);
         (report, w.take_warnings())
     })?;
     let warn = py.import("warnings")?.getattr("warn")?;

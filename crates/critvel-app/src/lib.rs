@@ -1,10 +1,11 @@
-//! The `critvel` command as a library: the subcommands ([`commands`]) and their outputs
-//! ([`output`]), reporting progress to the caller's [`Watch`]. The `critvel` binary parses
-//! its command line, brings a progress bar and the Ctrl-C handler (its own modules: the library
-//! links neither `clap`, `indicatif` nor `ctrlc`) and calls [`run`]; the Python package calls the same [`run`] for
-//! `critvel.run(...)`, so a case file gives the same outputs from either. `critvel compare`,
-//! which reads earlier runs' output folders instead of a case file, is
-//! [`commands::compare::run`] (not a [`Subcommand`], which are the commands of a case file).
+//! critvel's application layer: a case file run through its subcommand ([`commands`]) into
+//! its output folder ([`output`]), reporting progress to the caller's [`Watch`]. The `critvel`
+//! binary (crate `critvel-cli`) parses its command line, brings a progress bar and the Ctrl-C
+//! handler, and calls [`run`]; the Python package calls the same [`run`] for
+//! `critvel.run(...)`, so a case file gives the same outputs from either, and neither front
+//! end links the other's dependencies. `critvel compare`, which reads earlier runs' output
+//! folders instead of a case file, is [`commands::compare::run`] (not a [`Subcommand`], which
+//! are the commands of a case file).
 //!
 //! Exit codes are the binary's business; [`run`] returns an [`Outcome`] and typed errors in the
 //! `anyhow` chain ([`output::finite::NumericalFailure`], [`output::StdoutClosed`], the core's
