@@ -4,12 +4,11 @@
 
 use anyhow::{anyhow, bail, Result};
 use critvel_core::error::ParameterError;
-use critvel_core::methods::equivalent_linear::{EquivalentLinearSettings, IterationStart};
+use critvel_core::methods::equivalent_linear::EquivalentLinearSettings;
 use critvel_core::physics::soil::modulus_reduction::{DarendeliInputs, ModulusCurve};
 use critvel_core::physics::soil::strain::DEFAULT_STRAIN_RATIO;
 use serde::{Deserialize, Serialize};
 
-use super::choice;
 
 /// One `[[modulus_curves]]` entry, as written in the case file.
 #[derive(Debug, Clone, Default, Deserialize, Serialize)]
@@ -126,19 +125,6 @@ pub fn iteration_settings(
         strain_ratio.unwrap_or(DEFAULT_STRAIN_RATIO),
     )
     .map_err(|err| anyhow!("{}", err.within(table)))
-}
-
-/// `start` of `[<table>]`: "previous_speed" (the default) or "small_strain".
-pub fn iteration_start(table: &str, given: Option<&str>) -> Result<IterationStart> {
-    choice(
-        &format!("{table}.start"),
-        given,
-        IterationStart::default(),
-        &[
-            ("previous_speed", IterationStart::PreviousSpeed),
-            ("small_strain", IterationStart::SmallStrain),
-        ],
-    )
 }
 
 /// The curve named `name` among `curves` (from [`modulus_curves`]); the error names `key` (the

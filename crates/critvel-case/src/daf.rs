@@ -2,6 +2,7 @@
 //! `[foundation]` and the train keys of `[train]`, mapped onto the core's `DafSpec`.
 
 use anyhow::{anyhow, bail, Result};
+use critvel_core::methods::equivalent_linear::IterationStart;
 use critvel_core::methods::semi_analytical::equivalent_linear::DafEquivalentLinear;
 use critvel_core::methods::semi_analytical::field::{FieldPlane, Plane};
 use critvel_core::methods::semi_analytical::spec::{DafRun, DafSpec, Ground, ModulusFactors};
@@ -69,7 +70,8 @@ pub struct EquivalentLinearSection {
     /// Sample depths per layer (default 4).
     pub depths_per_layer: Option<usize>,
     /// Where each speed's iteration starts: "previous_speed" (default) or "small_strain".
-    pub start: Option<String>,
+    #[serde(default)]
+    pub start: IterationStart,
 }
 
 /// One `[[daf.receivers]]` entry: a point of the ground.
@@ -359,7 +361,7 @@ fn equivalent_linear(case: &Case, section: &DafSection) -> Result<Option<DafEqui
         depths_per_layer: e
             .depths_per_layer
             .unwrap_or(DafEquivalentLinear::DEFAULT_DEPTHS_PER_LAYER),
-        start: curves::iteration_start("daf.equivalent_linear", e.start.as_deref())?,
+        start: e.start,
     }))
 }
 

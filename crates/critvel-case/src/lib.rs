@@ -285,14 +285,7 @@ impl Case {
 
     /// Parses and validates case-file text.
     pub fn parse(text: &str) -> Result<Self> {
-        let raw: CaseFile = toml::from_str(text).map_err(|e| {
-            let message = e.to_string();
-            // A type error names the value's line and column; the key is what the user wrote.
-            match e.span().and_then(|span| toml_key::key_at(text, &span)) {
-                Some(key) => anyhow!("{key}: {}", message.trim_end()),
-                None => anyhow!("{}", message.trim_end()),
-            }
-        })?;
+        let raw: CaseFile = toml::from_str(text).map_err(|e| toml_key::error(text, &e))?;
         ranges::check(text)?;
         let soil = raw.soil.as_ref();
         let profile = match soil.map(|s| s.layers.as_slice()) {
@@ -372,26 +365,6 @@ impl Case {
             ),
         }
     }
-}
-
-/// The value of a text key among `choices` (text, value); an error listing them.
-pub(crate) fn choice<T: Copy>(
-    key: &str,
-    given: Option<&str>,
-    default: T,
-    choices: &[(&str, T)],
-) -> Result<T> {
-    let Some(text) = given else {
-        return Ok(default);
-    };
-    choices
-        .iter()
-        .find(|(name, _)| *name == text)
-        .map(|&(_, v)| v)
-        .ok_or_else(|| {
-            let names: Vec<String> = choices.iter().map(|(n, _)| format!("\"{n}\"")).collect();
-            anyhow!("{key} = \"{text}\": must be {}", names.join(" or "))
-        })
 }
 
 fn positive(key: &str, v: f64) -> Result<f64> {

@@ -1,9 +1,44 @@
 //! The key of the value at a byte span of a case file, so that a TOML type error names the
-//! user's key (`fem.speed`, `soil.layers[2].thickness`) and not only a line and column.
+//! user's key (`fem.speed`, `soil.layers[2].thickness`) and not only a line and column, and
+//! a choice the core's types do not know reads as every other bad value
+//! (`fem.base = "foo": must be "fixed" or "absorbing"`).
 
 use std::ops::Range;
 
+use anyhow::anyhow;
 use toml_edit::{ImDocument, Item, Table, Value};
+
+/// The error of a case file `text` that does not deserialise: the key of the value it is
+/// about (where the span tells it) and the message; a name outside a choice (serde's "unknown
+/// variant") as `key = "name": must be "a" or "b"`.
+pub fn error(text: &str, e: &toml::de::Error) -> anyhow::Error {
+    let message = e.to_string();
+    match e.span().and_then(|span| key_at(text, &span)) {
+        Some(key) => match unknown_choice(e.message()) {
+            Some(rule) => anyhow!("{key} {rule}"),
+            None => anyhow!("{key}: {}", message.trim_end()),
+        },
+        None => anyhow!("{}", message.trim_end()),
+    }
+}
+
+/// serde's "unknown variant `x`, expected `a` or `b`" (or "one of `a`, `b`, `c`") as
+/// `= "x": must be "a" or "b"` (`"a", "b" or "c"`); None for another message.
+fn unknown_choice(message: &str) -> Option<String> {
+    let rest = message.trim_end().strip_prefix("unknown variant `")?;
+    let (given, expected) = rest.split_once("`, expected ")?;
+    let names: Vec<String> = expected
+        .split('`')
+        .skip(1)
+        .step_by(2)
+        .map(|name| format!("\"{name}\""))
+        .collect();
+    let allowed = match names.split_last()? {
+        (last, []) => last.clone(),
+        (last, others) => format!("{} or {last}", others.join(", ")),
+    };
+    Some(format!("= \"{given}\": must be {allowed}"))
+}
 
 /// The dotted key (with `[i]` for array entries, counted from 1 as in every message) of the
 /// innermost value whose span holds
@@ -85,6 +120,19 @@ mod tests {
     fn key_of(text: &str, value: &str) -> Option<String> {
         let start = text.find(value).unwrap();
         key_at(text, &(start..start + value.len()))
+    }
+
+    #[test]
+    fn an_unknown_choice_lists_the_names() {
+        assert_eq!(
+            unknown_choice("unknown variant `foo`, expected `fixed` or `absorbing`").as_deref(),
+            Some("= \"foo\": must be \"fixed\" or \"absorbing\"")
+        );
+        assert_eq!(
+            unknown_choice("unknown variant `x`, expected one of `a`, `b`, `c`").as_deref(),
+            Some("= \"x\": must be \"a\", \"b\" or \"c\"")
+        );
+        assert_eq!(unknown_choice("invalid type: integer `3`"), None);
     }
 
     #[test]

@@ -160,16 +160,18 @@ impl EquivalentLinearResult {
     }
 }
 
-/// Where the iteration of each speed of a curve starts.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+/// Where the iteration of each speed of a curve starts (`start` of `[daf.equivalent_linear]`
+/// and `[fem.equivalent_linear]`: "previous_speed", the default, or "small_strain").
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Deserialize, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
 pub enum IterationStart {
-    /// Every speed from the small-strain moduli (the thesis' procedure: each speed on its own).
-    SmallStrain,
     /// The speeds in increasing order, each from the final states of the speed below it (the
     /// lowest from the small-strain moduli): neighbouring speeds strain the soil alike, so
     /// fewer runs reach the tolerance.
     #[default]
     PreviousSpeed,
+    /// Every speed from the small-strain moduli (the thesis' procedure: each speed on its own).
+    SmallStrain,
 }
 
 impl IterationStart {

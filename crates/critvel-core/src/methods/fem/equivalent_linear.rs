@@ -33,10 +33,13 @@ use crate::methods::equivalent_linear::{
 };
 use crate::physics::soil::Material;
 
-/// Which parts of the soil share one modulus factor.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+/// Which parts of the soil share one modulus factor (`[fem.equivalent_linear] mode`:
+/// "layer", the default, or "element").
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Deserialize, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
 pub enum EquivalentLinearMode {
     /// A whole layer: its largest strain sets its G and damping (the thesis).
+    #[default]
     Layer,
     /// Every element of the cross-section (a row along the track) its own.
     Element,

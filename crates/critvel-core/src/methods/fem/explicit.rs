@@ -40,7 +40,8 @@ use crate::error::ParameterError;
 /// shipped cases' results by about 1e-6 of themselves and runs 1.2-1.7 times as fast
 /// (docs/performance.md). [`Explicit::new`] builds a solver in double precision;
 /// [`Explicit::set_precision`] changes it.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Deserialize, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
 pub enum Precision {
     /// f64 throughout.
     Double,

@@ -19,10 +19,13 @@ pub struct FemMaterial {
     pub stiffness_damping: StiffnessDamping,
 }
 
-/// The part of the stiffness that the beta term of the Rayleigh damping acts on.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+/// The part of the stiffness that the beta term of the Rayleigh damping acts on
+/// (`[fem] stiffness_damping`: "full" or "shear").
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Deserialize, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
 pub enum StiffnessDamping {
     /// C = alpha M + beta K (eq. 6.7, the thesis).
+    #[default]
     Full,
     /// C = alpha M + beta (K - lambda V b b^T): the beta term damps everything but the
     /// element's mean dilatation (its stiff volumetric mode; the other volumetric parts are
@@ -62,14 +65,18 @@ impl FemMaterial {
     }
 }
 
-/// The condition on one face of the box.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+/// The condition on one face of the box. A case file names the two that `[fem] base` and
+/// `sides` take: "fixed" and "absorbing".
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Deserialize, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
 pub enum Face {
     /// Traction free.
+    #[serde(skip_deserializing)]
     Free,
     /// All displacements zero (a fixed base).
     Fixed,
     /// Normal displacement zero, tangential free (a symmetry plane, a roller).
+    #[serde(skip_deserializing)]
     Roller,
     /// Lysmer-Kuhlemeyer dashpots: rho c_p normal and rho c_s tangential per unit area.
     Absorbing,

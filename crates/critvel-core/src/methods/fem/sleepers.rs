@@ -18,11 +18,13 @@ use super::model::{FemMaterial, VOID};
 use super::sleeper_beam::SleeperBeam;
 use crate::error::{positive, ParameterError};
 
-/// How the sleepers are modelled.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+/// How the sleepers are modelled (`[fem.sleepers] kind`: "embedded" or "flexible").
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Deserialize, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
 pub enum SleeperKind {
     /// Rigid bodies embedded in the top of the ballast (the thesis' 3D model, §6.5): the
     /// elements in the sleeper's box, bonded to the ballast around them.
+    #[default]
     Embedded,
     /// A massive footprint on the ballast top with no stiffness: the pad's force spread
     /// uniformly over the sleeper's area and its displacement averaged there, the
@@ -30,8 +32,10 @@ pub enum SleeperKind {
     Flexible,
 }
 
-/// What holds an embedded sleeper's sides (docs/fem.md "The sleepers' sides").
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+/// What holds an embedded sleeper's sides (docs/fem.md "The sleepers' sides";
+/// `[fem.sleepers] sides`: "free" or "bonded").
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Deserialize, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
 pub enum SleeperSides {
     /// Nothing: the ballast beside the sleepers over their height (the crib between them,
     /// the shoulder beyond their ends) is left out, so that a sleeper carries its load

@@ -275,6 +275,11 @@ fn finite(key: &str, v: f64) -> Result<f64, ParameterError> {
 }
 
 impl FemSpec {
+    /// The base's default condition: fixed (the thesis).
+    pub const DEFAULT_BASE: Face = Face::Fixed;
+    /// The ends' and far side's default condition: absorbing (Lysmer dashpots).
+    pub const DEFAULT_SIDES: Face = Face::Absorbing;
+
     /// A run at `speed` (m/s) on `mesh` with `layers` (top first), `rail` and `railpads`,
     /// every other key at its default (no sleepers, no regions, constant loads).
     pub fn new(
@@ -293,10 +298,10 @@ impl FemSpec {
             precision: Precision::default(),
             substeps: None,
             time_step: None,
-            stiffness_damping: StiffnessDamping::Full,
+            stiffness_damping: StiffnessDamping::default(),
             damping_frequencies: None,
-            base: Face::Fixed,
-            sides: Face::Absorbing,
+            base: Self::DEFAULT_BASE,
+            sides: Self::DEFAULT_SIDES,
             max_frequency: None,
             elements_per_wavelength: None,
             record_every: None,

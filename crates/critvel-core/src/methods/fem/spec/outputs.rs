@@ -6,7 +6,8 @@ use crate::methods::fem::error::FemError;
 use crate::methods::fem::passage::Passage;
 
 /// `[fem.output]`.
-#[derive(Debug, Clone, Default, PartialEq)]
+#[derive(Debug, Clone, Default, PartialEq, serde::Deserialize, serde::Serialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct OutputKeys {
     /// A ground-surface snapshot every this many soil steps (None or 0: none).
     pub surface_every: Option<usize>,

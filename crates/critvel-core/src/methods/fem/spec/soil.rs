@@ -8,10 +8,12 @@ use crate::methods::fem::soil_record::{AlongTrack, SoilRecordSpec};
 use crate::methods::fem::spec::Damping;
 
 /// `[fem.strains]`: the octahedral shear strain along the track and the per-element maxima.
-#[derive(Debug, Clone, Default, PartialEq)]
+#[derive(Debug, Clone, Default, PartialEq, serde::Deserialize, serde::Serialize)]
+#[serde(deny_unknown_fields)]
 pub struct StrainKeys {
     /// Depths (m below the top of the model) of the lines along the track (fig. 7.6);
     /// default none.
+    #[serde(default)]
     pub depths: Vec<f64>,
     /// Across the track (m from its centre) of the lines; default the rail's.
     pub y: Option<f64>,

@@ -70,8 +70,11 @@ impl RailpadKeys {
 }
 
 /// `[fem.sleepers]`.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Deserialize, serde::Serialize)]
+#[serde(deny_unknown_fields)]
 pub struct SleeperKeys {
+    /// Default embedded.
+    #[serde(default)]
     pub kind: SleeperKind,
     /// Along the track (m).
     pub width: f64,
@@ -94,8 +97,9 @@ pub struct SleeperKeys {
     pub modes: Option<usize>,
 }
 
-/// How an embedded sleeper deforms (`[fem.sleepers] bending`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+/// How an embedded sleeper deforms (`[fem.sleepers] bending`: "rigid" or "beam").
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Deserialize, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
 pub enum SleeperBending {
     /// A rigid body in translation.
     #[default]
