@@ -6,11 +6,10 @@
 
 use anyhow::Result;
 use critvel_core::domain::{
-    range as r, Bound, Range, BENDING_STIFFNESS, DAMPING_PER_LENGTH, DASHPOT, DENSITY, DISTANCE,
-    ELEMENT_SIZE, FEM_DAMPING, FEM_SIZE, FREQUENCY, HYSTERETIC_DAMPING, ITERATIONS,
-    LAYER_THICKNESS, MASS, MASS_PER_LENGTH, MODULUS, POINT_COUNT, POISSON, POSITION, RATIO,
-    SHEAR_WAVE_SPEED, SPEED, SPEED_KMH, SPRING, STEP_COUNT, STRAIN, STRAIN_RATIO, TIME, TOLERANCE,
-    TRACK, TRACK_LENGTH,
+    fem_range, range as r, Bound, Range, DAMPING_PER_LENGTH, DENSITY, FEM, FREQUENCY,
+    HYSTERETIC_DAMPING, ITERATIONS, LAYER_THICKNESS, MODULUS, POINT_COUNT, POISSON, POSITION,
+    RATIO, SHEAR_WAVE_SPEED, SPEED, SPEED_KMH, STRAIN, STRAIN_RATIO, TOLERANCE, TRACK,
+    TRACK_LENGTH,
 };
 
 /// The values a key takes: one range for every number under it, or (arrays of pairs such as
@@ -25,7 +24,8 @@ pub enum Values {
 }
 
 /// Every other numeric key, by its path: `[]` stands for any entry of an array (of tables or
-/// of numbers).
+/// of numbers). The `[track]` keys are the core's [`TRACK`], the `[fem]` keys its [`FEM`] but
+/// for the two the case file alone has.
 const KEYS: &[(&str, Values)] = &[
     ("line_speed", Values::All(SPEED)),
     ("line_speed_kmh", Values::All(SPEED_KMH)),
@@ -168,126 +168,9 @@ const KEYS: &[(&str, Values)] = &[
         Values::All(r(0.033, 1e4, "Hz")),
     ),
     ("modulus_curves[].cycles", Values::All(r(1.0, 1e7, "-"))),
-    // [fem]
-    ("fem.speed", Values::All(SPEED)),
+    // [fem]: the keys of the case alone (those of the core's FemSpec are domain::FEM)
     ("fem.speeds[]", Values::All(SPEED)),
-    ("fem.duration", Values::All(r(1e-4, 1e3, "s"))),
-    ("fem.start", Values::All(r(-1e5, 0.0, "m"))),
-    ("fem.lead_in", Values::All(r(0.0, 1e4, "m"))),
-    ("fem.safety", Values::All(r(0.01, 1.0, "-"))),
-    ("fem.substeps", Values::All(r(1.0, 1e4, "-"))),
-    ("fem.time_step", Values::All(r(1e-9, 1.0, "s"))),
-    ("fem.damping_frequencies[]", Values::All(FREQUENCY)),
-    ("fem.max_frequency", Values::All(r(0.1, 1e4, "Hz"))),
-    (
-        "fem.elements_per_wavelength",
-        Values::All(r(1.0, 100.0, "-")),
-    ),
-    ("fem.record_every", Values::All(STEP_COUNT)),
     ("fem.checkpoint_minutes", Values::All(r(1e-3, 1e5, "min"))),
-    ("fem.mesh.length", Values::All(FEM_SIZE)),
-    ("fem.mesh.width", Values::All(FEM_SIZE)),
-    ("fem.mesh.x_element", Values::All(ELEMENT_SIZE)),
-    ("fem.mesh.y_element", Values::All(ELEMENT_SIZE)),
-    ("fem.mesh.fine_width", Values::All(FEM_SIZE)),
-    ("fem.mesh.y_element_max", Values::All(ELEMENT_SIZE)),
-    ("fem.mesh.stretch", Values::All(r(1.0, 3.0, "-"))),
-    ("fem.layers[].thickness", Values::All(LAYER_THICKNESS)),
-    ("fem.layers[].element_size", Values::All(ELEMENT_SIZE)),
-    ("fem.layers[].youngs_modulus", Values::All(MODULUS)),
-    ("fem.layers[].poisson_ratio", Values::All(POISSON)),
-    ("fem.layers[].density", Values::All(DENSITY)),
-    ("fem.layers[].damping", Values::All(FEM_DAMPING)),
-    (
-        "fem.layers[].rayleigh_alpha",
-        Values::All(r(0.0, 1e4, "1/s")),
-    ),
-    ("fem.layers[].rayleigh_beta", Values::All(r(0.0, 1.0, "s"))),
-    ("fem.regions[].min[]", Values::All(POSITION)),
-    ("fem.regions[].max[]", Values::All(POSITION)),
-    ("fem.regions[].youngs_modulus", Values::All(MODULUS)),
-    ("fem.regions[].poisson_ratio", Values::All(POISSON)),
-    ("fem.regions[].density", Values::All(DENSITY)),
-    ("fem.regions[].damping", Values::All(FEM_DAMPING)),
-    (
-        "fem.regions[].rayleigh_alpha",
-        Values::All(r(0.0, 1e4, "1/s")),
-    ),
-    ("fem.regions[].rayleigh_beta", Values::All(r(0.0, 1.0, "s"))),
-    ("fem.columns[].diameter", Values::All(ELEMENT_SIZE)),
-    ("fem.columns[].top", Values::All(DISTANCE)),
-    ("fem.columns[].wall_y", Values::All(DISTANCE)),
-    ("fem.columns[].from", Values::All(DISTANCE)),
-    ("fem.columns[].count", Values::All(r(1.0, 1e4, "-"))),
-    ("fem.columns[].column_spacing", Values::All(ELEMENT_SIZE)),
-    ("fem.columns[].wall_depth", Values::All(LAYER_THICKNESS)),
-    ("fem.columns[].deep_depth", Values::All(LAYER_THICKNESS)),
-    (
-        "fem.columns[].transverse_spacing",
-        Values::All(ELEMENT_SIZE),
-    ),
-    (
-        "fem.columns[].transverse_depth",
-        Values::All(LAYER_THICKNESS),
-    ),
-    ("fem.columns[].spacing", Values::All(ELEMENT_SIZE)),
-    ("fem.columns[].y_from", Values::All(DISTANCE)),
-    ("fem.columns[].y_count", Values::All(r(1.0, 1e4, "-"))),
-    ("fem.columns[].y_spacing", Values::All(ELEMENT_SIZE)),
-    ("fem.columns[].depth", Values::All(LAYER_THICKNESS)),
-    ("fem.columns[].x", Values::All(DISTANCE)),
-    ("fem.columns[].y", Values::All(DISTANCE)),
-    ("fem.columns[].youngs_modulus", Values::All(MODULUS)),
-    ("fem.columns[].poisson_ratio", Values::All(POISSON)),
-    ("fem.columns[].density", Values::All(DENSITY)),
-    ("fem.columns[].damping", Values::All(FEM_DAMPING)),
-    (
-        "fem.columns[].rayleigh_alpha",
-        Values::All(r(0.0, 1e4, "1/s")),
-    ),
-    ("fem.columns[].rayleigh_beta", Values::All(r(0.0, 1.0, "s"))),
-    ("fem.rail.bending_stiffness", Values::All(BENDING_STIFFNESS)),
-    ("fem.rail.mass", Values::All(MASS_PER_LENGTH)),
-    ("fem.rail.element_length", Values::All(ELEMENT_SIZE)),
-    ("fem.rail.y", Values::All(r(0.0, 100.0, "m"))),
-    ("fem.railpads.stiffness", Values::All(SPRING)),
-    ("fem.railpads.damping", Values::All(DASHPOT)),
-    ("fem.railpads.spacing", Values::All(r(0.05, 10.0, "m"))),
-    ("fem.railpads.first", Values::All(DISTANCE)),
-    ("fem.sleepers.width", Values::All(r(0.01, 10.0, "m"))),
-    ("fem.sleepers.half_length", Values::All(r(0.01, 100.0, "m"))),
-    ("fem.sleepers.height", Values::All(r(0.01, 10.0, "m"))),
-    ("fem.sleepers.mass", Values::All(MASS)),
-    ("fem.sleepers.youngs_modulus", Values::All(MODULUS)),
-    ("fem.sleepers.modes", Values::All(r(1.0, 4.0, "-"))),
-    ("fem.vehicles.bogie_mass", Values::All(MASS)),
-    ("fem.vehicles.wheel_mass", Values::All(MASS)),
-    ("fem.vehicles.primary_stiffness", Values::All(SPRING)),
-    ("fem.vehicles.primary_damping", Values::All(DASHPOT)),
-    ("fem.vehicles.secondary_stiffness", Values::All(SPRING)),
-    ("fem.vehicles.secondary_damping", Values::All(DASHPOT)),
-    ("fem.vehicles.hertz", Values::All(r(1e6, 1e13, "N/m^1.5"))),
-    ("fem.receivers[].x", Values::All(DISTANCE)),
-    ("fem.receivers[].y", Values::All(DISTANCE)),
-    ("fem.receivers[].z", Values::All(DISTANCE)),
-    ("fem.output.surface_every", Values::All(r(0.0, 1e9, "-"))),
-    ("fem.output.volume_times[]", Values::All(TIME)),
-    ("fem.output.contour_time", Values::All(TIME)),
-    ("fem.output.spectra_max_frequency", Values::All(FREQUENCY)),
-    ("fem.stress_points[].position[]", Values::All(POSITION)),
-    ("fem.strains.depths[]", Values::All(DISTANCE)),
-    ("fem.strains.y", Values::All(POSITION)),
-    ("fem.strains.time", Values::All(TIME)),
-    ("fem.strains.every", Values::All(STEP_COUNT)),
-    ("fem.equivalent_linear.tolerance", Values::All(TOLERANCE)),
-    (
-        "fem.equivalent_linear.max_iterations",
-        Values::All(ITERATIONS),
-    ),
-    (
-        "fem.equivalent_linear.strain_ratio",
-        Values::All(STRAIN_RATIO),
-    ),
 ];
 
 /// The entry of `pattern` (as the tables write it), if there is one.
@@ -295,7 +178,9 @@ fn entry(pattern: &str) -> Option<Values> {
     if let Some(track_key) = pattern.strip_prefix("track.") {
         return critvel_core::domain::track_range(track_key).map(Values::All);
     }
-    KEYS.iter().find(|(k, _)| *k == pattern).map(|(_, v)| *v)
+    let fem = pattern.strip_prefix("fem.").and_then(fem_range);
+    fem.map(Values::All)
+        .or_else(|| KEYS.iter().find(|(k, _)| *k == pattern).map(|(_, v)| *v))
 }
 
 /// The range of the numeric `[track]` key `key` (a sweep's `parameter`).
@@ -449,8 +334,9 @@ pub fn markdown() -> String {
          `[[study.sweep]]` that names them; `soil.poisson_ratio` sweeps take \
          `soil.layers[].poisson_ratio`'s. The sites and profiles files' columns take the \
          `soil.layers[]` ranges. The library holds its own input objects to the same ranges \
-         (`critvel_core::domain`): the Python package's `Layer`, `HalfSpace` and tracks, and \
-         the semi-analytical spec's soil, track and speeds.\n\n\
+         (`critvel_core::domain`): the Python package's `Layer`, `HalfSpace` and tracks, \
+         the semi-analytical spec's soil, track and speeds, and the 3D run's spec (every \
+         `[fem]` key but `speeds` and `checkpoint_minutes`).\n\n\
          | key | unit | min | max |\n|---|---|---|---|\n",
     );
     let row = |key: &str, unit: &str, min: &str, max: &str| {
@@ -468,6 +354,10 @@ pub fn markdown() -> String {
         .iter()
         .map(|(k, r)| (format!("track.{k}"), Values::All(*r)))
         .chain(KEYS.iter().map(|(k, v)| (k.to_string(), *v)))
+        .chain(
+            FEM.iter()
+                .map(|(k, r)| (format!("fem.{k}"), Values::All(*r))),
+        )
     {
         match values {
             Values::All(range) => text.push_str(&ranged(&key, &range)),

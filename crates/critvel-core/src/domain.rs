@@ -5,8 +5,9 @@
 //! read every numeric key against these ranges (`critvel-case`, whose table of keys is
 //! docs/input-ranges.md), and the core's own input objects check theirs
 //! ([`crate::physics::soil::Material::check_domain`], [`crate::physics::soil::Profile::check_domain`],
-//! the tracks' `validate`, the semi-analytical spec's `validate`), so that a library caller
-//! gets the same refusal as a case file.
+//! the tracks' `validate`, the semi-analytical spec's `validate`, the 3D run's
+//! [`crate::methods::fem::spec::FemSpec::validate`] against [`FEM`]), so that a library
+//! caller gets the same refusal as a case file.
 //!
 //! The ranges are wider than any railway case needs (a soil of 1 kPa to 1 TPa, layers of 1 mm
 //! to 1 km, speeds to 1 000 m/s) and narrow enough to keep the numbers representable: the
@@ -16,9 +17,13 @@
 //! a locking test at nu = 0.4999, the softened soils of the equivalent-linear iteration) are
 //! not held to the domain.
 
+mod fem;
+
 use std::fmt;
 
 use crate::error::ParameterError;
+
+pub use fem::{fem_range, FEM};
 
 /// The closed interval a quantity's value must lie in.
 #[derive(Debug, Clone, Copy, PartialEq)]

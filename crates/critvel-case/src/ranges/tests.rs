@@ -56,8 +56,8 @@ fn a_value_outside_its_range_names_the_key_the_value_and_the_range() {
 
 #[test]
 fn the_bounds_themselves_are_accepted() {
-    let track = TRACK.iter().map(|(_, r)| Values::All(*r));
-    for values in track.chain(KEYS.iter().map(|(_, v)| *v)) {
+    let core = TRACK.iter().chain(FEM).map(|(_, r)| Values::All(*r));
+    for values in core.chain(KEYS.iter().map(|(_, v)| *v)) {
         let ranges: Vec<Range> = match values {
             Values::All(range) => vec![range],
             Values::Columns(columns) => columns.to_vec(),
