@@ -9,7 +9,6 @@ use critvel_core::physics::soil::modulus_reduction::{DarendeliInputs, ModulusCur
 use critvel_core::physics::soil::strain::DEFAULT_STRAIN_RATIO;
 use serde::{Deserialize, Serialize};
 
-
 /// One `[[modulus_curves]]` entry, as written in the case file.
 #[derive(Debug, Clone, Default, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]

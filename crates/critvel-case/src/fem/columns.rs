@@ -145,4 +145,3 @@ pub(super) fn columns(loc: &str, c: &ColumnsEntry) -> Result<FemColumns> {
         material: material(loc, &c.material)?,
     })
 }
-

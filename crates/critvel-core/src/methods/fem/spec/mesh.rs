@@ -28,7 +28,6 @@ pub(super) fn mesh_and_materials(
     frequencies: [f64; 2],
     resolution: (f64, f64),
 ) -> Result<MeshedLayers, FemError> {
-    let (max_frequency, per_wavelength) = resolution;
     if spec.layers.is_empty() {
         return Err(FemError::input(
             "fem.layers",
@@ -44,6 +43,43 @@ pub(super) fn mesh_and_materials(
         .fold(0.0, f64::max);
     let y_element_max = m.y_element_max.unwrap_or(largest);
     let mut materials = Vec::new();
+    let (layers, layer_names) =
+        layers(spec, y_element_max, &mut materials, frequencies, resolution)?;
+    let regions = regions(spec, &mut materials, frequencies, resolution)?;
+    let mut mesh = MeshSpec {
+        length: positive("fem.mesh.length", m.length)?,
+        x_element: positive("fem.mesh.x_element", m.x_element)?,
+        width: positive("fem.mesh.width", m.width)?,
+        fine_width: positive("fem.mesh.fine_width", m.fine_width.unwrap_or(3.0))?,
+        y_element: positive("fem.mesh.y_element", m.y_element)?,
+        y_element_max: positive("fem.mesh.y_element_max", y_element_max)?,
+        y_breaks: Vec::new(),
+        z_breaks: Vec::new(),
+        stretch: m.stretch.unwrap_or(1.2),
+        layers,
+        regions,
+    };
+    check_grid(&mesh)?;
+    let (columns, z_breaks) = columns(spec, &mesh, &mut materials, frequencies, resolution)?;
+    mesh.regions.extend(columns);
+    mesh.z_breaks = z_breaks;
+    Ok(MeshedLayers {
+        mesh,
+        materials,
+        layer_names,
+    })
+}
+
+/// The meshed layers (their materials appended to `materials`, each checked against the
+/// resolution rule with the element sizes that mesh it) and their names for reports.
+fn layers(
+    spec: &FemSpec,
+    y_element_max: f64,
+    materials: &mut Vec<FemMaterial>,
+    frequencies: [f64; 2],
+    (max_frequency, per_wavelength): (f64, f64),
+) -> Result<(Vec<LayerMesh>, Vec<String>), FemError> {
+    let m = &spec.mesh;
     let mut layers = Vec::new();
     let mut layer_names = Vec::new();
     for (i, l) in spec.layers.iter().enumerate() {
@@ -69,6 +105,18 @@ pub(super) fn mesh_and_materials(
         });
         layer_names.push(l.name.clone().unwrap_or_else(|| format!("layer {}", i + 1)));
     }
+    Ok((layers, layer_names))
+}
+
+/// The `[[fem.regions]]` boxes (finite corners), their materials appended to `materials`
+/// (checked against the resolution rule), void ones of [`VOID`].
+fn regions(
+    spec: &FemSpec,
+    materials: &mut Vec<FemMaterial>,
+    frequencies: [f64; 2],
+    (max_frequency, per_wavelength): (f64, f64),
+) -> Result<Vec<Region>, FemError> {
+    let m = &spec.mesh;
     let mut regions = Vec::new();
     for (i, r) in spec.regions.iter().enumerate() {
         let loc = format!("fem.regions[{}]", i + 1);
@@ -100,19 +148,11 @@ pub(super) fn mesh_and_materials(
             material: index,
         });
     }
-    let mut mesh = MeshSpec {
-        length: positive("fem.mesh.length", m.length)?,
-        x_element: positive("fem.mesh.x_element", m.x_element)?,
-        width: positive("fem.mesh.width", m.width)?,
-        fine_width: positive("fem.mesh.fine_width", m.fine_width.unwrap_or(3.0))?,
-        y_element: positive("fem.mesh.y_element", m.y_element)?,
-        y_element_max: positive("fem.mesh.y_element_max", y_element_max)?,
-        y_breaks: Vec::new(),
-        z_breaks: Vec::new(),
-        stretch: m.stretch.unwrap_or(1.2),
-        layers,
-        regions,
-    };
+    Ok(regions)
+}
+
+/// The element along the track divides the model's length; the grading lies in [1, 3].
+fn check_grid(mesh: &MeshSpec) -> Result<(), FemError> {
     let along = mesh.length / mesh.x_element;
     if (along - along.round()).abs() > 1e-6 * along.max(1.0) {
         return Err(ParameterError::new(
@@ -133,14 +173,7 @@ pub(super) fn mesh_and_materials(
         )
         .into());
     }
-    let (columns, z_breaks) = columns(spec, &mesh, &mut materials, frequencies, resolution)?;
-    mesh.regions.extend(columns);
-    mesh.z_breaks = z_breaks;
-    Ok(MeshedLayers {
-        mesh,
-        materials,
-        layer_names,
-    })
+    Ok(())
 }
 
 /// The regions of the column layouts (`[[fem.columns]]`), their materials appended to

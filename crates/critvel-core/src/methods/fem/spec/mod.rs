@@ -45,8 +45,10 @@ mod outputs;
 mod passage;
 mod ranges;
 mod run;
+mod sleepers;
 mod soil;
 mod track;
+mod vehicles;
 
 use super::columns::ColumnLayout;
 use super::equivalent_linear::FemEquivalentLinear;
@@ -64,11 +66,10 @@ use crate::physics::train::Train;
 pub use materials::{Damping, MaterialSpec};
 pub use outputs::{OutputKeys, DEFAULT_SPECTRA_MAX_FREQUENCY};
 pub use run::{FemPass, FemRun};
+pub use sleepers::{SleeperBending, SleeperKeys, SLEEPER_CONCRETE_MODULUS, SLEEPER_MODES};
 pub use soil::{SoilOutputKeys, StrainKeys};
-pub use track::{
-    RailKeys, RailpadKeys, SleeperBending, SleeperKeys, VehicleKeys, VehiclePreset,
-    SLEEPER_CONCRETE_MODULUS, SLEEPER_MODES, VEHICLE_PRESETS,
-};
+pub use track::{RailKeys, RailpadKeys};
+pub use vehicles::{VehicleKeys, VehiclePreset, VEHICLE_PRESETS};
 
 /// `[fem]`: the 3D run. `None` takes the documented default.
 #[derive(Debug, Clone, PartialEq)]

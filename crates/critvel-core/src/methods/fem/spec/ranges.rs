@@ -246,8 +246,14 @@ impl Numbers {
         if let Some(e) = &s.equivalent_linear {
             let settings = &e.settings;
             self.add("equivalent_linear.tolerance", Some(settings.tolerance));
-            self.count("equivalent_linear.max_iterations", Some(settings.max_iterations));
-            self.add("equivalent_linear.strain_ratio", Some(settings.strain_ratio));
+            self.count(
+                "equivalent_linear.max_iterations",
+                Some(settings.max_iterations),
+            );
+            self.add(
+                "equivalent_linear.strain_ratio",
+                Some(settings.strain_ratio),
+            );
         }
     }
 }

@@ -5,7 +5,9 @@ use crate::methods::fem::equivalent_linear::FemEquivalentLinear;
 use crate::methods::fem::error::FemError;
 use crate::methods::fem::passage::{Passage, PassageResult, PassageRun};
 use crate::methods::fem::receivers::{Probe, Receiver};
-use crate::methods::fem::soil_record::{default_sampling, SoilRecord, SoilRecordSpec, SoilRecorder};
+use crate::methods::fem::soil_record::{
+    default_sampling, SoilRecord, SoilRecordSpec, SoilRecorder,
+};
 use crate::methods::fem::track_model::{self, TrackModel, TrackModelSpec};
 use crate::physics::soil::modulus_reduction::ModulusCurve;
 

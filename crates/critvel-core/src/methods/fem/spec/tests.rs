@@ -63,7 +63,14 @@ fn a_spec_out_of_range_is_refused_as_the_case_file_is() {
     spec.substeps = Some(0);
     assert!(refusal(&spec).starts_with("fem.substeps = 0: outside the range"));
     let mut spec = small();
-    spec.receivers = Some(vec![("deep".into(), Receiver::Ground { x: 3.0, y: -1.0, z: 0.0 })]);
+    spec.receivers = Some(vec![(
+        "deep".into(),
+        Receiver::Ground {
+            x: 3.0,
+            y: -1.0,
+            z: 0.0,
+        },
+    )]);
     assert!(refusal(&spec).starts_with("fem.receivers[1].y = -1: outside the range"));
     let mut spec = small();
     spec.columns = vec![FemColumns {
@@ -91,6 +98,14 @@ fn every_key_checked_has_a_range() {
         "layers[].position[]"
     );
     let mut spec = small();
+    give_run_keys(&mut spec);
+    give_track_keys(&mut spec);
+    give_record_keys(&mut spec);
+    ranges::check(&spec).unwrap();
+}
+
+/// The run's own keys, the mesh's, a region and two column layouts.
+fn give_run_keys(spec: &mut FemSpec) {
     spec.start = Some(-1.0);
     spec.lead_in = Some(1.0);
     spec.safety = Some(0.8);
@@ -140,6 +155,10 @@ fn every_key_checked_has_a_range() {
             material: spec.layers[1].material,
         })
         .collect();
+}
+
+/// The rail's, the pads', the sleepers' and the vehicles' keys.
+fn give_track_keys(spec: &mut FemSpec) {
     spec.rail.element_length = Some(0.3);
     spec.rail.y = Some(0.75);
     spec.railpads.spacing = Some(0.6);
@@ -165,6 +184,10 @@ fn every_key_checked_has_a_range() {
         secondary_damping: Some(2e4),
         hertz: Some(1e9),
     });
+}
+
+/// A ground receiver, the outputs, the soil's records and the iteration.
+fn give_record_keys(spec: &mut FemSpec) {
     spec.receivers = Some(vec![(
         "ground".into(),
         Receiver::Ground {
@@ -195,5 +218,4 @@ fn every_key_checked_has_a_range() {
         mode: Default::default(),
         start: Default::default(),
     });
-    ranges::check(&spec).unwrap();
 }
