@@ -231,3 +231,6 @@ fn fem_spec(case: &Case, f: &FemSection) -> Result<FemSpec> {
             .transpose()?,
     })
 }
+
+#[cfg(test)]
+mod tests;
