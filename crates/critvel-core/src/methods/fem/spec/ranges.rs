@@ -126,7 +126,8 @@ impl Numbers {
 
     /// The keys of a column layout's pattern at `loc`.
     fn column_pattern(&mut self, loc: &str, pattern: &ColumnPattern) {
-        let (lengths, counts): (Vec<(&str, Option<f64>)>, Vec<(&str, usize)>) = match *pattern {
+        let mut add = |key: &str, v: f64| self.add(format!("{loc}.{key}"), Some(v));
+        match *pattern {
             ColumnPattern::Ladder {
                 wall_y,
                 from,
@@ -136,18 +137,18 @@ impl Numbers {
                 deep_depth,
                 transverse_spacing,
                 transverse_depth,
-            } => (
-                vec![
-                    ("wall_y", Some(wall_y)),
-                    ("from", Some(from)),
-                    ("column_spacing", Some(column_spacing)),
-                    ("wall_depth", Some(wall_depth)),
-                    ("deep_depth", deep_depth),
-                    ("transverse_spacing", Some(transverse_spacing)),
-                    ("transverse_depth", Some(transverse_depth)),
-                ],
-                vec![("count", count)],
-            ),
+            } => {
+                add("wall_y", wall_y);
+                add("from", from);
+                add("count", count as f64);
+                add("column_spacing", column_spacing);
+                add("wall_depth", wall_depth);
+                if let Some(d) = deep_depth {
+                    add("deep_depth", d);
+                }
+                add("transverse_spacing", transverse_spacing);
+                add("transverse_depth", transverse_depth);
+            }
             ColumnPattern::Grid {
                 from,
                 count,
@@ -156,26 +157,20 @@ impl Numbers {
                 y_count,
                 y_spacing,
                 depth,
-            } => (
-                vec![
-                    ("from", Some(from)),
-                    ("spacing", Some(spacing)),
-                    ("y_from", Some(y_from)),
-                    ("y_spacing", Some(y_spacing)),
-                    ("depth", Some(depth)),
-                ],
-                vec![("count", count), ("y_count", y_count)],
-            ),
-            ColumnPattern::Single { x, y, depth } => (
-                vec![("x", Some(x)), ("y", Some(y)), ("depth", Some(depth))],
-                Vec::new(),
-            ),
-        };
-        for (key, v) in lengths {
-            self.add(format!("{loc}.{key}"), v);
-        }
-        for (key, n) in counts {
-            self.count(format!("{loc}.{key}"), Some(n));
+            } => {
+                add("from", from);
+                add("count", count as f64);
+                add("spacing", spacing);
+                add("y_from", y_from);
+                add("y_count", y_count as f64);
+                add("y_spacing", y_spacing);
+                add("depth", depth);
+            }
+            ColumnPattern::Single { x, y, depth } => {
+                add("x", x);
+                add("y", y);
+                add("depth", depth);
+            }
         }
     }
 
