@@ -24,35 +24,14 @@
 use super::error::FemError;
 use super::model::FemMaterial;
 use super::soil_record::measured_elements;
+pub use super::spec::{EquivalentLinearMode, FemEquivalentLinear};
 use super::spec::{FemPass, FemRun};
 use super::track_model::{element_layout, MaterialOverrides};
 use crate::error::ParameterError;
 use crate::methods::equivalent_linear::{
-    initial_states, iterate_from, small_strain_states, EquivalentLinearResult,
-    EquivalentLinearSettings, IterationStart, LayerState,
+    initial_states, iterate_from, small_strain_states, EquivalentLinearResult, LayerState,
 };
 use crate::physics::soil::Material;
-
-/// Which parts of the soil share one modulus factor (`[fem.equivalent_linear] mode`:
-/// "layer", the default, or "element").
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Deserialize, serde::Serialize)]
-#[serde(rename_all = "lowercase")]
-pub enum EquivalentLinearMode {
-    /// A whole layer: its largest strain sets its G and damping (the thesis).
-    #[default]
-    Layer,
-    /// Every element of the cross-section (a row along the track) its own.
-    Element,
-}
-
-/// `[fem.equivalent_linear]`.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct FemEquivalentLinear {
-    pub settings: EquivalentLinearSettings,
-    pub mode: EquivalentLinearMode,
-    /// Where each speed of `[fem] speeds` starts (one speed: from small strain).
-    pub start: IterationStart,
-}
 
 /// One part of the iteration: a layer, or one row (j, k) of a layer's elements.
 #[derive(Debug, Clone, PartialEq)]

@@ -51,7 +51,6 @@ mod track;
 mod vehicles;
 
 use super::columns::ColumnLayout;
-use super::equivalent_linear::FemEquivalentLinear;
 use super::error::FemError;
 use super::explicit::Precision;
 use super::model::{Face, StiffnessDamping};
@@ -67,7 +66,7 @@ pub use materials::{Damping, MaterialSpec};
 pub use outputs::{OutputKeys, DEFAULT_SPECTRA_MAX_FREQUENCY};
 pub use run::{FemPass, FemRun};
 pub use sleepers::{SleeperBending, SleeperKeys, SLEEPER_CONCRETE_MODULUS, SLEEPER_MODES};
-pub use soil::{SoilOutputKeys, StrainKeys};
+pub use soil::{EquivalentLinearMode, FemEquivalentLinear, SoilOutputKeys, StrainKeys};
 pub use track::{RailKeys, RailpadKeys};
 pub use vehicles::{VehicleKeys, VehiclePreset, VEHICLE_PRESETS};
 
@@ -443,6 +442,14 @@ struct Settings {
     max_frequency: f64,
     per_wavelength: f64,
     record_every: usize,
+}
+
+/// The error of a key neither given nor derivable from a `[track]`.
+fn missing(key: &str) -> FemError {
+    FemError::input(
+        key,
+        "is missing: give it, or a [track] to take it from (one of its rails, its pads and sleepers over one spacing)",
+    )
 }
 
 #[cfg(test)]

@@ -1,7 +1,7 @@
 //! A validated 3D run ([`FemRun`], from [`super::FemSpec::validate`]): building its model,
 //! locating its receivers and running its passage with the soil's records.
 
-use crate::methods::fem::equivalent_linear::FemEquivalentLinear;
+use super::FemEquivalentLinear;
 use crate::methods::fem::error::FemError;
 use crate::methods::fem::passage::{Passage, PassageResult, PassageRun};
 use crate::methods::fem::receivers::{Probe, Receiver};

@@ -6,7 +6,7 @@ use crate::methods::fem::error::FemError;
 use crate::methods::fem::sleeper_beam::SleeperBeam;
 use crate::methods::fem::sleepers::{SleeperKind, SleeperSides, SleeperSpec};
 
-use super::track::missing;
+use super::missing;
 
 /// `[fem.sleepers]`.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Deserialize, serde::Serialize)]

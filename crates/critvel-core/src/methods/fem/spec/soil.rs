@@ -1,11 +1,34 @@
-//! `[[fem.stress_points]]`, `[fem.strains]` and the curves of `[fem.equivalent_linear]`: what
-//! a 3D run records in the soil, checked against the run.
+//! `[[fem.stress_points]]`, `[fem.strains]`, `[fem.equivalent_linear]` and its curves: what
+//! a 3D run records in the soil and how it iterates the soil, checked against the run.
 
 use super::{finite, FemSpec};
 use crate::error::ParameterError;
+use crate::methods::equivalent_linear::{EquivalentLinearSettings, IterationStart};
 use crate::methods::fem::error::FemError;
 use crate::methods::fem::soil_record::{AlongTrack, SoilRecordSpec};
 use crate::methods::fem::spec::Damping;
+
+/// Which parts of the soil share one modulus factor (`[fem.equivalent_linear] mode`:
+/// "layer", the default, or "element").
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Deserialize, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum EquivalentLinearMode {
+    /// A whole layer: its largest strain sets its G and damping (the thesis).
+    #[default]
+    Layer,
+    /// Every element of the cross-section (a row along the track) its own.
+    Element,
+}
+
+/// `[fem.equivalent_linear]`: the iteration's settings, its parts and where each speed starts
+/// (the driver is [`crate::methods::fem::equivalent_linear`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FemEquivalentLinear {
+    pub settings: EquivalentLinearSettings,
+    pub mode: EquivalentLinearMode,
+    /// Where each speed of `[fem] speeds` starts (one speed: from small strain).
+    pub start: IterationStart,
+}
 
 /// `[fem.strains]`: the octahedral shear strain along the track and the per-element maxima.
 #[derive(Debug, Clone, Default, PartialEq, serde::Deserialize, serde::Serialize)]

@@ -10,7 +10,7 @@ use crate::methods::fem::track_model::{PadSpec, RailSpec};
 use crate::physics::track::Track;
 
 use super::sleepers::sleepers;
-use super::FemSpec;
+use super::{missing, FemSpec};
 
 /// `[fem.rail]`: one rail (the half model).
 #[derive(Debug, Clone, Copy, PartialEq, Default, serde::Deserialize, serde::Serialize)]
@@ -96,14 +96,6 @@ impl TwoRails {
             pads,
         }
     }
-}
-
-/// The error of a key neither given nor derivable from a `[track]`.
-pub(super) fn missing(key: &str) -> FemError {
-    FemError::input(
-        key,
-        "is missing: give it, or a [track] to take it from (one of its rails, its pads and sleepers over one spacing)",
-    )
 }
 
 /// The rail, the railpads and the sleepers of `spec` on `mesh`.
