@@ -118,16 +118,16 @@ fn a_free_beam_sleeper_rings_at_the_free_free_beams_first_frequency() {
         u[3 * n + 2] = phi * 1e-3;
     }
     fe.set_displacements(&u);
-    assert!((fe.body_coordinates(body)[4] - 1e-3).abs() < 1e-15);
+    assert!((fe.constraints().body_coordinates(body)[4] - 1e-3).abs() < 1e-15);
     let period = 2.0 * std::f64::consts::PI / omega;
     let dt = period / 400.0;
     fe.set_time_step(dt).unwrap();
     // Upward zero crossings of the mode's coordinate, interpolated, over ten periods.
     let mut crossings = Vec::new();
-    let mut last = fe.body_coordinates(body)[4];
+    let mut last = fe.constraints().body_coordinates(body)[4];
     while crossings.len() < 11 {
         fe.step(|_, _| {});
-        let q = fe.body_coordinates(body)[4];
+        let q = fe.constraints().body_coordinates(body)[4];
         if last < 0.0 && q >= 0.0 {
             let (t, _) = fe.time();
             crossings.push(t - dt * q / (q - last));

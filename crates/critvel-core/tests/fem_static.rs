@@ -389,10 +389,10 @@ fn rigid_sleeper_on_the_ledsgard_ground_matches_the_rigid_plate_series() {
         .collect();
     let body = fe.add_rigid_body(plate).unwrap();
     let mut load = vec![0.0; 3 * grid.node_count()];
-    load[3 * fe.body_nodes(body)[0] + 2] = force;
+    load[3 * fe.constraints().body_nodes(body)[0] + 2] = force;
     // The plate's settlement to 1e-5 or better: a relative residual of 1e-7.
     let s = solve_static(&fe, &load, 1e-7, 50_000).unwrap();
-    let fe_stiffness = force / s.displacement[3 * fe.body_nodes(body)[0] + 2];
+    let fe_stiffness = force / s.displacement[3 * fe.constraints().body_nodes(body)[0] + 2];
 
     let series = |cells: (usize, usize)| rigid_plate_series(&layers, l, (a, b), cells, 420);
     let ((coarse, _), (fine, flexible)) = (series((3, 13)), series((6, 25)));
@@ -532,7 +532,7 @@ fn self_weight_of_a_confined_column_with_a_rigid_plate_matches_the_oedometer() {
         .iter()
         .flat_map(|&m| [0.0, 0.0, m * GRAVITY])
         .collect();
-    load[3 * explicit.body_nodes(plate)[0] + 2] += extra;
+    load[3 * explicit.constraints().body_nodes(plate)[0] + 2] += extra;
     let s = solve_static(&explicit, &load, 1e-10, 10_000).unwrap();
     let m = soil.lame_lambda() + 2.0 * soil.shear_modulus();
     let exact = soil.density * GRAVITY * h * h / (2.0 * m) + extra / (width * width) * h / m;

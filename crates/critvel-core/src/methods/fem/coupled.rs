@@ -63,7 +63,7 @@ impl PadSupport {
     /// coordinates ([`Explicit::seat_slots`]) or the footprint's z DOFs (3 n + 2).
     pub(crate) fn dofs(&self, soil: &Explicit) -> Vec<(usize, f64)> {
         match self {
-            PadSupport::Body(b) => soil.seat_slots(*b),
+            PadSupport::Body(b) => soil.constraints().seat_slots(*b),
             PadSupport::Footprint(nodes) => nodes
                 .iter()
                 .map(|&(n, w)| (3 * n + 2, w))
@@ -104,11 +104,11 @@ fn compliance(soil: &Explicit, nodes: &[(usize, f64)]) -> f64 {
 fn support_shape(soil: &Explicit, support: &PadSupport) -> (Vec<(usize, f64)>, f64, f64) {
     match support {
         PadSupport::Body(b) => {
-            let c = soil.seat_compliance(*b);
+            let c = soil.constraints().seat_compliance(*b);
             if c <= 0.0 {
                 return (Vec::new(), 0.0, 0.0);
             }
-            let (shape, own) = soil.seat_shape(*b);
+            let (shape, own) = soil.constraints().seat_shape(*b);
             (shape, 1.0 / c, own)
         }
         PadSupport::Footprint(nodes) => {
@@ -340,7 +340,7 @@ impl CoupledTrack {
             .into());
         }
         let n_rail = rail.deflections().len();
-        let mut used_body = vec![false; soil.body_count()];
+        let mut used_body = vec![false; soil.constraints().body_count()];
         let mut used_node = vec![false; soil.masses().len()];
         let mut pad_dofs = Vec::new();
         for (i, p) in pads.iter().enumerate() {
@@ -371,7 +371,11 @@ impl CoupledTrack {
                         if n < used_node.len() && used_node[n] {
                             return Err(FemError::SharedFootprint { pad: i + 1 });
                         }
-                        if n >= used_node.len() || w.is_nan() || w <= 0.0 || soil.node_in_body(n) {
+                        if n >= used_node.len()
+                            || w.is_nan()
+                            || w <= 0.0
+                            || soil.constraints().node_in_body(n)
+                        {
                             return bad("a footprint node does not exist or is in a rigid body, or has a weight <= 0");
                         }
                         used_node[n] = true;
@@ -443,8 +447,8 @@ impl CoupledTrack {
         let soil = &self.soil;
         let (u, v, mass, free) = match &p.support {
             PadSupport::Body(b) => {
-                let (u, v) = soil.seat_motion(*b);
-                let c = soil.seat_compliance(*b);
+                let (u, v) = soil.constraints().seat_motion(*b);
+                let c = soil.constraints().seat_compliance(*b);
                 (u, v, if c > 0.0 { 1.0 / c } else { 0.0 }, c > 0.0)
             }
             PadSupport::Footprint(nodes) => {
@@ -552,8 +556,8 @@ impl CoupledTrack {
             .map(|(d, v)| 0.5 * soil.masses()[d / 3] * v * v)
             .sum();
         let ku = soil.stiffness_times(u);
-        let strain: f64 =
-            0.5 * u.iter().zip(&ku).map(|(a, b)| a * b).sum::<f64>() + soil.body_strain_energy();
+        let strain: f64 = 0.5 * u.iter().zip(&ku).map(|(a, b)| a * b).sum::<f64>()
+            + soil.constraints().body_strain_energy();
         let pads: f64 = self
             .pads
             .iter()

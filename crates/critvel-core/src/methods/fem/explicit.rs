@@ -18,22 +18,27 @@
 //! assembled: the matrix-free element kernel (`kernel`) applies it.
 //!
 //! The stable step (eq. 6.4-6.5) comes from the mesh (`stability`) times a safety
-//! factor; the faces' constraints and dashpots from `boundaries`; rigid bodies and
-//! point masses from `constraints`.
+//! factor; the faces' constraints and dashpots from `boundaries`; the bodies on the nodes
+//! from `constraints`, which the solver owns (`Constraints`), and what the track attaches to
+//! it (bodies, point masses, the coupling's nudges) in `explicit::constrained`. The step
+//! itself, in double and in single precision, is `explicit::step`; the single-precision
+//! fields `explicit::single`.
 
 use std::ops::Range;
 
-use rayon::prelude::*;
-
 use super::boundaries::{face_conditions, FaceConditions};
-use super::constraints::{Body, NO_BODY};
+use super::constraints::Constraints;
 use super::grid::Grid;
-use super::kernel::{single_index, ElementKernel, Fields};
+use super::kernel::ElementKernel;
 use super::model::Model;
-use super::nodal::{add_single_forces, single_value, update_dofs, update_dofs_single};
 use super::stability::stable_step;
 use super::state::{StateError, StateReader, StateWriter};
 use crate::error::ParameterError;
+use single::SingleFields;
+
+mod constrained;
+mod single;
+mod step;
 
 /// The arithmetic of the element kernel (`[fem] precision`, docs/fem.md "Precision"). The
 /// default is that of a run's spec (`FemSpec`, `critvel fem`): single, which changes the
@@ -63,21 +68,6 @@ impl Precision {
     }
 }
 
-/// The f32 copies of u and v that the single-precision kernel reads and the f32 forces it
-/// adds into, in the layout of `kernel::single_index`: written by the nodal update (and
-/// wherever u or v change outside it), so they equal u and v rounded at every step.
-struct SingleFields {
-    u: Vec<f32>,
-    v: Vec<f32>,
-    force: Vec<f32>,
-    /// The update's coefficients per DOF (x y z per node) for v+ = v- - damp v- + gain f:
-    /// damp = 1 - keep and gain (`Explicit::update_coefficients`) rounded to f32, which
-    /// halves what the update reads for them and changes the damping rate by about 1e-7
-    /// of itself.
-    damp: Vec<f32>,
-    gain: Vec<f32>,
-}
-
 /// What adds the external nodal forces (N, 3 per node) at a time (s) into its argument.
 pub(crate) type ExternalLoad<'a> = &'a dyn Fn(f64, &mut [f64]);
 
@@ -94,11 +84,8 @@ pub struct Explicit {
     pub(super) dashpot: Vec<f64>,
     /// Constrained DOFs.
     pub(super) fixed: Vec<bool>,
-    /// Bodies (sleepers) and the body of each node (`NO_BODY` for none).
-    pub(super) bodies: Vec<Body>,
-    pub(super) node_body: Vec<u32>,
-    /// Node planes (k) with nodes of rigid bodies: updated after the bodies, not in the sweep.
-    pub(super) body_planes: Vec<bool>,
+    /// The bodies (sleepers) on the nodes.
+    constraints: Constraints,
     /// Per node plane, the runs of its nodes (indices within the plane) that a step without
     /// external loads updates: all but the nodes of void elements only, which are at rest
     /// and never forced (the kernel leaves void rows out), so their update changes nothing.
@@ -113,10 +100,9 @@ pub struct Explicit {
     pub(super) gain: Vec<f64>,
     pub(super) dt: f64,
     /// The stable step (s): the mesh's (`mesh_stable`), lowered by the bodies' own
-    /// stiffness, the largest omega^2 of which is `body_omega2` (rad2/s2).
+    /// stiffness ([`Constraints::omega2`]).
     pub(super) stable: f64,
     pub(super) mesh_stable: f64,
-    pub(super) body_omega2: f64,
     time: f64,
     steps: u64,
 }
@@ -168,9 +154,7 @@ impl Explicit {
             alpha_mass,
             dashpot,
             fixed,
-            bodies: Vec::new(),
-            node_body: vec![NO_BODY; g.node_count()],
-            body_planes: vec![false; g.z.nodes().len()],
+            constraints: Constraints::new(g.z.nodes().len(), plane),
             moving,
             u: vec![0.0; dofs],
             v: vec![0.0; dofs],
@@ -181,7 +165,6 @@ impl Explicit {
             dt: safety * stable,
             stable,
             mesh_stable: stable,
-            body_omega2: 0.0,
             time: 0.0,
             steps: 0,
         };
@@ -197,7 +180,7 @@ impl Explicit {
             self.u[3 * n + c] = 0.0;
             self.v[3 * n + c] = 0.0;
         }
-        self.refix_bodies();
+        self.constraints.refix(&self.fixed);
         self.refresh_update();
         self.mirror_all();
     }
@@ -207,13 +190,7 @@ impl Explicit {
         let dofs = self.u.len();
         self.single = match precision {
             Precision::Double => None,
-            Precision::Single => Some(SingleFields {
-                u: vec![0.0; dofs],
-                v: vec![0.0; dofs],
-                force: vec![0.0; dofs],
-                damp: vec![0.0; dofs],
-                gain: vec![0.0; dofs],
-            }),
+            Precision::Single => Some(SingleFields::new(dofs)),
         };
         self.refresh_update();
         self.mirror_all();
@@ -241,50 +218,20 @@ impl Explicit {
 
     /// Copies u and v into the single-precision fields, if any.
     fn mirror_all(&mut self) {
-        for p in 0..self.body_planes.len() {
-            self.mirror_plane(p);
-        }
-    }
-
-    /// Copies u and v of node plane `p` into the single-precision fields, if any.
-    fn mirror_plane(&mut self, p: usize) {
         let nodes = self.plane_nodes();
         if let Some(single) = &mut self.single {
-            let dofs = 3 * p * nodes..3 * (p + 1) * nodes;
-            let (u, v) = (&self.u[dofs.clone()], &self.v[dofs.clone()]);
-            let (us, vs) = (&mut single.u[dofs.clone()], &mut single.v[dofs]);
-            for c in 0..3 {
-                let copies = us[c * nodes..(c + 1) * nodes]
-                    .iter_mut()
-                    .zip(&mut vs[c * nodes..(c + 1) * nodes]);
-                for (q, (us, vs)) in copies.enumerate() {
-                    *us = single_value(u[3 * q + c]);
-                    *vs = single_value(v[3 * q + c]);
-                }
+            for p in 0..self.grid.z.nodes().len() {
+                single.mirror_plane(nodes, p, &self.u, &self.v);
             }
         }
     }
 
     /// Copies u and v of DOF `d` into the single-precision fields, if any (after a change
     /// outside the nodal update).
-    pub(super) fn mirror_dof(&mut self, d: usize) {
+    fn mirror_dof(&mut self, d: usize) {
         let plane = self.plane_nodes();
         if let Some(single) = &mut self.single {
-            let i = single_index(plane, d);
-            single.u[i] = single_value(self.u[d]);
-            single.v[i] = single_value(self.v[d]);
-        }
-    }
-
-    /// [`Self::mirror_dof`] of the three DOFs of node `n`.
-    pub(super) fn mirror_node(&mut self, n: usize) {
-        let plane = self.plane_nodes();
-        if let Some(single) = &mut self.single {
-            let x = single_index(plane, 3 * n);
-            for c in 0..3 {
-                single.u[x + c * plane] = single_value(self.u[3 * n + c]);
-                single.v[x + c * plane] = single_value(self.v[3 * n + c]);
-            }
+            single.mirror_dof(plane, d, &self.u, &self.v);
         }
     }
 
@@ -336,7 +283,7 @@ impl Explicit {
     pub(crate) fn save_state(&self, w: &mut StateWriter) {
         w.f64s(&self.u);
         w.f64s(&self.v);
-        w.f64s(&self.body_state());
+        w.f64s(&self.constraints.state());
         w.f64(self.time);
         w.u64(self.steps);
     }
@@ -345,9 +292,10 @@ impl Explicit {
     pub(crate) fn load_state(&mut self, r: &mut StateReader) -> Result<(), StateError> {
         r.f64s_into("the soil's displacements", &mut self.u)?;
         r.f64s_into("the soil's velocities", &mut self.v)?;
-        let mut bodies = self.body_state();
+        let mut bodies = self.constraints.state();
         r.f64s_into("the bodies' coordinates", &mut bodies)?;
-        self.set_body_state(&bodies);
+        self.constraints
+            .set_state(&bodies, &mut self.u, &mut self.v);
         self.time = r.f64("the soil's time")?;
         self.steps = r.u64("the soil's steps")?;
         self.mirror_all();
@@ -380,7 +328,8 @@ impl Explicit {
             *d = if self.fixed[i] { 0.0 } else { s };
         }
         self.mirror_all();
-        self.fit_bodies();
+        self.constraints.fit(&mut self.u, &mut self.v, &self.mass);
+        self.mirror_bodies();
     }
 
     /// K w for a field `w` (3 per node), the elastic internal force (N).
@@ -388,155 +337,6 @@ impl Explicit {
         let mut out = vec![0.0; w.len()];
         self.kernel.add_forces(w, None, &mut out);
         out
-    }
-
-    /// One central-difference step with the external nodal forces that `load` adds into its
-    /// argument (N, 3 per node, zeroed before) at the current time.
-    pub fn step(&mut self, load: impl Fn(f64, &mut [f64])) {
-        self.step_holding(Some(&load), &[]);
-    }
-
-    /// One step, M (v+ - v-) / dt = f_ext - K (u + beta v-) - D (v+ + v-) / 2 at the current
-    /// displacements (D = alpha M + C_b; constrained DOFs stay at rest) and u += dt v+, except
-    /// that the DOFs `hold` keep their displacement (DOFs the caller moves itself within
-    /// substeps, after this velocity kick); the clock advances by dt. Without `load` there
-    /// are no external forces (the single-precision update then reads no f64 forces outside
-    /// the rigid bodies' planes).
-    pub(crate) fn step_holding(&mut self, load: Option<ExternalLoad>, hold: &[usize]) {
-        // The net force f_ext - K (u + beta v); the vector is all zero between steps (the
-        // update clears what it reads).
-        let mut f = std::mem::take(&mut self.force);
-        if let Some(load) = load {
-            load(self.time, &mut f);
-        }
-        let loaded = load.is_some();
-        let dt = self.dt;
-        let held: Vec<(usize, f64)> = hold.iter().map(|&d| (d, self.u[d])).collect();
-        // The kernel's sweep, with the centred-damping update of every node plane that it
-        // completes (coefficients of `refresh_update`) while the plane is in cache; planes
-        // with nodes of rigid bodies wait for the bodies.
-        let nodes = self.plane_nodes();
-        let plane = 3 * nodes;
-        let nodal = Nodal::new(&mut self.u, &mut self.v, &mut f);
-        let (keep, gain, body_planes) = (&self.keep, &self.gain, &self.body_planes);
-        // The runs of plane p's nodes to update: all of them where external loads (which
-        // the update clears) may stand anywhere.
-        let all = 0..nodes;
-        let runs = |p: usize| {
-            if loaded {
-                std::slice::from_ref(&all)
-            } else {
-                &self.moving[p][..]
-            }
-        };
-        match &mut self.single {
-            None => {
-                let update = |planes: Range<usize>| {
-                    for p in planes.filter(|&p| !body_planes[p]) {
-                        for run in runs(p) {
-                            let dofs = p * plane + 3 * run.start..p * plane + 3 * run.end;
-                            // SAFETY: node plane p is complete and no other thread touches
-                            // it until the sweep ends (`ElementKernel::sweep`); the range
-                            // lies within the vectors.
-                            let fields = unsafe { nodal.plane(dofs.start, dofs.len()) };
-                            update_dofs(fields, (&keep[dofs.clone()], &gain[dofs]), dt);
-                        }
-                    }
-                };
-                // SAFETY: u, v and f hold 3 numbers per node; no reference into them is
-                // used until the sweep returns, and `update` writes only the planes the
-                // sweep hands it.
-                unsafe { self.kernel.sweep(nodal.fields(), -1.0, update) };
-            }
-            Some(single) => {
-                let (single_damp, single_gain) = (&single.damp, &single.gain);
-                let copies = Nodal::new(&mut single.u, &mut single.v, &mut single.force);
-                let update = |planes: Range<usize>| {
-                    for p in planes {
-                        let dofs = p * plane..(p + 1) * plane;
-                        // SAFETY: as above, for both the f64 fields and their f32 copies.
-                        let (fields, copies) = unsafe {
-                            (
-                                nodal.plane(dofs.start, plane),
-                                copies.plane(dofs.start, plane),
-                            )
-                        };
-                        if body_planes[p] {
-                            // The bodies read the net force: the kernel's part into f.
-                            add_single_forces(fields.2, copies.2);
-                        } else {
-                            let (u, v, f) = fields;
-                            let mut f = loaded.then_some(f);
-                            let (us, vs, fs) = copies;
-                            for run in runs(p) {
-                                update_dofs_single(
-                                    (u, v, f.as_deref_mut()),
-                                    (us, vs, fs),
-                                    (&single_damp[dofs.clone()], &single_gain[dofs.clone()]),
-                                    dt,
-                                    run.clone(),
-                                );
-                            }
-                        }
-                    }
-                };
-                // SAFETY: as above; the copies hold 3 numbers per node.
-                unsafe { self.kernel.sweep_single(copies.fields(), -1.0, update) };
-            }
-        }
-        // The bodies (from their velocities before the step): their nodes' net forces and
-        // dampers projected on their coordinates.
-        self.body_velocities(&f);
-        // Then their planes' update, where the bodies' nodes (keep = gain = 0) come to rest,
-        // in parallel over the planes; in single precision by the update of the other
-        // planes, with f as the whole net force (the kernel's part was added into it).
-        let body_planes = &self.body_planes;
-        let body_planes = || {
-            (0..body_planes.len())
-                .into_par_iter()
-                .filter(|&p| body_planes[p])
-        };
-        let nodal = Nodal::new(&mut self.u, &mut self.v, &mut f);
-        match &mut self.single {
-            None => {
-                let (keep, gain) = (&self.keep, &self.gain);
-                body_planes().for_each(|p| {
-                    let dofs = p * plane..(p + 1) * plane;
-                    // SAFETY: each plane once, within the vectors, no other reference.
-                    let fields = unsafe { nodal.plane(dofs.start, plane) };
-                    update_dofs(fields, (&keep[dofs.clone()], &gain[dofs]), dt);
-                });
-            }
-            Some(single) => {
-                let (single_damp, single_gain) = (&single.damp, &single.gain);
-                let copies = Nodal::new(&mut single.u, &mut single.v, &mut single.force);
-                body_planes().for_each(|p| {
-                    let dofs = p * plane..(p + 1) * plane;
-                    // SAFETY: as above, for the f64 fields and their copies.
-                    let ((u, v, f), copies) = unsafe {
-                        (
-                            nodal.plane(dofs.start, plane),
-                            copies.plane(dofs.start, plane),
-                        )
-                    };
-                    update_dofs_single(
-                        (u, v, Some(f)),
-                        copies,
-                        (&single_damp[dofs.clone()], &single_gain[dofs]),
-                        dt,
-                        0..nodes,
-                    );
-                });
-            }
-        }
-        self.force = f;
-        self.move_bodies(dt);
-        for &(d, u) in &held {
-            self.u[d] = u;
-            self.mirror_dof(d);
-        }
-        self.time += dt;
-        self.steps += 1;
     }
 
     /// The velocity update coefficients per DOF for the current step: v+ = keep v- + gain f
@@ -547,13 +347,14 @@ impl Explicit {
         for d in 0..self.fixed.len() {
             self.update_coefficients(d);
         }
-        self.refresh_bodies();
+        let (dt, alpha_mass, dashpot) = (self.dt, &self.alpha_mass, &self.dashpot);
+        self.constraints.refresh(dt, alpha_mass, dashpot);
     }
 
     /// The velocity update coefficients of DOF `d` (see `refresh_update`).
     pub(super) fn update_coefficients(&mut self, d: usize) {
         let n = d / 3;
-        if self.fixed[d] || self.node_body[n] != NO_BODY {
+        if self.fixed[d] || self.constraints.node_in_body(n) {
             self.keep[d] = 0.0;
             self.gain[d] = 0.0;
         } else {
@@ -563,59 +364,7 @@ impl Explicit {
             self.gain[d] = self.dt / (m + h);
         }
         if let Some(single) = &mut self.single {
-            // 1 - keep in f64 loses about 1e-16 / (1 - keep) of itself (1e-12 for the
-            // smallest damping here), far below its f32 rounding.
-            single.damp[d] = (1.0 - self.keep[d]) as f32;
-            single.gain[d] = self.gain[d] as f32;
-        }
-    }
-}
-
-/// Raw pointers to u, v and f (or their f32 copies) for the kernel's sweep and the updates
-/// inside it (each node plane updated once, by one thread, after the kernel is done with it).
-struct Nodal<T> {
-    u: *mut T,
-    v: *mut T,
-    f: *mut T,
-}
-impl<T> Clone for Nodal<T> {
-    fn clone(&self) -> Self {
-        *self
-    }
-}
-impl<T> Copy for Nodal<T> {}
-
-// SAFETY: the sweep hands each node plane to one thread (see `step_holding`).
-unsafe impl<T> Send for Nodal<T> {}
-unsafe impl<T> Sync for Nodal<T> {}
-
-impl<T> Nodal<T> {
-    fn new(u: &mut [T], v: &mut [T], f: &mut [T]) -> Self {
-        Self {
-            u: u.as_mut_ptr(),
-            v: v.as_mut_ptr(),
-            f: f.as_mut_ptr(),
-        }
-    }
-
-    /// The kernel's view: it reads u and v and adds into f.
-    fn fields(&self) -> Fields<T> {
-        Fields::new(self.u, self.v, self.f)
-    }
-
-    /// u, v and f of `len` DOFs from `start`.
-    ///
-    /// # Safety
-    /// The range lies within the vectors and nothing else reads or writes it meanwhile.
-    #[allow(clippy::mut_from_ref, clippy::type_complexity)]
-    unsafe fn plane(&self, start: usize, len: usize) -> (&mut [T], &mut [T], &mut [T]) {
-        // SAFETY: the caller's.
-        unsafe {
-            (
-                std::slice::from_raw_parts_mut(self.u.add(start), len),
-                std::slice::from_raw_parts_mut(self.v.add(start), len),
-                std::slice::from_raw_parts_mut(self.f.add(start), len),
-            )
+            single.set_coefficients(d, self.keep[d], self.gain[d]);
         }
     }
 }

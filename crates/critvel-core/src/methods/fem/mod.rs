@@ -56,7 +56,7 @@ pub mod stress;
 pub mod track_model;
 pub mod vehicle;
 
-pub use constraints::BodyShape;
+pub use constraints::{BodyShape, Constraints};
 pub use error::{Diverged, FemError};
 pub use explicit::{Explicit, Precision};
 pub use model::{Face, Faces, FemMaterial, Model, StiffnessDamping, VOID};

@@ -32,7 +32,7 @@ pub fn solve_static(
     let mut b = load.to_vec();
     model.reduce_free(&mut b);
     let mut s = solve_reduced(model, &b, tolerance, max_iterations)?;
-    model.expand_bodies(&mut s.displacement);
+    model.constraints().expand(&mut s.displacement);
     Ok(s)
 }
 
@@ -100,7 +100,7 @@ pub fn self_weight(model: &TrackModel, tolerance: f64) -> Result<SelfWeight, Fem
             support + per_pad / model.pad_stiffness
         })
         .collect();
-    soil.expand_bodies(&mut s.displacement);
+    soil.constraints().expand(&mut s.displacement);
     Ok(SelfWeight {
         displacement: s.displacement,
         rail,
