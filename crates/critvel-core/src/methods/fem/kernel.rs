@@ -18,11 +18,12 @@
 //! `avx2`, four elements per register) or in single precision on f32 copies laid out by
 //! component within each node plane ([`ElementKernel::sweep_single`], [`single_index`];
 //! `avx2_single`, eight elements per register); `lanes` holds the element arithmetic both
-//! vector kernels share.
+//! vector kernels share, `portable` the path one element at a time (CPUs without AVX2 and
+//! the rows' last elements), `slabs` the schedule of the two phases, and `layout` and
+//! `interleave` where the fields' numbers lie (in memory and in AVX2 registers).
 
 use std::collections::HashMap;
 use std::ops::Range;
-use std::sync::atomic::{AtomicUsize, Ordering};
 
 use super::grid::Grid;
 use super::hex8::BoxElement;
@@ -44,11 +45,19 @@ macro_rules! unroll {
 #[cfg(target_arch = "x86_64")]
 mod avx2;
 #[cfg(target_arch = "x86_64")]
-pub(super) use avx2::{interleave_nodes, load_nodes};
-#[cfg(target_arch = "x86_64")]
 mod avx2_single;
 #[cfg(target_arch = "x86_64")]
+mod interleave;
+#[cfg(target_arch = "x86_64")]
 mod lanes;
+mod layout;
+mod portable;
+mod slabs;
+
+#[cfg(target_arch = "x86_64")]
+pub(super) use interleave::{interleave_nodes, load_nodes};
+pub(crate) use layout::{single_index, Fields};
+use slabs::Slabs;
 
 /// Per material, what the element kernel needs: f = mu k (u + beta v) - lambda_beta_off V b
 /// b^T v.
@@ -78,59 +87,10 @@ pub(crate) struct ElementKernel {
     constants: Vec<KernelConstants>,
     /// Each element's index into `constants` (void mapped to the last).
     element_material: Vec<u16>,
-    /// The slabs of each of the two phases.
-    phases: [Vec<Slab>; 2],
+    /// The slabs of the sweep's two phases.
+    slabs: Slabs,
     /// Whether the CPU has AVX2 and FMA (the vectorised element kernel).
     avx2: bool,
-}
-
-/// The first element of a row and the first node of each of its four node lines.
-struct Row {
-    element: usize,
-    lines: [usize; 4],
-}
-
-/// A slab: its element planes (k) and their non-void rows (j, k) in memory order.
-struct Slab {
-    planes: Range<usize>,
-    rows: Vec<(usize, usize)>,
-}
-
-/// Raw views of what a sweep reads (u, and v or null for beta = 0) and the force vector it
-/// adds into, 3 numbers per node each (f64: x, y, z per node; f32: [`single_index`]): the
-/// slabs of a phase read and write disjoint nodes (checked in `ElementKernel::new`), and a
-/// slab's completed nodes may be updated by the caller while other slabs are still swept, so
-/// no references into these vectors are held.
-pub(crate) struct Fields<T = f64> {
-    u: *const T,
-    v: *const T,
-    out: *mut T,
-}
-impl<T> Fields<T> {
-    /// The views of u, v (null for beta = 0) and the force vector.
-    pub fn new(u: *const T, v: *const T, out: *mut T) -> Self {
-        Self { u, v, out }
-    }
-}
-impl<T> Clone for Fields<T> {
-    fn clone(&self) -> Self {
-        *self
-    }
-}
-impl<T> Copy for Fields<T> {}
-
-// SAFETY: see the type's docs: concurrent slabs touch disjoint nodes.
-unsafe impl<T> Send for Fields<T> {}
-unsafe impl<T> Sync for Fields<T> {}
-
-/// Where DOF `d` (3 n + c) lies in the single-precision fields of a grid with `plane` nodes
-/// per node plane (k): each node plane holds its x components, then its y, then its z ones,
-/// so a node line's components are contiguous (the eight-lane kernel loads them without
-/// shuffles) and node plane p still spans the DOFs 3 p plane .. 3 (p + 1) plane.
-#[inline(always)]
-pub(crate) fn single_index(plane: usize, d: usize) -> usize {
-    let (n, c) = (d / 3, d % 3);
-    n + (2 * (n / plane) + c) * plane
 }
 
 impl ElementKernel {
@@ -215,7 +175,7 @@ impl ElementKernel {
                 }
             }
         }
-        let phases = slabs(g, |j, k| {
+        let slabs = Slabs::new(g, |j, k| {
             // Rows of void elements only carry no force and are left out.
             let first = g.element(0, j, k);
             element_material[first..first + ex]
@@ -223,7 +183,7 @@ impl ElementKernel {
                 .any(|&m| m != void)
         });
         let parity: Vec<_> = shapes.iter().map(ParityElement::new).collect();
-        let kernel = Self {
+        Self {
             grid: g.clone(),
             parity32: parity.iter().map(ParityElement32::from).collect(),
             parity,
@@ -231,45 +191,9 @@ impl ElementKernel {
             element_shape,
             constants,
             element_material,
-            phases,
+            slabs,
             avx2: avx2_available(),
-        };
-        kernel.check_slabs();
-        kernel
-    }
-
-    /// Asserts that no node belongs to two slabs of one phase (the soundness of the unsafe
-    /// scatter), one pass over the slabs' nodes per phase, and that the slabs complete every
-    /// node plane once.
-    fn check_slabs(&self) {
-        let g = &self.grid;
-        let line = g.x.nodes().len();
-        let last = g.shape()[2];
-        let mut updates = vec![0; last + 1];
-        for (phase, slabs) in self.phases.iter().enumerate() {
-            let mut owner = vec![usize::MAX; g.node_count()];
-            for (s, slab) in slabs.iter().enumerate() {
-                for p in completed_planes(&slab.planes, phase, last) {
-                    updates[p] += 1;
-                }
-                for &(j, k) in &slab.rows {
-                    for (dj, dk) in [(0, 0), (1, 0), (0, 1), (1, 1)] {
-                        let first = g.node(0, j + dj, k + dk);
-                        for n in &mut owner[first..first + line] {
-                            assert!(
-                                *n == usize::MAX || *n == s,
-                                "two slabs of one phase share a node: the scatter would race"
-                            );
-                            *n = s;
-                        }
-                    }
-                }
-            }
         }
-        assert!(
-            updates.iter().all(|&n| n == 1),
-            "every node plane is completed once: {updates:?}"
-        );
     }
 
     /// The distinct element shapes.
@@ -340,7 +264,7 @@ impl ElementKernel {
     /// valid; nothing else reads or writes them during the call except `completed` on the
     /// nodes it is given.
     pub unsafe fn sweep(&self, fields: Fields, sign: f64, completed: impl Fn(Range<usize>) + Sync) {
-        self.sweep_rows(
+        self.slabs.sweep(
             |j, k| {
                 #[cfg(target_arch = "x86_64")]
                 if self.avx2 {
@@ -368,7 +292,7 @@ impl ElementKernel {
         sign: f32,
         completed: impl Fn(Range<usize>) + Sync,
     ) {
-        self.sweep_rows(
+        self.slabs.sweep(
             |j, k| {
                 #[cfg(target_arch = "x86_64")]
                 if self.avx2 {
@@ -382,246 +306,6 @@ impl ElementKernel {
             completed,
         );
     }
-
-    /// The two phases of slabs: `row(j, k)` for each row of a slab in memory order, then
-    /// `completed` with the node planes the slab completed (see [`Self::sweep`]). A slab of
-    /// the second phase starts as soon as the two of the first beside it are done (it shares
-    /// nodes with no other), not after the whole first phase: no thread waits at the phase
-    /// boundary while another finishes the first phase's last slab.
-    fn sweep_rows(
-        &self,
-        row: impl Fn(usize, usize) + Sync,
-        completed: impl Fn(Range<usize>) + Sync,
-    ) {
-        let last = self.grid.shape()[2];
-        let [first, second] = &self.phases;
-        let run = |slab: &Slab, phase: usize| {
-            for &(j, k) in &slab.rows {
-                row(j, k);
-            }
-            completed(completed_planes(&slab.planes, phase, last));
-        };
-        // Second-phase slab s lies between first-phase slabs s and s + 1 (`slabs`): how many
-        // of them are still running.
-        let waiting: Vec<AtomicUsize> = (0..second.len())
-            .map(|s| AtomicUsize::new(1 + usize::from(s + 1 < first.len())))
-            .collect();
-        let (run, waiting) = (&run, &waiting);
-        rayon::scope(|scope| {
-            for (s, slab) in first.iter().enumerate() {
-                scope.spawn(move |scope| {
-                    run(slab, 0);
-                    for t in [s.checked_sub(1), Some(s)].into_iter().flatten() {
-                        // The last of a slab's two neighbours to finish starts it (AcqRel:
-                        // it sees both neighbours' writes).
-                        if t < second.len() && waiting[t].fetch_sub(1, Ordering::AcqRel) == 1 {
-                            scope.spawn(move |_| run(&second[t], 1));
-                        }
-                    }
-                });
-            }
-        });
-    }
-
-    /// Adds `sign` times the forces of the elements of row (j, k) into the force vector,
-    /// one element at a time (the portable path).
-    ///
-    /// # Safety
-    /// As [`Self::sweep`]; no other thread touches the nodes of the row.
-    unsafe fn row_forces(&self, j: usize, k: usize, fields: Fields, sign: f64) {
-        let row = self.row(j, k);
-        for i in 0..self.grid.shape()[0] {
-            // SAFETY: the caller's.
-            unsafe { self.element_forces(&row, i, fields, sign) };
-        }
-    }
-
-    /// Where row (j, k) starts: its first element, and the first node of each of its four
-    /// node lines along x (line L = dy + 2 dz holds the element's nodes 2 L and 2 L + 1).
-    fn row(&self, j: usize, k: usize) -> Row {
-        let g = &self.grid;
-        let (nx, ny) = (g.x.nodes().len(), g.y.nodes().len());
-        let first = g.node(0, j, k);
-        Row {
-            element: g.element(0, j, k),
-            lines: std::array::from_fn(|l| first + nx * (l & 1) + nx * ny * (l >> 1)),
-        }
-    }
-
-    /// Where the components of row (j, k)'s four node lines start in the single-precision
-    /// fields ([`single_index`]): `[line][component]`.
-    fn single_lines(&self, row: &Row, k: usize) -> [[usize; 3]; 4] {
-        let plane = self.grid.x.nodes().len() * self.grid.y.nodes().len();
-        std::array::from_fn(|l| {
-            std::array::from_fn(|c| row.lines[l] + (2 * (k + (l >> 1)) + c) * plane)
-        })
-    }
-
-    /// Adds `sign` times the forces of element `i` of `row` into the force vector (the
-    /// portable path).
-    ///
-    /// # Safety
-    /// As [`Self::row_forces`].
-    #[inline(always)]
-    unsafe fn element_forces(&self, row: &Row, i: usize, fields: Fields, sign: f64) {
-        let damped = !fields.v.is_null();
-        // DOF of the element's node a (a = dx + 2 L).
-        let dof = |a: usize| 3 * (row.lines[a >> 1] + i + (a & 1));
-        let mut we = [0.0; 24];
-        let mut ve = [0.0; 24];
-        for a in 0..8 {
-            let d = dof(a);
-            // SAFETY: node a of an element of the grid: d + 3 <= 3 x nodes.
-            unsafe {
-                std::ptr::copy_nonoverlapping(fields.u.add(d), we.as_mut_ptr().add(3 * a), 3);
-                if damped {
-                    std::ptr::copy_nonoverlapping(fields.v.add(d), ve.as_mut_ptr().add(3 * a), 3);
-                }
-            }
-        }
-        let fe = self.element_force(row.element + i, sign, &mut we, damped.then_some(&ve));
-        for a in 0..8 {
-            let d = dof(a);
-            for c in 0..3 {
-                // SAFETY: as the gather; no other thread touches the row's nodes.
-                unsafe { *fields.out.add(d + c) += fe[3 * a + c] };
-            }
-        }
-    }
-
-    /// [`Self::row_forces`] on the single-precision fields, one element at a time in f64.
-    ///
-    /// # Safety
-    /// As [`Self::sweep_single`]; no other thread touches the nodes of the row.
-    unsafe fn row_forces_single(&self, j: usize, k: usize, fields: Fields<f32>, sign: f64) {
-        let row = self.row(j, k);
-        let lines = self.single_lines(&row, k);
-        for i in 0..self.grid.shape()[0] {
-            // SAFETY: the caller's.
-            unsafe { self.element_forces_single(&row, &lines, i, fields, sign) };
-        }
-    }
-
-    /// [`Self::element_forces`] on the single-precision fields (`lines` of
-    /// [`Self::single_lines`]), the arithmetic in f64.
-    ///
-    /// # Safety
-    /// As [`Self::row_forces_single`].
-    #[inline(always)]
-    unsafe fn element_forces_single(
-        &self,
-        row: &Row,
-        lines: &[[usize; 3]; 4],
-        i: usize,
-        fields: Fields<f32>,
-        sign: f64,
-    ) {
-        let damped = !fields.v.is_null();
-        // Where component c of the element's node a (a = dx + 2 L) lies.
-        let at = |a: usize, c: usize| lines[a >> 1][c] + i + (a & 1);
-        let mut we = [0.0; 24];
-        let mut ve = [0.0; 24];
-        for a in 0..8 {
-            for c in 0..3 {
-                // SAFETY: a node of an element of the grid, in the single fields' layout.
-                unsafe {
-                    we[3 * a + c] = f64::from(*fields.u.add(at(a, c)));
-                    if damped {
-                        ve[3 * a + c] = f64::from(*fields.v.add(at(a, c)));
-                    }
-                }
-            }
-        }
-        let fe = self.element_force(row.element + i, sign, &mut we, damped.then_some(&ve));
-        for a in 0..8 {
-            for c in 0..3 {
-                // SAFETY: as the gather; no other thread touches the row's nodes.
-                unsafe { *fields.out.add(at(a, c)) += fe[3 * a + c] as f32 };
-            }
-        }
-    }
-
-    /// `sign` (K w + beta K v) - lambda_beta_off V b (b . v) of element `e` in the parity
-    /// basis (`ParityElement`) from its nodal displacements `we` (overwritten) and velocities
-    /// `ve` (None for beta = 0).
-    #[inline(always)]
-    fn element_force(
-        &self,
-        e: usize,
-        sign: f64,
-        we: &mut [f64; 24],
-        ve: Option<&[f64; 24]>,
-    ) -> [f64; 24] {
-        let shape = &self.parity[self.element_shape[e] as usize];
-        let KernelConstants {
-            mu,
-            beta,
-            lambda_beta_off,
-            ..
-        } = self.constants[self.element_material[e] as usize];
-        let mut damping_off = 0.0;
-        if let Some(ve) = ve {
-            for (w, x) in we.iter_mut().zip(ve) {
-                *w += beta * x;
-            }
-            if lambda_beta_off != 0.0 {
-                // The volumetric damping taken out (StiffnessDamping::Shear).
-                damping_off = sign * lambda_beta_off * shape.volume * shape.dilatation(ve);
-            }
-        }
-        let mut fe = [0.0; 24];
-        shape.force(sign * mu, we, damping_off, &mut fe);
-        fe
-    }
-}
-
-/// The node planes whose forces slab `planes` of `phase` completes, of a grid of `last`
-/// element planes: the first phase's slabs their inner planes (and the grid's first and last
-/// plane), the second phase's, which see their neighbours done, all theirs.
-fn completed_planes(planes: &Range<usize>, phase: usize, last: usize) -> Range<usize> {
-    if phase == 1 {
-        planes.start..planes.end + 1
-    } else {
-        let start = if planes.start == 0 {
-            0
-        } else {
-            planes.start + 1
-        };
-        let end = if planes.end == last {
-            last + 1
-        } else {
-            planes.end
-        };
-        start..end.max(start)
-    }
-}
-
-/// The element rows that `keep` keeps, in slabs of whole element planes for the two phases
-/// (slabs 0, 2, ... in the first; every slab at least one plane, so two slabs of one phase are
-/// never adjacent): about four slabs per thread and phase, cut where the rows' work (their
-/// count) is about equal.
-fn slabs(g: &Grid, keep: impl Fn(usize, usize) -> bool) -> [Vec<Slab>; 2] {
-    let [_, ey, ez] = g.shape();
-    let planes: Vec<Vec<(usize, usize)>> = (0..ez)
-        .map(|k| (0..ey).filter(|&j| keep(j, k)).map(|j| (j, k)).collect())
-        .collect();
-    let total: usize = planes.iter().map(Vec::len).sum();
-    let count = (8 * rayon::current_num_threads()).min(ez);
-    let mut phases = [Vec::new(), Vec::new()];
-    let (mut rows, mut start, mut done) = (Vec::new(), 0, 0);
-    for (k, plane) in planes.into_iter().enumerate() {
-        done += plane.len();
-        rows.extend(plane);
-        let closed = phases[0].len() + phases[1].len();
-        if k + 1 == ez || done * count >= (closed + 1) * total {
-            phases[closed % 2].push(Slab {
-                planes: start..k + 1,
-                rows: std::mem::take(&mut rows),
-            });
-            start = k + 1;
-        }
-    }
-    phases
 }
 
 #[cfg(test)]

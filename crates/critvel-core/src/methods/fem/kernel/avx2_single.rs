@@ -17,7 +17,8 @@ use std::arch::x86_64::{
 };
 
 use super::lanes::{block_constants, element_forces, BlockConstants};
-use super::{ElementKernel, Fields, Row};
+use super::layout::{Fields, Row};
+use super::ElementKernel;
 
 impl ElementKernel {
     /// [`ElementKernel::row_forces_single`] eight elements at a time (see the module docs):
