@@ -19,8 +19,16 @@
 //! `x_element`, within [`SNAP`], onto which they are put), across they must lie within
 //! `fine_width` (where every region face is a node), and in depth the mesh puts a node at
 //! every column's top and bottom.
+//!
+//! The boxes of each pattern and the checks of the keys that place them are in `boxes`;
+//! here, the layouts and their placing on the mesh.
 
 use crate::error::{positive, ParameterError, Short};
+use boxes::{count, finite, symmetry_plane, Sides, Wall};
+
+mod boxes;
+
+pub use boxes::{ColumnBox, MAX_BOXES};
 
 /// The side (m) of the square of the same area as a round column of diameter `d` (m):
 /// pi d^2 / 4 = a^2.
@@ -72,19 +80,6 @@ pub struct ColumnLayout {
     pub top: f64,
 }
 
-/// One box of a layout: its corners (m) and the keys whose values placed its faces along
-/// the track (for messages).
-#[derive(Debug, Clone, PartialEq)]
-pub struct ColumnBox {
-    /// What the box is ("longitudinal wall", "deep column 3", ...).
-    pub part: String,
-    pub min: [f64; 3],
-    pub max: [f64; 3],
-    /// The key (without the layout's prefix) and its value that set the box's lower and its
-    /// upper face along the track.
-    pub along: [(&'static str, f64); 2],
-}
-
 /// How far (m) a column's square side, and then each face along the track, may lie from a
 /// whole number of elements and be put on it: 1 mm, so that a diameter written to three
 /// decimals (0.677 m for a 0.6 m square) places its columns, the area changing by at most
@@ -107,41 +102,6 @@ pub struct ColumnBounds {
     pub sleeper_height: f64,
 }
 
-/// A count of columns: at least 1.
-fn count(key: &str, n: usize) -> Result<usize, ParameterError> {
-    if n == 0 {
-        Err(ParameterError::new(key, 0.0, "must be at least 1"))
-    } else {
-        Ok(n)
-    }
-}
-
-/// The most boxes a layout may make: the overlap checks compare every pair, and a count of
-/// 2^63 columns would not fit in memory (the Ledsgård ladder of the examples makes 76).
-pub const MAX_BOXES: f64 = 1e4;
-
-/// Refuses the `count` (key, value) of a layout that would make `boxes` boxes, more than
-/// [`MAX_BOXES`].
-fn at_most(key: &str, count: usize, boxes: f64) -> Result<(), ParameterError> {
-    if boxes > MAX_BOXES {
-        return Err(ParameterError::new(
-            key,
-            count as f64,
-            format!("makes {boxes:.3e} column boxes, more than {MAX_BOXES:.0}: fewer, wider-spaced columns"),
-        ));
-    }
-    Ok(())
-}
-
-/// A value that must be a finite number (a position, which may be 0).
-fn finite(key: &str, v: f64) -> Result<f64, ParameterError> {
-    if v.is_finite() {
-        Ok(v)
-    } else {
-        Err(ParameterError::new(key, v, "must be a finite number"))
-    }
-}
-
 impl ColumnLayout {
     /// The boxes of the layout, each key checked (`loc` is the layout's key prefix, e.g.
     /// `fem.columns[1]`): positive diameter, depths and spacings, whole counts, no overlap
@@ -153,24 +113,20 @@ impl ColumnLayout {
 
     /// [`Self::boxes`] with square columns of side `a` (m).
     fn boxes_of_side(&self, loc: &str, a: f64) -> Result<Vec<ColumnBox>, ParameterError> {
-        let key = |k: &str| format!("{loc}.{k}");
-        let d = self.diameter;
-        let top = finite(&key("top"), self.top)?;
+        let top = finite(&format!("{loc}.top"), self.top)?;
         if top < 0.0 {
             return Err(ParameterError::new(
-                &key("top"),
+                &format!("{loc}.top"),
                 top,
                 "must be >= 0 (m below the top of the model)",
             ));
         }
-        let half = 0.5 * a;
-        let column = |part: String, (x, y): (f64, f64), depth: f64, along| ColumnBox {
-            part,
-            min: [x - half, (y - half).max(0.0), top],
-            max: [x + half, y + half, top + depth],
-            along,
+        let sides = Sides {
+            loc,
+            a,
+            d: self.diameter,
+            top,
         };
-        let mut boxes = Vec::new();
         match self.pattern {
             ColumnPattern::Ladder {
                 wall_y,
@@ -182,98 +138,17 @@ impl ColumnLayout {
                 transverse_spacing,
                 transverse_depth,
             } => {
-                let wall_y = finite(&key("wall_y"), wall_y)?;
-                let from = finite(&key("from"), from)?;
-                let n = count(&key("count"), n)?;
-                let s = positive(&key("column_spacing"), column_spacing)?;
-                let wall_depth = positive(&key("wall_depth"), wall_depth)?;
+                let key = |k: &str| sides.key(k);
+                let wall = Wall {
+                    y: finite(&key("wall_y"), wall_y)?,
+                    from: finite(&key("from"), from)?,
+                    count: count(&key("count"), n)?,
+                    spacing: positive(&key("column_spacing"), column_spacing)?,
+                    depth: positive(&key("wall_depth"), wall_depth)?,
+                };
                 let st = positive(&key("transverse_spacing"), transverse_spacing)?;
                 let transverse_depth = positive(&key("transverse_depth"), transverse_depth)?;
-                if s > a * (1.0 + 1e-9) {
-                    return Err(ParameterError::new(
-                        &key("column_spacing"),
-                        s,
-                        format!(
-                            "must be at most the columns' square side {} m (diameter {} m): the columns of a wall overlap or touch",
-                            Short(a),
-                            Short(d)
-                        ),
-                    ));
-                }
-                if wall_y - half <= 0.0 {
-                    return Err(ParameterError::new(
-                        &key("wall_y"),
-                        wall_y,
-                        format!(
-                            "must exceed half the columns' square side ({} m): the longitudinal wall stands beside the track, clear of the symmetry plane",
-                            Short(half)
-                        ),
-                    ));
-                }
-                if st < a * (1.0 - 1e-9) {
-                    return Err(ParameterError::new(
-                        &key("transverse_spacing"),
-                        st,
-                        format!(
-                            "must be at least the columns' square side {} m: transverse walls closer would overlap",
-                            Short(a)
-                        ),
-                    ));
-                }
-                let last = from + (n - 1) as f64 * s;
-                let deep = deep_depth.map_or(0.0, |_| n.div_ceil(2) as f64);
-                at_most(
-                    &key("count"),
-                    n,
-                    1.0 + deep + ((last - from) / st).floor() + 1.0,
-                )?;
-                boxes.push(ColumnBox {
-                    part: "longitudinal wall".to_string(),
-                    min: [from - half, wall_y - half, top],
-                    max: [last + half, wall_y + half, top + wall_depth],
-                    along: [("from", from), ("count", n as f64)],
-                });
-                if let Some(deep) = deep_depth {
-                    let deep = positive(&key("deep_depth"), deep)?;
-                    if deep < wall_depth {
-                        return Err(ParameterError::new(
-                            &key("deep_depth"),
-                            deep,
-                            format!("must be at least wall_depth = {} m", Short(wall_depth)),
-                        ));
-                    }
-                    if deep > wall_depth && n > 1 && 2.0 * s < a * (1.0 - 1e-9) {
-                        return Err(ParameterError::new(
-                            &key("column_spacing"),
-                            s,
-                            format!(
-                                "must be at least half the square side ({} m) with deep_depth: every second column goes deeper, and those would overlap below the wall",
-                                Short(half)
-                            ),
-                        ));
-                    }
-                    if deep > wall_depth {
-                        for i in (0..n).step_by(2) {
-                            let x = from + i as f64 * s;
-                            boxes.push(ColumnBox {
-                                part: format!("deep column {}", i + 1),
-                                min: [x - half, wall_y - half, top + wall_depth],
-                                max: [x + half, wall_y + half, top + deep],
-                                along: [("column_spacing", s); 2],
-                            });
-                        }
-                    }
-                }
-                let walls = ((last - from) / st + 1e-9).floor() as usize + 1;
-                for w in 0..walls {
-                    let x = from + w as f64 * st;
-                    boxes.push(ColumnBox {
-                        part: format!("transverse wall {}", w + 1),
-                        min: [x - half, 0.0, top],
-                        max: [x + half, wall_y - half, top + transverse_depth],
-                        along: [("transverse_spacing", st); 2],
-                    });
-                }
+                sides.ladder(&wall, deep_depth, (st, transverse_depth))
             }
             ColumnPattern::Grid {
                 from,
@@ -284,59 +159,33 @@ impl ColumnLayout {
                 y_spacing,
                 depth,
             } => {
-                let from = finite(&key("from"), from)?;
-                let nx = count(&key("count"), nx)?;
-                let sx = positive(&key("spacing"), spacing)?;
-                let y_from = finite(&key("y_from"), y_from)?;
-                let ny = count(&key("y_count"), y_count)?;
-                let sy = positive(&key("y_spacing"), y_spacing)?;
+                let key = |k: &str| sides.key(k);
+                let x = (
+                    finite(&key("from"), from)?,
+                    count(&key("count"), nx)?,
+                    positive(&key("spacing"), spacing)?,
+                );
+                let y = (
+                    finite(&key("y_from"), y_from)?,
+                    count(&key("y_count"), y_count)?,
+                    positive(&key("y_spacing"), y_spacing)?,
+                );
                 let depth = positive(&key("depth"), depth)?;
-                at_most(&key("count"), nx, nx as f64 * ny as f64)?;
-                for (k, s, n) in [("spacing", sx, nx), ("y_spacing", sy, ny)] {
-                    if n > 1 && s < a * (1.0 - 1e-9) {
-                        return Err(ParameterError::new(
-                            &key(k),
-                            s,
-                            format!(
-                                "must be at least the columns' square side {} m (diameter {} m): the columns of a grid do not overlap (a ladder makes walls of overlapping columns)",
-                                Short(a),
-                                Short(d)
-                            ),
-                        ));
-                    }
-                }
-                symmetry_plane(&key("y_from"), y_from, half)?;
-                for j in 0..ny {
-                    for i in 0..nx {
-                        let (x, y) = (from + i as f64 * sx, y_from + j as f64 * sy);
-                        let lower = if i == 0 {
-                            ("from", from)
-                        } else {
-                            ("spacing", sx)
-                        };
-                        let upper = if i + 1 == nx && nx > 1 {
-                            ("count", nx as f64)
-                        } else {
-                            lower
-                        };
-                        boxes.push(column(
-                            format!("column ({}, {})", i + 1, j + 1),
-                            (x, y),
-                            depth,
-                            [lower, upper],
-                        ));
-                    }
-                }
+                sides.grid(x, y, depth)
             }
             ColumnPattern::Single { x, y, depth } => {
-                let x = finite(&key("x"), x)?;
-                let y = finite(&key("y"), y)?;
-                let depth = positive(&key("depth"), depth)?;
-                symmetry_plane(&key("y"), y, half)?;
-                boxes.push(column("column".to_string(), (x, y), depth, [("x", x); 2]));
+                let x = finite(&sides.key("x"), x)?;
+                let y = finite(&sides.key("y"), y)?;
+                let depth = positive(&sides.key("depth"), depth)?;
+                symmetry_plane(&sides.key("y"), y, 0.5 * a)?;
+                Ok(vec![sides.column(
+                    "column".to_string(),
+                    (x, y),
+                    depth,
+                    [("x", x); 2],
+                )])
             }
         }
-        Ok(boxes)
     }
 
     /// The boxes of the layout (as [`Self::boxes`]) checked against the model and its track
@@ -352,13 +201,8 @@ impl ColumnLayout {
         let key = |k: &str| format!("{loc}.{k}");
         let d = positive(&key("diameter"), self.diameter)?;
         let h = bounds.x_element;
-        // The element edge within SNAP of v, if any.
-        let edge = |v: f64| {
-            let e = (v / h).round() * h;
-            ((e - v).abs() <= SNAP).then_some(e)
-        };
         let a = square_side(d);
-        let Some(side) = edge(a).filter(|&e| e > 0.0) else {
+        let Some(side) = edge(a, h).filter(|&e| e > 0.0) else {
             let n = (a / h).round().max(1.0);
             return Err(ParameterError::new(
                 &key("diameter"),
@@ -387,92 +231,97 @@ impl ColumnLayout {
             }
         }
         for b in &mut boxes {
-            let name = b.part.clone();
-            for (face, x) in [&mut b.min[0], &mut b.max[0]].into_iter().enumerate() {
-                let (k, v) = b.along[face];
-                let Some(e) = edge(*x) else {
-                    return Err(ParameterError::new(
-                        &key(k),
-                        v,
-                        format!(
-                            "puts a face of the {name} at x = {x:.4} m, off the {} m element edges along the track (fem.mesh.x_element): every column face must be a node",
-                            Short(h)
-                        ),
-                    ));
-                };
-                *x = e;
-            }
-            let outside = [b.min[0] < -1e-9, b.max[0] > bounds.length + 1e-9];
-            if let Some(face) = outside.iter().position(|&o| o) {
-                let (k, v) = b.along[face];
-                return Err(ParameterError::new(
-                    &key(k),
-                    v,
-                    format!(
-                        "puts the {name} at x = {:.3} to {:.3} m, outside the model's length (0 to {} m)",
-                        b.min[0],
-                        b.max[0],
-                        Short(bounds.length)
-                    ),
-                ));
-            }
-            if b.max[1] > bounds.fine_width + 1e-9 {
-                let (k, v) = match self.pattern {
-                    ColumnPattern::Ladder { wall_y, .. } => ("wall_y", wall_y),
-                    ColumnPattern::Grid { y_from, .. } => ("y_from", y_from),
-                    ColumnPattern::Single { y, .. } => ("y", y),
-                };
-                return Err(ParameterError::new(
-                    &key(k),
-                    v,
-                    format!(
-                        "puts the {name} out to y = {:.3} m, beyond fem.mesh.fine_width = {} m (where the faces across are nodes): widen fine_width or move the columns",
-                        b.max[1],
-                        Short(bounds.fine_width)
-                    ),
-                ));
-            }
-            if b.max[2] > bounds.depth + 1e-9 {
-                return Err(ParameterError::new(
-                    &key("top"),
-                    self.top,
-                    format!(
-                        "with the depths given puts the {name}'s foot at {:.3} m, below the model's base ({} m)",
-                        b.max[2],
-                        Short(bounds.depth)
-                    ),
-                ));
-            }
-            if b.min[2] < bounds.sleeper_height - 1e-9 && b.min[1] < bounds.track_half_width {
-                return Err(ParameterError::new(
-                    &key("top"),
-                    self.top,
-                    format!(
-                        "puts the {name}'s head among the sleepers (they reach {} m deep and y = {} m across): the columns start below them",
-                        Short(bounds.sleeper_height),
-                        Short(bounds.track_half_width)
-                    ),
-                ));
-            }
+            self.fit(loc, bounds, b)?;
         }
         Ok(boxes)
     }
+
+    /// One box of [`Self::placed`] put on the mesh: its faces along the track on the element
+    /// edges, an error if it lies outside the model, beyond the fine width or among the
+    /// sleepers.
+    fn fit(
+        &self,
+        loc: &str,
+        bounds: &ColumnBounds,
+        b: &mut ColumnBox,
+    ) -> Result<(), ParameterError> {
+        let key = |k: &str| format!("{loc}.{k}");
+        let h = bounds.x_element;
+        let name = b.part.clone();
+        for (face, x) in [&mut b.min[0], &mut b.max[0]].into_iter().enumerate() {
+            let (k, v) = b.along[face];
+            let Some(e) = edge(*x, h) else {
+                return Err(ParameterError::new(
+                    &key(k),
+                    v,
+                    format!(
+                        "puts a face of the {name} at x = {x:.4} m, off the {} m element edges along the track (fem.mesh.x_element): every column face must be a node",
+                        Short(h)
+                    ),
+                ));
+            };
+            *x = e;
+        }
+        let outside = [b.min[0] < -1e-9, b.max[0] > bounds.length + 1e-9];
+        if let Some(face) = outside.iter().position(|&o| o) {
+            let (k, v) = b.along[face];
+            return Err(ParameterError::new(
+                &key(k),
+                v,
+                format!(
+                    "puts the {name} at x = {:.3} to {:.3} m, outside the model's length (0 to {} m)",
+                    b.min[0],
+                    b.max[0],
+                    Short(bounds.length)
+                ),
+            ));
+        }
+        if b.max[1] > bounds.fine_width + 1e-9 {
+            let (k, v) = match self.pattern {
+                ColumnPattern::Ladder { wall_y, .. } => ("wall_y", wall_y),
+                ColumnPattern::Grid { y_from, .. } => ("y_from", y_from),
+                ColumnPattern::Single { y, .. } => ("y", y),
+            };
+            return Err(ParameterError::new(
+                &key(k),
+                v,
+                format!(
+                    "puts the {name} out to y = {:.3} m, beyond fem.mesh.fine_width = {} m (where the faces across are nodes): widen fine_width or move the columns",
+                    b.max[1],
+                    Short(bounds.fine_width)
+                ),
+            ));
+        }
+        if b.max[2] > bounds.depth + 1e-9 {
+            return Err(ParameterError::new(
+                &key("top"),
+                self.top,
+                format!(
+                    "with the depths given puts the {name}'s foot at {:.3} m, below the model's base ({} m)",
+                    b.max[2],
+                    Short(bounds.depth)
+                ),
+            ));
+        }
+        if b.min[2] < bounds.sleeper_height - 1e-9 && b.min[1] < bounds.track_half_width {
+            return Err(ParameterError::new(
+                &key("top"),
+                self.top,
+                format!(
+                    "puts the {name}'s head among the sleepers (they reach {} m deep and y = {} m across): the columns start below them",
+                    Short(bounds.sleeper_height),
+                    Short(bounds.track_half_width)
+                ),
+            ));
+        }
+        Ok(())
+    }
 }
 
-/// A column centred at y within `half` of the symmetry plane y = 0 would overlap its mirror
-/// image: it must stand on the plane (y = 0, half of it modelled) or clear of it.
-fn symmetry_plane(key: &str, y: f64, half: f64) -> Result<(), ParameterError> {
-    if y < 0.0 || (y > 0.0 && y < half * (1.0 - 1e-9)) {
-        return Err(ParameterError::new(
-            key,
-            y,
-            format!(
-                "must be 0 (a column on the symmetry plane, half of it in the half model) or at least half the square side, {} m: the column would overlap its mirror image",
-                Short(half)
-            ),
-        ));
-    }
-    Ok(())
+/// The element edge (a multiple of the element `h`, m) within [`SNAP`] of `v` (m), if any.
+fn edge(v: f64, h: f64) -> Option<f64> {
+    let e = (v / h).round() * h;
+    ((e - v).abs() <= SNAP).then_some(e)
 }
 
 /// Whether two boxes share volume (touching faces do not).

@@ -164,6 +164,23 @@ impl<'a> PassageRun<'a> {
             self.before
                 .extend(self.probes.iter().map(|p| p.read(model)));
         }
+        self.advance(model);
+        self.check_rail(model)?;
+        // The whole state: a soil node can swing while the rail stays bounded (a railpad on a
+        // single soil node over fine elements, issue 29).
+        if step.is_multiple_of(SOIL_CHECK_EVERY) || step == self.steps {
+            self.check_soil(model)?;
+        }
+        self.update_peaks(model);
+        if due {
+            self.record(model);
+        }
+        Ok(())
+    }
+
+    /// The track's soil step under the loads or the quarter cars at their positions, with
+    /// the work the loads do on the rail and the wheels' contact forces.
+    fn advance(&mut self, model: &mut TrackModel) {
         let Self {
             passage,
             length,
@@ -203,11 +220,15 @@ impl<'a> PassageRun<'a> {
                 .map(|&(x, p)| p * rail.motion_at(x).1 * dt)
                 .sum::<f64>();
         });
-        let result = &mut self.result;
+    }
+
+    /// The rail's envelope after a step, and [`Diverged`] if its deflection exceeds
+    /// [`UNSTABLE`] or is not finite.
+    fn check_rail(&mut self, model: &TrackModel) -> Result<(), Diverged> {
         let w = model.track.rail().deflections();
         let mut largest: f64 = 0.0;
         let mut finite = true;
-        for (e, &wi) in result.envelope.iter_mut().zip(w) {
+        for (e, &wi) in self.result.envelope.iter_mut().zip(w) {
             e.0 = e.0.max(wi);
             e.1 = e.1.max(-wi);
             largest = largest.max(wi.abs());
@@ -216,29 +237,37 @@ impl<'a> PassageRun<'a> {
         if !finite || largest >= UNSTABLE {
             return Err(Diverged {
                 time: model.track.soil().time().0,
-                step,
+                step: self.step,
                 deflection: largest,
                 what: format!("the rail deflection reached {largest:.3e} m"),
             });
         }
-        // The whole state: a soil node can swing while the rail stays bounded (a railpad on a
-        // single soil node over fine elements, issue 29).
-        if step.is_multiple_of(SOIL_CHECK_EVERY) || step == self.steps {
-            let soil = model.track.soil().displacements();
-            let (mut worst, mut finite) = (0.0_f64, true);
-            for &u in soil {
-                worst = worst.max(u.abs());
-                finite &= u.is_finite();
-            }
-            if !finite || worst >= UNSTABLE {
-                return Err(Diverged {
-                    time: model.track.soil().time().0,
-                    step,
-                    deflection: worst,
-                    what: format!("a soil displacement reached {worst:.3e} m"),
-                });
-            }
+        Ok(())
+    }
+
+    /// [`Diverged`] if a soil displacement exceeds [`UNSTABLE`] or is not finite.
+    fn check_soil(&self, model: &TrackModel) -> Result<(), Diverged> {
+        let soil = model.track.soil().displacements();
+        let (mut worst, mut finite) = (0.0_f64, true);
+        for &u in soil {
+            worst = worst.max(u.abs());
+            finite &= u.is_finite();
         }
+        if !finite || worst >= UNSTABLE {
+            return Err(Diverged {
+                time: model.track.soil().time().0,
+                step: self.step,
+                deflection: worst,
+                what: format!("a soil displacement reached {worst:.3e} m"),
+            });
+        }
+        Ok(())
+    }
+
+    /// The rail's largest deflection and rise over the middle zone so far, and where.
+    fn update_peaks(&mut self, model: &TrackModel) {
+        let result = &mut self.result;
+        let w = model.track.rail().deflections();
         let zone = self.zone;
         for (i, &wi) in w.iter().enumerate().take(zone.1 + 1).skip(zone.0) {
             if wi > result.max_downward {
@@ -250,22 +279,25 @@ impl<'a> PassageRun<'a> {
                 result.max_upward_x = i as f64 * self.h;
             }
         }
-        if due {
-            result.times.push(model.track.soil().time().0);
-            let dt = model.track.soil().time_step();
-            for (p, hist) in self.probes.iter().zip(&mut result.histories) {
-                hist.push(p.read(model));
-            }
-            for ((hist, u), before) in result
-                .velocities
-                .iter_mut()
-                .zip(&result.histories)
-                .zip(&self.before)
-            {
-                hist.push((u[u.len() - 1] - before) / dt);
-            }
+    }
+
+    /// A sample of the probes: the time, their displacements and, if recorded, their
+    /// velocities over the step from the displacements before it.
+    fn record(&mut self, model: &TrackModel) {
+        let result = &mut self.result;
+        result.times.push(model.track.soil().time().0);
+        let dt = model.track.soil().time_step();
+        for (p, hist) in self.probes.iter().zip(&mut result.histories) {
+            hist.push(p.read(model));
         }
-        Ok(())
+        for ((hist, u), before) in result
+            .velocities
+            .iter_mut()
+            .zip(&result.histories)
+            .zip(&self.before)
+        {
+            hist.push((u[u.len() - 1] - before) / dt);
+        }
     }
 
     /// The result of a run that took every planned step, its energy balance checked
