@@ -73,36 +73,36 @@ pub(crate) type ExternalLoad<'a> = &'a dyn Fn(f64, &mut [f64]);
 
 /// The explicit solver state.
 pub struct Explicit {
-    pub(super) grid: Grid,
+    grid: Grid,
     /// The element kernel (shapes, materials, the slabs of rows).
     pub(super) kernel: ElementKernel,
     /// Lumped mass per node (kg).
-    pub(super) mass: Vec<f64>,
+    mass: Vec<f64>,
     /// The alpha M damping per node (N s/m): sum of alpha rho V / 8 of its elements.
-    pub(super) alpha_mass: Vec<f64>,
+    alpha_mass: Vec<f64>,
     /// Boundary dashpot per DOF (N s/m).
-    pub(super) dashpot: Vec<f64>,
+    dashpot: Vec<f64>,
     /// Constrained DOFs.
-    pub(super) fixed: Vec<bool>,
+    fixed: Vec<bool>,
     /// The bodies (sleepers) on the nodes.
     constraints: Constraints,
     /// Per node plane, the runs of its nodes (indices within the plane) that a step without
     /// external loads updates: all but the nodes of void elements only, which are at rest
     /// and never forced (the kernel leaves void rows out), so their update changes nothing.
     moving: Vec<Vec<Range<usize>>>,
-    pub(super) u: Vec<f64>,
-    pub(super) v: Vec<f64>,
+    u: Vec<f64>,
+    v: Vec<f64>,
     force: Vec<f64>,
     /// The single-precision kernel's fields (None in double precision).
     single: Option<SingleFields>,
     /// Velocity update coefficients per DOF (`refresh_update`).
-    pub(super) keep: Vec<f64>,
-    pub(super) gain: Vec<f64>,
-    pub(super) dt: f64,
+    keep: Vec<f64>,
+    gain: Vec<f64>,
+    dt: f64,
     /// The stable step (s): the mesh's (`mesh_stable`), lowered by the bodies' own
     /// stiffness ([`Constraints::omega2`]).
-    pub(super) stable: f64,
-    pub(super) mesh_stable: f64,
+    stable: f64,
+    mesh_stable: f64,
     time: f64,
     steps: u64,
 }
@@ -343,7 +343,7 @@ impl Explicit {
     /// (f the net force) with keep = (m - h) / (m + h), gain = dt / (m + h), h = dt c / 2
     /// (centred damping); zero
     /// for constrained DOFs and nodes of rigid bodies (updated as bodies).
-    pub(super) fn refresh_update(&mut self) {
+    fn refresh_update(&mut self) {
         for d in 0..self.fixed.len() {
             self.update_coefficients(d);
         }
@@ -352,7 +352,7 @@ impl Explicit {
     }
 
     /// The velocity update coefficients of DOF `d` (see `refresh_update`).
-    pub(super) fn update_coefficients(&mut self, d: usize) {
+    fn update_coefficients(&mut self, d: usize) {
         let n = d / 3;
         if self.fixed[d] || self.constraints.node_in_body(n) {
             self.keep[d] = 0.0;

@@ -2,7 +2,7 @@
 //! stopped, saved and continued equals one that never stopped, bit for bit.
 
 use super::super::state::{StateError, StateReader, StateWriter};
-use super::PassageRun;
+use super::stepping::PassageRun;
 
 impl PassageRun<'_> {
     /// Saves the passage's state (the steps taken, the result so far with the velocity

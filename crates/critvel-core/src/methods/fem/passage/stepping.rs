@@ -7,7 +7,8 @@ use super::super::error::Diverged;
 use super::super::receivers::Probe;
 use super::super::track_model::TrackModel;
 use super::super::vehicle::QuarterCarState;
-use super::{EnergyBalance, Passage};
+use super::energy::EnergyBalance;
+use super::loads::Passage;
 
 /// The result of a passage.
 #[derive(Debug, Clone, PartialEq)]
