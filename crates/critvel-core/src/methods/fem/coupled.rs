@@ -60,7 +60,7 @@ pub enum PadSupport {
 impl PadSupport {
     /// The DOFs and weights through which a force acts on the support and its mean
     /// displacement is read, in the reduced vectors of the static solutions: a body's seat
-    /// coordinates ([`Explicit::seat_slots`]) or the footprint's z DOFs (3 n + 2).
+    /// coordinates ([`Constraints::seat_slots`](super::Constraints::seat_slots)) or the footprint's z DOFs (3 n + 2).
     pub(crate) fn dofs(&self, soil: &Explicit) -> Vec<(usize, f64)> {
         match self {
             PadSupport::Body(b) => soil.constraints().seat_slots(*b),
@@ -98,7 +98,7 @@ fn compliance(soil: &Explicit, nodes: &[(usize, f64)]) -> f64 {
 /// The shape in which the substeps move a support's nodes per unit displacement of its
 /// seat, as (DOF, phi_d), the support's mass for them (kg) and the support's own stiffness
 /// along the shape (N/m): a body moves as M^-1 seat (a rigid body's nodes together, phi = 1
-/// in z, its mass; [`Explicit::seat_shape`]); a footprint's free nodes take the shares
+/// in z, its mass; [`Constraints::seat_shape`](super::Constraints::seat_shape)); a footprint's free nodes take the shares
 /// w_i / m_i of each impulse, phi_i = (w_i / m_i) / C with C the compliance, mass 1 / C. A
 /// support that may not move has no shape and no mass.
 fn support_shape(soil: &Explicit, support: &PadSupport) -> (Vec<(usize, f64)>, f64, f64) {

@@ -226,7 +226,7 @@ unsafe fn walsh<V: Lanes>(x: &mut [[V; 3]; 8]) {
 
 /// The element forces in the parity basis from the transformed displacements `w`: class p
 /// applies block `k[p]` to component r on mode p ^ (1 << r), times `mu` (lane-wise), skipping
-/// the entries that vanish in every box ([`super::parity::coupled`]: 45 of the 72).
+/// the entries that vanish in every box ([`super::super::parity::coupled`]: 45 of the 72).
 ///
 /// # Safety
 /// AVX2 and FMA must be available.

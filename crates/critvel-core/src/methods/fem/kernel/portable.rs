@@ -32,7 +32,7 @@ impl ElementKernel {
     }
 
     /// Where the components of row (j, k)'s four node lines start in the single-precision
-    /// fields ([`single_index`]): `[line][component]`.
+    /// fields ([`single_index`](super::single_index)): `[line][component]`.
     pub(super) fn single_lines(&self, row: &Row, k: usize) -> [[usize; 3]; 4] {
         let plane = self.grid.x.nodes().len() * self.grid.y.nodes().len();
         std::array::from_fn(|l| {

@@ -49,7 +49,7 @@ const SOIL_CHECK_EVERY: u64 = 16;
 /// A passage in progress, one soil step at a time: the caller may stop between steps, finish
 /// with what has been computed ([`PassageRun::finish`]), or save the state
 /// ([`PassageRun::save_state`] with the model's,
-/// [`super::coupled::CoupledTrack::save_state`]) and continue later from it, bit for bit.
+/// [`super::super::coupled::CoupledTrack::save_state`]) and continue later from it, bit for bit.
 pub struct PassageRun<'a> {
     pub(super) passage: &'a Passage,
     pub(super) probes: &'a [Probe],
@@ -155,7 +155,7 @@ impl<'a> PassageRun<'a> {
     /// One soil step of `model` (the one [`PassageRun::new`] was given, or one restored to
     /// this run's state): the loads, the envelope and peaks, the receivers when due.
     /// [`Diverged`] if the rail's deflection exceeds 1 m or is not finite, or a soil
-    /// displacement does (checked every [`SOIL_CHECK_EVERY`] steps and at the last).
+    /// displacement does (checked every `SOIL_CHECK_EVERY` (16) steps and at the last).
     pub fn step(&mut self, model: &mut TrackModel) -> Result<(), Diverged> {
         self.step += 1;
         let step = self.step;
