@@ -11,8 +11,9 @@
 //!   `parity` (the box element's matrix in its parity basis: 8 blocks of 3 x 3), `kernel`
 //!   (the matrix-free element loop in slabs, with its AVX2 paths in double and in single
 //!   precision), [`explicit`] (central differences with Rayleigh damping as internal
-//!   forces; [`Precision`]), `nodal` (the nodal update of a step), `boundaries` (fixed, roller and
-//!   Lysmer-absorbing faces), `constraints` (rigid bodies and point masses),
+//!   forces; [`Precision`]; point masses and the coupling's nudges), `nodal` (the nodal update
+//!   of a step), `boundaries` (fixed, roller and Lysmer-absorbing faces), `constraints` (the
+//!   bodies on generalized coordinates, [`Constraints`], which the solver owns),
 //!   `stability` (the stable step from the elements, eq. 6.4-6.5), [`statics`] (static
 //!   solutions by preconditioned conjugate gradients on the same kernel);
 //! - the **track and train** on it: [`beam`] (the rail as an Euler-Bernoulli beam, Hermite
