@@ -7,7 +7,8 @@ use super::super::error::Diverged;
 use super::super::receivers::Probe;
 use super::super::track_model::TrackModel;
 use super::super::vehicle::QuarterCarState;
-use super::{EnergyBalance, Passage};
+use super::energy::EnergyBalance;
+use super::loads::Passage;
 
 /// The result of a passage.
 #[derive(Debug, Clone, PartialEq)]
@@ -48,7 +49,7 @@ const SOIL_CHECK_EVERY: u64 = 16;
 /// A passage in progress, one soil step at a time: the caller may stop between steps, finish
 /// with what has been computed ([`PassageRun::finish`]), or save the state
 /// ([`PassageRun::save_state`] with the model's,
-/// [`super::coupled::CoupledTrack::save_state`]) and continue later from it, bit for bit.
+/// [`super::super::coupled::CoupledTrack::save_state`]) and continue later from it, bit for bit.
 pub struct PassageRun<'a> {
     pub(super) passage: &'a Passage,
     pub(super) probes: &'a [Probe],
@@ -154,7 +155,7 @@ impl<'a> PassageRun<'a> {
     /// One soil step of `model` (the one [`PassageRun::new`] was given, or one restored to
     /// this run's state): the loads, the envelope and peaks, the receivers when due.
     /// [`Diverged`] if the rail's deflection exceeds 1 m or is not finite, or a soil
-    /// displacement does (checked every [`SOIL_CHECK_EVERY`] steps and at the last).
+    /// displacement does (checked every `SOIL_CHECK_EVERY` (16) steps and at the last).
     pub fn step(&mut self, model: &mut TrackModel) -> Result<(), Diverged> {
         self.step += 1;
         let step = self.step;
@@ -164,6 +165,23 @@ impl<'a> PassageRun<'a> {
             self.before
                 .extend(self.probes.iter().map(|p| p.read(model)));
         }
+        self.advance(model);
+        self.check_rail(model)?;
+        // The whole state: a soil node can swing while the rail stays bounded (a railpad on a
+        // single soil node over fine elements, issue 29).
+        if step.is_multiple_of(SOIL_CHECK_EVERY) || step == self.steps {
+            self.check_soil(model)?;
+        }
+        self.update_peaks(model);
+        if due {
+            self.record(model);
+        }
+        Ok(())
+    }
+
+    /// The track's soil step under the loads or the quarter cars at their positions, with
+    /// the work the loads do on the rail and the wheels' contact forces.
+    fn advance(&mut self, model: &mut TrackModel) {
         let Self {
             passage,
             length,
@@ -203,11 +221,15 @@ impl<'a> PassageRun<'a> {
                 .map(|&(x, p)| p * rail.motion_at(x).1 * dt)
                 .sum::<f64>();
         });
-        let result = &mut self.result;
+    }
+
+    /// The rail's envelope after a step, and [`Diverged`] if its deflection exceeds
+    /// [`UNSTABLE`] or is not finite.
+    fn check_rail(&mut self, model: &TrackModel) -> Result<(), Diverged> {
         let w = model.track.rail().deflections();
         let mut largest: f64 = 0.0;
         let mut finite = true;
-        for (e, &wi) in result.envelope.iter_mut().zip(w) {
+        for (e, &wi) in self.result.envelope.iter_mut().zip(w) {
             e.0 = e.0.max(wi);
             e.1 = e.1.max(-wi);
             largest = largest.max(wi.abs());
@@ -216,29 +238,37 @@ impl<'a> PassageRun<'a> {
         if !finite || largest >= UNSTABLE {
             return Err(Diverged {
                 time: model.track.soil().time().0,
-                step,
+                step: self.step,
                 deflection: largest,
                 what: format!("the rail deflection reached {largest:.3e} m"),
             });
         }
-        // The whole state: a soil node can swing while the rail stays bounded (a railpad on a
-        // single soil node over fine elements, issue 29).
-        if step.is_multiple_of(SOIL_CHECK_EVERY) || step == self.steps {
-            let soil = model.track.soil().displacements();
-            let (mut worst, mut finite) = (0.0_f64, true);
-            for &u in soil {
-                worst = worst.max(u.abs());
-                finite &= u.is_finite();
-            }
-            if !finite || worst >= UNSTABLE {
-                return Err(Diverged {
-                    time: model.track.soil().time().0,
-                    step,
-                    deflection: worst,
-                    what: format!("a soil displacement reached {worst:.3e} m"),
-                });
-            }
+        Ok(())
+    }
+
+    /// [`Diverged`] if a soil displacement exceeds [`UNSTABLE`] or is not finite.
+    fn check_soil(&self, model: &TrackModel) -> Result<(), Diverged> {
+        let soil = model.track.soil().displacements();
+        let (mut worst, mut finite) = (0.0_f64, true);
+        for &u in soil {
+            worst = worst.max(u.abs());
+            finite &= u.is_finite();
         }
+        if !finite || worst >= UNSTABLE {
+            return Err(Diverged {
+                time: model.track.soil().time().0,
+                step: self.step,
+                deflection: worst,
+                what: format!("a soil displacement reached {worst:.3e} m"),
+            });
+        }
+        Ok(())
+    }
+
+    /// The rail's largest deflection and rise over the middle zone so far, and where.
+    fn update_peaks(&mut self, model: &TrackModel) {
+        let result = &mut self.result;
+        let w = model.track.rail().deflections();
         let zone = self.zone;
         for (i, &wi) in w.iter().enumerate().take(zone.1 + 1).skip(zone.0) {
             if wi > result.max_downward {
@@ -250,22 +280,25 @@ impl<'a> PassageRun<'a> {
                 result.max_upward_x = i as f64 * self.h;
             }
         }
-        if due {
-            result.times.push(model.track.soil().time().0);
-            let dt = model.track.soil().time_step();
-            for (p, hist) in self.probes.iter().zip(&mut result.histories) {
-                hist.push(p.read(model));
-            }
-            for ((hist, u), before) in result
-                .velocities
-                .iter_mut()
-                .zip(&result.histories)
-                .zip(&self.before)
-            {
-                hist.push((u[u.len() - 1] - before) / dt);
-            }
+    }
+
+    /// A sample of the probes: the time, their displacements and, if recorded, their
+    /// velocities over the step from the displacements before it.
+    fn record(&mut self, model: &TrackModel) {
+        let result = &mut self.result;
+        result.times.push(model.track.soil().time().0);
+        let dt = model.track.soil().time_step();
+        for (p, hist) in self.probes.iter().zip(&mut result.histories) {
+            hist.push(p.read(model));
         }
-        Ok(())
+        for ((hist, u), before) in result
+            .velocities
+            .iter_mut()
+            .zip(&result.histories)
+            .zip(&self.before)
+        {
+            hist.push((u[u.len() - 1] - before) / dt);
+        }
     }
 
     /// The result of a run that took every planned step, its energy balance checked
