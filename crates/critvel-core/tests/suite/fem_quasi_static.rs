@@ -59,9 +59,10 @@ fn beam_on_springs(nodes: usize, h: f64, pads: &[usize], node: usize) -> Vec<f64
     (0..nodes).map(|i| x[2 * i]).collect()
 }
 
-/// The run at `speed` (m/s) of a model whose ballast and soil are 10^4 times stiffer than
-/// usual (their compliance under the pads is of order 1e-4 of the pads', 40 MN/m), with rigid
-/// embedded sleepers under each pad, under one axle of 100 kN.
+/// The run at `speed` (m/s) of a model whose ballast and soil are about 10^4 times stiffer
+/// than usual (the ballast at the top of the trusted range of E, 1e12 Pa; their compliance
+/// under the pads is of order 1e-4 of the pads', 40 MN/m), with rigid embedded sleepers under
+/// each pad, under one axle of 100 kN.
 fn stiff_run(speed: f64) -> FemRun {
     let stiff = |e: f64| MaterialSpec {
         youngs_modulus: e,
@@ -73,7 +74,7 @@ fn stiff_run(speed: f64) -> FemRun {
         speed,
         MeshKeys::new(12.0, 4.0, 0.3, 0.25),
         vec![
-            FemLayer::new(0.6, 0.3, stiff(1.5e12)),
+            FemLayer::new(0.6, 0.3, stiff(1e12)),
             FemLayer::new(2.4, 0.6, stiff(6e11)),
         ],
         RailKeys::new(EI, 60.0),
@@ -163,8 +164,14 @@ fn a_curve_divides_each_speed_by_the_quasi_static_reference_and_ends_where_a_spe
     })
     .unwrap();
     assert!(curve.complete());
-    let dafs: Vec<f64> = curve.points.iter().map(|p| p.daf).collect();
-    assert_eq!(dafs, [1.0, 2.0, 3.0]);
+    for (i, p) in curve.points.iter().enumerate() {
+        // The DAF is the peak over the reference: (1 + i) up to the division's rounding.
+        assert!(
+            (p.daf - (1.0 + i as f64)).abs() < 1e-15 * (1.0 + i as f64),
+            "{}",
+            p.daf
+        );
+    }
     let speeds: Vec<f64> = curve.points.iter().map(|p| p.speed).collect();
     assert_eq!(speeds, [20.0, 40.0, 60.0]);
     assert!(curve
