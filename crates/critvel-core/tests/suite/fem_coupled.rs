@@ -8,6 +8,7 @@ use critvel_core::methods::fem::coupled::{CoupledTrack, PadSupport, Railpad};
 use critvel_core::methods::fem::grid::{Axis, Grid};
 use critvel_core::methods::fem::{Explicit, Face, Faces, FemMaterial, Model};
 use critvel_core::physics::soil::Material;
+use rayon::prelude::*;
 
 const H: f64 = 0.3;
 
@@ -296,18 +297,26 @@ fn railpads_on_single_nodes_are_stable_for_every_pad_stiffness() {
     // before the fix, at the soil's own step: 0.4 GN/m grew 1.57x. Undamped, the
     // rail's modes that move the node keep narrow bands below the bound (63 MN/m: 2.3x in
     // 1.6 s, overflow by 3.2 s), which 0.4 % of critical already closes (docs/fem.md).
+    // The 16 stiffnesses are independent runs: in parallel, checked in order.
+    let runs: Vec<(f64, bool, Option<(f64, f64)>)> = (0..16)
+        .into_par_iter()
+        .map(|i| {
+            let k = 1e7 * 10f64.powf(i as f64 / 3.75);
+            let mut track = build_with(false, None, Support::Node, (k, 0.05));
+            let free = parts(false, Support::Node, (k, 0.05)).0.time_step();
+            let h = track.soil().time_step();
+            let (m, rail) = (track.substeps(), track.rail().time_steps().1);
+            let bound = (m + 1) as f64 * rail < free;
+            let energy = energy_after_release(&mut track, 1.2);
+            eprintln!(
+                "pads {k:.3e} N/m: soil step {h:.3e} s (m = {m}), mean energies {energy:?} J"
+            );
+            (k, bound, energy)
+        })
+        .collect();
     let mut bound = 0;
-    for i in 0..16 {
-        let k = 1e7 * 10f64.powf(i as f64 / 3.75);
-        let mut track = build_with(false, None, Support::Node, (k, 0.05));
-        let free = parts(false, Support::Node, (k, 0.05)).0.time_step();
-        let h = track.soil().time_step();
-        let (m, rail) = (track.substeps(), track.rail().time_steps().1);
-        if (m + 1) as f64 * rail < free {
-            bound += 1;
-        }
-        let energy = energy_after_release(&mut track, 1.2);
-        eprintln!("pads {k:.3e} N/m: soil step {h:.3e} s (m = {m}), mean energies {energy:?} J");
+    for (k, binds, energy) in runs {
+        bound += usize::from(binds);
         let (e0, e1) = energy.unwrap_or_else(|| panic!("pads of {k:.3e} N/m: blew up"));
         assert!(e1 < 1.01 * e0, "pads of {k:.3e} N/m: {e1} vs {e0}");
     }

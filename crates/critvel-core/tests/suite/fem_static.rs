@@ -378,27 +378,33 @@ fn rigid_sleeper_on_the_ledsgard_ground_matches_the_rigid_plate_series() {
     ];
     let (l, a, b) = (8.0, 0.15, 1.25);
     let force = 20e3; // N on the quarter plate
-    let model = block(&layers, l, 0.05, 1.6);
-    let grid = model.grid.clone();
-    let mut fe = Explicit::new(&model, 1.0).unwrap();
-    let on_plate = |v: f64, len: f64| v <= len + 1e-9;
-    let plate: Vec<usize> = (0..grid.y.nodes().len())
-        .flat_map(|j| (0..grid.x.nodes().len()).map(move |i| (i, j)))
-        .filter(|&(i, j)| on_plate(grid.x.nodes()[i], a) && on_plate(grid.y.nodes()[j], b))
-        .map(|(i, j)| grid.node(i, j, 0))
-        .collect();
-    let body = fe.add_rigid_body(plate).unwrap();
-    let mut load = vec![0.0; 3 * grid.node_count()];
-    load[3 * fe.constraints().body_nodes(body)[0] + 2] = force;
-    // The plate's settlement to 1e-5 or better: a relative residual of 1e-7.
-    let s = solve_static(&fe, &load, 1e-7, 50_000).unwrap();
-    let fe_stiffness = force / s.displacement[3 * fe.constraints().body_nodes(body)[0] + 2];
-
+                      // The finite elements and the series at two cell sizes are independent: side by side.
+    let finite_elements = || {
+        let model = block(&layers, l, 0.05, 1.6);
+        let grid = model.grid.clone();
+        let mut fe = Explicit::new(&model, 1.0).unwrap();
+        let on_plate = |v: f64, len: f64| v <= len + 1e-9;
+        let plate: Vec<usize> = (0..grid.y.nodes().len())
+            .flat_map(|j| (0..grid.x.nodes().len()).map(move |i| (i, j)))
+            .filter(|&(i, j)| on_plate(grid.x.nodes()[i], a) && on_plate(grid.y.nodes()[j], b))
+            .map(|(i, j)| grid.node(i, j, 0))
+            .collect();
+        let body = fe.add_rigid_body(plate).unwrap();
+        let mut load = vec![0.0; 3 * grid.node_count()];
+        let seat = 3 * fe.constraints().body_nodes(body)[0] + 2;
+        load[seat] = force;
+        // The plate's settlement to 1e-5 or better: a relative residual of 1e-7.
+        let s = solve_static(&fe, &load, 1e-7, 50_000).unwrap();
+        (force / s.displacement[seat], s.iterations)
+    };
     let series = |cells: (usize, usize)| rigid_plate_series(&layers, l, (a, b), cells, 420);
-    let ((coarse, _), (fine, flexible)) = (series((3, 13)), series((6, 25)));
+    let ((fe_stiffness, iterations), ((coarse, _), (fine, flexible))) =
+        rayon::join(finite_elements, || {
+            rayon::join(|| series((3, 13)), || series((6, 25)))
+        });
     eprintln!(
         "rigid plate: FE {fe_stiffness:.5e} N/m ({} CG iterations), series {coarse:.5e} (3 x 13 cells) / {fine:.5e} (6 x 25): FE {:+.2} %; flexible load {flexible:.5e} N/m (rigid / flexible {:.3})",
-        s.iterations,
+        iterations,
         100.0 * (fe_stiffness / fine - 1.0),
         fine / flexible
     );
