@@ -298,7 +298,7 @@ fn railpads_on_single_nodes_are_stable_for_every_pad_stiffness() {
     // rail's modes that move the node keep narrow bands below the bound (63 MN/m: 2.3x in
     // 1.6 s, overflow by 3.2 s), which 0.4 % of critical already closes (docs/fem.md).
     // The 16 stiffnesses are independent runs: in parallel, checked in order.
-    let runs: Vec<(f64, bool, Option<(f64, f64)>)> = (0..16)
+    let runs: Vec<_> = (0..16)
         .into_par_iter()
         .map(|i| {
             let k = 1e7 * 10f64.powf(i as f64 / 3.75);
