@@ -49,12 +49,9 @@ pub fn run(
 mod tests {
     use super::*;
     use crate::methods::fem::receivers::Receiver;
-    use crate::methods::fem::spec::{
-        FemLayer, FemSpec, MaterialSpec, MeshKeys, RailKeys, RailpadKeys, StrainKeys, VehicleKeys,
-        VehiclePreset,
-    };
+    use crate::methods::fem::spec::tests::{one_axle, small};
+    use crate::methods::fem::spec::{StrainKeys, VehicleKeys, VehiclePreset};
     use crate::methods::fem::state::{StateReader, StateWriter};
-    use crate::physics::train::{Axle, Train};
 
     #[test]
     fn an_energy_balance_that_stores_more_than_the_work_does_not_close() {
@@ -73,39 +70,6 @@ mod tests {
         assert!(balance(194.6, 2.84, 153.7).check().is_ok());
         assert!(balance(1.0, 0.3, 0.7025).check().is_ok());
         assert!(balance(0.0, 0.0, 0.0).check().is_ok());
-    }
-
-    /// A small model: 6 m x 3 m, two layers, the rail on pads without sleepers, 30 m/s.
-    fn small() -> FemSpec {
-        let soil = |e: f64| MaterialSpec {
-            youngs_modulus: e,
-            poisson_ratio: 0.3,
-            density: 1800.0,
-            damping: Default::default(),
-        };
-        let mut spec = FemSpec::new(
-            30.0,
-            MeshKeys::new(6.0, 3.0, 0.3, 0.25),
-            vec![
-                FemLayer::new(0.6, 0.3, soil(150e6)),
-                FemLayer::new(1.5, 0.5, soil(60e6)),
-            ],
-            RailKeys::new(6.4e6, 60.0),
-            RailpadKeys::new(200e6),
-        );
-        // A bare rail: its pads on single nodes need damping (docs/fem.md "The rail's
-        // substeps").
-        spec.railpads.damping = Some(20e3);
-        spec.max_frequency = Some(5.0);
-        spec
-    }
-
-    fn one_axle() -> Train {
-        Train::new(vec![Axle {
-            position: 0.0,
-            load: 180e3,
-        }])
-        .unwrap()
     }
 
     #[test]

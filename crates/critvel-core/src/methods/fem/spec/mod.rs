@@ -453,4 +453,4 @@ fn missing(key: &str) -> FemError {
 }
 
 #[cfg(test)]
-mod tests;
+pub(crate) mod tests;

@@ -2,8 +2,9 @@ use super::*;
 use crate::methods::fem::columns::ColumnPattern;
 use crate::physics::train::Axle;
 
-/// The run of the module's example: two layers, a bare rail.
-fn small() -> FemSpec {
+/// A small model: 6 m x 3 m, two layers, the rail on pads without sleepers, 30 m/s (the
+/// module's example; the passage's tests run it too).
+pub(crate) fn small() -> FemSpec {
     let soil = |e: f64| MaterialSpec {
         youngs_modulus: e,
         poisson_ratio: 0.3,
@@ -20,13 +21,15 @@ fn small() -> FemSpec {
         RailKeys::new(6.4e6, 60.0),
         RailpadKeys::new(200e6),
     );
-    spec.duration = Some(0.02);
-    spec.max_frequency = Some(5.0);
+    // A bare rail: its pads on single nodes need damping (docs/fem.md "The rail's
+    // substeps").
     spec.railpads.damping = Some(20e3);
+    spec.max_frequency = Some(5.0);
     spec
 }
 
-fn train() -> Train {
+/// One axle of 180 kN.
+pub(crate) fn one_axle() -> Train {
     Train::new(vec![Axle {
         position: 0.0,
         load: 180e3,
@@ -34,35 +37,42 @@ fn train() -> Train {
     .unwrap()
 }
 
+/// [`small`] over 0.02 s.
+fn short() -> FemSpec {
+    let mut spec = small();
+    spec.duration = Some(0.02);
+    spec
+}
+
 fn refusal(spec: &FemSpec) -> String {
-    spec.validate(&train()).unwrap_err().to_string()
+    spec.validate(&one_axle()).unwrap_err().to_string()
 }
 
 /// A library caller's number outside its range gets the message a case file's gets: the key
 /// as the case file writes it, the value and the range of `domain::FEM`.
 #[test]
 fn a_spec_out_of_range_is_refused_as_the_case_file_is() {
-    assert!(small().validate(&train()).is_ok());
-    let mut spec = small();
+    assert!(short().validate(&one_axle()).is_ok());
+    let mut spec = short();
     spec.layers[1].material.density = 0.5;
     assert_eq!(
         refusal(&spec),
         "fem.layers[2].density = 0.5: outside the range critvel accepts, 1 to 30000 kg/m3 \
          (docs/input-ranges.md)"
     );
-    let mut spec = small();
+    let mut spec = short();
     spec.mesh.stretch = Some(4.0);
     assert_eq!(
         refusal(&spec),
         "fem.mesh.stretch = 4: outside the range critvel accepts, 1 to 3 (docs/input-ranges.md)"
     );
-    let mut spec = small();
+    let mut spec = short();
     spec.speed = 1e300;
     assert!(refusal(&spec).starts_with("fem.speed = 1e300: outside the range"));
-    let mut spec = small();
+    let mut spec = short();
     spec.substeps = Some(0);
     assert!(refusal(&spec).starts_with("fem.substeps = 0: outside the range"));
-    let mut spec = small();
+    let mut spec = short();
     spec.receivers = Some(vec![(
         "deep".into(),
         Receiver::Ground {
@@ -72,7 +82,7 @@ fn a_spec_out_of_range_is_refused_as_the_case_file_is() {
         },
     )]);
     assert!(refusal(&spec).starts_with("fem.receivers[1].y = -1: outside the range"));
-    let mut spec = small();
+    let mut spec = short();
     spec.columns = vec![FemColumns {
         name: None,
         layout: ColumnLayout {
@@ -97,7 +107,7 @@ fn every_key_checked_has_a_range() {
         ranges::pattern("layers[2].position[1]"),
         "layers[].position[]"
     );
-    let mut spec = small();
+    let mut spec = short();
     give_run_keys(&mut spec);
     give_track_keys(&mut spec);
     give_record_keys(&mut spec);
